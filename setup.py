@@ -1,0 +1,42 @@
+"""Installs psp_ros as an ament_python package (console scripts, share/ data)."""
+
+from pathlib import Path
+
+from setuptools import find_packages, setup
+
+PACKAGE = "psp_ros"
+HERE = Path(__file__).parent
+
+
+def share_tree(folder: str) -> list[tuple[str, list[str]]]:
+    """data_files entries that install ``folder`` under share/psp_ros/, keeping its layout."""
+    entries: dict[str, list[str]] = {}
+    for path in sorted((HERE / folder).rglob("*")):
+        if path.is_file() and "__pycache__" not in path.parts and "build" not in path.parts:
+            rel = path.relative_to(HERE)
+            entries.setdefault(f"share/{PACKAGE}/{rel.parent}", []).append(str(rel))
+    return sorted(entries.items())
+
+
+setup(
+    name=PACKAGE,
+    version="0.1.0",
+    packages=find_packages(exclude=["test", "test.*"]),
+    python_requires=">=3.11",
+    data_files=[
+        ("share/ament_index/resource_index/packages", [f"resource/{PACKAGE}"]),
+        (f"share/{PACKAGE}", ["package.xml"]),
+        *share_tree("config"),
+        *share_tree("msg_schemas"),
+    ],
+    install_requires=["numpy", "pymunk", "pyyaml", "matplotlib"],
+    zip_safe=True,
+    maintainer="psp_ros developers",
+    description="Policy Search Planning for multi-agent cooperation on ROS 2",
+    license="Apache-2.0",
+    entry_points={
+        "console_scripts": [
+            "psp-ros = psp_ros.cli.main:main",
+        ],
+    },
+)
