@@ -59,7 +59,8 @@ def _coerce(value: Any, hint: Any, where: str) -> Any:
             return tuple(_coerce(v, args[0], f"{where}[{i}]") for i, v in enumerate(value))
         if len(args) != len(value):
             raise ConfigError(f"{where}: expected {len(args)} values, found {len(value)}")
-        return tuple(_coerce(v, a, f"{where}[{i}]") for i, (v, a) in enumerate(zip(args, value)))
+        pairs = enumerate(zip(args, value, strict=True))
+        return tuple(_coerce(v, a, f"{where}[{i}]") for i, (a, v) in pairs)
     if hint is float:
         if isinstance(value, bool) or not isinstance(value, int | float):
             raise ConfigError(f"{where}: expected a number, found {value!r}")
@@ -137,5 +138,5 @@ def config_dir() -> Path:
         from ament_index_python.packages import get_package_share_directory
 
         return Path(get_package_share_directory("psp_ros")) / "config"
-    except Exception as exc:  # noqa: BLE001 - any lookup failure means "not installed"
+    except (ImportError, KeyError) as exc:  # not installed as a ROS package either
         raise ConfigError("cannot find psp_ros's config/ folder; is psp_ros installed?") from exc

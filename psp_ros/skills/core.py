@@ -1,0 +1,201 @@
+"""The individual skills, on a team's own-frame view (team attacks +x, indices 0..10 ours)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from psp_ros.sim.config import SimConfig
+from psp_ros.sim.physics import wrap_angle
+from psp_ros.sim.state import N_PER_TEAM, CommandKind, Commands, WorldState
+
+HORIZON = 50  # cycles of ball trajectory considered by intercept predictions
+_COS_TURN = float(np.cos(0.5))
+# CommandKind values as plain ints: enum attribute look-ups cost microseconds in hot loops.
+_NONE, _DASH, _TURN, _KICK = (int(k) for k in CommandKind)
+
+
+@dataclass(slots=True)
+class TeamView:
+    """A WorldState in the team's own frame plus what every skill needs precomputed once.
+
+    ``ball_path[t]`` is the predicted ball position t cycles ahead (no noise, no contacts);
+    ``reach_cycles[i]`` the first t at which player i (0..21) can reach ``ball_path[t]``,
+    or HORIZON when it cannot within the horizon.
+    """
+
+    state: WorldState
+    cfg: SimConfig
+    ball_path: np.ndarray  # (HORIZON, 2)
+    reach_cycles: np.ndarray  # (22,) int
+    kickable: np.ndarray  # (22,) bool
+
+    @classmethod
+    def build(cls, state: WorldState, cfg: SimConfig) -> TeamView:
+        p = cfg.physics
+        t = np.arange(HORIZON, dtype=float)
+        factor = (1.0 - p.ball_decay**t) / (1.0 - p.ball_decay)
+        path = state.ball_pos + factor[:, None] * state.ball_vel
+        half = np.array([cfg.pitch.half_length + 1.0, cfg.pitch.half_width + 1.0])
+        np.clip(path, -half, half, out=path)
+        dx = path[None, :, 0] - state.pos[:, None, 0]  # (22, T)
+        dy = path[None, :, 1] - state.pos[:, None, 1]
+        dist = np.sqrt(dx * dx + dy * dy)
+        # Cycles to get there: one turn when the target is more than 0.5 rad off the body's
+        # line (tested on cosines, no arctan), then running at top speed; the ball counts
+        # as reached within the kickable distance.
+        along = dx * np.cos(state.heading)[:, None] + dy * np.sin(state.heading)[:, None]
+        turn = along < _COS_TURN * dist
+        need = turn + np.maximum(0.0, dist - (p.kickable_distance - 0.2)) / p.player_speed_max
+        ok = need <= t[None, :]
+        first = np.where(ok.any(axis=1), ok.argmax(axis=1), HORIZON)
+        d0 = state.pos - state.ball_pos
+        kickable = (d0[:, 0] ** 2 + d0[:, 1] ** 2) <= p.kickable_distance**2
+        return cls(state, cfg, path, first, kickable)
+
+    def intercept_point(self, i: int) -> np.ndarray:
+        return self.ball_path[min(int(self.reach_cycles[i]), HORIZON - 1)]
+
+    def fastest(self, candidates: np.ndarray) -> int:
+        """The candidate index (0..21) reaching the ball first; ties go to the lower index."""
+        return int(candidates[np.argmin(self.reach_cycles[candidates])])
+
+    @property
+    def goal(self) -> np.ndarray:
+        return np.array([self.cfg.pitch.half_length, 0.0])
+
+    @property
+    def own_goal(self) -> np.ndarray:
+        return np.array([-self.cfg.pitch.half_length, 0.0])
+
+
+def go_to(view: TeamView, idx: np.ndarray, targets: np.ndarray, cmd: Commands,
+          power: float | np.ndarray = 100.0, tolerance: float | np.ndarray = 0.6) -> None:
+    """Turn toward, then dash to, each target (idx: team indices 0..10, targets (k, 2)).
+
+    Players already within ``tolerance`` stop (no command); the dash power falls with the
+    remaining distance so players do not overshoot their spot. One call moves a whole
+    team: it is the hot path of every team brain.
+    """
+    idx = np.asarray(idx, dtype=int)
+    if idx.size == 0:
+        return
+    s, p = view.state, view.cfg.physics
+    d = targets - s.pos[idx]
+    dist = np.sqrt(d[:, 0] ** 2 + d[:, 1] ** 2)
+    ang = np.arctan2(d[:, 1], d[:, 0]) - s.heading[idx]
+    ang = (ang + np.pi) % (2.0 * np.pi) - np.pi
+    vel = s.vel[idx]
+    turn_gain = 1.0 + p.inertia_moment * np.sqrt(vel[:, 0] ** 2 + vel[:, 1] ** 2)
+    arrived = dist <= tolerance
+    turning = ~arrived & (np.abs(ang) > 0.35)
+    dashing = ~arrived & ~turning
+    cmd.kind[idx] = np.where(dashing, _DASH, np.where(turning, _TURN, _NONE))
+    cmd.power[idx] = np.where(dashing, np.minimum(power, 25.0 + 60.0 * dist), 0.0)
+    cmd.direction[idx] = np.where(turning, np.clip(ang * turn_gain, -p.max_moment, p.max_moment),
+                                  0.0)
+
+
+def intercept(view: TeamView, i: int, cmd: Commands, power: float = 100.0) -> None:
+    """Run to where player i meets the ball first (teams batch this into one go_to)."""
+    go_to(view, np.array([i]), view.intercept_point(i)[None, :], cmd, power=power,
+          tolerance=0.0)
+
+
+def kick_to(view: TeamView, i: int, target: np.ndarray, end_speed: float, cmd: Commands) -> float:
+    """Kick so the ball passes ``target`` at about ``end_speed`` m/cycle.
+
+    Solves the rcssserver kick model backwards: the wanted ball velocity v0 follows from
+    the decay (travel d = (v0 - v_end) / (1 - decay)), the needed acceleration is
+    v0 - current ball velocity, and the power is that over this kick's efficiency.
+    Returns the speed actually given (less than wanted when the kick is too weak).
+    """
+    s, p = view.state, view.cfg.physics
+    to_target = target - s.ball_pos
+    dist = float(np.hypot(to_target[0], to_target[1]))
+    speed = min(end_speed + dist * (1.0 - p.ball_decay), p.ball_speed_max)
+    want = to_target / max(dist, 1e-9) * speed
+    acc = want - s.ball_vel
+    rel = s.ball_pos - s.pos[i]
+    gap = max(0.0, float(np.hypot(rel[0], rel[1])) - p.player_size - p.ball_size)
+    dir_diff = abs(float(wrap_angle(np.arctan2(rel[1], rel[0]) - s.heading[i])))
+    eff = p.kick_power_rate * (1.0 - 0.25 * dir_diff / np.pi
+                               - 0.25 * min(gap / p.kickable_margin, 1.0))
+    need = float(np.hypot(acc[0], acc[1]))
+    power = min(need / max(eff, 1e-9), p.max_power)
+    cmd.set(i, CommandKind.KICK, power,
+            float(wrap_angle(np.arctan2(acc[1], acc[0]) - s.heading[i])))
+    return min(need, power * eff)
+
+
+def pass_to(view: TeamView, i: int, receiver: int, cmd: Commands, lead: float = 1.0) -> None:
+    """Pass from i to teammate ``receiver``, slightly ahead of him toward the goal."""
+    s = view.state
+    target = s.pos[receiver] + np.array([lead, 0.0])
+    kick_to(view, i, target, 0.9, cmd)
+
+
+def shot_target(view: TeamView) -> np.ndarray:
+    """The point in the goal mouth farthest (in angle) from the goalkeeper and defenders."""
+    s, pitch = view.state, view.cfg.pitch
+    half_goal = pitch.goal_width / 2 - 0.6
+    ys = np.linspace(-half_goal, half_goal, 9)
+    goal_x = pitch.half_length
+    points = np.column_stack([np.full_like(ys, goal_x), ys])
+    shot = points - s.ball_pos
+    shot_ang = np.arctan2(shot[:, 1], shot[:, 0])
+    opp = s.pos[N_PER_TEAM:] - s.ball_pos
+    opp_dist = np.hypot(opp[:, 0], opp[:, 1])
+    opp_ang = np.arctan2(opp[:, 1], opp[:, 0])
+    in_front = opp_dist < np.hypot(shot[:, 0], shot[:, 1]).max() + 1.0
+    if not in_front.any():
+        return points[len(ys) // 2]
+    gap = np.abs(wrap_angle(shot_ang[:, None] - opp_ang[None, in_front])).min(axis=1)
+    return points[int(np.argmax(gap))]
+
+
+def shoot(view: TeamView, i: int, cmd: Commands) -> None:
+    """Kick at full speed toward shot_target()."""
+    kick_to(view, i, shot_target(view), view.cfg.physics.ball_speed_max, cmd)
+
+
+def dribble(view: TeamView, i: int, target: np.ndarray, cmd: Commands) -> None:
+    """Push the ball a few metres toward ``target`` and follow it (kick, then intercept)."""
+    s = view.state
+    d = target - s.pos[i]
+    dist = float(np.hypot(d[0], d[1]))
+    step = s.pos[i] + d / max(dist, 1e-9) * min(3.0, max(dist, 0.5))
+    kick_to(view, i, step, 0.45, cmd)
+
+
+def mark_point(view: TeamView, opponent: int, depth: float = 1.5) -> np.ndarray:
+    """Where to stand to mark opponent (0..21): between him and our goal, ``depth`` m off."""
+    s = view.state
+    d = view.own_goal - s.pos[opponent]
+    return s.pos[opponent] + d / max(float(np.hypot(d[0], d[1])), 1e-9) * depth
+
+
+def goalkeeper(view: TeamView, i: int, cmd: Commands, clear_to: np.ndarray
+               ) -> np.ndarray | None:
+    """Guard the goal: clear when the ball is in reach, else return where to stand or run.
+
+    Returns None when it kicked (the command is written), else the point to go to: the
+    interception point when the ball comes into the area and the keeper is first there,
+    otherwise a spot 2 m out on the line from the goal centre to the ball.
+    """
+    s, pitch, p = view.state, view.cfg.pitch, view.cfg.physics
+    reach = p.player_size + p.goalie_kickable_margin + p.ball_size
+    rel = s.ball_pos - s.pos[i]
+    if rel[0] * rel[0] + rel[1] * rel[1] <= reach * reach \
+            and pitch.in_penalty_area(s.pos[i], False):
+        kick_to(view, i, clear_to, 1.2, cmd)
+        return None
+    if view.reach_cycles[i] <= view.reach_cycles[N_PER_TEAM:].min() \
+            and pitch.in_penalty_area(view.intercept_point(i), False):
+        return view.intercept_point(i)
+    d = s.ball_pos - view.own_goal
+    spot = view.own_goal + d / max(float(np.hypot(d[0], d[1])), 1e-9) * 2.0
+    spot[1] = min(max(spot[1], -pitch.goal_width / 2), pitch.goal_width / 2)
+    spot[0] = max(spot[0], -pitch.half_length + 0.5)
+    return spot

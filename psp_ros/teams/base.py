@@ -1,0 +1,75 @@
+"""The typed base of every team brain, and the registry of team names."""
+
+from __future__ import annotations
+
+import abc
+import difflib
+from collections.abc import Callable
+from typing import ClassVar
+
+import numpy as np
+
+from psp_ros.sim.config import SimConfig
+from psp_ros.sim.state import Commands, WorldState
+
+
+class Team(abc.ABC):
+    """A brain that commands 11 players.
+
+    ``act`` receives the world in the team's own frame (it attacks +x; indices 0..10 are
+    its players, see WorldState.mirrored) and returns one command per player. A team
+    must answer for every legal state, for all 11 players, without raising: the
+    conformance test in test/teams checks this for every registered team.
+    """
+
+    name: ClassVar[str] = "team"
+
+    def __init__(self, config: SimConfig, rng: np.random.Generator) -> None:
+        self.cfg = config
+        self.rng = rng
+
+    def reset(self) -> None:  # noqa: B027 - optional hook, most teams keep no state
+        """Forget any state kept between cycles (a new match starts)."""
+
+    @abc.abstractmethod
+    def act(self, obs: WorldState) -> Commands:
+        """Commands for the 11 players in the state ``obs`` (own frame)."""
+
+
+TeamFactory = Callable[[SimConfig, np.random.Generator], Team]
+TEAMS: dict[str, TeamFactory] = {}
+
+
+def register(name: str) -> Callable[[type[Team]], type[Team]]:
+    """Class decorator: make a team available by name (CLI, configs, opponent nodes)."""
+
+    def wrap(cls: type[Team]) -> type[Team]:
+        cls.name = name
+        TEAMS[name] = cls
+        return cls
+
+    return wrap
+
+
+def team_names() -> list[str]:
+    _load_builtin()
+    return sorted(TEAMS)
+
+
+def make_team(name: str, config: SimConfig, rng: np.random.Generator) -> Team:
+    """Build a registered team; an unknown name lists the valid ones."""
+    _load_builtin()
+    try:
+        factory = TEAMS[name]
+    except KeyError:
+        close = difflib.get_close_matches(name, list(TEAMS), n=1)
+        hint = f" (did you mean {close[0]!r}?)" if close else ""
+        raise ValueError(
+            f"unknown team {name!r}{hint}; valid teams: {', '.join(sorted(TEAMS))}"
+        ) from None
+    return factory(config, rng)
+
+
+def _load_builtin() -> None:
+    # Imported for their @register side effect; late, so base stays import-cycle free.
+    from psp_ros.teams import non_planning, opponents  # noqa: F401

@@ -1,0 +1,157 @@
+"""The non-planning team: pure individual skills (the paper's baseline)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from psp_ros.sim.state import N_PER_TEAM, Commands, PlayMode, WorldState
+from psp_ros.skills import TeamView, dribble, go_to, goalkeeper, pass_to, shoot
+from psp_ros.teams.base import Team, register
+
+GOALIE = 0
+_FIELD = np.arange(1, N_PER_TEAM)
+
+
+@dataclass(frozen=True, slots=True)
+class Style:
+    """How a team positions itself and uses its skills (own frame; metres, cycles)."""
+
+    # Base positions of uniform numbers 1..11 when the ball is at the centre spot.
+    formation: tuple[tuple[float, float], ...]
+    # The formation shifts by (shift_x * ball_x, shift_y * ball_y), clipped to the pitch.
+    shift_x: float = 0.5
+    shift_y: float = 0.3
+    # Shoot when the ball is this close to the opponent goal centre (m).
+    shoot_range: float = 22.0
+    # Consider passes up to this length (m) to teammates this much further forward (m).
+    pass_range: float = 28.0
+    pass_gain: float = 4.0
+    # A pass lane is open when no opponent is within this distance of it (m).
+    lane_width: float = 3.0
+    # The fastest field player goes for the ball only if it gets there within this many
+    # cycles, or the ball is in our own half (HORIZON = always).
+    press_cycles: int = 50
+    # Dash power of positioning moves and of the player going for the ball.
+    move_power: float = 100.0
+    chase_power: float = 100.0
+
+
+ATTACKING = Style(
+    formation=(
+        (-50.0, 0.0), (-25.0, 20.0), (-28.0, 7.0), (-28.0, -7.0), (-25.0, -20.0),
+        (-5.0, 22.0), (-8.0, 0.0), (-5.0, -22.0), (10.0, 14.0), (14.0, 0.0), (10.0, -14.0),
+    ),
+)
+
+
+def formation_targets(view: TeamView, style: Style) -> np.ndarray:
+    """(11, 2) positions of the formation shifted with the ball."""
+    s, pitch = view.state, view.cfg.pitch
+    base = np.array(style.formation)
+    shift = np.array([style.shift_x * s.ball_pos[0], style.shift_y * s.ball_pos[1]])
+    t = base + shift
+    t[GOALIE] = base[GOALIE]
+    np.clip(t[:, 0], -pitch.half_length + 1.0, pitch.half_length - 2.0, out=t[:, 0])
+    np.clip(t[:, 1], -pitch.half_width + 1.0, pitch.half_width - 1.0, out=t[:, 1])
+    return t
+
+
+def open_lane(view: TeamView, start: np.ndarray, end: np.ndarray, width: float) -> bool:
+    """No opponent within ``width`` of the segment start-end."""
+    opp = view.state.pos[N_PER_TEAM:]
+    seg = end - start
+    length2 = float(seg @ seg)
+    if length2 < 1e-9:
+        return True
+    t = np.clip((opp - start) @ seg / length2, 0.0, 1.0)
+    closest = start + t[:, None] * seg
+    d = opp - closest
+    return bool(((d[:, 0] ** 2 + d[:, 1] ** 2) > width * width).all())
+
+
+class SkillTeam(Team):
+    """Shared machinery of skill-based teams: chase, handle the ball, hold the shape."""
+
+    style: Style = ATTACKING
+
+    def act(self, obs: WorldState) -> Commands:
+        view = TeamView.build(obs, self.cfg)
+        cmd = Commands.idle()
+        st = self.style
+        targets = formation_targets(view, st)
+        power = np.full(N_PER_TEAM, st.move_power)
+        tolerance = np.full(N_PER_TEAM, 0.6)
+        moving = np.ones(N_PER_TEAM, dtype=bool)
+        mode = obs.play_mode
+        ours_to_play = mode is PlayMode.PLAY_ON or (
+            mode.is_set_piece and mode.name.endswith("_LEFT")
+        )
+        if ours_to_play:
+            handlers = np.flatnonzero(view.kickable[1:N_PER_TEAM]) + 1
+            if handlers.size:
+                i = int(handlers[0])
+                self.handle_ball(view, i, cmd)
+                moving[i] = False
+            else:
+                i = view.fastest(_FIELD)
+                if self.should_chase(view, i):
+                    targets[i] = view.intercept_point(i)
+                    power[i] = st.chase_power
+                    tolerance[i] = 0.0
+        keeper = goalkeeper(view, GOALIE, cmd, clear_to=self.clear_target(view))
+        if keeper is None:
+            moving[GOALIE] = False
+        else:
+            targets[GOALIE] = keeper
+            tolerance[GOALIE] = 0.3
+        idx = np.flatnonzero(moving)
+        go_to(view, idx, targets[idx], cmd, power=power[idx], tolerance=tolerance[idx])
+        return cmd
+
+    def should_chase(self, view: TeamView, i: int) -> bool:
+        return (view.reach_cycles[i] <= self.style.press_cycles
+                or view.state.ball_pos[0] < 0.0)
+
+    def clear_target(self, view: TeamView) -> np.ndarray:
+        s = view.state
+        side = 1.0 if s.ball_pos[1] >= 0.0 else -1.0
+        return np.array([s.ball_pos[0] + 30.0, side * 25.0])
+
+    def handle_ball(self, view: TeamView, i: int, cmd: Commands) -> None:
+        """Shoot when close, else pass forward through an open lane, else dribble on."""
+        s, st = view.state, self.style
+        to_goal = view.goal - s.ball_pos
+        if float(np.hypot(to_goal[0], to_goal[1])) < st.shoot_range:
+            shoot(view, i, cmd)
+            return
+        receiver = self.pick_receiver(view, i)
+        if receiver is not None:
+            pass_to(view, i, receiver, cmd)
+            return
+        dribble(view, i, self.dribble_target(view, i), cmd)
+
+    def pick_receiver(self, view: TeamView, i: int) -> int | None:
+        s, st = view.state, self.style
+        best, best_x = None, s.pos[i, 0] + st.pass_gain
+        for j in range(1, N_PER_TEAM):
+            if j == i:
+                continue
+            d = s.pos[j] - s.ball_pos
+            if float(np.hypot(d[0], d[1])) > st.pass_range or s.pos[j, 0] <= best_x:
+                continue
+            if open_lane(view, s.ball_pos, s.pos[j], st.lane_width):
+                best, best_x = j, s.pos[j, 0]
+        return best
+
+    def dribble_target(self, view: TeamView, i: int) -> np.ndarray:
+        s = view.state
+        return np.array([view.goal[0], 0.5 * s.pos[i, 1]])
+
+
+@register("non-planning")
+class NonPlanningTeam(SkillTeam):
+    """Individual skills only: chase, shoot in range, pass forward, dribble to goal."""
+
+    style = ATTACKING

@@ -1,0 +1,58 @@
+"""The opponents. OppA defends from the sides, OppB defends the centre.
+
+Both play the same skills as the baseline; what differs is their defensive shape:
+OppA keeps its back line and midfield wide, leaving the centre channel thin, so
+attacks through the centre pay against it; OppB packs the centre and leaves the
+wings open. When they win the ball they clear it long instead of building up.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from psp_ros.sim.state import N_PER_TEAM, Commands
+from psp_ros.skills import TeamView, kick_to
+from psp_ros.teams.base import register
+from psp_ros.teams.non_planning import SkillTeam, Style
+
+
+class DefensiveTeam(SkillTeam):
+    """A team that holds a defensive shape, presses only near its shape, and clears long."""
+
+    def handle_ball(self, view: TeamView, i: int, cmd: Commands) -> None:
+        kick_to(view, i, self.clear_target(view), 1.0, cmd)
+
+    def clear_target(self, view: TeamView) -> np.ndarray:
+        s = view.state
+        # Long ball toward the forwards, away from the nearest opponent side.
+        fwd = s.pos[8:N_PER_TEAM]
+        j = int(np.argmax(fwd[:, 0]))
+        return fwd[j] + np.array([4.0, 0.0])
+
+
+@register("opp_a")
+class OppA(DefensiveTeam):
+    """Defends from the sides: wide back four and wide midfield, a thin centre."""
+
+    style = Style(
+        formation=(
+            (-50.0, 0.0), (-38.0, 25.0), (-40.0, 13.0), (-40.0, -13.0), (-38.0, -25.0),
+            (-26.0, 27.0), (-24.0, 15.0), (-24.0, -15.0), (-26.0, -27.0),
+            (-6.0, 14.0), (-6.0, -14.0),
+        ),
+        shift_x=0.3, shift_y=0.1, press_cycles=10, move_power=60.0, chase_power=60.0,
+    )
+
+
+@register("opp_b")
+class OppB(DefensiveTeam):
+    """Defends the centre: a compact block around the middle channel, open wings."""
+
+    style = Style(
+        formation=(
+            (-50.0, 0.0), (-40.0, 7.0), (-42.0, 2.5), (-42.0, -2.5), (-40.0, -7.0),
+            (-30.0, 9.0), (-32.0, 0.0), (-30.0, -9.0), (-22.0, 4.0),
+            (-6.0, 6.0), (-6.0, -6.0),
+        ),
+        shift_x=0.3, shift_y=0.15, press_cycles=10, move_power=60.0, chase_power=60.0,
+    )
