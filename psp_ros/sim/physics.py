@@ -19,6 +19,8 @@ from psp_ros.sim.config import SimConfig
 from psp_ros.sim.state import N_PER_TEAM, N_PLAYERS, CommandKind, Commands
 
 _FIELDS = pymunk.batch.BodyFields.POSITION | pymunk.batch.BodyFields.VELOCITY
+# CommandKind values as plain ints: enum attribute look-ups are slow in per-cycle code.
+_NONE, _DASH, _TURN, _KICK = (int(k) for k in CommandKind)
 
 
 def wrap_angle(a: np.ndarray | float) -> np.ndarray | float:
@@ -110,18 +112,20 @@ class Physics:
     def sanitise(self, cmd: Commands) -> Commands:
         """Reject NaN/inf and unknown kinds (-> NONE), clamp out-of-range values; count both."""
         p = self.cfg.physics
+        if self._all_valid(cmd):
+            return cmd
         kind = cmd.kind.astype(np.int64, copy=True)
         power = np.array(cmd.power, dtype=float, copy=True)
         direction = np.array(cmd.direction, dtype=float, copy=True)
         bad = ~(np.isfinite(power) & np.isfinite(direction)) | (kind < 0) | (kind > 3)
         if bad.any():
-            self.stats.rejected += int(np.count_nonzero(bad & (kind != CommandKind.NONE)))
-            kind[bad] = CommandKind.NONE
+            self.stats.rejected += int(np.count_nonzero(bad & (kind != _NONE)))
+            kind[bad] = _NONE
             power[bad] = 0.0
             direction[bad] = 0.0
-        lo = np.where(kind == CommandKind.KICK, 0.0, p.min_power)
-        active = kind != CommandKind.NONE
-        uses_power = (kind == CommandKind.DASH) | (kind == CommandKind.KICK)
+        lo = np.where(kind == _KICK, 0.0, p.min_power)
+        active = kind != _NONE
+        uses_power = (kind == _DASH) | (kind == _KICK)
         out = active & (
             (uses_power & ((power < lo) | (power > p.max_power)))
             | (np.abs(direction) > p.max_moment)
@@ -132,18 +136,30 @@ class Physics:
             np.clip(direction, -p.max_moment, p.max_moment, out=direction)
         return Commands(kind.astype(np.int8), power, direction)
 
+    def _all_valid(self, cmd: Commands) -> bool:
+        """Fast path: every value finite and in range (the common case, no copies)."""
+        p = self.cfg.physics
+        power, direction, kind = cmd.power, cmd.direction, cmd.kind
+        return bool(
+            kind.min() >= 0 and kind.max() <= 3
+            and np.isfinite(power).all() and np.isfinite(direction).all()
+            and power.min() >= p.min_power and power.max() <= p.max_power
+            and np.abs(direction).max() <= p.max_moment
+            and not ((kind == _KICK) & (power < 0.0)).any()
+        )
+
     def apply(self, cmd: Commands, may_kick: np.ndarray, goalie_in_area: np.ndarray) -> np.ndarray:
         """Apply sanitised commands of all 22 players; returns the mask of effective kicks."""
         p = self.cfg.physics
         kind = cmd.kind
         speed = np.hypot(self.vel[:, 0], self.vel[:, 1])
         # Turn: the moment is damped by the body's speed (inertia).
-        turning = kind == CommandKind.TURN
+        turning = kind == _TURN
         if turning.any():
             turn = cmd.direction / (1.0 + p.inertia_moment * speed)
             self.heading = np.where(turning, wrap_angle(self.heading + turn), self.heading)
         # Dash: acceleration along heading + direction, less efficient sideways/backwards.
-        dashing = kind == CommandKind.DASH
+        dashing = kind == _DASH
         if dashing.any():
             power = np.where(dashing, cmd.power, 0.0)
             direction = np.where(power < 0.0, wrap_angle(cmd.direction + np.pi), cmd.direction)
@@ -160,7 +176,7 @@ class Physics:
             self.vel[:, 0] += acc * np.cos(ang)
             self.vel[:, 1] += acc * np.sin(ang)
         # Kick: only when the ball is kickable and the rules allow this player to kick.
-        kicking = kind == CommandKind.KICK
+        kicking = kind == _KICK
         effective = np.zeros(N_PLAYERS, dtype=bool)
         if kicking.any():
             reach = self.kickable_mask(goalie_in_area)
@@ -219,6 +235,9 @@ class Physics:
 
     def _bounce_posts(self, start: np.ndarray) -> None:
         """Reflect the ball off a goal post its path crossed during this cycle."""
+        near = self.cfg.pitch.half_length - self.cfg.physics.ball_speed_max - 1.0
+        if abs(start[0]) < near and abs(self.ball_pos[0]) < near:
+            return
         move = self.ball_pos - start
         a = float(move @ move)
         if a < 1e-12:
@@ -245,6 +264,8 @@ class Physics:
     def _clear_posts(self) -> None:
         """Move any player overlapping a post back to touching distance."""
         r = self.cfg.physics.player_size + self.cfg.pitch.post_radius
+        if np.abs(self.pos[:, 0]).max() < self.cfg.pitch.half_length - r:
+            return
         for post in self.posts:
             d = self.pos - post
             d2 = d[:, 0] ** 2 + d[:, 1] ** 2

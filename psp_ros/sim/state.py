@@ -20,6 +20,7 @@ import numpy as np
 
 N_PER_TEAM = 11
 N_PLAYERS = 2 * N_PER_TEAM
+_SWAP = np.r_[N_PER_TEAM:N_PLAYERS, 0:N_PER_TEAM]  # the other team first
 
 
 class Side(enum.IntEnum):
@@ -183,8 +184,8 @@ class WorldState:
         attacks +x, and every PlayMode/score is swapped so that "LEFT" means "us".
         Team brains therefore never need to know which side they play on.
         """
-        swap = np.r_[N_PER_TEAM:N_PLAYERS, 0:N_PER_TEAM]
-        heading = np.mod(self.heading[swap] + np.pi + np.pi, 2 * np.pi) - np.pi
+        swap = _SWAP
+        heading = np.mod(self.heading[swap] + 2.0 * np.pi, 2.0 * np.pi) - np.pi
         owner = -1 if self.ball_owner < 0 else int((self.ball_owner + N_PER_TEAM) % N_PLAYERS)
         return WorldState(
             self.cycle, mirror_play_mode(self.play_mode), (self.score[1], self.score[0]),

@@ -10,7 +10,7 @@ from psp_ros.sim.config import SimConfig
 from psp_ros.sim.physics import wrap_angle
 from psp_ros.sim.state import N_PER_TEAM, CommandKind, Commands, WorldState
 
-HORIZON = 50  # cycles of ball trajectory considered by intercept predictions
+HORIZON = 32  # cycles of ball trajectory considered by intercept predictions
 _COS_TURN = float(np.cos(0.5))
 # CommandKind values as plain ints: enum attribute look-ups cost microseconds in hot loops.
 _NONE, _DASH, _TURN, _KICK = (int(k) for k in CommandKind)
@@ -38,7 +38,7 @@ class TeamView:
         factor = (1.0 - p.ball_decay**t) / (1.0 - p.ball_decay)
         path = state.ball_pos + factor[:, None] * state.ball_vel
         half = np.array([cfg.pitch.half_length + 1.0, cfg.pitch.half_width + 1.0])
-        np.clip(path, -half, half, out=path)
+        path = np.minimum(np.maximum(path, -half), half)
         dx = path[None, :, 0] - state.pos[:, None, 0]  # (22, T)
         dy = path[None, :, 1] - state.pos[:, None, 1]
         dist = np.sqrt(dx * dx + dy * dy)
@@ -93,8 +93,8 @@ def go_to(view: TeamView, idx: np.ndarray, targets: np.ndarray, cmd: Commands,
     dashing = ~arrived & ~turning
     cmd.kind[idx] = np.where(dashing, _DASH, np.where(turning, _TURN, _NONE))
     cmd.power[idx] = np.where(dashing, np.minimum(power, 25.0 + 60.0 * dist), 0.0)
-    cmd.direction[idx] = np.where(turning, np.clip(ang * turn_gain, -p.max_moment, p.max_moment),
-                                  0.0)
+    moment = np.minimum(np.maximum(ang * turn_gain, -p.max_moment), p.max_moment)
+    cmd.direction[idx] = np.where(turning, moment, 0.0)
 
 
 def intercept(view: TeamView, i: int, cmd: Commands, power: float = 100.0) -> None:

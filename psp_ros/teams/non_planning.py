@@ -50,12 +50,12 @@ def formation_targets(view: TeamView, style: Style) -> np.ndarray:
     """(11, 2) positions of the formation shifted with the ball."""
     s, pitch = view.state, view.cfg.pitch
     base = np.array(style.formation)
-    shift = np.array([style.shift_x * s.ball_pos[0], style.shift_y * s.ball_pos[1]])
+    shift = np.array([style.shift_x, style.shift_y]) * s.ball_pos
     t = base + shift
     t[GOALIE] = base[GOALIE]
-    np.clip(t[:, 0], -pitch.half_length + 1.0, pitch.half_length - 2.0, out=t[:, 0])
-    np.clip(t[:, 1], -pitch.half_width + 1.0, pitch.half_width - 1.0, out=t[:, 1])
-    return t
+    hi = np.array([pitch.half_length - 2.0, pitch.half_width - 1.0])
+    lo = np.array([-pitch.half_length + 1.0, -pitch.half_width + 1.0])
+    return np.minimum(np.maximum(t, lo), hi)
 
 
 def open_lane(view: TeamView, start: np.ndarray, end: np.ndarray, width: float) -> bool:

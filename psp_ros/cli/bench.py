@@ -1,0 +1,59 @@
+"""``psp-ros bench``: speed figures. The last line printed is one JSON object."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import time
+
+import numpy as np
+
+from psp_ros.cli.args import positive_float, seed
+from psp_ros.experiments.match import CYCLES_PER_SECOND, Match
+from psp_ros.sim.config import load_sim_config
+from psp_ros.sim.referee import Referee
+from psp_ros.sim.state import N_PLAYERS, Commands
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser("bench", help="measure speed (cycles per second)")
+    which = p.add_subparsers(dest="which", required=True, metavar="{headless}")
+    h = which.add_parser("headless", help="a full 11-v-11 non-planning vs OppA match, one core")
+    h.add_argument("--seconds", type=positive_float, default=600.0,
+                   help="simulated seconds per measurement (default 600)")
+    h.add_argument("--seed", type=seed, default=1)
+    h.set_defaults(func=headless)
+
+
+def _rate(fn, cycles: int) -> float:
+    start = time.perf_counter()
+    fn(cycles)
+    return cycles / (time.perf_counter() - start)
+
+
+def headless(args: argparse.Namespace) -> int:
+    cfg = load_sim_config()
+    cycles = round(args.seconds * CYCLES_PER_SECOND)
+
+    def world_only(n: int) -> None:
+        # Baseline in the same process: the referee and physics alone, every player dashing.
+        ref = Referee(cfg, np.random.default_rng(args.seed))
+        cmd = Commands.idle(N_PLAYERS)
+        cmd.kind[:] = 1
+        cmd.power[:] = 60.0
+        for _ in range(n):
+            ref.step(cmd)
+
+    def full(n: int) -> None:
+        Match("non-planning", "opp_a", cfg, args.seed).run(n)
+
+    world = _rate(world_only, cycles)
+    match = _rate(full, cycles)
+    print(f"world only (referee + physics, 22 dashing players): {world:,.0f} cycles/s")
+    print(f"full match (non-planning vs opp_a, both brains):     {match:,.0f} cycles/s "
+          f"= {match / CYCLES_PER_SECOND:,.0f}x real time; {match / world:.2f} of world only")
+    print(json.dumps({"bench": "headless", "cycles": cycles, "world_cycles_per_s": round(world),
+                      "match_cycles_per_s": round(match),
+                      "realtime_factor": round(match / CYCLES_PER_SECOND),
+                      "match_over_world": round(match / world, 3)}))
+    return 0

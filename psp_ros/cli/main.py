@@ -1,0 +1,39 @@
+"""Entry point of the ``psp-ros`` command."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+
+from psp_ros.config import ConfigError
+
+
+def build_parser() -> argparse.ArgumentParser:
+    from psp_ros.cli import bench, match
+    from psp_ros.plans import cli as plans
+
+    parser = argparse.ArgumentParser(
+        prog="psp-ros",
+        description="Policy Search Planning on ROS 2: matches, plans, learning, tools.",
+    )
+    sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
+    for module in (match, bench, plans):
+        module.register(sub)
+    return parser
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    try:
+        return int(args.func(args) or 0)
+    except (ConfigError, ValueError, FileNotFoundError) as exc:
+        print(f"psp-ros {args.command}: error: {exc}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        print(f"psp-ros {args.command}: interrupted", file=sys.stderr)
+        return 130
+
+
+if __name__ == "__main__":
+    sys.exit(main())

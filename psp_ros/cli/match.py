@@ -1,0 +1,81 @@
+"""``psp-ros match``: a headless match, its result, and optional pictures."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+from tqdm import tqdm
+
+from psp_ros.cli.args import positive_float, seed
+from psp_ros.experiments.match import CYCLES_PER_SECOND, Match, MatchResult
+from psp_ros.experiments.render import render_gif, render_png
+from psp_ros.sim.config import load_sim_config
+from psp_ros.sim.state import Side, WorldState
+from psp_ros.teams import team_names
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser("match", help="play a headless match and print its result",
+                       description="Play a headless match (no ROS graph) and print the score "
+                                   "and goals per 100 s.")
+    p.add_argument("--home", default="non-planning",
+                   help=f"left (our) team: one of {', '.join(team_names())}")
+    p.add_argument("--away", default="opp_a", help="right team (the opponent)")
+    p.add_argument("--seconds", type=positive_float, default=600.0,
+                   help="simulated seconds to play (default 600)")
+    p.add_argument("--seed", type=seed, default=1, help="match seed (default 1)")
+    p.add_argument("--config", type=Path, default=None,
+                   help="simulator YAML (default: config/sim.yaml)")
+    p.add_argument("--render", type=Path, metavar="PNG",
+                   help="save a picture of the pitch at the end of the match")
+    p.add_argument("--replay", type=Path, metavar="GIF",
+                   help="save an animation of the last --replay-seconds of the match")
+    p.add_argument("--replay-seconds", type=positive_float, default=20.0,
+                   help="length of the --replay animation (default 20 s)")
+    p.add_argument("--quiet", action="store_true", help="no progress bar")
+    p.set_defaults(func=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    for name in (args.home, args.away):
+        if name not in team_names():
+            raise ValueError(f"unknown team {name!r}; valid teams: {', '.join(team_names())}")
+    cfg = load_sim_config(args.config)
+    match = Match(args.home, args.away, cfg, args.seed)
+    cycles = round(args.seconds * CYCLES_PER_SECOND)
+    keep = round(args.replay_seconds * CYCLES_PER_SECOND) if args.replay else 0
+    frames: list[WorldState] = []
+    bar = tqdm(total=cycles, unit="cyc", disable=args.quiet or None, file=sys.stderr,
+               desc=f"{args.home} vs {args.away}", leave=False)
+    step = max(1, cycles // 200)
+    for k in range(cycles):
+        state = match.step()
+        if keep and k >= cycles - keep and k % 2 == 0:
+            frames.append(state)
+        if k % step == 0:
+            bar.update(step)
+            bar.set_postfix_str(f"{state.score[0]}-{state.score[1]}")
+    bar.close()
+    result = match.result()
+    print(format_result(result))
+    if args.render:
+        render_png(match.state, args.render, cfg.pitch, args.home, args.away)
+        print(f"picture: {args.render}")
+    if args.replay:
+        render_gif(frames, args.replay, cfg.pitch, args.home, args.away, fps=5)
+        print(f"replay: {args.replay} ({len(frames)} frames)")
+    return 0
+
+
+def format_result(r: MatchResult) -> str:
+    lines = [
+        f"{r.home} {r.score[0]} - {r.score[1]} {r.away}   "
+        f"({r.seconds:.0f} s simulated, seed {r.seed})",
+        f"goals per 100 s: {r.home} {r.rate(Side.LEFT):.2f}, {r.away} {r.rate(Side.RIGHT):.2f}",
+        "restarts: " + ", ".join(f"{k.replace('_', ' ')} {v}" for k, v in r.restarts.items()),
+        "commands: " + ", ".join(f"{k.replace('_', ' ')} {v}"
+                                 for k, v in r.command_stats.items()),
+    ]
+    return "\n".join(lines)
