@@ -1,0 +1,1 @@
+"""Thin rclpy adapters: one node per module, message <-> domain codecs, QoS."""

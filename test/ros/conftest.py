@@ -1,0 +1,54 @@
+"""Fixtures for tests that start real rclpy processes.
+
+Every test that asks for ``ros_env`` gets a ROS_DOMAIN_ID of its own and
+localhost-only discovery, so parallel runs (several pytest sessions, CI jobs on
+one machine) never see each other's participants. Child processes started with
+``spawn_python`` inherit that environment and are always killed at teardown.
+"""
+
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+from collections.abc import Callable, Iterator
+from pathlib import Path
+
+import pytest
+from ros_harness import Child, reserve_domain_id, stop
+
+
+@pytest.fixture
+def ros_env(monkeypatch: pytest.MonkeyPatch) -> Iterator[dict[str, str]]:
+    """This test's ROS environment (also applied to os.environ), for child processes."""
+    with reserve_domain_id() as domain_id:
+        monkeypatch.setenv("ROS_DOMAIN_ID", str(domain_id))
+        monkeypatch.setenv("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
+        monkeypatch.delenv("ROS_STATIC_PEERS", raising=False)
+        monkeypatch.delenv("ROS_LOCALHOST_ONLY", raising=False)
+        yield dict(os.environ)
+
+
+@pytest.fixture
+def spawn_python(ros_env: dict[str, str], tmp_path: Path) -> Iterator[Callable[..., Child]]:
+    """``spawn(name, *args)`` runs ``python *args`` in this test's ROS environment.
+
+    Children lead their own process group (so a kill reaches all of it) and
+    are stopped at teardown whether the test passed or not.
+    """
+    children: list[Child] = []
+
+    def spawn(name: str, *args: str) -> Child:
+        log_path = tmp_path / f"{name}.log"
+        with log_path.open("wb") as log:
+            proc = subprocess.Popen(
+                [sys.executable, *args], env=ros_env, stdin=subprocess.DEVNULL,
+                stdout=log, stderr=subprocess.STDOUT, start_new_session=True,
+            )
+        child = Child(name, proc, log_path)
+        children.append(child)
+        return child
+
+    yield spawn
+    for child in reversed(children):
+        stop(child.proc)
