@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass
 
 import numpy as np
@@ -16,6 +17,16 @@ _COS_TURN = float(np.cos(0.5))
 _NONE, _DASH, _TURN, _KICK = (int(k) for k in CommandKind)
 
 
+@functools.lru_cache(maxsize=4)
+def _ball_factors(decay: float) -> tuple[np.ndarray, np.ndarray]:
+    """Per-cycle travel factors (1 - decay^t) / (1 - decay), t = 0..HORIZON (as a column),
+    and the matching cycle numbers with +inf in the last place (see TeamView.build)."""
+    t = np.arange(HORIZON + 1, dtype=float)
+    factor = ((1.0 - decay**t) / (1.0 - decay))[:, None]
+    t[-1] = np.inf
+    return factor, t
+
+
 @dataclass(slots=True)
 class TeamView:
     """A WorldState in the team's own frame plus what every skill needs precomputed once.
@@ -27,16 +38,15 @@ class TeamView:
 
     state: WorldState
     cfg: SimConfig
-    ball_path: np.ndarray  # (HORIZON, 2)
+    ball_path: np.ndarray  # (HORIZON + 1, 2)
     reach_cycles: np.ndarray  # (22,) int
     kickable: np.ndarray  # (22,) bool
 
     @classmethod
     def build(cls, state: WorldState, cfg: SimConfig) -> TeamView:
         p = cfg.physics
-        t = np.arange(HORIZON, dtype=float)
-        factor = (1.0 - p.ball_decay**t) / (1.0 - p.ball_decay)
-        path = state.ball_pos + factor[:, None] * state.ball_vel
+        factor, t = _ball_factors(p.ball_decay)
+        path = state.ball_pos + factor * state.ball_vel
         half = np.array([cfg.pitch.half_length + 1.0, cfg.pitch.half_width + 1.0])
         path = np.minimum(np.maximum(path, -half), half)
         dx = path[None, :, 0] - state.pos[:, None, 0]  # (22, T)
@@ -48,13 +58,14 @@ class TeamView:
         along = dx * np.cos(state.heading)[:, None] + dy * np.sin(state.heading)[:, None]
         turn = along < _COS_TURN * dist
         need = turn + np.maximum(0.0, dist - (p.kickable_distance - 0.2)) / p.player_speed_max
-        ok = need <= t[None, :]
-        first = np.where(ok.any(axis=1), ok.argmax(axis=1), HORIZON)
+        # The last column of t is +inf: argmax finds HORIZON when nothing earlier is reachable.
+        first = (need <= t).argmax(axis=1)
         d0 = state.pos - state.ball_pos
         kickable = (d0[:, 0] ** 2 + d0[:, 1] ** 2) <= p.kickable_distance**2
         return cls(state, cfg, path, first, kickable)
 
     def intercept_point(self, i: int) -> np.ndarray:
+        """Where player i (0..21) can first meet the ball (the last predicted point if never)."""
         return self.ball_path[min(int(self.reach_cycles[i]), HORIZON - 1)]
 
     def fastest(self, candidates: np.ndarray) -> int:

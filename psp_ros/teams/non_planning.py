@@ -31,8 +31,9 @@ class Style:
     # A pass lane is open when no opponent is within this distance of it (m).
     lane_width: float = 3.0
     # The fastest field player goes for the ball only if it gets there within this many
-    # cycles, or the ball is in our own half (HORIZON = always).
+    # cycles (HORIZON or more: always), or, with press_own_half, the ball is in our half.
     press_cycles: int = 50
+    press_own_half: bool = True
     # Dash power of positioning moves and of the player going for the ball.
     move_power: float = 100.0
     chase_power: float = 100.0
@@ -96,7 +97,8 @@ class SkillTeam(Team):
                 moving[i] = False
             else:
                 i = view.fastest(_FIELD)
-                if self.should_chase(view, i):
+                if view.reach_cycles[i] <= st.press_cycles or (
+                        st.press_own_half and obs.ball_pos[0] < 0.0):
                     targets[i] = view.intercept_point(i)
                     power[i] = st.chase_power
                     tolerance[i] = 0.0
@@ -109,10 +111,6 @@ class SkillTeam(Team):
         idx = np.flatnonzero(moving)
         go_to(view, idx, targets[idx], cmd, power=power[idx], tolerance=tolerance[idx])
         return cmd
-
-    def should_chase(self, view: TeamView, i: int) -> bool:
-        return (view.reach_cycles[i] <= self.style.press_cycles
-                or view.state.ball_pos[0] < 0.0)
 
     def clear_target(self, view: TeamView) -> np.ndarray:
         s = view.state

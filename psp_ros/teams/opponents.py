@@ -38,9 +38,10 @@ class OppA(DefensiveTeam):
         formation=(
             (-50.0, 0.0), (-38.0, 25.0), (-40.0, 13.0), (-40.0, -13.0), (-38.0, -25.0),
             (-26.0, 27.0), (-24.0, 15.0), (-24.0, -15.0), (-26.0, -27.0),
-            (-6.0, 14.0), (-6.0, -14.0),
+            (-8.0, 22.0), (-8.0, -22.0),
         ),
-        shift_x=0.3, shift_y=0.1, press_cycles=10, move_power=60.0, chase_power=60.0,
+        shift_x=0.3, shift_y=0.1, press_cycles=10, press_own_half=False, move_power=60.0,
+        chase_power=60.0,
     )
 
 
@@ -54,5 +55,6 @@ class OppB(DefensiveTeam):
             (-30.0, 9.0), (-32.0, 0.0), (-30.0, -9.0), (-22.0, 4.0),
             (-6.0, 6.0), (-6.0, -6.0),
         ),
-        shift_x=0.3, shift_y=0.15, press_cycles=10, move_power=60.0, chase_power=60.0,
+        shift_x=0.3, shift_y=0.15, press_cycles=10, press_own_half=False, move_power=60.0,
+        chase_power=60.0,
     )
