@@ -1,0 +1,51 @@
+"""The real ``psp-ros`` entry point with tiny budgets (smoke tests that check output)."""
+
+import json
+
+import pytest
+
+from psp_ros.cli.main import main
+
+
+def test_match_prints_the_score_and_rates(capsys, tmp_path):
+    png = tmp_path / "end.png"
+    assert main(["match", "--seconds", "30", "--seed", "2", "--quiet", "--render", str(png)]) == 0
+    out = capsys.readouterr().out
+    assert "non-planning" in out and "opp_a" in out
+    assert "goals per 100 s:" in out
+    assert png.stat().st_size > 10_000 and png.read_bytes()[:4] == b"\x89PNG"
+
+
+def test_match_replay_writes_a_gif(capsys, tmp_path):
+    gif = tmp_path / "r.gif"
+    assert main(["match", "--seconds", "4", "--quiet", "--replay", str(gif),
+                 "--replay-seconds", "2"]) == 0
+    assert gif.read_bytes()[:3] == b"GIF"
+
+
+def test_unknown_team_is_a_clear_error(capsys):
+    assert main(["match", "--home", "brazil", "--seconds", "1", "--quiet"]) == 2
+    err = capsys.readouterr().err
+    assert "unknown team 'brazil'" in err and "opp_a" in err
+    assert "Traceback" not in err
+
+
+def test_bad_number_is_rejected_by_argparse(capsys):
+    with pytest.raises(SystemExit) as exc:
+        main(["match", "--seconds", "nan"])
+    assert exc.value.code == 2
+    assert "expected a number > 0" in capsys.readouterr().err
+
+
+def test_bad_config_file_names_the_key(capsys, tmp_path):
+    cfg = tmp_path / "sim.yaml"
+    cfg.write_text("physics:\n  ball_decay: 1.5\n")
+    assert main(["match", "--seconds", "1", "--quiet", "--config", str(cfg)]) == 2
+    assert "ball_decay must be in (0, 1)" in capsys.readouterr().err
+
+
+def test_bench_headless_ends_with_one_json_line(capsys):
+    assert main(["bench", "headless", "--seconds", "5"]) == 0
+    last = capsys.readouterr().out.strip().splitlines()[-1]
+    figures = json.loads(last)
+    assert figures["match_cycles_per_s"] > 0 and figures["world_cycles_per_s"] > 0

@@ -1,0 +1,51 @@
+"""Typed configuration: unknown keys, wrong types and out-of-range values are refused."""
+
+import pytest
+
+from psp_ros.config import ConfigError, load_yaml
+from psp_ros.sim.config import SimConfig, load_sim_config
+
+
+def test_default_config_file_matches_the_dataclass_defaults():
+    assert load_sim_config() == SimConfig()
+
+
+def test_unknown_key_suggests_the_closest():
+    with pytest.raises(ConfigError, match=r"unknown key 'ball_decy' \(did you mean 'ball_decay'"):
+        load_sim_config({"physics": {"ball_decy": 0.9}})
+
+
+def test_wrong_type_names_the_key():
+    with pytest.raises(ConfigError, match=r"sim.physics.ball_decay: expected a number"):
+        load_sim_config({"physics": {"ball_decay": "fast"}})
+
+
+@pytest.mark.parametrize("value", [float("nan"), float("inf")])
+def test_non_finite_numbers_are_refused(value):
+    with pytest.raises(ConfigError, match="finite"):
+        load_sim_config({"physics": {"ball_size": value}})
+
+
+def test_range_check():
+    with pytest.raises(ConfigError, match="player_decay must be in"):
+        load_sim_config({"physics": {"player_decay": 0.0}})
+
+
+def test_kickoff_formation_must_be_eleven_in_own_half():
+    with pytest.raises(ConfigError, match="11 positions"):
+        load_sim_config({"kickoff_formation": [[-10.0, 0.0]]})
+    formation = [[-10.0, 0.0]] * 10 + [[5.0, 0.0]]
+    with pytest.raises(ConfigError, match=r"kickoff_formation\[10\]"):
+        load_sim_config({"kickoff_formation": formation})
+
+
+def test_yaml_syntax_error_has_file_line_column(tmp_path):
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("physics:\n  ball_decay: [0.9\n")
+    with pytest.raises(ConfigError, match=r"bad.yaml:\d+:\d+: invalid YAML"):
+        load_yaml(bad)
+
+
+def test_missing_file(tmp_path):
+    with pytest.raises(ConfigError, match="cannot read"):
+        load_yaml(tmp_path / "nope.yaml")
