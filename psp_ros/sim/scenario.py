@@ -187,7 +187,7 @@ def check_expectations(sc: Scenario, run: ScenarioRun) -> list[str]:
         if d < float(spec["distance"]) - 1e-6:
             problems.append(f"a {side.name.lower()} player is {d:.2f} m from the ball, "
                             f"expected >= {spec['distance']}")
-    if "own_halves" in exp and exp["own_halves"]:
-        if (final.pos[:N_PER_TEAM, 0] > 0).any() or (final.pos[N_PER_TEAM:, 0] < 0).any():
-            problems.append("a player is outside his own half at the kick-off")
+    outside = (final.pos[:N_PER_TEAM, 0] > 0).any() or (final.pos[N_PER_TEAM:, 0] < 0).any()
+    if exp.get("own_halves") and outside:
+        problems.append("a player is outside his own half at the kick-off")
     return problems
