@@ -1,0 +1,96 @@
+"""Hyperparameters of the PSP learner (Boltzmann plan policy + GPOMDP, paper eq. (5)).
+
+``config/learning.yaml`` holds the defaults; every agent of a team must load the same
+values (and the same seed), or their choices and theta drift apart.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from psp_ros.config import from_mapping, load_yaml, require
+
+TIME_INDICES = ("decision", "cycle")
+
+
+@dataclass(frozen=True)
+class LearnerConfig:
+    """One agent's learner. The time unit ``t`` of eq. (5) is set by ``time_index``.
+
+    ``time_index="decision"``: ``t`` counts decision points (every ``decide()`` call,
+    forced choices included) and ``R(U_t)`` is the reward accumulated from decision
+    ``t`` up to decision ``t+1``. ``time_index="cycle"``: ``t`` counts simulation
+    cycles, ``R(U_t)`` is the reward of cycle ``t``, and cycles without a decision
+    still decay the trace (score zero). ``gamma`` and ``update_every`` are in units
+    of ``t``.
+    """
+
+    # Discount gamma of the eligibility trace z_{t+1} = gamma z_t + score_t, in [0, 1);
+    # the paper uses 0.95. Credit reaches about 1/(1-gamma) = 20 steps back.
+    gamma: float = 0.95
+    # Step size alpha of theta <- theta + alpha * Delta (> 0). Tuned for features of
+    # order 1: scale it by 1/s**2 if the features are s times larger.
+    step_size: float = 0.5
+    # K: estimator steps (units of t) between two theta updates; 0 and 1 both mean
+    # "update after every step" (online).
+    update_every: int = 100
+    # What t counts: "decision" (decision points) or "cycle" (simulation cycles).
+    time_index: str = "decision"
+    # Boltzmann temperature T: mu(phi) ∝ exp(theta·f(phi) / T), > 0.
+    temperature: float = 1.0
+    # Initial theta, one weight per feature; zeros = uniform choice among active
+    # plans (the paper's "planning without learning" baseline).
+    theta_init: tuple[float, ...] = (0.0, 0.0, 0.0)
+    # Length of f(phi): left sideline, right sideline, opponent goal in the paper.
+    n_features: int = 3
+    # Safety cap on |theta| (Euclidean), applied after each update by rescaling theta
+    # onto the ball; null = no cap (the paper has none). A cap keeps every active plan
+    # selectable (exploration) if the updates run away.
+    max_theta_norm: float | None = None
+    # After each theta update, restart Delta's running average (Delta = 0, t = 0) so
+    # each update uses only the last K steps' gradient estimate (GPOMDP batches,
+    # OLPOMDP when K = 1). false keeps averaging from the start: with 1/(t+1) weights
+    # Delta then freezes on gradients of long-gone thetas and theta drifts along it.
+    # The trace z is never reset by an update.
+    reset_delta_after_update: bool = True
+
+    def __post_init__(self) -> None:
+        # Accept any sequence (list from code, numpy array) but store an immutable tuple.
+        object.__setattr__(self, "theta_init", tuple(float(w) for w in self.theta_init))
+        require(0.0 <= self.gamma < 1.0, f"gamma must be in [0, 1), got {self.gamma}")
+        require(self.step_size > 0.0, f"step_size must be > 0, got {self.step_size}")
+        require(self.update_every >= 0, f"update_every must be >= 0, got {self.update_every}")
+        require(
+            self.time_index in TIME_INDICES,
+            f"time_index must be one of {', '.join(TIME_INDICES)}, got {self.time_index!r}",
+        )
+        require(self.temperature > 0.0, f"temperature must be > 0, got {self.temperature}")
+        require(self.n_features >= 1, f"n_features must be >= 1, got {self.n_features}")
+        require(
+            len(self.theta_init) == self.n_features,
+            f"theta_init must have n_features={self.n_features} values, got {len(self.theta_init)}",
+        )
+        require(
+            all(math.isfinite(w) for w in self.theta_init),
+            f"theta_init must be finite, got {self.theta_init}",
+        )
+        require(
+            self.max_theta_norm is None or self.max_theta_norm > 0.0,
+            f"max_theta_norm must be > 0 or null, got {self.max_theta_norm}",
+        )
+
+    @property
+    def steps_per_update(self) -> int:
+        """K with the "0 means online" convention resolved: always >= 1."""
+        return max(1, self.update_every)
+
+
+def load_learner_config(source: str | Path | Mapping[str, Any]) -> LearnerConfig:
+    """LearnerConfig from a YAML file path or an already-loaded mapping."""
+    if isinstance(source, Mapping):
+        return from_mapping(LearnerConfig, source, "learning config")
+    return from_mapping(LearnerConfig, load_yaml(source), str(source))
