@@ -1,0 +1,31 @@
+"""Hand-built world states for the plan-language tests (a uniquely named module, so
+that importing it never clashes with another directory's helpers)."""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+
+import numpy as np
+
+from psp_ros.sim.state import N_PLAYERS, PlayMode, WorldState
+
+Pos = tuple[float, float]
+
+
+def build_state(
+    players: Mapping[int, Pos] | None = None,
+    ball: Pos = (0.0, 0.0),
+    owner: int = -1,
+    mode: PlayMode = PlayMode.PLAY_ON,
+) -> WorldState:
+    """A state with the given player positions (index -> (x, y)); everyone else stands
+    on the touchline y = -34, ours at x = -50..-40, theirs at x = 40..50 (far from
+    anything a test looks at, and at distinct places)."""
+    pos = np.zeros((N_PLAYERS, 2))
+    pos[:11, 0] = np.linspace(-50, -40, 11)
+    pos[11:, 0] = np.linspace(40, 50, 11)
+    pos[:, 1] = -34.0
+    for index, xy in (players or {}).items():
+        pos[index] = xy
+    return WorldState(0, mode, (0, 0), np.array(ball, dtype=float), np.zeros(2), pos,
+                      np.zeros((N_PLAYERS, 2)), np.zeros(N_PLAYERS), ball_owner=owner)
