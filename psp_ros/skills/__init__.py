@@ -18,8 +18,10 @@ from psp_ros.skills.core import (
     shoot,
     shot_target,
 )
+from psp_ros.skills.orders import Orders
 
 __all__ = [
+    "Orders",
     "TeamView",
     "dribble",
     "go_to",

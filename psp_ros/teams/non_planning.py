@@ -7,7 +7,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from psp_ros.sim.state import N_PER_TEAM, Commands, PlayMode, WorldState
-from psp_ros.skills import TeamView, dribble, go_to, goalkeeper, pass_to, shoot
+from psp_ros.skills import Orders, TeamView, dribble, goalkeeper, pass_to, shoot
 from psp_ros.teams.base import Team, register
 
 GOALIE = 0
@@ -79,38 +79,43 @@ class SkillTeam(Team):
 
     def act(self, obs: WorldState) -> Commands:
         view = TeamView.build(obs, self.cfg)
-        cmd = Commands.idle()
+        return self.individual_orders(view).finish(view)
+
+    def individual_orders(self, view: TeamView, directed: np.ndarray | None = None) -> Orders:
+        """Orders from individual skills for every player not ``directed`` by a plan.
+
+        The nearest free player with the ball in reach handles it; otherwise the free
+        field player first at the ball goes for it (if within press range); the others
+        hold the formation, and the keeper keeps goal.
+        """
         st = self.style
-        targets = formation_targets(view, st)
-        power = np.full(N_PER_TEAM, st.move_power)
-        tolerance = np.full(N_PER_TEAM, 0.6)
-        moving = np.ones(N_PER_TEAM, dtype=bool)
+        obs = view.state
+        orders = Orders(Commands.idle(), formation_targets(view, st),
+                        np.full(N_PER_TEAM, st.move_power), np.full(N_PER_TEAM, 0.6),
+                        np.ones(N_PER_TEAM, dtype=bool))
+        free = _FIELD if directed is None else _FIELD[~directed[1:]]
         mode = obs.play_mode
         ours_to_play = mode is PlayMode.PLAY_ON or (
             mode.is_set_piece and mode.name.endswith("_LEFT")
         )
-        if ours_to_play:
-            handlers = np.flatnonzero(view.kickable[1:N_PER_TEAM]) + 1
+        if ours_to_play and free.size:
+            handlers = free[view.kickable[free]]
             if handlers.size:
                 i = int(handlers[0])
-                self.handle_ball(view, i, cmd)
-                moving[i] = False
+                self.handle_ball(view, i, orders.cmd)
+                orders.written(i)
             else:
-                i = view.fastest(_FIELD)
+                i = view.fastest(free)
                 if view.reach_cycles[i] <= st.press_cycles or (
                         st.press_own_half and obs.ball_pos[0] < 0.0):
-                    targets[i] = view.intercept_point(i)
-                    power[i] = st.chase_power
-                    tolerance[i] = 0.0
-        keeper = goalkeeper(view, GOALIE, cmd, clear_to=self.clear_target(view))
-        if keeper is None:
-            moving[GOALIE] = False
-        else:
-            targets[GOALIE] = keeper
-            tolerance[GOALIE] = 0.3
-        idx = np.flatnonzero(moving)
-        go_to(view, idx, targets[idx], cmd, power=power[idx], tolerance=tolerance[idx])
-        return cmd
+                    orders.go(i, view.intercept_point(i), st.chase_power)
+        if directed is None or not directed[GOALIE]:
+            keeper = goalkeeper(view, GOALIE, orders.cmd, clear_to=self.clear_target(view))
+            if keeper is None:
+                orders.written(GOALIE)
+            else:
+                orders.go(GOALIE, keeper, st.move_power, 0.3)
+        return orders
 
     def clear_target(self, view: TeamView) -> np.ndarray:
         s = view.state

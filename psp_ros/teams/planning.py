@@ -1,0 +1,243 @@
+"""Planning teams: PSP (learned plan choice) and planning without learning (random choice).
+
+A planning team is the individual-skills team plus a plan pool, a plan executor and a
+chooser. Everything that decides *which plan* runs reads only the shared part of the
+world (``shared``: the referee's announced state), so eleven copies of the team, one per
+player, take the same decisions from the same seed without talking to each other; the
+individual skills may read each player's own, possibly noisy, observation.
+
+Decision points: no plan is running, play is on (or it is our set piece), our team has
+the ball (the referee's ``ball_owner``), and ``retry_cycles`` have passed since the last
+plan ended or since no plan was active. With one active plan it runs without a choice;
+with several, the chooser picks one from their features.
+"""
+
+from __future__ import annotations
+
+from collections import Counter
+from dataclasses import dataclass, field, replace
+from pathlib import Path
+from typing import Any, Protocol
+
+import numpy as np
+
+from psp_ros.config import config_dir, from_mapping, load_yaml, require
+from psp_ros.learning import LearnerConfig, PSPLearner, decision_uniform, load_learner_config
+from psp_ros.plans import PlanPool, compile_plan, features_of, load_pool
+from psp_ros.plans.executor import PlanEnd, PlanExecutor, PlanRun
+from psp_ros.sim.config import SimConfig
+from psp_ros.sim.state import N_PER_TEAM, Commands, PlayMode, WorldState
+from psp_ros.skills import TeamView
+from psp_ros.teams.base import register
+from psp_ros.teams.non_planning import SkillTeam
+
+CHOOSERS = ("learn", "random")
+_OUR_SET_PIECES = frozenset({PlayMode.KICK_OFF_LEFT, PlayMode.KICK_IN_LEFT,
+                             PlayMode.CORNER_KICK_LEFT, PlayMode.GOAL_KICK_LEFT})
+#: Identifies the feature definition in checkpoints (psp_ros/plans/features.py).
+FEATURE_DEFINITION = "psp-features/v1: left, right, goalward extent; ball w=1, players w=0.5"
+
+
+@dataclass(frozen=True, slots=True)
+class PlanningConfig:
+    """How a planning team decides; the learner's own settings are in LearnerConfig."""
+
+    # Plan pool: a directory (or .plan file); a relative path is taken from config/.
+    pool: str = "plans/pool30"
+    # "learn": PSP (Boltzmann policy + GPOMDP); "random": uniform among the active plans
+    # (the paper's planning without learning).
+    chooser: str = "learn"
+    # A stage running longer than this is abandoned (cycles), so no plan deadlocks.
+    stage_timeout_cycles: int = 100
+    # Cycles to wait before looking for a plan again after one ended or none was active.
+    retry_cycles: int = 5
+    # Close the learner's episode after every goal (its trace z restarts at kick-off).
+    end_episode_on_goal: bool = True
+
+    def __post_init__(self) -> None:
+        require(self.chooser in CHOOSERS,
+                f"planning.chooser must be one of {', '.join(CHOOSERS)}, got {self.chooser!r}")
+        require(self.stage_timeout_cycles > 0, "planning.stage_timeout_cycles must be > 0")
+        require(self.retry_cycles >= 1, "planning.retry_cycles must be >= 1")
+
+    def pool_path(self) -> Path:
+        p = Path(self.pool)
+        return p if p.is_absolute() else config_dir() / p
+
+
+def load_planning_config(source: str | Path | dict[str, Any] | None = None) -> PlanningConfig:
+    """PlanningConfig from YAML (default config/planning.yaml) or a mapping."""
+    if isinstance(source, dict):
+        return from_mapping(PlanningConfig, source, "planning")
+    path = config_dir() / "planning.yaml" if source is None else Path(source)
+    return from_mapping(PlanningConfig, load_yaml(path), str(path))
+
+
+class Chooser(Protocol):
+    """What a planning team needs of a plan chooser (PSPLearner is the learning one)."""
+
+    def decide(self, features: np.ndarray) -> int: ...
+    def reward(self, r: float) -> None: ...
+    def end_episode(self) -> None: ...
+    @property
+    def decisions(self) -> int: ...
+    @property
+    def theta(self) -> np.ndarray: ...
+    def state_digest(self) -> str: ...
+
+
+class RandomChooser:
+    """Uniform choice among the active plans from the shared stream u(seed, k)."""
+
+    def __init__(self, seed: int, n_features: int = 3) -> None:
+        self.seed = seed
+        self._decisions = 0
+        self._theta = np.zeros(n_features)
+
+    def decide(self, features: np.ndarray) -> int:
+        n = len(features)
+        if n == 0:
+            raise ValueError("decide() needs at least one active plan")
+        u = decision_uniform(self.seed, self._decisions)
+        self._decisions += 1
+        return min(int(u * n), n - 1)
+
+    def reward(self, r: float) -> None:
+        """Random choice learns nothing."""
+
+    def end_episode(self) -> None:
+        """Random choice keeps no trace."""
+
+    @property
+    def decisions(self) -> int:
+        return self._decisions
+
+    @property
+    def theta(self) -> np.ndarray:
+        return self._theta
+
+    def state_digest(self) -> str:
+        return f"random:{self.seed}:{self._decisions}"
+
+
+@dataclass(slots=True)
+class PlanStats:
+    """What the planner did, for summaries and tests."""
+
+    chosen: Counter = field(default_factory=Counter)  # plan name -> times started
+    endings: Counter = field(default_factory=Counter)  # PlanEnd value -> count
+    stages_done: int = 0
+    choices: int = 0  # decisions with more than one active plan
+    active_sizes: list[int] = field(default_factory=list)
+
+
+class PlanningTeam(SkillTeam):
+    """Individual skills + plans from a pool, chosen by a learner or at random."""
+
+    def __init__(self, config: SimConfig, rng: np.random.Generator,
+                 planning: PlanningConfig | None = None, learner: LearnerConfig | None = None,
+                 pool: PlanPool | None = None, chooser: Chooser | None = None) -> None:
+        super().__init__(config, rng)
+        self.planning = planning or load_planning_config()
+        self.learner_config = learner or load_learner_config(config_dir() / "learning.yaml")
+        self.pool = pool if pool is not None else load_pool(self.planning.pool_path())
+        self.compiled = [compile_plan(p, config.pitch) for p in self.pool]
+        self.executor = PlanExecutor(self.compiled, self.planning.stage_timeout_cycles)
+        # Every copy of the team draws the same seed from the same (shared-seed) stream.
+        self.seed = int(rng.integers(0, 2**62))
+        if chooser is not None:
+            self.chooser = chooser
+        elif self.planning.chooser == "learn":
+            self.chooser = PSPLearner(self.learner_config, self.seed)
+        else:
+            self.chooser = RandomChooser(self.seed, self.learner_config.n_features)
+        self.run: PlanRun | None = None
+        self.next_decision = 0
+        self.stats = PlanStats()
+
+    # --- the shared part: decisions and learning ------------------------------------
+    def observe(self, shared: WorldState) -> None:
+        """Reward, plan progress and decisions from the shared state (call once a cycle)."""
+        self.chooser.reward(shared.reward)
+        goal = shared.play_mode in (PlayMode.GOAL_LEFT, PlayMode.GOAL_RIGHT)
+        if goal and shared.mode_cycle == shared.cycle and self.planning.end_episode_on_goal:
+            self.chooser.end_episode()
+        if self.run is not None:
+            end = self.executor.advance(self.run, shared)
+            if end is not None:
+                self._finish(end, shared.cycle)
+        if self.run is None and shared.cycle >= self.next_decision \
+                and self.is_decision_point(shared):
+            self._decide(shared)
+
+    @staticmethod
+    def is_decision_point(shared: WorldState) -> bool:
+        if shared.play_mode in _OUR_SET_PIECES:
+            return True
+        return shared.play_mode is PlayMode.PLAY_ON and 0 <= shared.ball_owner < N_PER_TEAM
+
+    def _decide(self, shared: WorldState) -> None:
+        active = self.executor.active(shared)
+        if not active:
+            self.next_decision = shared.cycle + self.planning.retry_cycles
+            return
+        feats = np.array([features_of(self.compiled[i], shared, b) for i, b in active])
+        k = self.chooser.decide(feats)
+        index, binding = active[k]
+        self.run = self.executor.start(index, binding, shared)
+        self.stats.chosen[self.run.name] += 1
+        self.stats.active_sizes.append(len(active))
+        self.stats.choices += len(active) > 1
+
+    def _finish(self, end: PlanEnd, cycle: int) -> None:
+        assert self.run is not None
+        self.stats.endings[end.value] += 1
+        self.stats.stages_done += self.run.stages_done
+        self.run = None
+        self.next_decision = cycle + self.planning.retry_cycles
+
+    # --- acting -----------------------------------------------------------------------
+    def act(self, obs: WorldState, shared: WorldState | None = None) -> Commands:
+        """Commands for the 11 players; ``shared`` (default ``obs``) drives the decisions."""
+        self.observe(obs if shared is None else shared)
+        view = TeamView.build(obs, self.cfg)
+        directed = None if self.run is None else self.run.players()
+        orders = self.individual_orders(view, directed)
+        if self.run is not None:
+            self.executor.command(self.run, view, orders)
+        return orders.finish(view)
+
+    def status(self) -> dict[str, Any]:
+        """The digest a player publishes on PlanStatus (monitoring only: nothing learns
+        from it)."""
+        run = self.run
+        return {
+            "decision_index": self.chooser.decisions,
+            "plan_id": -1 if run is None else run.index,
+            "plan_name": "" if run is None else run.name,
+            "stage": -1 if run is None else run.stage,
+            "theta": [float(w) for w in self.chooser.theta],
+            "digest": self.chooser.state_digest(),
+        }
+
+    def reset(self) -> None:
+        self.run = None
+        self.next_decision = 0
+
+
+@register("psp")
+class PSPTeam(PlanningTeam):
+    """Policy Search Planning: the plan choice is learned (config/planning.yaml, learning.yaml)."""
+
+    def __init__(self, config: SimConfig, rng: np.random.Generator, **kwargs: Any) -> None:
+        planning = kwargs.pop("planning", None) or load_planning_config()
+        super().__init__(config, rng, planning=replace(planning, chooser="learn"), **kwargs)
+
+
+@register("random-plans")
+class RandomPlansTeam(PlanningTeam):
+    """Planning without learning: a uniformly random choice among the active plans."""
+
+    def __init__(self, config: SimConfig, rng: np.random.Generator, **kwargs: Any) -> None:
+        planning = kwargs.pop("planning", None) or load_planning_config()
+        super().__init__(config, rng, planning=replace(planning, chooser="random"), **kwargs)
