@@ -99,7 +99,8 @@ class PlanExecutor:
             return PlanEnd.SCORED
         if state.play_mode not in _RUNNING_MODES:
             return PlanEnd.RESTART
-        if state.ball_owner >= N_PER_TEAM:
+        if state.play_mode is PlayMode.PLAY_ON and state.ball_owner >= N_PER_TEAM:
+            # (At our set pieces the last touch is theirs: that is why we have the ball.)
             return PlanEnd.LOST_BALL
         stage = run.plan.stages[run.stage]
         ctx = run.plan.context(state, run.binding, state.cycle - run.stage_start)

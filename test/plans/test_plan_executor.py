@@ -1,0 +1,149 @@
+"""The plan lifecycle: start, stage transitions, every way a plan ends, and real runs."""
+
+from dataclasses import replace
+
+import numpy as np
+import pytest
+from plan_states import build_state
+
+from psp_ros.experiments.match import Match
+from psp_ros.plans import compile_plan, parse_plans
+from psp_ros.plans.executor import PlanEnd, PlanExecutor
+from psp_ros.sim.config import load_sim_config
+from psp_ros.sim.referee import Referee, derive_streams
+from psp_ros.sim.state import N_PER_TEAM, N_PLAYERS, Commands, PlayMode
+from psp_ros.skills import TeamView
+from psp_ros.teams.non_planning import NonPlanningTeam
+from psp_ros.teams.planning import PlanningTeam, load_planning_config
+
+PLAN = """
+(define (two_stage)
+  (:plan_precondition (and (play_mode play_on) (ball_owner ours)))
+  ((:agentnumber 2)
+   (role passer (closest_to ball))
+   (role receiver (closest_to (point 20 0))))
+  ((:stagenumber 2)
+   (:stage_1_success (ball_owner receiver))
+   (:stage_1_failure (ball_owner theirs))
+   (:stage_1_else (> (stage_cycles) 40))
+   (:action1 (pass passer receiver))
+   (:action2 (intercept receiver)))
+  ((:stage_2_precondition (> (ball_x) 5))
+   (:stage_2_success (> (ball_x) 30))
+   (:stage_2_failure (ball_owner theirs))
+   (:stage_2_else (> (stage_cycles) 60))
+   (:action1 (dribble receiver (point 35 0)))))
+"""
+
+
+@pytest.fixture
+def executor() -> PlanExecutor:
+    cfg = load_sim_config()
+    plans = [compile_plan(p, cfg.pitch) for p in parse_plans(PLAN, "two_stage.plan")]
+    return PlanExecutor(plans, stage_timeout_cycles=50)
+
+
+def _start(executor: PlanExecutor):
+    state = build_state({3: (0.0, 0.0), 8: (18.0, 1.0)}, ball=(0.5, 0.0), owner=3)
+    active = executor.active(state)
+    assert [i for i, _ in active] == [0]
+    index, binding = active[0]
+    assert binding == {"passer": 3, "receiver": 8}
+    return executor.start(index, binding, state), state
+
+
+def test_start_maps_roles_and_fixes_stage_one(executor):
+    run, _ = _start(executor)
+    assert run.stage == 0 and run.actions is not None
+    assert run.players().nonzero()[0].tolist() == [3, 8]
+
+
+def test_success_moves_to_the_next_stage_which_waits_for_its_precondition(executor):
+    run, state = _start(executor)
+    state.cycle, state.ball_owner = 5, 8  # the receiver has it, ball still at x = 0.5
+    assert executor.advance(run, state) is None
+    assert run.stage == 1 and run.stages_done == 1
+    assert run.actions is None  # stage 2 waits for ball_x > 5
+    state.cycle, state.ball_pos = 6, np.array([6.0, 0.0])
+    assert executor.advance(run, state) is None and run.actions is not None
+    state.cycle, state.ball_pos = 7, np.array([31.0, 0.0])
+    assert executor.advance(run, state) is PlanEnd.SUCCEEDED
+
+
+@pytest.mark.parametrize(
+    ("change", "end"),
+    [
+        ({"ball_owner": N_PER_TEAM + 2}, PlanEnd.LOST_BALL),
+        ({"play_mode": PlayMode.KICK_IN_RIGHT}, PlanEnd.RESTART),
+        ({"play_mode": PlayMode.GOAL_LEFT}, PlanEnd.SCORED),
+        ({"cycle": 41}, PlanEnd.ABANDONED),  # the else time-out of stage 1
+    ],
+)
+def test_every_way_a_plan_ends(executor, change, end):
+    run, state = _start(executor)
+    state = replace(state, **change)
+    assert executor.advance(run, state) is end
+
+
+def test_failure_condition_aborts(executor):
+    run, state = _start(executor)
+    # Failure is checked after LOST_BALL in open play, so use our set piece: a kick-in
+    # for us right after they touched the ball counts as their possession.
+    state = replace(state, play_mode=PlayMode.KICK_IN_LEFT, ball_owner=N_PER_TEAM + 1)
+    assert executor.advance(run, state) is PlanEnd.FAILED
+
+
+def test_stage_time_out_prevents_deadlock():
+    cfg = load_sim_config()
+    text = PLAN.replace("(:stage_1_else (> (stage_cycles) 40))", "")
+    plans = [compile_plan(p, cfg.pitch) for p in parse_plans(text, "t.plan")]
+    ex = PlanExecutor(plans, stage_timeout_cycles=30)
+    run, state = _start(ex)
+    assert ex.advance(run, replace(state, cycle=30)) is None
+    assert ex.advance(run, replace(state, cycle=31)) is PlanEnd.TIMED_OUT
+
+
+def test_the_mapped_players_carry_out_the_stage(executor):
+    """In the real world: the passer kicks toward the receiver, who runs to the ball."""
+    cfg = load_sim_config()
+    run, state = _start(executor)
+    ref = Referee(cfg, np.random.default_rng(0))
+    ref.set_situation(PlayMode.PLAY_ON, state.pos, state.heading, state.ball_pos,
+                      ball_owner=3)
+    team = NonPlanningTeam(cfg, np.random.default_rng(0))
+    ends = []
+    for _ in range(120):
+        s = ref.state()
+        if run is not None:
+            end = executor.advance(run, s)
+            if end is not None:
+                ends.append(end)
+                run = None
+        view = TeamView.build(s, cfg)
+        orders = team.individual_orders(view, None if run is None else run.players())
+        if run is not None:
+            executor.command(run, view, orders)
+        cmd = Commands.idle(N_PLAYERS)
+        left = orders.finish(view)
+        cmd.kind[:N_PER_TEAM], cmd.power[:N_PER_TEAM] = left.kind, left.power
+        cmd.direction[:N_PER_TEAM] = left.direction
+        ref.step(cmd)
+        if ends:
+            break
+    assert ends == [PlanEnd.SUCCEEDED]
+    assert ref.physics.ball_pos[0] > 30.0
+
+
+def test_planning_team_decides_and_runs_plans_in_a_match():
+    """Every plan of the example pool parses, and over a match the team starts plans,
+    advances stages and ends them for the documented reasons."""
+    cfg = load_sim_config()
+    planning = replace(load_planning_config(), pool="plans/examples", chooser="random")
+    _, home_rng, _ = derive_streams(3, 3)
+    team = PlanningTeam(cfg, home_rng, planning=planning)
+    Match(team, "opp_a", cfg, 3).run(3000)
+    st = team.stats
+    assert sum(st.chosen.values()) >= 10
+    assert st.stages_done > 0
+    assert set(st.endings) <= {e.value for e in PlanEnd}
+    assert st.choices > 0  # some decisions had more than one active plan
