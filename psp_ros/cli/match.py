@@ -1,4 +1,4 @@
-"""``psp-ros match``: a headless match, its result, and optional pictures."""
+"""``psp-ros match``: a headless match (learning, for psp), its result, optional pictures."""
 
 from __future__ import annotations
 
@@ -9,17 +9,20 @@ from pathlib import Path
 from tqdm import tqdm
 
 from psp_ros.cli.args import positive_float, seed
-from psp_ros.experiments.match import CYCLES_PER_SECOND, Match, MatchResult
+from psp_ros.experiments.match import CYCLES_PER_SECOND, Match, MatchResult, build_team
+from psp_ros.experiments.metrics import WindowedRate
 from psp_ros.experiments.render import render_gif, render_png
 from psp_ros.sim.config import load_sim_config
 from psp_ros.sim.state import Side, WorldState
 from psp_ros.teams import team_names
+from psp_ros.teams.planning import PlanningTeam
 
 
 def register(sub: argparse._SubParsersAction) -> None:
-    p = sub.add_parser("match", help="play a headless match and print its result",
-                       description="Play a headless match (no ROS graph) and print the score "
-                                   "and goals per 100 s.")
+    p = sub.add_parser(
+        "match", help="play a headless match (psp learns while it plays)",
+        description="Play a headless match (no ROS graph): prints goals per 100 s per window "
+                    "and, for psp, theta; the final score at the end.")
     p.add_argument("--home", default="non-planning",
                    help=f"left (our) team: one of {', '.join(team_names())}")
     p.add_argument("--away", default="opp_a", help="right team (the opponent)")
@@ -28,6 +31,19 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--seed", type=seed, default=1, help="match seed (default 1)")
     p.add_argument("--config", type=Path, default=None,
                    help="simulator YAML (default: config/sim.yaml)")
+    g = p.add_argument_group("planning teams (psp, random-plans)")
+    g.add_argument("--pool", type=Path, help="plan pool directory (default: "
+                   "config/planning.yaml's, plans/pool30)")
+    g.add_argument("--learning", type=Path, help="learner YAML (default config/learning.yaml)")
+    g.add_argument("--policy-in", type=Path, metavar="YAML",
+                   help="continue from a saved (legacy) policy, e.g. one learned on pool30")
+    g.add_argument("--reset-trace", action="store_true",
+                   help="with --policy-in: keep theta, restart z and Delta")
+    g.add_argument("--policy-out", type=Path, metavar="YAML",
+                   help="save the learned policy at the end")
+    p.add_argument("--window", type=positive_float, default=900.0,
+                   help="report goals per 100 s every this many simulated seconds "
+                        "(default 900: the paper's 15 minutes)")
     p.add_argument("--render", type=Path, metavar="PNG",
                    help="save a picture of the pitch at the end of the match")
     p.add_argument("--replay", type=Path, metavar="GIF",
@@ -42,24 +58,46 @@ def run(args: argparse.Namespace) -> int:
     for name in (args.home, args.away):
         if name not in team_names():
             raise ValueError(f"unknown team {name!r}; valid teams: {', '.join(team_names())}")
+    if args.policy_out and args.home != "psp":
+        raise ValueError("--policy-out needs --home psp (only psp learns a policy)")
     cfg = load_sim_config(args.config)
-    match = Match(args.home, args.away, cfg, args.seed)
+
+    def home(rng):
+        return build_team(args.home, cfg, rng, pool=args.pool, policy=args.policy_in,
+                          reset_trace=args.reset_trace, learning=args.learning)
+
+    match = Match(home, args.away, cfg, args.seed)
     cycles = round(args.seconds * CYCLES_PER_SECOND)
+    window = WindowedRate(max(1, round(args.window * CYCLES_PER_SECOND)))
     keep = round(args.replay_seconds * CYCLES_PER_SECOND) if args.replay else 0
     frames: list[WorldState] = []
+    team = match.home if isinstance(match.home, PlanningTeam) else None
     bar = tqdm(total=cycles, unit="cyc", disable=args.quiet or None, file=sys.stderr,
                desc=f"{args.home} vs {args.away}", leave=False)
     step = max(1, cycles // 200)
     for k in range(cycles):
         state = match.step()
+        rate = window.update(state.score[0])
+        if rate is not None:
+            line = f"{(k + 1) / CYCLES_PER_SECOND / 3600:6.2f} h  goals/100 s {rate:5.2f}"
+            if team is not None:
+                line += f"  decisions {team.chooser.decisions}  theta {_fmt(team.chooser.theta)}"
+            tqdm.write(line, file=sys.stdout)
         if keep and k >= cycles - keep and k % 2 == 0:
             frames.append(state)
         if k % step == 0:
             bar.update(step)
             bar.set_postfix_str(f"{state.score[0]}-{state.score[1]}")
     bar.close()
-    result = match.result()
-    print(format_result(result))
+    print(format_result(match.result()))
+    if team is not None:
+        st = team.stats
+        print(f"plans: {sum(st.chosen.values())} started ({st.choices} chosen among several), "
+              f"theta {_fmt(team.chooser.theta)}; endings: "
+              + ", ".join(f"{k} {v}" for k, v in sorted(st.endings.items())))
+    if args.policy_out:
+        team.save_policy(args.policy_out)
+        print(f"policy: {args.policy_out}")
     if args.render:
         render_png(match.state, args.render, cfg.pitch, args.home, args.away)
         print(f"picture: {args.render}")
@@ -67,6 +105,10 @@ def run(args: argparse.Namespace) -> int:
         render_gif(frames, args.replay, cfg.pitch, args.home, args.away, fps=5)
         print(f"replay: {args.replay} ({len(frames)} frames)")
     return 0
+
+
+def _fmt(theta) -> str:
+    return "[" + ", ".join(f"{w:+.3f}" for w in theta) + "]"
 
 
 def format_result(r: MatchResult) -> str:

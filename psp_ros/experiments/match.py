@@ -8,14 +8,18 @@ the same way plays the same match.
 from __future__ import annotations
 
 from collections.abc import Callable
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
+from pathlib import Path
 
+import numpy as np
+
+from psp_ros.experiments.metrics import CYCLES_PER_SECOND, goals_per_100s
+from psp_ros.learning import load_learner_config
 from psp_ros.sim.config import SimConfig
 from psp_ros.sim.referee import Referee, derive_streams
 from psp_ros.sim.state import N_PER_TEAM, N_PLAYERS, Commands, Side, WorldState
 from psp_ros.teams import Team, make_team
-
-CYCLES_PER_SECOND = 10
+from psp_ros.teams.planning import PSPTeam, RandomPlansTeam, load_planning_config
 
 
 @dataclass(slots=True)
@@ -39,21 +43,49 @@ class MatchResult:
         return goals_per_100s(self.score[side], self.cycles)
 
 
-def goals_per_100s(goals: int, cycles: int) -> float:
-    """The paper's metric: goals per 100 s of simulated time."""
-    return 100.0 * goals / (cycles / CYCLES_PER_SECOND) if cycles else 0.0
+TeamSpec = str | Team | Callable[[np.random.Generator], Team]
+
+
+def _team(spec: TeamSpec, config: SimConfig, rng: np.random.Generator) -> Team:
+    if isinstance(spec, Team):
+        return spec
+    if isinstance(spec, str):
+        return make_team(spec, config, rng)
+    return spec(rng)
+
+
+def build_team(name: str, config: SimConfig, rng: np.random.Generator, *,
+               pool: str | Path | None = None, policy: str | Path | None = None,
+               reset_trace: bool = False, learning: str | Path | None = None) -> Team:
+    """A team by name, with the planning options (pool, saved policy, learner YAML)."""
+    if name in ("psp", "random-plans"):
+        planning = load_planning_config()
+        if pool is not None:
+            planning = replace(planning, pool=str(Path(pool).resolve()))
+        learner = load_learner_config(learning) if learning is not None else None
+        cls = PSPTeam if name == "psp" else RandomPlansTeam
+        return cls(config, rng, planning=planning, learner=learner, policy=policy,
+                   reset_trace=reset_trace)
+    if pool is not None or policy is not None or learning is not None:
+        raise ValueError(f"--pool, --policy-in and --learning apply to psp and random-plans, "
+                         f"not to {name!r}")
+    return make_team(name, config, rng)
 
 
 class Match:
-    """A referee and two team brains stepping in lockstep."""
+    """A referee and two team brains stepping in lockstep.
 
-    def __init__(self, home: str | Team, away: str | Team, config: SimConfig, seed: int) -> None:
+    A team is given by name, as a Team, or as a factory taking the team's random
+    stream (so custom teams are seeded exactly like named ones).
+    """
+
+    def __init__(self, home: TeamSpec, away: TeamSpec, config: SimConfig, seed: int) -> None:
         physics_rng, home_rng, away_rng = derive_streams(seed, 3)
         self.cfg = config
         self.seed = seed
         self.referee = Referee(config, physics_rng)
-        self.home = home if isinstance(home, Team) else make_team(home, config, home_rng)
-        self.away = away if isinstance(away, Team) else make_team(away, config, away_rng)
+        self.home = _team(home, config, home_rng)
+        self.away = _team(away, config, away_rng)
         self.state = self.referee.state()
         self._cmd = Commands.idle(N_PLAYERS)
 

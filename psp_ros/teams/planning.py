@@ -22,7 +22,15 @@ from typing import Any, Protocol
 import numpy as np
 
 from psp_ros.config import config_dir, from_mapping, load_yaml, require
-from psp_ros.learning import LearnerConfig, PSPLearner, decision_uniform, load_learner_config
+from psp_ros.learning import (
+    LearnerConfig,
+    PoolIdentity,
+    PSPLearner,
+    decision_uniform,
+    load_checkpoint,
+    load_learner_config,
+    save_checkpoint,
+)
 from psp_ros.plans import PlanPool, compile_plan, features_of, load_pool
 from psp_ros.plans.executor import PlanEnd, PlanExecutor, PlanRun
 from psp_ros.sim.config import SimConfig
@@ -136,7 +144,8 @@ class PlanningTeam(SkillTeam):
 
     def __init__(self, config: SimConfig, rng: np.random.Generator,
                  planning: PlanningConfig | None = None, learner: LearnerConfig | None = None,
-                 pool: PlanPool | None = None, chooser: Chooser | None = None) -> None:
+                 pool: PlanPool | None = None, chooser: Chooser | None = None,
+                 policy: str | Path | None = None, reset_trace: bool = False) -> None:
         super().__init__(config, rng)
         self.planning = planning or load_planning_config()
         self.learner_config = learner or load_learner_config(config_dir() / "learning.yaml")
@@ -147,6 +156,16 @@ class PlanningTeam(SkillTeam):
         self.seed = int(rng.integers(0, 2**62))
         if chooser is not None:
             self.chooser = chooser
+        elif policy is not None:
+            if self.planning.chooser != "learn":
+                raise ValueError("a saved policy needs a learning team (psp), not random plans")
+            # The legacy policy: theta and the learner state continue from the file, in
+            # this pool (theta weights features, so it transfers between pools).
+            self.chooser = load_checkpoint(
+                policy, pool=self.pool_identity, feature_definition=FEATURE_DEFINITION,
+                reset_estimator=reset_trace, config=learner,
+            ).learner
+            self.learner_config = self.chooser.config
         elif self.planning.chooser == "learn":
             self.chooser = PSPLearner(self.learner_config, self.seed)
         else:
@@ -154,6 +173,17 @@ class PlanningTeam(SkillTeam):
         self.run: PlanRun | None = None
         self.next_decision = 0
         self.stats = PlanStats()
+
+    @property
+    def pool_identity(self) -> PoolIdentity:
+        return PoolIdentity(self.pool.name, self.pool.identity)
+
+    def save_policy(self, path: str | Path) -> None:
+        """Write the legacy policy (theta, learner state, pool identity, feature definition)."""
+        if not isinstance(self.chooser, PSPLearner):
+            raise ValueError("only a learning team (chooser: learn) has a policy to save")
+        save_checkpoint(path, self.chooser, pool=self.pool_identity,
+                        feature_definition=FEATURE_DEFINITION)
 
     # --- the shared part: decisions and learning ------------------------------------
     def observe(self, shared: WorldState) -> None:
