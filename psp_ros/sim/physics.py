@@ -70,15 +70,18 @@ class Physics:
         # and a fast ball would tunnel through a 6 cm post in one step. The ball's bounce is
         # swept analytically (_bounce_posts); players are pushed out of posts (_clear_posts).
         self.posts = config.pitch.post_positions()
-        self.pos = np.zeros((N_PLAYERS, 2))
-        self.vel = np.zeros((N_PLAYERS, 2))
-        self.heading = np.zeros(N_PLAYERS)
-        self.ball_pos = np.zeros(2)
-        self.ball_vel = np.zeros(2)
-        self.stats = CommandStats()
-        # Two batch buffers: _in wraps the numpy array _io (pymunk reads it), _out is
-        # pymunk's own (it may grow it); sharing one would let pymunk free numpy memory.
+        # One (23, 4) array holds [x, y, vx, vy] of the 22 players and the ball, in pymunk's
+        # body order; pos, vel, ball_pos and ball_vel are views into it, so a step moves
+        # the state into and out of pymunk with one copy each way.
         self._io = np.zeros((N_PLAYERS + 1, 4))
+        self.pos = self._io[:N_PLAYERS, 0:2]
+        self.vel = self._io[:N_PLAYERS, 2:4]
+        self.ball_pos = self._io[N_PLAYERS, 0:2]
+        self.ball_vel = self._io[N_PLAYERS, 2:4]
+        self.heading = np.zeros(N_PLAYERS)
+        self.stats = CommandStats()
+        # Two batch buffers: _in wraps _io (pymunk reads it), _out is pymunk's own (it may
+        # grow it); sharing one would let pymunk free numpy memory.
         self._in = pymunk.batch.Buffer()
         self._in.set_float_buf(self._io.reshape(-1))
         self._out = pymunk.batch.Buffer()
@@ -152,24 +155,28 @@ class Physics:
         """Apply sanitised commands of all 22 players; returns the mask of effective kicks."""
         p = self.cfg.physics
         kind = cmd.kind
-        speed = np.hypot(self.vel[:, 0], self.vel[:, 1])
         # Turn: the moment is damped by the body's speed (inertia).
         turning = kind == _TURN
         if turning.any():
+            speed = np.sqrt(self.vel[:, 0] ** 2 + self.vel[:, 1] ** 2)
             turn = cmd.direction / (1.0 + p.inertia_moment * speed)
             self.heading = np.where(turning, wrap_angle(self.heading + turn), self.heading)
         # Dash: acceleration along heading + direction, less efficient sideways/backwards.
         dashing = kind == _DASH
         if dashing.any():
             power = np.where(dashing, cmd.power, 0.0)
-            direction = np.where(power < 0.0, wrap_angle(cmd.direction + np.pi), cmd.direction)
-            adir = np.abs(direction)
-            dir_rate = np.where(
-                adir > np.pi / 2,
-                p.back_dash_rate - (p.back_dash_rate - p.side_dash_rate) * (1 - (adir - np.pi / 2)
-                                                                            / (np.pi / 2)),
-                p.side_dash_rate + (1 - p.side_dash_rate) * (1 - adir / (np.pi / 2)),
-            )
+            if (power < 0.0).any() or cmd.direction[dashing].any():
+                direction = np.where(power < 0.0, wrap_angle(cmd.direction + np.pi),
+                                     cmd.direction)
+                adir = np.abs(direction)
+                dir_rate = np.where(
+                    adir > np.pi / 2,
+                    p.back_dash_rate - (p.back_dash_rate - p.side_dash_rate)
+                    * (1 - (adir - np.pi / 2) / (np.pi / 2)),
+                    p.side_dash_rate + (1 - p.side_dash_rate) * (1 - adir / (np.pi / 2)),
+                )
+            else:  # every dash straight ahead (the common case): full efficiency
+                direction, dir_rate = 0.0, 1.0
             acc = np.abs(power) * p.dash_power_rate * dir_rate
             np.minimum(acc, p.player_accel_max, out=acc)
             ang = self.heading + direction
@@ -214,20 +221,11 @@ class Physics:
             r = p.ball_rand * float(np.hypot(self.ball_vel[0], self.ball_vel[1]))
             self.ball_vel += self.rng.uniform(-r, r, 2)
         start_ball = self.ball_pos.copy()
-        io = self._io
-        io[:N_PLAYERS, 0:2] = self.pos
-        io[:N_PLAYERS, 2:4] = self.vel
-        io[N_PLAYERS, 0:2] = self.ball_pos
-        io[N_PLAYERS, 2:4] = self.ball_vel
         pymunk.batch.set_space_bodies(self.space, _FIELDS, self._in)
         self.space.step(1.0)
         self._out.clear()
         pymunk.batch.get_space_bodies(self.space, _FIELDS, self._out)
-        out = np.frombuffer(self._out.float_buf(), dtype=np.float64).reshape(N_PLAYERS + 1, 4)
-        self.pos[:] = out[:N_PLAYERS, 0:2]
-        self.vel[:] = out[:N_PLAYERS, 2:4]
-        self.ball_pos[:] = out[N_PLAYERS, 0:2]
-        self.ball_vel[:] = out[N_PLAYERS, 2:4]
+        self._io.reshape(-1)[:] = np.frombuffer(self._out.float_buf(), dtype=np.float64)
         self._bounce_posts(start_ball)
         self._clear_posts()
         self.vel *= p.player_decay
