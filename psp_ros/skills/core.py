@@ -10,6 +10,7 @@ import numpy as np
 from psp_ros.sim.config import SimConfig
 from psp_ros.sim.physics import wrap_angle
 from psp_ros.sim.state import N_PER_TEAM, CommandKind, Commands, WorldState
+from psp_ros.skills.kernels import predict_reach, turn_or_dash
 
 HORIZON = 32  # cycles of ball trajectory considered by intercept predictions
 _COS_TURN = float(np.cos(0.5))
@@ -44,25 +45,19 @@ class TeamView:
 
     @classmethod
     def build(cls, state: WorldState, cfg: SimConfig) -> TeamView:
-        p = cfg.physics
-        factor, t = _ball_factors(p.ball_decay)
-        path = state.ball_pos + factor * state.ball_vel
-        half = np.array([cfg.pitch.half_length + 1.0, cfg.pitch.half_width + 1.0])
-        path = np.minimum(np.maximum(path, -half), half)
-        dx = path[None, :, 0] - state.pos[:, None, 0]  # (22, T)
-        dy = path[None, :, 1] - state.pos[:, None, 1]
-        dist = np.sqrt(dx * dx + dy * dy)
-        # Cycles to get there: one turn when the target is more than 0.5 rad off the body's
-        # line (tested on cosines, no arctan), then running at top speed; the ball counts
-        # as reached within the kickable distance.
-        along = dx * np.cos(state.heading)[:, None] + dy * np.sin(state.heading)[:, None]
-        turn = along < _COS_TURN * dist
-        need = turn + np.maximum(0.0, dist - (p.kickable_distance - 0.2)) / p.player_speed_max
-        # The last column of t is +inf: argmax finds HORIZON when nothing earlier is reachable.
-        first = (need <= t).argmax(axis=1)
-        d0 = state.pos - state.ball_pos
-        kickable = (d0[:, 0] ** 2 + d0[:, 1] ** 2) <= p.kickable_distance**2
-        return cls(state, cfg, path, first, kickable)
+        p, pitch = cfg.physics, cfg.pitch
+        factor, _ = _ball_factors(p.ball_decay)
+        path = np.empty((HORIZON + 1, 2))
+        reach = np.empty(len(state.pos), dtype=np.int64)
+        kickable = np.empty(len(state.pos), dtype=np.bool_)
+        # Cycles to get there: one turn when the target is more than 0.5 rad off the
+        # body's line, then running at top speed; the ball counts as reached 0.2 m inside
+        # the kickable distance (see kernels.predict_reach).
+        predict_reach(state.pos, state.heading, state.ball_pos, state.ball_vel, factor[:, 0],
+                      pitch.half_length + 1.0, pitch.half_width + 1.0,
+                      p.kickable_distance - 0.2, p.player_speed_max, _COS_TURN,
+                      p.kickable_distance, path, reach, kickable)
+        return cls(state, cfg, path, reach, kickable)
 
     def intercept_point(self, i: int) -> np.ndarray:
         """Where player i (0..21) can first meet the ball (the last predicted point if never)."""
@@ -87,25 +82,18 @@ def go_to(view: TeamView, idx: np.ndarray, targets: np.ndarray, cmd: Commands,
 
     Players already within ``tolerance`` stop (no command); the dash power falls with the
     remaining distance so players do not overshoot their spot. One call moves a whole
-    team: it is the hot path of every team brain.
+    team: it is the hot path of every team brain (kernels.turn_or_dash).
     """
-    idx = np.asarray(idx, dtype=int)
+    idx = np.asarray(idx, dtype=np.int64)
     if idx.size == 0:
         return
     s, p = view.state, view.cfg.physics
-    d = targets - s.pos[idx]
-    dist = np.sqrt(d[:, 0] ** 2 + d[:, 1] ** 2)
-    ang = np.arctan2(d[:, 1], d[:, 0]) - s.heading[idx]
-    ang = (ang + np.pi) % (2.0 * np.pi) - np.pi
-    vel = s.vel[idx]
-    turn_gain = 1.0 + p.inertia_moment * np.sqrt(vel[:, 0] ** 2 + vel[:, 1] ** 2)
-    arrived = dist <= tolerance
-    turning = ~arrived & (np.abs(ang) > 0.35)
-    dashing = ~arrived & ~turning
-    cmd.kind[idx] = np.where(dashing, _DASH, np.where(turning, _TURN, _NONE))
-    cmd.power[idx] = np.where(dashing, np.minimum(power, 25.0 + 60.0 * dist), 0.0)
-    moment = np.minimum(np.maximum(ang * turn_gain, -p.max_moment), p.max_moment)
-    cmd.direction[idx] = np.where(turning, moment, 0.0)
+    k = idx.size
+    turn_or_dash(idx, np.ascontiguousarray(targets, dtype=np.float64).reshape(k, 2),
+                 np.broadcast_to(np.asarray(power, dtype=np.float64), (k,)),
+                 np.broadcast_to(np.asarray(tolerance, dtype=np.float64), (k,)),
+                 s.pos, s.vel, s.heading, p.inertia_moment, p.max_moment,
+                 cmd.kind, cmd.power, cmd.direction)
 
 
 def intercept(view: TeamView, i: int, cmd: Commands, power: float = 100.0) -> None:

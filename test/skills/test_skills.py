@@ -11,8 +11,8 @@ from psp_ros.sim.state import N_PER_TEAM, N_PLAYERS, Commands, PlayMode, WorldSt
 from psp_ros.skills import (
     TeamView,
     dribble,
-    goalkeeper,
     go_to,
+    goalkeeper,
     intercept,
     mark_point,
     pass_to,

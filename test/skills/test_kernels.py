@@ -1,0 +1,69 @@
+"""The compiled hot loops against a plain numpy formulation of the same maths."""
+
+import numpy as np
+import pytest
+
+from psp_ros.sim.config import load_sim_config
+from psp_ros.sim.physics import wrap_angle
+from psp_ros.sim.state import N_PLAYERS, Commands, PlayMode, WorldState
+from psp_ros.skills import TeamView, go_to
+from psp_ros.skills.core import _COS_TURN, HORIZON
+
+
+def _random_state(rng) -> WorldState:
+    return WorldState(
+        0, PlayMode.PLAY_ON, (0, 0), rng.uniform(-50, 50, 2), rng.uniform(-2.5, 2.5, 2),
+        rng.uniform([-52, -34], [52, 34], (N_PLAYERS, 2)), rng.uniform(-1, 1, (N_PLAYERS, 2)),
+        rng.uniform(-np.pi, np.pi, N_PLAYERS))
+
+
+def _reference_reach(state: WorldState, cfg) -> tuple[np.ndarray, np.ndarray]:
+    p = cfg.physics
+    t = np.arange(HORIZON + 1, dtype=float)
+    factor = (1.0 - p.ball_decay**t) / (1.0 - p.ball_decay)
+    half = np.array([cfg.pitch.half_length + 1.0, cfg.pitch.half_width + 1.0])
+    path = np.clip(state.ball_pos + factor[:, None] * state.ball_vel, -half, half)
+    d = path[None, :HORIZON, :] - state.pos[:, None, :]
+    dist = np.hypot(d[..., 0], d[..., 1])
+    along = d[..., 0] * np.cos(state.heading)[:, None] + d[..., 1] * np.sin(state.heading)[:, None]
+    need = (along < _COS_TURN * dist) + np.maximum(0.0, dist - (p.kickable_distance - 0.2)) \
+        / p.player_speed_max
+    ok = need <= t[None, :HORIZON]
+    return path, np.where(ok.any(axis=1), ok.argmax(axis=1), HORIZON)
+
+
+@pytest.mark.parametrize("seed", range(20))
+def test_reach_prediction_matches_numpy(seed):
+    cfg = load_sim_config()
+    state = _random_state(np.random.default_rng(seed))
+    view = TeamView.build(state, cfg)
+    path, reach = _reference_reach(state, cfg)
+    assert np.allclose(view.ball_path, path, rtol=0, atol=1e-12)
+    assert np.array_equal(view.reach_cycles, reach)
+    d = state.pos - state.ball_pos
+    kickable = np.hypot(d[:, 0], d[:, 1]) <= cfg.physics.kickable_distance
+    assert np.array_equal(view.kickable, kickable)
+
+
+@pytest.mark.parametrize("seed", range(20))
+def test_go_to_matches_numpy(seed):
+    cfg = load_sim_config()
+    rng = np.random.default_rng(100 + seed)
+    state = _random_state(rng)
+    view = TeamView.build(state, cfg)
+    idx = np.arange(11)
+    targets = state.pos[idx] + rng.normal(0, 3, (11, 2))
+    power = rng.uniform(20, 100, 11)
+    tol = np.full(11, 0.6)
+    cmd = Commands.idle()
+    go_to(view, idx, targets, cmd, power=power, tolerance=tol)
+    d = targets - state.pos[idx]
+    dist = np.hypot(d[:, 0], d[:, 1])
+    ang = wrap_angle(np.arctan2(d[:, 1], d[:, 0]) - state.heading[idx])
+    gain = 1.0 + cfg.physics.inertia_moment * np.hypot(state.vel[idx, 0], state.vel[idx, 1])
+    want_kind = np.where(dist <= tol, 0, np.where(np.abs(ang) > 0.35, 2, 1))
+    assert np.array_equal(cmd.kind, want_kind)
+    dash = want_kind == 1
+    assert np.allclose(cmd.power[dash], np.minimum(power, 25 + 60 * dist)[dash])
+    turn = want_kind == 2
+    assert np.allclose(cmd.direction[turn], np.clip(ang * gain, -np.pi, np.pi)[turn])
