@@ -15,12 +15,13 @@ import numpy as np
 import pymunk
 import pymunk.batch
 
+from psp_ros.sim import kernels
 from psp_ros.sim.config import SimConfig
 from psp_ros.sim.state import N_PER_TEAM, N_PLAYERS, CommandKind, Commands
 
 _FIELDS = pymunk.batch.BodyFields.POSITION | pymunk.batch.BodyFields.VELOCITY
 # CommandKind values as plain ints: enum attribute look-ups are slow in per-cycle code.
-_NONE, _DASH, _TURN, _KICK = (int(k) for k in CommandKind)
+_KICK = int(CommandKind.KICK)
 
 
 def wrap_angle(a: np.ndarray | float) -> np.ndarray | float:
@@ -115,171 +116,50 @@ class Physics:
     def sanitise(self, cmd: Commands) -> Commands:
         """Reject NaN/inf and unknown kinds (-> NONE), clamp out-of-range values; count both."""
         p = self.cfg.physics
-        if self._all_valid(cmd):
-            return cmd
-        kind = cmd.kind.astype(np.int64, copy=True)
-        power = np.array(cmd.power, dtype=float, copy=True)
-        direction = np.array(cmd.direction, dtype=float, copy=True)
-        bad = ~(np.isfinite(power) & np.isfinite(direction)) | (kind < 0) | (kind > 3)
-        if bad.any():
-            self.stats.rejected += int(np.count_nonzero(bad & (kind != _NONE)))
-            kind[bad] = _NONE
-            power[bad] = 0.0
-            direction[bad] = 0.0
-        lo = np.where(kind == _KICK, 0.0, p.min_power)
-        active = kind != _NONE
-        uses_power = (kind == _DASH) | (kind == _KICK)
-        out = active & (
-            (uses_power & ((power < lo) | (power > p.max_power)))
-            | (np.abs(direction) > p.max_moment)
-        )
-        if out.any():
-            self.stats.clamped += int(np.count_nonzero(out))
-            np.clip(power, lo, p.max_power, out=power)
-            np.clip(direction, -p.max_moment, p.max_moment, out=direction)
-        return Commands(kind.astype(np.int8), power, direction)
-
-    def _all_valid(self, cmd: Commands) -> bool:
-        """Fast path: every value finite and in range (the common case, no copies)."""
-        p = self.cfg.physics
-        power, direction, kind = cmd.power, cmd.direction, cmd.kind
-        return bool(
-            kind.min() >= 0 and kind.max() <= 3
-            and np.isfinite(power).all() and np.isfinite(direction).all()
-            and power.min() >= p.min_power and power.max() <= p.max_power
-            and np.abs(direction).max() <= p.max_moment
-            and not ((kind == _KICK) & (power < 0.0)).any()
-        )
+        out = Commands(np.empty(len(cmd), np.int8), np.empty(len(cmd)), np.empty(len(cmd)))
+        rejected, clamped = kernels.sanitise(
+            cmd.kind, np.asarray(cmd.power, dtype=np.float64),
+            np.asarray(cmd.direction, dtype=np.float64), p.min_power, p.max_power,
+            p.max_moment, out.kind, out.power, out.direction)
+        self.stats.rejected += rejected
+        self.stats.clamped += clamped
+        return out
 
     def apply(self, cmd: Commands, may_kick: np.ndarray, goalie_in_area: np.ndarray) -> np.ndarray:
         """Apply sanitised commands of all 22 players; returns the mask of effective kicks."""
         p = self.cfg.physics
-        kind = cmd.kind
-        # Turn: the moment is damped by the body's speed (inertia).
-        turning = kind == _TURN
-        if turning.any():
-            speed = np.sqrt(self.vel[:, 0] ** 2 + self.vel[:, 1] ** 2)
-            turn = cmd.direction / (1.0 + p.inertia_moment * speed)
-            self.heading = np.where(turning, wrap_angle(self.heading + turn), self.heading)
-        # Dash: acceleration along heading + direction, less efficient sideways/backwards.
-        dashing = kind == _DASH
-        if dashing.any():
-            power = np.where(dashing, cmd.power, 0.0)
-            if (power < 0.0).any() or cmd.direction[dashing].any():
-                direction = np.where(power < 0.0, wrap_angle(cmd.direction + np.pi),
-                                     cmd.direction)
-                adir = np.abs(direction)
-                dir_rate = np.where(
-                    adir > np.pi / 2,
-                    p.back_dash_rate - (p.back_dash_rate - p.side_dash_rate)
-                    * (1 - (adir - np.pi / 2) / (np.pi / 2)),
-                    p.side_dash_rate + (1 - p.side_dash_rate) * (1 - adir / (np.pi / 2)),
-                )
-            else:  # every dash straight ahead (the common case): full efficiency
-                direction, dir_rate = 0.0, 1.0
-            acc = np.abs(power) * p.dash_power_rate * dir_rate
-            np.minimum(acc, p.player_accel_max, out=acc)
-            ang = self.heading + direction
-            self.vel[:, 0] += acc * np.cos(ang)
-            self.vel[:, 1] += acc * np.sin(ang)
-        # Kick: only when the ball is kickable and the rules allow this player to kick.
-        kicking = kind == _KICK
-        effective = np.zeros(N_PLAYERS, dtype=bool)
-        if kicking.any():
-            reach = self.kickable_mask(goalie_in_area)
-            effective = kicking & reach & may_kick
-            self.stats.kicks_out_of_reach += int(np.count_nonzero(kicking & ~reach))
-            for i in np.flatnonzero(effective):
-                self._kick(i, float(cmd.power[i]), float(cmd.direction[i]), goalie_in_area[i])
-        return effective
-
-    def _kick(self, i: int, power: float, direction: float, goalie: bool) -> None:
-        p = self.cfg.physics
-        d = self.ball_pos - self.pos[i]
-        dist = float(np.hypot(d[0], d[1]))
-        margin = p.goalie_kickable_margin if goalie else p.kickable_margin
-        dir_diff = abs(float(wrap_angle(np.arctan2(d[1], d[0]) - self.heading[i])))
-        gap = max(0.0, dist - p.player_size - p.ball_size)
-        eff = p.kick_power_rate * (1.0 - 0.25 * dir_diff / np.pi - 0.25 * min(gap / margin, 1.0))
-        acc = min(power * eff, p.ball_accel_max)
-        ang = self.heading[i] + direction
-        kick = acc * np.array([np.cos(ang), np.sin(ang)])
-        if p.kick_rand > 0.0 and acc > 0.0:
-            kick += self.rng.uniform(-p.kick_rand * acc, p.kick_rand * acc, 2)
-        self.ball_vel += kick
+        kernels.turn_and_dash(cmd.kind, cmd.power, cmd.direction, self.vel, self.heading,
+                              p.inertia_moment, p.dash_power_rate, p.back_dash_rate,
+                              p.side_dash_rate, p.player_accel_max)
+        kicked = np.zeros(N_PLAYERS, dtype=np.bool_)
+        if (cmd.kind == _KICK).any():
+            noise = self.rng.uniform(-1.0, 1.0, (N_PLAYERS, 2))
+            self.stats.kicks_out_of_reach += kernels.kick(
+                cmd.kind, cmd.power, cmd.direction, self.pos, self.heading, self.ball_pos,
+                self.ball_vel, may_kick, goalie_in_area, noise, p.player_size, p.ball_size,
+                p.kickable_margin, p.goalie_kickable_margin, p.kick_power_rate,
+                p.ball_accel_max, p.kick_rand, kicked)
+        return kicked
 
     # --- one cycle of motion ----------------------------------------------------------
     def step(self) -> None:
         """Move everything by one cycle (after apply())."""
         p = self.cfg.physics
-        _cap(self.vel, p.player_speed_max)
-        _cap(self.ball_vel[None, :], p.ball_speed_max)
-        if p.player_rand > 0.0:
-            r = p.player_rand * np.hypot(self.vel[:, 0], self.vel[:, 1])
-            self.vel += self.rng.uniform(-1.0, 1.0, (N_PLAYERS, 2)) * r[:, None]
-        if p.ball_rand > 0.0:
-            r = p.ball_rand * float(np.hypot(self.ball_vel[0], self.ball_vel[1]))
-            self.ball_vel += self.rng.uniform(-r, r, 2)
+        noise = self.rng.uniform(-1.0, 1.0, (N_PLAYERS + 1, 2))
+        kernels.before_motion(self.vel, self.ball_vel, noise[:N_PLAYERS], noise[N_PLAYERS],
+                              p.player_speed_max, p.ball_speed_max, p.player_rand, p.ball_rand)
         start_ball = self.ball_pos.copy()
         pymunk.batch.set_space_bodies(self.space, _FIELDS, self._in)
         self.space.step(1.0)
         self._out.clear()
         pymunk.batch.get_space_bodies(self.space, _FIELDS, self._out)
         self._io.reshape(-1)[:] = np.frombuffer(self._out.float_buf(), dtype=np.float64)
-        self._bounce_posts(start_ball)
-        self._clear_posts()
-        self.vel *= p.player_decay
-        self.ball_vel *= p.ball_decay
-
-    def _bounce_posts(self, start: np.ndarray) -> None:
-        """Reflect the ball off a goal post its path crossed during this cycle."""
-        near = self.cfg.pitch.half_length - self.cfg.physics.ball_speed_max - 1.0
-        if abs(start[0]) < near and abs(self.ball_pos[0]) < near:
-            return
-        move = self.ball_pos - start
-        a = float(move @ move)
-        if a < 1e-12:
-            return
-        r = self.cfg.physics.ball_size + self.cfg.pitch.post_radius
-        rel = start - self.posts  # (4, 2)
-        b = rel @ move
-        c = np.einsum("ij,ij->i", rel, rel) - r * r
-        disc = b * b - a * c
-        t = np.where(disc >= 0.0, (-b - np.sqrt(np.maximum(disc, 0.0))) / a, np.inf)
-        t = np.where((t >= 0.0) & (t <= 1.0), t, np.inf)
-        k = int(np.argmin(t))
-        if not np.isfinite(t[k]):
-            return
-        hit = start + t[k] * move
-        normal = hit - self.posts[k]
-        normal /= np.hypot(normal[0], normal[1])
-        vel = self.ball_vel - 2.0 * (self.ball_vel @ normal) * normal
-        vel *= self.cfg.physics.post_restitution
-        self.ball_vel[:] = vel
-        # The rest of the cycle's travel continues along the reflected direction.
-        self.ball_pos[:] = hit + (1.0 - t[k]) * vel
-
-    def _clear_posts(self) -> None:
-        """Move any player overlapping a post back to touching distance."""
-        r = self.cfg.physics.player_size + self.cfg.pitch.post_radius
-        if np.abs(self.pos[:, 0]).max() < self.cfg.pitch.half_length - r:
-            return
-        for post in self.posts:
-            d = self.pos - post
-            d2 = d[:, 0] ** 2 + d[:, 1] ** 2
-            inside = d2 < r * r
-            if inside.any():
-                n = np.sqrt(np.maximum(d2[inside], 1e-12))[:, None]
-                self.pos[inside] = post + d[inside] / n * r
+        kernels.after_motion(self.pos, self.vel, self.ball_pos, self.ball_vel, start_ball,
+                             self.posts, p.ball_size + self.cfg.pitch.post_radius,
+                             p.player_size + self.cfg.pitch.post_radius, p.post_restitution,
+                             p.player_decay, p.ball_decay)
 
     # --- helpers for the referee ------------------------------------------------------
     def team_slice(self, side: int) -> slice:
         return slice(side * N_PER_TEAM, (side + 1) * N_PER_TEAM)
 
-
-def _cap(v: np.ndarray, vmax: float) -> None:
-    """Scale rows of ``v`` down to at most ``vmax`` in length, in place."""
-    s2 = v[:, 0] ** 2 + v[:, 1] ** 2
-    over = s2 > vmax * vmax
-    if over.any():
-        v[over] *= (vmax / np.sqrt(s2[over]))[:, None]
