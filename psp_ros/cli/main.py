@@ -9,7 +9,7 @@ from psp_ros.config import ConfigError
 
 
 def build_parser() -> argparse.ArgumentParser:
-    from psp_ros.cli import bench, match
+    from psp_ros.cli import bench, experiment, match
     from psp_ros.plans import cli as plans
 
     parser = argparse.ArgumentParser(
@@ -17,7 +17,7 @@ def build_parser() -> argparse.ArgumentParser:
         description="Policy Search Planning on ROS 2: matches, plans, learning, tools.",
     )
     sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
-    for module in (match, bench, plans):
+    for module in (match, bench, plans, experiment):
         module.register(sub)
     return parser
 

@@ -14,7 +14,7 @@ from pathlib import Path
 import numpy as np
 
 from psp_ros.experiments.metrics import CYCLES_PER_SECOND, goals_per_100s
-from psp_ros.learning import load_learner_config
+from psp_ros.learning import LearnerConfig, load_learner_config
 from psp_ros.sim.config import SimConfig
 from psp_ros.sim.referee import Referee, derive_streams
 from psp_ros.sim.state import N_PER_TEAM, N_PLAYERS, Commands, Side, WorldState
@@ -56,13 +56,15 @@ def _team(spec: TeamSpec, config: SimConfig, rng: np.random.Generator) -> Team:
 
 def build_team(name: str, config: SimConfig, rng: np.random.Generator, *,
                pool: str | Path | None = None, policy: str | Path | None = None,
-               reset_trace: bool = False, learning: str | Path | None = None) -> Team:
-    """A team by name, with the planning options (pool, saved policy, learner YAML)."""
+               reset_trace: bool = False,
+               learning: str | Path | LearnerConfig | None = None) -> Team:
+    """A team by name, with the planning options (pool, saved policy, learner settings)."""
     if name in ("psp", "random-plans"):
         planning = load_planning_config()
         if pool is not None:
             planning = replace(planning, pool=str(Path(pool).resolve()))
-        learner = load_learner_config(learning) if learning is not None else None
+        learner = learning if isinstance(learning, LearnerConfig) or learning is None \
+            else load_learner_config(learning)
         cls = PSPTeam if name == "psp" else RandomPlansTeam
         return cls(config, rng, planning=planning, learner=learner, policy=policy,
                    reset_trace=reset_trace)

@@ -74,19 +74,36 @@ class Physics:
         # One (23, 4) array holds [x, y, vx, vy] of the 22 players and the ball, in pymunk's
         # body order; pos, vel, ball_pos and ball_vel are views into it, so a step moves
         # the state into and out of pymunk with one copy each way.
-        self._io = np.zeros((N_PLAYERS + 1, 4))
-        self.pos = self._io[:N_PLAYERS, 0:2]
-        self.vel = self._io[:N_PLAYERS, 2:4]
-        self.ball_pos = self._io[N_PLAYERS, 0:2]
-        self.ball_vel = self._io[N_PLAYERS, 2:4]
-        self.heading = np.zeros(N_PLAYERS)
-        self.stats = CommandStats()
         # Two batch buffers: _in wraps _io (pymunk reads it), _out is pymunk's own (it may
         # grow it); sharing one would let pymunk free numpy memory.
-        self._in = pymunk.batch.Buffer()
-        self._in.set_float_buf(self._io.reshape(-1))
-        self._out = pymunk.batch.Buffer()
+        self._io = np.zeros((N_PLAYERS + 1, 4))
+        self._bind_io()
+        self.heading = np.zeros(N_PLAYERS)
+        self.stats = CommandStats()
         self._check_body_order()
+
+    # --- pickling (experiment checkpoints) -------------------------------------------
+    def __getstate__(self) -> dict:
+        # cffi batch buffers cannot be pickled, and numpy would pickle the views into _io
+        # as copies: keep the rest, rebuild those in __setstate__.
+        state = self.__dict__.copy()
+        for key in ("_in", "_out", "pos", "vel", "ball_pos", "ball_vel"):
+            del state[key]
+        return state
+
+    def __setstate__(self, state: dict) -> None:
+        self.__dict__.update(state)
+        self._bind_io()
+
+    def _bind_io(self) -> None:
+        io = self._io
+        self.pos = io[:N_PLAYERS, 0:2]
+        self.vel = io[:N_PLAYERS, 2:4]
+        self.ball_pos = io[N_PLAYERS, 0:2]
+        self.ball_vel = io[N_PLAYERS, 2:4]
+        self._in = pymunk.batch.Buffer()
+        self._in.set_float_buf(io.reshape(-1))
+        self._out = pymunk.batch.Buffer()
 
     def _check_body_order(self) -> None:
         ids = pymunk.batch.Buffer()

@@ -174,6 +174,21 @@ class PlanningTeam(SkillTeam):
         self.next_decision = 0
         self.stats = PlanStats()
 
+    # --- pickling (experiment checkpoints): compiled plans are closures -------------------
+    def __getstate__(self) -> dict[str, Any]:
+        state = self.__dict__.copy()
+        del state["compiled"], state["executor"]
+        if self.run is not None:
+            state["run"] = replace(self.run, plan=None)
+        return state
+
+    def __setstate__(self, state: dict[str, Any]) -> None:
+        self.__dict__.update(state)
+        self.compiled = [compile_plan(p, self.cfg.pitch) for p in self.pool]
+        self.executor = PlanExecutor(self.compiled, self.planning.stage_timeout_cycles)
+        if self.run is not None:
+            self.run.plan = self.compiled[self.run.index]
+
     @property
     def pool_identity(self) -> PoolIdentity:
         return PoolIdentity(self.pool.name, self.pool.identity)

@@ -1,0 +1,89 @@
+"""``psp-ros experiment SPEC``: run a figure's experiment; ``psp-ros report DIR``: one page."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+import time
+from pathlib import Path
+
+from tqdm import tqdm
+
+from psp_ros.cli.args import positive_float
+from psp_ros.experiments.report import write_report
+from psp_ros.experiments.runner import RunResult, run_experiment
+from psp_ros.experiments.spec import load_spec
+from psp_ros.experiments.stats import write_outputs
+
+
+def _positive_int(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a whole number, got {text!r}") from None
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"expected a number >= 1, got {value}")
+    return value
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser(
+        "experiment", help="run an experiment spec (a figure of the paper)",
+        description="Run every method x seed of a spec headless, in parallel; resumable. "
+                    "Writes curves.csv, curves_mean.csv, summary.json and a PNG.")
+    p.add_argument("spec", help="spec YAML, or a name in config/experiments (fig4..fig7)")
+    p.add_argument("--out", type=Path, help="output folder (default results/<name>)")
+    p.add_argument("--jobs", type=_positive_int, help="parallel runs (default: cores)")
+    p.add_argument("--hours", type=positive_float, help="override simulated hours per run")
+    p.add_argument("--seeds", type=_positive_int, help="use only the first N seeds")
+    p.add_argument("--window-minutes", type=positive_float, help="override the window")
+    p.add_argument("--mode", choices=("headless",), default="headless",
+                   help="headless (default); the distributed mode needs the ROS graph")
+    p.add_argument("--quiet", action="store_true", help="no progress bar")
+    p.set_defaults(func=run)
+    r = sub.add_parser("report", help="one Markdown page with every figure and the table")
+    r.add_argument("results", type=Path, nargs="?", default=Path("results"),
+                   help="folder holding one sub-folder per experiment (default results/)")
+    r.add_argument("--out", type=Path, help="page to write (default RESULTS/report.md)")
+    r.set_defaults(func=report)
+
+
+def run(args: argparse.Namespace) -> int:
+    spec = load_spec(args.spec).scaled(args.hours, args.seeds, args.window_minutes)
+    out = args.out or Path("results") / spec.name
+    runs = len(spec.methods) * len(spec.seeds)
+    print(f"{spec.name}: {len(spec.methods)} methods x {len(spec.seeds)} seeds, "
+          f"{spec.hours:g} simulated h each, against {spec.opponent} -> {out}/")
+    bar = tqdm(total=runs * spec.cycles, unit="cyc", unit_scale=True, file=sys.stderr,
+               disable=args.quiet or None, desc=spec.name, smoothing=0.05)
+    start = time.perf_counter()
+
+    def on_progress(n: int, total: int) -> None:
+        bar.update(n)
+
+    def on_result(r: RunResult) -> None:
+        mean = sum(r.rates) / len(r.rates) if r.rates else 0.0
+        line = (f"  done {r.method} seed {r.seed}: {mean:.2f} goals/100 s on average, "
+                f"last window {r.rates[-1]:.2f}" if r.rates else f"  done {r.method}")
+        if r.theta is not None:
+            line += "  theta [" + ", ".join(f"{w:+.2f}" for w in r.theta) + "]"
+        tqdm.write(line + f"  ({r.wall_seconds:.0f} s)", file=sys.stdout)
+
+    results = run_experiment(spec, out, args.jobs, on_progress, on_result)
+    bar.close()
+    summary = write_outputs(spec, results, out)
+    print(f"{spec.name} finished in {time.perf_counter() - start:.0f} s "
+          f"(runs already finished were reused)")
+    for name, m in summary["methods"].items():
+        theta = ("  theta [" + ", ".join(f"{w:+.2f}" for w in m["theta"]) + "]"
+                 if "theta" in m else "")
+        print(f"  {name:14s} start {m['start']:5.2f}  end {m['end']:5.2f} +- "
+              f"{m['end_ci95']:.2f}{theta}")
+    print(f"wrote {out}/curves.csv, curves_mean.csv, summary.json, {spec.name}.png")
+    return 0
+
+
+def report(args: argparse.Namespace) -> int:
+    page = write_report(args.results, args.out)
+    print(f"wrote {page}")
+    return 0
