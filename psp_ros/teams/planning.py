@@ -134,6 +134,7 @@ class PlanStats:
 
     chosen: Counter = field(default_factory=Counter)  # plan name -> times started
     endings: Counter = field(default_factory=Counter)  # PlanEnd value -> count
+    by_plan: Counter = field(default_factory=Counter)  # (plan name, PlanEnd value) -> count
     stages_done: int = 0
     choices: int = 0  # decisions with more than one active plan
     active_sizes: list[int] = field(default_factory=list)
@@ -237,6 +238,7 @@ class PlanningTeam(SkillTeam):
     def _finish(self, end: PlanEnd, cycle: int) -> None:
         assert self.run is not None
         self.stats.endings[end.value] += 1
+        self.stats.by_plan[self.run.name, end.value] += 1
         self.stats.stages_done += self.run.stages_done
         self.run = None
         self.next_decision = cycle + self.planning.retry_cycles
