@@ -1,0 +1,117 @@
+"""Experiment specs, runs, resumption, statistics, outputs and the CLI (tiny budgets)."""
+
+import csv
+import json
+import math
+from dataclasses import replace
+
+import numpy as np
+import pytest
+
+from psp_ros.cli.main import main
+from psp_ros.config import ConfigError
+from psp_ros.experiments.runner import run_experiment, run_one
+from psp_ros.experiments.spec import ExperimentSpec, Method, load_spec
+from psp_ros.experiments.stats import mean_ci, write_outputs
+
+SPECS = ("fig4", "fig5", "fig6", "fig7")
+
+
+def _tiny(name: str, **kw) -> ExperimentSpec:
+    # 3 windows of 1 simulated minute, one seed.
+    return load_spec(name).scaled(hours=0.05, seeds=1, window_minutes=1.0)
+
+
+@pytest.mark.parametrize("name", SPECS)
+def test_every_paper_spec_loads(name):
+    spec = load_spec(name)
+    assert spec.hours == 20 and spec.window_minutes == 15 and len(spec.seeds) >= 5
+    assert all(m.name in spec.paper for m in spec.methods)
+
+
+def test_spec_errors_are_clear(tmp_path):
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("title: t\nopponent: opp_a\nmethods:\n  - {name: x, team: psp}\n")
+    with pytest.raises(ConfigError, match="psp needs a pool"):
+        load_spec(bad)
+    with pytest.raises(ConfigError, match="known specs: fig4, fig5, fig6, fig7"):
+        load_spec("fig9")
+
+
+def test_mean_ci_against_hand_computation():
+    mean, half = mean_ci(np.array([1.0, 2.0, 3.0]))
+    # sd = 1, t(0.975, 2) = 4.303: half-width 4.303 / sqrt(3) = 2.4843
+    assert mean == pytest.approx(2.0) and half == pytest.approx(4.303 / math.sqrt(3))
+    assert mean_ci(np.array([5.0]))[1] == 0.0
+
+
+def test_a_killed_run_resumes_bit_for_bit(tmp_path):
+    spec = _tiny("fig5")
+    psp = spec.methods[0]
+    assert psp.team == "psp"
+    whole = run_one(spec, psp, 1, tmp_path / "a" / spec.name)
+
+    class Killed(Exception):
+        pass
+
+    def kill_after_first_window(key, n):
+        if n >= spec.window_cycles:
+            raise Killed
+
+    out = tmp_path / "b" / spec.name
+    with pytest.raises(Killed):
+        run_one(spec, psp, 1, out, progress=kill_after_first_window)
+    assert (out / "checkpoints" / "psp_seed1.pkl").exists()
+    resumed = run_one(spec, psp, 1, out)
+    assert resumed.rates == whole.rates and resumed.score == whole.score
+    assert resumed.theta == whole.theta and resumed.decisions == whole.decisions
+    assert not (out / "checkpoints" / "psp_seed1.pkl").exists()
+
+
+def test_missing_legacy_policy_says_what_to_run(tmp_path):
+    spec = _tiny("fig6")
+    with pytest.raises(ConfigError, match=r"run 'psp-ros experiment config/experiments/fig5.yaml'"):
+        run_experiment(spec, tmp_path / "fig6", jobs=1)
+
+
+def test_all_four_specs_chain_and_write_their_outputs(tmp_path):
+    """fig5 saves policies that fig6 reads; fig6's pool45 policy feeds fig7."""
+    for name in SPECS:
+        spec = _tiny(name)
+        out = tmp_path / name
+        results = run_experiment(spec, out, jobs=2)
+        assert len(results) == len(spec.methods)
+        summary = write_outputs(spec, results, out)
+        assert set(summary["methods"]) == {m.name for m in spec.methods}
+        assert (out / f"{name}.png").read_bytes()[:4] == b"\x89PNG"
+        with (out / "curves.csv").open() as f:
+            rows = list(csv.DictReader(f))
+        assert len(rows) == len(spec.methods) * 3  # 3 windows of one seed
+        assert json.loads((out / "summary.json").read_text())["experiment"] == name
+    assert (tmp_path / "fig5" / "policies" / "psp_seed1.yaml").exists()
+    # Finished runs are reused, not run again.
+    runs = sorted((tmp_path / "fig4" / "runs").glob("*.json"))
+    stamps = [p.stat().st_mtime_ns for p in runs]
+    again = run_experiment(_tiny("fig4"), tmp_path / "fig4", jobs=1)
+    assert len(again) == 2 and [p.stat().st_mtime_ns for p in runs] == stamps
+
+
+def test_cli_experiment_and_report(tmp_path, capsys):
+    out = tmp_path / "fig4"
+    assert main(["experiment", "fig4", "--hours", "0.05", "--seeds", "1",
+                 "--window-minutes", "1", "--out", str(out), "--quiet"]) == 0
+    text = capsys.readouterr().out
+    assert "non-planning" in text and "random-plans" in text
+    assert main(["report", str(tmp_path)]) == 0
+    page = (tmp_path / "report.md").read_text()
+    assert "| fig4 | non-planning |" in page and "fig4/fig4.png" in page
+
+
+def test_method_validation():
+    with pytest.raises(ConfigError):
+        Method("a b", "psp", "plans/pool30")
+    with pytest.raises(ConfigError, match="non-planning takes no pool"):
+        Method("np", "non-planning", "plans/pool30")
+    spec = load_spec("fig4")
+    with pytest.raises(ConfigError, match="distinct names"):
+        replace(spec, methods=(spec.methods[0], spec.methods[0]))
