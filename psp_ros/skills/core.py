@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import functools
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -85,15 +86,21 @@ def go_to(view: TeamView, idx: np.ndarray, targets: np.ndarray, cmd: Commands,
     team: it is the hot path of every team brain (kernels.turn_or_dash).
     """
     idx = np.asarray(idx, dtype=np.int64)
-    if idx.size == 0:
+    k = idx.size
+    if k == 0:
         return
     s, p = view.state, view.cfg.physics
-    k = idx.size
     turn_or_dash(idx, np.ascontiguousarray(targets, dtype=np.float64).reshape(k, 2),
-                 np.broadcast_to(np.asarray(power, dtype=np.float64), (k,)),
-                 np.broadcast_to(np.asarray(tolerance, dtype=np.float64), (k,)),
+                 _per_player(power, k), _per_player(tolerance, k),
                  s.pos, s.vel, s.heading, p.inertia_moment, p.max_moment,
                  cmd.kind, cmd.power, cmd.direction)
+
+
+def _per_player(value: float | np.ndarray, k: int) -> np.ndarray:
+    if isinstance(value, np.ndarray) and value.shape == (k,) and value.dtype == np.float64:
+        return value
+    return np.full(k, value, dtype=np.float64) if np.ndim(value) == 0 else \
+        np.ascontiguousarray(value, dtype=np.float64)
 
 
 def intercept(view: TeamView, i: int, cmd: Commands, power: float = 100.0) -> None:
@@ -185,16 +192,18 @@ def goalkeeper(view: TeamView, i: int, cmd: Commands, clear_to: np.ndarray
     """
     s, pitch, p = view.state, view.cfg.pitch, view.cfg.physics
     reach = p.player_size + p.goalie_kickable_margin + p.ball_size
-    rel = s.ball_pos - s.pos[i]
-    if rel[0] * rel[0] + rel[1] * rel[1] <= reach * reach \
+    bx, by = float(s.ball_pos[0]), float(s.ball_pos[1])
+    kx, ky = float(s.pos[i, 0]), float(s.pos[i, 1])
+    if (bx - kx) ** 2 + (by - ky) ** 2 <= reach * reach \
             and pitch.in_penalty_area(s.pos[i], False):
         kick_to(view, i, clear_to, 1.2, cmd)
         return None
     if view.reach_cycles[i] <= view.reach_cycles[N_PER_TEAM:].min() \
             and pitch.in_penalty_area(view.intercept_point(i), False):
         return view.intercept_point(i)
-    d = s.ball_pos - view.own_goal
-    spot = view.own_goal + d / max(float(np.hypot(d[0], d[1])), 1e-9) * 2.0
-    spot[1] = min(max(spot[1], -pitch.goal_width / 2), pitch.goal_width / 2)
-    spot[0] = max(spot[0], -pitch.half_length + 0.5)
-    return spot
+    gx = -pitch.half_length
+    dx, dy = bx - gx, by
+    scale = 2.0 / max(math.hypot(dx, dy), 1e-9)
+    half_goal = pitch.goal_width / 2
+    return np.array([max(gx + dx * scale, gx + 0.5),
+                     min(max(dy * scale, -half_goal), half_goal)])

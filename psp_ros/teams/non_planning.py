@@ -2,15 +2,20 @@
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass
 
 import numpy as np
 
+from psp_ros.sim.geometry import Pitch
 from psp_ros.sim.state import N_PER_TEAM, Commands, PlayMode, WorldState
 from psp_ros.skills import Orders, TeamView, dribble, goalkeeper, pass_to, shoot
 from psp_ros.teams.base import Team, register
 
 GOALIE = 0
+#: Set pieces taken by the team whose frame the state is in ("LEFT" = us).
+OUR_SET_PIECES = frozenset({PlayMode.KICK_OFF_LEFT, PlayMode.KICK_IN_LEFT,
+                            PlayMode.CORNER_KICK_LEFT, PlayMode.GOAL_KICK_LEFT})
 _FIELD = np.arange(1, N_PER_TEAM)
 
 
@@ -49,14 +54,17 @@ ATTACKING = Style(
 
 def formation_targets(view: TeamView, style: Style) -> np.ndarray:
     """(11, 2) positions of the formation shifted with the ball."""
-    s, pitch = view.state, view.cfg.pitch
-    base = np.array(style.formation)
-    shift = np.array([style.shift_x, style.shift_y]) * s.ball_pos
-    t = base + shift
+    base, shift, lo, hi = _formation_arrays(style, view.cfg.pitch)
+    t = base + shift * view.state.ball_pos
     t[GOALIE] = base[GOALIE]
-    hi = np.array([pitch.half_length - 2.0, pitch.half_width - 1.0])
-    lo = np.array([-pitch.half_length + 1.0, -pitch.half_width + 1.0])
     return np.minimum(np.maximum(t, lo), hi)
+
+
+@functools.lru_cache(maxsize=16)
+def _formation_arrays(style: Style, pitch: Pitch) -> tuple[np.ndarray, ...]:
+    return (np.array(style.formation), np.array([style.shift_x, style.shift_y]),
+            np.array([-pitch.half_length + 1.0, -pitch.half_width + 1.0]),
+            np.array([pitch.half_length - 2.0, pitch.half_width - 1.0]))
 
 
 def open_lane(view: TeamView, start: np.ndarray, end: np.ndarray, width: float) -> bool:
@@ -95,9 +103,7 @@ class SkillTeam(Team):
                         np.ones(N_PER_TEAM, dtype=bool))
         free = _FIELD if directed is None else _FIELD[~directed[1:]]
         mode = obs.play_mode
-        ours_to_play = mode is PlayMode.PLAY_ON or (
-            mode.is_set_piece and mode.name.endswith("_LEFT")
-        )
+        ours_to_play = mode is PlayMode.PLAY_ON or mode in OUR_SET_PIECES
         if ours_to_play and free.size:
             handlers = free[view.kickable[free]]
             if handlers.size:

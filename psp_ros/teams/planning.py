@@ -37,11 +37,9 @@ from psp_ros.sim.config import SimConfig
 from psp_ros.sim.state import N_PER_TEAM, Commands, PlayMode, WorldState
 from psp_ros.skills import TeamView
 from psp_ros.teams.base import register
-from psp_ros.teams.non_planning import SkillTeam
+from psp_ros.teams.non_planning import OUR_SET_PIECES, SkillTeam
 
 CHOOSERS = ("learn", "random")
-_OUR_SET_PIECES = frozenset({PlayMode.KICK_OFF_LEFT, PlayMode.KICK_IN_LEFT,
-                             PlayMode.CORNER_KICK_LEFT, PlayMode.GOAL_KICK_LEFT})
 #: Identifies the feature definition in checkpoints (psp_ros/plans/features.py).
 FEATURE_DEFINITION = "psp-features/v1: left, right, goalward extent; ball w=1, players w=0.5"
 
@@ -218,7 +216,7 @@ class PlanningTeam(SkillTeam):
 
     @staticmethod
     def is_decision_point(shared: WorldState) -> bool:
-        if shared.play_mode in _OUR_SET_PIECES:
+        if shared.play_mode in OUR_SET_PIECES:
             return True
         return shared.play_mode is PlayMode.PLAY_ON and 0 <= shared.ball_owner < N_PER_TEAM
 
