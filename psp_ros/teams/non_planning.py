@@ -39,6 +39,12 @@ class Style:
     # cycles (HORIZON or more: always), or, with press_own_half, the ball is in our half.
     press_cycles: int = 50
     press_own_half: bool = True
+    # Where the press is keener or slacker: with the ball inside the centre channel
+    # (|y| < centre_half_width) the press range is press_cycles_centre instead (None:
+    # press_cycles everywhere). This is what makes a defence "of the sides" or "of the
+    # centre" more than its shape alone.
+    centre_half_width: float = 10.0
+    press_cycles_centre: int | None = None
     # Dash power of positioning moves and of the player going for the ball.
     move_power: float = 100.0
     chase_power: float = 100.0
@@ -112,7 +118,11 @@ class SkillTeam(Team):
                 orders.written(i)
             else:
                 i = view.fastest(free)
-                if view.reach_cycles[i] <= st.press_cycles or (
+                press = st.press_cycles
+                if st.press_cycles_centre is not None \
+                        and abs(obs.ball_pos[1]) < st.centre_half_width:
+                    press = st.press_cycles_centre
+                if view.reach_cycles[i] <= press or (
                         st.press_own_half and obs.ball_pos[0] < 0.0):
                     orders.go(i, view.intercept_point(i), st.chase_power)
         if directed is None or not directed[GOALIE]:

@@ -1,9 +1,10 @@
 """The opponents. OppA defends from the sides, OppB defends the centre.
 
-Both play the same skills as the baseline; what differs is their defensive shape:
-OppA keeps its back line and midfield wide, leaving the centre channel thin, so
-attacks through the centre pay against it; OppB packs the centre and leaves the
-wings open. When they win the ball they clear it long instead of building up.
+Both play the same skills as the baseline; what differs is where they defend: OppA
+keeps its back line and midfield wide and presses hard only on the wings, leaving the
+centre channel thin and slack, so attacks through the centre pay against it; OppB packs
+the centre, presses hard there and lets the wings be, so attacks down the wings pay.
+When they win the ball they clear it long instead of building up.
 """
 
 from __future__ import annotations
@@ -40,8 +41,8 @@ class OppA(DefensiveTeam):
             (-26.0, 27.0), (-24.0, 15.0), (-24.0, -15.0), (-26.0, -27.0),
             (-8.0, 22.0), (-8.0, -22.0),
         ),
-        shift_x=0.3, shift_y=0.1, press_cycles=10, press_own_half=False, move_power=60.0,
-        chase_power=60.0,
+        shift_x=0.3, shift_y=0.1, press_cycles=12, press_cycles_centre=4, press_own_half=False,
+        move_power=60.0, chase_power=60.0,
     )
 
 
@@ -55,6 +56,6 @@ class OppB(DefensiveTeam):
             (-30.0, 9.0), (-32.0, 0.0), (-30.0, -9.0), (-22.0, 4.0),
             (-6.0, 6.0), (-6.0, -6.0),
         ),
-        shift_x=0.3, shift_y=0.15, press_cycles=10, press_own_half=False, move_power=60.0,
-        chase_power=60.0,
+        shift_x=0.3, shift_y=0.15, press_cycles=4, press_cycles_centre=12, press_own_half=False,
+        move_power=60.0, chase_power=60.0,
     )
