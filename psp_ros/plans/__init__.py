@@ -20,7 +20,7 @@ from psp_ros.plans.eval import (
     compile_region,
     map_roles,
 )
-from psp_ros.plans.features import FEATURE_NAMES, features_of, plan_features
+from psp_ros.plans.features import FEATURE_NAMES, ball_path, features_of, plan_features
 from psp_ros.plans.loader import PlanPool, load_plan_file, load_pool
 from psp_ros.plans.nodes import Action, ActionKind, Plan, RoleMapping, Stage
 from psp_ros.plans.parser import parse_plans
@@ -41,6 +41,7 @@ __all__ = [
     "SourceLoc",
     "Stage",
     "active_plans",
+    "ball_path",
     "compile_condition",
     "compile_number",
     "compile_plan",

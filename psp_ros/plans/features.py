@@ -1,28 +1,28 @@
-"""The three plan features of the paper: how far a plan moves the ball and players
-toward (1) the left sideline (+y), (2) the right sideline (-y), (3) the opponent goal.
+"""The three plan features of the paper: how far a plan takes the ball toward (1) the
+left sideline (+y), (2) the right sideline (-y), (3) the opponent goal.
 
 The plan is rolled out symbolically from the current state: roles are mapped, then
 stage after stage every action's target is resolved in the *projected* state (where
-the earlier stages left the ball and the players) and every mover is put at its
-target; opponents stay where they are. Each action with a mover gives a start P, an
-end T (both clamped to the pitch) and a weight w:
+the earlier stages left the ball and our players; opponents stay where they are). The
+roll-out gives the ball's path B_0 (where it is now), B_1, ... B_k: the targets of the
+plan's passes and dribbles in order, clamped to the pitch. The final shot is left out:
+nearly every plan ends with one, so it would tell the plans apart by nothing. With G the
+opponent goal centre:
 
-    pass, shoot      ball from its place to the target          w = 1
-    dribble          ball (and dribbler) to the target          w = 1
-    move             player to the target                       w = 0.5
-    intercept        player to where the ball ends this stage   w = 0.5
-    mark             player to the marked opponent              w = 0.5
-    hold             nothing
+    f1 = max(0, max_j B_j.y - B_0.y) / half_width     the furthest it takes the ball left
+    f2 = max(0, B_0.y - min_j B_j.y) / half_width     ... and right
+    f3 = (|B_0 - G| - min_j |B_j - G|) / length       how much closer to goal it gets
 
-With d = T - P and G the opponent goal centre, summing over all actions:
+so f1, f2 are in [0, 2] and f3 in [0, sqrt(L^2 + (W/2)^2) / L] (1.05 on 105 x 68). A
+plan that cannot be mapped, or never moves the ball before its shot, has (0, 0, 0).
 
-    f1 = sum w * max(0,  d_y) / half_width  / sum w
-    f2 = sum w * max(0, -d_y) / half_width  / sum w
-    f3 = sum w * (|P - G| - |T - G|) / length  / sum w
-
-so f1, f2 are in [0, 2] and |f3| <= sqrt(L^2 + (W/2)^2) / L (1.05 on 105 x 68). A plan
-whose roles cannot be mapped, or with no moving action, has features (0, 0, 0).
-docs/plan-language.md ("Features") has a worked example.
+Why the ball's excursion rather than a sum over every movement of ball and players: a
+wing attack takes the ball out to the wing and back into the middle for the finish. A
+sum of movements counts the way back as much "toward the other sideline" as the way
+out, so wing and centre plans end up with nearly the same features; measured against
+OppA, no theta then changed the goal rate beyond noise. With the excursion, a left-wing
+attack has a large f1 and a small f2, a centre attack small f1 and f2. Players' runs
+only serve the ball's path, and are left out. docs/plan-language.md has a worked example.
 """
 
 from __future__ import annotations
@@ -36,84 +36,57 @@ from psp_ros.plans.nodes import ActionKind, Plan
 from psp_ros.sim.geometry import Pitch
 from psp_ros.sim.state import WorldState
 
-#: Weight of an action that moves the ball (pass, dribble, shoot).
-BALL_WEIGHT = 1.0
-#: Weight of an action that moves only a player (move, intercept, mark).
-PLAYER_WEIGHT = 0.5
-
 N_FEATURES = 3
 FEATURE_NAMES = ("toward_left_sideline", "toward_right_sideline", "toward_opponent_goal")
+#: Identifies this definition in saved policies: theta means nothing under another one.
+FEATURE_DEFINITION = "psp-features/v2: ball-path excursion left, right, goalward"
 
 
-def plan_movements(
-    plan: CompiledPlan, state: WorldState, binding: Mapping[str, int] | None = None
-) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """The roll-out: start points (k, 2), end points (k, 2) and weights (k,) of the
-    plan's k moving actions, in stage order, clamped to the pitch. Empty if the roles
-    cannot be mapped."""
+def ball_path(plan: CompiledPlan, state: WorldState,
+              binding: Mapping[str, int] | None = None) -> np.ndarray:
+    """The roll-out: (k + 1, 2) ball positions, from the ball now through the targets of
+    the plan's passes and dribbles (not its shots), clamped to the pitch. Empty (0, 2)
+    if the roles cannot be mapped."""
     if binding is None:
         binding = plan.map_roles(state)
-    empty = np.zeros((0, 2)), np.zeros((0, 2)), np.zeros(0)
     if binding is None:
-        return empty
+        return np.zeros((0, 2))
     pitch = plan.pitch
-    low = np.array([-pitch.half_length, -pitch.half_width])
-    high = -low
+    high = np.array([pitch.half_length, pitch.half_width])
     projected = state.copy()
     ctx = EvalContext(projected, pitch, binding)
-    starts, ends, weights = [], [], []
+    path = [np.clip(projected.ball_pos, -high, high)]
     for stage in plan.stages:
         actions = stage.resolve(ctx)
-        ball_to = next((a.target for a in actions if a.kind.moves_ball), None)
-        players_to: list[tuple[int, np.ndarray]] = []
-        for act in actions:
-            if act.kind is ActionKind.HOLD:  # nobody moves
-                continue
-            player = projected.pos[act.player]
-            if act.kind.moves_ball:
-                start, end, w = projected.ball_pos, act.target, BALL_WEIGHT
-            elif act.kind is ActionKind.MOVE:
-                start, end, w = player, act.target, PLAYER_WEIGHT
-            elif act.kind is ActionKind.INTERCEPT:
-                # The interceptor goes where the ball ends up in this stage.
-                start, w = player, PLAYER_WEIGHT
-                end = projected.ball_pos if ball_to is None else ball_to
-            else:  # mark
-                start, end, w = player, projected.pos[act.opponent], PLAYER_WEIGHT
-            # Copies: the projected state changes below.
-            starts.append(start.copy())
-            ends.append(end.copy())
-            weights.append(w)
-            if act.kind is not ActionKind.PASS and act.kind is not ActionKind.SHOOT:
-                players_to.append((act.player, end))
-        # Everyone arrives at the end of the stage; the next stage starts from there.
+        ball = next((a for a in actions if a.kind.moves_ball), None)
+        ball_to = None if ball is None else np.clip(ball.target, -high, high)
+        for act in actions:  # everyone arrives at the end of the stage
+            if act.kind in (ActionKind.MOVE, ActionKind.DRIBBLE):
+                projected.pos[act.player] = np.clip(act.target, -high, high)
+            elif act.kind is ActionKind.INTERCEPT and ball_to is not None:
+                projected.pos[act.player] = ball_to
         if ball_to is not None:
-            projected.ball_pos[:] = np.clip(ball_to, low, high)
-        for index, end in players_to:
-            projected.pos[index] = np.clip(end, low, high)
-    if not weights:
-        return empty
-    return (np.clip(np.array(starts), low, high), np.clip(np.array(ends), low, high),
-            np.array(weights))
+            projected.ball_pos[:] = ball_to
+            if ball.kind is not ActionKind.SHOOT:
+                path.append(ball_to.copy())
+    return np.array(path)
 
 
 def features_of(
     plan: CompiledPlan, state: WorldState, binding: Mapping[str, int] | None = None
 ) -> np.ndarray:
     """The plan's feature vector (3,) in ``state`` (our frame)."""
-    starts, ends, weights = plan_movements(plan, state, binding)
-    if weights.size == 0:
+    path = ball_path(plan, state, binding)
+    if len(path) < 2:
         return np.zeros(N_FEATURES)
     pitch = plan.pitch
-    goal = pitch.goal_centre()
-    dy = ends[:, 1] - starts[:, 1]
-    gain = np.linalg.norm(starts - goal, axis=1) - np.linalg.norm(ends - goal, axis=1)
-    per_action = np.stack([
-        np.maximum(dy, 0.0) / pitch.half_width,
-        np.maximum(-dy, 0.0) / pitch.half_width,
-        gain / pitch.length,
+    y0 = path[0, 1]
+    to_goal = np.hypot(path[:, 0] - pitch.half_length, path[:, 1])
+    return np.array([
+        max(0.0, float(path[:, 1].max()) - y0) / pitch.half_width,
+        max(0.0, y0 - float(path[:, 1].min())) / pitch.half_width,
+        (float(to_goal[0]) - float(to_goal.min())) / pitch.length,
     ])
-    return per_action @ weights / weights.sum()
 
 
 def plan_features(

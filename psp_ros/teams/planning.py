@@ -33,6 +33,7 @@ from psp_ros.learning import (
 )
 from psp_ros.plans import PlanPool, compile_plan, features_of, load_pool
 from psp_ros.plans.executor import PlanEnd, PlanExecutor, PlanRun
+from psp_ros.plans.features import FEATURE_DEFINITION
 from psp_ros.sim.config import SimConfig
 from psp_ros.sim.state import N_PER_TEAM, Commands, PlayMode, WorldState
 from psp_ros.skills import TeamView
@@ -40,8 +41,6 @@ from psp_ros.teams.base import register
 from psp_ros.teams.non_planning import OUR_SET_PIECES, SkillTeam
 
 CHOOSERS = ("learn", "random")
-#: Identifies the feature definition in checkpoints (psp_ros/plans/features.py).
-FEATURE_DEFINITION = "psp-features/v1: left, right, goalward extent; ball w=1, players w=0.5"
 
 
 @dataclass(frozen=True, slots=True)

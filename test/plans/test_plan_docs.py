@@ -111,5 +111,5 @@ def test_feature_example() -> None:
        (:action1 (pass passer wall)) (:action2 (move passer (point 40 20))))
       ((:stage_2_success true) (:action1 (pass wall passer))))"""
     f = features_of(compile_plan(parse_plans(text)[0], PITCH), STATE)
-    assert np.round(f, 4).tolist() == [0.1176, 0.2059, 0.0995]
-    assert "f1 = (10/34)/2.5 = 0.118; f2 = ((15 + 0.5·5)/34)/2.5 = 0.206;" in DOC
+    assert np.round(f, 4).tolist() == [0.0, 0.4412, 0.1985]
+    assert "f1 = 0; f2 = (25 − 10)/34 = 0.441; f3 = (41.003 − 20.156)/105 = 0.199" in DOC
