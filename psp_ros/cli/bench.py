@@ -8,6 +8,7 @@ import time
 
 import numpy as np
 
+from psp_ros.cli import bench_distributed
 from psp_ros.cli.args import positive_float, seed
 from psp_ros.experiments.match import CYCLES_PER_SECOND, Match
 from psp_ros.sim.config import load_sim_config
@@ -17,12 +18,15 @@ from psp_ros.sim.state import N_PLAYERS, Commands
 
 def register(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser("bench", help="measure speed (cycles per second)")
-    which = p.add_subparsers(dest="which", required=True, metavar="{headless}")
+    which = p.add_subparsers(dest="which", required=True, metavar="{headless,distributed}")
     h = which.add_parser("headless", help="a full 11-v-11 non-planning vs OppA match, one core")
     h.add_argument("--seconds", type=positive_float, default=600.0,
                    help="simulated seconds per measurement (default 600)")
     h.add_argument("--seed", type=seed, default=1)
     h.set_defaults(func=headless)
+    d = which.add_parser("distributed", help="lockstep cycles/s of the distributed match: "
+                         "transport ceiling, 13 processes, players in one process")
+    bench_distributed.add_arguments(d)
 
 
 def _rate(fn, cycles: int) -> float:

@@ -14,6 +14,7 @@ checks (``ROS_PYTHON_CHECK_FIELDS=1``).
 
 from __future__ import annotations
 
+import struct
 from operator import attrgetter
 
 import numpy as np
@@ -172,3 +173,71 @@ def team_commands_from_msg(msg: TeamCommand) -> Commands:
         np.array(powers, dtype=np.float64),
         np.array(directions, dtype=np.float64),
     )
+
+
+# --- fast path: a serialized WorldState straight into the domain ------------------------
+# rclpy builds 22 nested Python message objects per WorldState (~0.1-0.3 ms), which in
+# lockstep is paid by every player node every cycle. The CDR layout of WorldState.msg is
+# fixed but for the length of header.frame_id, so the domain arrays can be read from the
+# bytes directly with numpy. Only plain little-endian CDR (XCDR1, what rmw_fastrtps
+# sends) takes the fast path; anything else goes through rclpy's deserializer.
+_CDR_LE = b"\x00\x01"
+_PLAYER_SIZE = 48  # uint8 side, uint8 unum, pad to 8, five float64
+_F8 = np.dtype("<f8")
+
+
+def _align(offset: int, n: int) -> int:
+    return (offset + n - 1) & -n
+
+
+def world_state_from_serialized(data: bytes) -> DomainWorldState:
+    """A domain world state from a serialized WorldState (a raw subscription's bytes).
+
+    Same result as ``world_state_from_msg(deserialize_message(data, WorldState))``,
+    bit for bit, in a fraction of the time. Raises ValueError for a play mode that
+    is not a PlayMode or a message too short for its layout.
+    """
+    if data[:2] != _CDR_LE or len(data) < 16:
+        from rclpy.serialization import deserialize_message
+
+        return world_state_from_msg(deserialize_message(data, WorldState))
+    buf = memoryview(data)[4:]  # CDR alignment counts from after the encapsulation header
+    (frame_len,) = _U32.unpack_from(buf, 8)
+    o = _align(12 + frame_len, 4)
+    cycle, play_mode = _U32_U8.unpack_from(buf, o)
+    o = _align(o + 5, 4)
+    mode_cycle, score_left, score_right = _U32_U16_U16.unpack_from(buf, o)
+    o = _align(o + 8, 8)
+    head = np.frombuffer(buf, _F8, 5, o)  # sim_time, ball x, y, vx, vy
+    o += 40
+    (ball_owner,) = _I16.unpack_from(buf, o)
+    first = o + 2  # player 0: side, unum, then the floats at the next multiple of 8
+    x0 = _align(first + 2, 8)
+    rest = x0 + 40  # players 1..21 are 8-aligned: a fixed stride
+    end = rest + (N_PLAYERS - 1) * _PLAYER_SIZE
+    if len(buf) < end + 8:
+        raise ValueError(f"serialized WorldState too short ({len(data)} bytes)")
+    players = np.empty((N_PLAYERS, 5))
+    players[0] = np.frombuffer(buf, _F8, 5, x0)
+    players[1:] = np.ndarray((N_PLAYERS - 1, 5), _F8, buf, rest + 8, (_PLAYER_SIZE, 8))
+    (reward,) = _F64.unpack_from(buf, end)
+    return DomainWorldState(
+        cycle=cycle,
+        play_mode=PlayMode(play_mode),
+        score=(score_left, score_right),
+        ball_pos=head[1:3].copy(),
+        ball_vel=head[3:5].copy(),
+        pos=players[:, 0:2].copy(),
+        vel=players[:, 2:4].copy(),
+        heading=players[:, 4].copy(),
+        ball_owner=ball_owner,
+        reward=reward,
+        mode_cycle=mode_cycle,
+    )
+
+
+_U32 = struct.Struct("<I")
+_U32_U8 = struct.Struct("<IB")
+_U32_U16_U16 = struct.Struct("<IHH")
+_I16 = struct.Struct("<h")
+_F64 = struct.Struct("<d")

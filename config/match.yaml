@@ -1,0 +1,13 @@
+# A distributed match: `psp-ros launch config/match.yaml`.
+# Every key is optional; the defaults are documented in psp_ros/cli/launch.py
+# (MatchLaunchConfig). Times are wall-clock seconds unless they count cycles.
+seed: 1                  # spawns the physics, home and away streams (as the headless Match)
+home: non-planning       # the brain each of our 11 player nodes runs its copy of
+away: opp_a              # the opponent node's team: opp_a, opp_b, non-planning
+mode: lockstep           # lockstep (step when every command is in) or realtime (100 ms cycles)
+max_cycles: 3000         # TIME_OVER after this many cycles (300 s simulated)
+sim_config: null         # simulator YAML; null = config/sim.yaml
+lockstep_timeout: 1.0    # wait at most this long for a cycle's commands (misses are counted)
+startup_timeout: 60.0    # wait at most this long before kick-off for every node to answer
+players_per_process: 1   # 1: 13 processes; 11: the 11 player nodes share one process
+ros_domain_id: null      # null: the environment's ROS_DOMAIN_ID

@@ -1,0 +1,17 @@
+# Parameters of the referee node (psp_ros/ros/referee_node.py), for
+#   python -m psp_ros.ros.referee_node --ros-args --params-file config/nodes/referee.yaml
+# Every parameter has a declared range; a value outside it is refused at start-up.
+/**:
+  ros__parameters:
+    seed: 1                  # 0..2^32-1: spawns the physics, home and away streams
+    sim_config: ""           # simulator YAML; "" = config/sim.yaml
+    mode: lockstep           # lockstep | realtime
+    max_cycles: 3000         # TIME_OVER after this many cycles; 0 = never
+    lockstep_timeout: 1.0    # s (0.001..600): wait for a cycle's commands, then no-ops + misses
+    startup_timeout: 60.0    # s (0..3600): wait before kick-off for every node to answer once
+    cycle_period: 0.1        # s (0.001..10): realtime mode only
+    left_unums: [1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11]  # left players that have a node
+    expect_opponent: true    # an opponent node drives the right team
+    diagnostics_period: 1.0  # s between /diagnostics messages
+    summary_path: ""         # also write the end-of-match summary JSON here
+    linger: 0.5              # s to stay up after TIME_OVER

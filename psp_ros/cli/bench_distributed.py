@@ -1,0 +1,74 @@
+"""``psp-ros bench distributed``: lockstep cycles per second of the distributed match.
+
+Three figures, each a real launched match (referee + players + opponent):
+(a) the transport ceiling: the same 13-process graph with trivial (``idle``) brains
+    that answer at once; (b) the full system, one process per node; (c) the 11 player
+    nodes composed in one process. The rate is the referee's own, from the first step
+    after kick-off to TIME_OVER (start-up excluded). The last line is one JSON object.
+"""
+
+from __future__ import annotations
+
+import argparse
+import io
+import json
+import tempfile
+from pathlib import Path
+from typing import Any
+
+from psp_ros.cli.args import seed
+
+
+def add_arguments(p: argparse.ArgumentParser) -> None:
+    """Options of ``psp-ros bench distributed`` (registered by psp_ros.cli.bench)."""
+    p.add_argument("--cycles", type=int, default=2000,
+                   help="cycles per measurement (default 2000)")
+    p.add_argument("--seed", type=seed, default=1)
+    p.add_argument("--home", default="non-planning", help="team of the player nodes")
+    p.add_argument("--away", default="opp_a", help="team of the opponent node")
+    p.add_argument("--run-dir", type=Path, default=None,
+                   help="keep the three runs' logs here (default: a temporary folder)")
+    p.set_defaults(func=run)
+
+
+def measure(name: str, run_dir: Path, **cfg: Any) -> dict[str, Any]:
+    """Launch one match quietly and return the referee's summary."""
+    from psp_ros.cli.launch import Launcher, load_match_config
+
+    launcher = Launcher(load_match_config(None, **cfg), run_dir / name, out=io.StringIO(),
+                        status_stream=None)
+    code, summary = launcher.run()
+    if code != 0 or summary is None:
+        raise RuntimeError(f"bench run {name!r} failed (exit {code}); see {run_dir / name}")
+    return summary
+
+
+def run(args: argparse.Namespace) -> int:
+    if args.cycles < 100:
+        raise ValueError("--cycles must be >= 100")
+    common = {"seed": args.seed, "max_cycles": args.cycles, "lockstep_timeout": 5.0}
+    cases = {
+        "transport_ceiling": {**common, "home": "idle", "away": "idle",
+                              "players_per_process": 1},
+        "full_13_processes": {**common, "home": args.home, "away": args.away,
+                              "players_per_process": 1},
+        "players_in_one_process": {**common, "home": args.home, "away": args.away,
+                                   "players_per_process": 11},
+    }
+    with tempfile.TemporaryDirectory(prefix="psp_bench_") as tmp:
+        root = args.run_dir or Path(tmp)
+        rates: dict[str, float] = {}
+        misses: dict[str, int] = {}
+        for label, cfg in cases.items():
+            s = measure(label, root, **cfg)
+            rates[label] = float(s["cycles_per_second"])
+            misses[label] = int(s["misses"]["total"])
+            print(f"{label:24s} {rates[label]:8.1f} cycles/s  ({s['cycles']} cycles, "
+                  f"{s['wall_seconds']} s, misses {misses[label]})", flush=True)
+    a, b, c = (rates[k] for k in cases)
+    print(json.dumps({"bench": "distributed", "cycles": args.cycles,
+                      "a_transport_ceiling_cycles_per_s": a,
+                      "b_full_13_processes_cycles_per_s": b,
+                      "c_players_in_one_process_cycles_per_s": c,
+                      "b_over_a": round(b / a, 3) if a else None, "misses": misses}))
+    return 0

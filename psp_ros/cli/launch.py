@@ -1,0 +1,565 @@
+"""``psp-ros launch MATCH.yaml`` and ``psp-ros swap-opponent NAME``: the distributed match.
+
+The launcher starts the referee, the player processes (11, or one process hosting
+11 nodes with ``--players-per-process 11``) and the opponent as child processes,
+each leading its own process group, with its stdout/stderr in ``RUN_DIR/NAME.log``
+and its parameters in a generated ``RUN_DIR/NAME.yaml`` (``--params-file``). It shows
+a live status line from ``/psp/world_state`` and ``/diagnostics`` and ends when the
+referee reports TIME_OVER and exits, printing the referee's summary.
+
+No orphans: the children arm PR_SET_PDEATHSIG (psp_ros.ros.runtime.die_with_parent),
+so even a SIGKILLed launcher takes them down; a normal stop, Ctrl-C or SIGTERM sends
+SIGINT, then SIGTERM, then SIGKILL to each child's process group after time-outs.
+
+Swapping the opponent: ``psp-ros swap-opponent opp_b`` publishes the name on
+``/psp/launcher/swap``; the launcher stops the running opponent, starts the new one
+and answers on ``/psp/launcher/swap_result``. The referee's lockstep wait covers the
+gap (each missed cycle counted).
+"""
+
+from __future__ import annotations
+
+import argparse
+import atexit
+import contextlib
+import json
+import math
+import os
+import signal
+import subprocess
+import sys
+import time
+from dataclasses import dataclass, field
+from datetime import datetime
+from pathlib import Path
+from typing import Any, TextIO
+
+import yaml
+
+from psp_ros.config import ConfigError, from_mapping, load_yaml, require
+
+CYCLES_PER_SECOND = 10
+_POLL_S = 0.25
+
+
+# --- the match file ---------------------------------------------------------------------
+@dataclass(frozen=True, slots=True)
+class MatchLaunchConfig:
+    """config/match.yaml: what the launcher starts. Times in wall-clock seconds."""
+
+    # Match seed: every random stream (physics, home, away) is spawned from it.
+    seed: int = 1
+    # The left (our) team's brain in every player node, and the opponent's.
+    home: str = "non-planning"
+    away: str = "opp_a"
+    # lockstep (step when every command is in; learning, tests) or realtime (100 ms).
+    mode: str = "lockstep"
+    # Cycles until TIME_OVER (0: until stopped).
+    max_cycles: int = 3000
+    # Simulator YAML (null: config/sim.yaml); relative paths: from the working directory.
+    sim_config: str | None = None
+    # Lockstep: seconds to wait for a cycle's commands before no-ops (misses counted).
+    lockstep_timeout: float = 1.0
+    # Seconds to wait before kick-off for every node to answer once.
+    startup_timeout: float = 60.0
+    # Realtime mode: seconds per cycle.
+    cycle_period: float = 0.1
+    # Uniform numbers that get a player node (the others stand still, uncounted).
+    players: tuple[int, ...] = tuple(range(1, 12))
+    # 1: one process per player; 11: all player nodes in one process.
+    players_per_process: int = 1
+    # Whether an opponent node runs (false: the right team stands still).
+    opponent: bool = True
+    # ROS_DOMAIN_ID for every node (null: inherit the environment's).
+    ros_domain_id: int | None = None
+    # Stop sequence: seconds to wait after SIGINT, then after SIGTERM, before SIGKILL.
+    sigint_timeout: float = 5.0
+    sigterm_timeout: float = 3.0
+
+    def __post_init__(self) -> None:
+        from psp_ros.ros.brain import brain_names
+
+        names = brain_names()
+        require(0 <= self.seed < 2**32, f"seed must be in 0..{2**32 - 1}")
+        for key in ("home", "away"):
+            require(getattr(self, key) in names,
+                    f"{key}: unknown team {getattr(self, key)!r}; valid: {', '.join(names)}")
+        require(self.mode in ("lockstep", "realtime"), "mode must be lockstep or realtime")
+        require(self.max_cycles >= 0, "max_cycles must be >= 0")
+        require(0.001 <= self.lockstep_timeout <= 600.0, "lockstep_timeout must be in "
+                "[0.001, 600] s")
+        require(0.0 <= self.startup_timeout <= 3600.0, "startup_timeout must be in [0, 3600] s")
+        require(0.001 <= self.cycle_period <= 10.0, "cycle_period must be in [0.001, 10] s")
+        require(len(set(self.players)) == len(self.players)
+                and all(1 <= u <= 11 for u in self.players),
+                "players must be distinct uniform numbers 1..11")
+        require(self.players_per_process in (1, 11), "players_per_process must be 1 or 11")
+        require(self.ros_domain_id is None or 0 <= self.ros_domain_id <= 232,
+                "ros_domain_id must be in 0..232")
+        require(self.sigint_timeout >= 0 and self.sigterm_timeout >= 0,
+                "stop time-outs must be >= 0")
+
+
+def load_match_config(path: str | Path | None, **overrides: Any) -> MatchLaunchConfig:
+    """Read a match YAML (None: defaults); ``overrides`` (not None) replace its keys."""
+    data = load_yaml(path) if path is not None else {}
+    data.update({k: v for k, v in overrides.items() if v is not None})
+    return from_mapping(MatchLaunchConfig, data, str(path or "match"))
+
+
+# --- child processes --------------------------------------------------------------------
+@dataclass
+class Child:
+    """One node process the launcher started; it leads its own process group."""
+
+    name: str
+    proc: subprocess.Popen[bytes]
+    log_path: Path
+    reported: bool = False  # its unexpected exit has been reported
+
+    @property
+    def pid(self) -> int:
+        return self.proc.pid
+
+    def running(self) -> bool:
+        return self.proc.poll() is None
+
+
+def signal_group(child: Child, sig: int) -> None:
+    with contextlib.suppress(ProcessLookupError, PermissionError):
+        os.killpg(child.pid, sig)  # start_new_session: pgid == pid
+
+
+def stop_children(children: list[Child], sigint_timeout: float = 5.0,
+                  sigterm_timeout: float = 3.0, kill_timeout: float = 3.0) -> None:
+    """SIGINT, then SIGTERM, then SIGKILL to every running child's group; bounded waits."""
+    for sig, timeout in ((signal.SIGINT, sigint_timeout), (signal.SIGTERM, sigterm_timeout),
+                         (signal.SIGKILL, kill_timeout)):
+        alive = [c for c in children if c.running()]
+        if not alive:
+            break
+        for c in alive:
+            signal_group(c, sig)
+        deadline = time.monotonic() + timeout
+        for c in alive:
+            with contextlib.suppress(subprocess.TimeoutExpired):
+                c.proc.wait(timeout=max(0.0, deadline - time.monotonic()))
+    for c in children:  # the group may hold grandchildren: make sure none is left
+        signal_group(c, signal.SIGKILL)
+
+
+class Interrupted(Exception):
+    """SIGINT, SIGTERM or SIGHUP reached the launcher."""
+
+
+# --- the launcher -------------------------------------------------------------------------
+@dataclass
+class Launcher:
+    """Starts and supervises the nodes of one match; ``run()`` until TIME_OVER."""
+
+    cfg: MatchLaunchConfig
+    run_dir: Path
+    out: TextIO = sys.stdout
+    status_stream: TextIO | None = sys.stderr  # None: no status line
+    children: dict[str, Child] = field(default_factory=dict)
+    opponents_started: int = 0
+
+    def __post_init__(self) -> None:
+        self.run_dir.mkdir(parents=True, exist_ok=True)
+        self.env = dict(os.environ)
+        self.env["PSP_ROS_PARENT_PID"] = str(os.getpid())
+        self.env["PYTHONUNBUFFERED"] = "1"
+        if self.cfg.ros_domain_id is not None:
+            self.env["ROS_DOMAIN_ID"] = str(self.cfg.ros_domain_id)
+        self.summary_path = self.run_dir / "summary.json"
+        self._retired: list[Child] = []
+        self._stop_signal: int | None = None
+
+    # --- processes ------------------------------------------------------------------
+    def _params(self, name: str, params: dict[str, Any]) -> Path:
+        path = self.run_dir / f"{name}.yaml"
+        path.write_text(yaml.safe_dump({"/**": {"ros__parameters": params}}, sort_keys=False))
+        return path
+
+    def _common(self) -> dict[str, Any]:
+        sim = self.cfg.sim_config
+        return {"seed": self.cfg.seed,
+                "sim_config": str(Path(sim).resolve()) if sim else ""}
+
+    def spawn(self, name: str, module: str, params: dict[str, Any],
+              extra: list[str] | None = None) -> Child:
+        params_file = self._params(name, params)
+        log_path = self.run_dir / f"{name}.log"
+        cmd = [sys.executable, "-m", module, *(extra or []), "--ros-args", "--params-file",
+               str(params_file)]
+        with log_path.open("wb") as log:
+            proc = subprocess.Popen(cmd, env=self.env, stdin=subprocess.DEVNULL, stdout=log,
+                                    stderr=subprocess.STDOUT, start_new_session=True)
+        child = Child(name, proc, log_path)
+        self.children[name] = child
+        self._write_children()
+        return child
+
+    def _write_children(self) -> None:
+        data = {c.name: c.pid for c in [*self._retired, *self.children.values()]}
+        tmp = self.run_dir / "children.json.tmp"
+        tmp.write_text(json.dumps({"launcher": os.getpid(), "children": data}))
+        tmp.replace(self.run_dir / "children.json")
+
+    def start(self) -> None:
+        """Start every node: referee first (it waits for the others before kick-off)."""
+        c = self.cfg
+        common = self._common()
+        self.summary_path.unlink(missing_ok=True)
+        self.spawn("referee", "psp_ros.ros.referee_node", {
+            **common, "mode": c.mode, "max_cycles": c.max_cycles,
+            "lockstep_timeout": c.lockstep_timeout, "startup_timeout": c.startup_timeout,
+            "cycle_period": c.cycle_period, "left_unums": list(c.players),
+            "expect_opponent": c.opponent, "summary_path": str(self.summary_path)})
+        player = {**common, "team": c.home}
+        if c.players_per_process == 11:
+            if c.players:
+                self.spawn("players", "psp_ros.ros.players_node", player,
+                           ["--unums", ",".join(str(u) for u in c.players)])
+        else:
+            for u in c.players:
+                self.spawn(f"player_{u}", "psp_ros.ros.player_node", {**player, "unum": u})
+        if c.opponent:
+            self.start_opponent(c.away)
+
+    def start_opponent(self, team: str) -> Child:
+        self.opponents_started += 1
+        name = "opponent" if self.opponents_started == 1 else \
+            f"opponent_{self.opponents_started}"
+        return self.spawn(name, "psp_ros.ros.opponent_node", {**self._common(), "team": team})
+
+    def swap_opponent(self, team: str) -> str:
+        """Stop the running opponent, start ``team`` in its place; a one-line result."""
+        from psp_ros.ros.brain import brain_names
+
+        if team not in brain_names():
+            return f"error: unknown team {team!r}; valid: {', '.join(brain_names())}"
+        old = [n for n in self.children if n.startswith("opponent")]
+        for name in old:
+            child = self.children.pop(name)
+            self._retired.append(child)
+            stop_children([child], sigint_timeout=3.0, sigterm_timeout=2.0)
+        new = self.start_opponent(team)
+        self.say(f"opponent swapped: {team} (pid {new.pid}, log {new.log_path.name})")
+        return f"ok {team}"
+
+    def stop(self) -> None:
+        stop_children([*self.children.values(), *self._retired], self.cfg.sigint_timeout,
+                      self.cfg.sigterm_timeout)
+
+    # --- run -------------------------------------------------------------------------
+    def say(self, text: str) -> None:
+        self._clear_status()
+        print(text, file=self.out, flush=True)
+
+    def run(self) -> tuple[int, dict[str, Any] | None]:
+        """Start the match and supervise it; (exit code, referee summary or None)."""
+        import rclpy
+        from rclpy.signals import SignalHandlerOptions
+
+        previous = {s: signal.getsignal(s) for s in (signal.SIGINT, signal.SIGTERM,
+                                                      signal.SIGHUP)}
+
+        def on_signal(signum: int, _frame: Any) -> None:
+            self._stop_signal = signum
+
+        for s in previous:
+            signal.signal(s, on_signal)
+        atexit.register(self._kill_all)
+        context = rclpy.Context()
+        rclpy.init(context=context, domain_id=self.cfg.ros_domain_id,
+                   signal_handler_options=SignalHandlerOptions.NO)
+        monitor = None
+        try:
+            self.start()
+            self.say(f"run folder: {self.run_dir}  ({len(self.children)} processes)")
+            monitor = _Monitor(self, context)
+            code = monitor.spin()
+            monitor.destroy()
+            monitor = None
+            self.stop()  # a referee stopped early writes its summary as it exits
+            summary = self.read_summary()
+            if summary is not None:
+                self.say(format_summary(summary))
+                print(json.dumps(summary), file=self.out, flush=True)
+            elif code == 0:
+                code = 1
+            return code, summary
+        finally:
+            self._clear_status()
+            if monitor is not None:
+                monitor.destroy()
+            rclpy.try_shutdown(context=context)
+            self.stop()
+            atexit.unregister(self._kill_all)
+            for s, h in previous.items():
+                signal.signal(s, h)
+
+    def _kill_all(self) -> None:
+        for c in [*self.children.values(), *self._retired]:
+            signal_group(c, signal.SIGKILL)
+
+    def read_summary(self) -> dict[str, Any] | None:
+        try:
+            return json.loads(self.summary_path.read_text())
+        except (OSError, ValueError):
+            return None
+
+    _status_shown = False
+
+    def show_status(self, text: str) -> None:
+        stream = self.status_stream
+        if stream is None:
+            return
+        if stream.isatty():
+            stream.write("\r\x1b[K" + text)
+            stream.flush()
+            self._status_shown = True
+        else:
+            print(text, file=stream, flush=True)
+
+    def _clear_status(self) -> None:
+        if self._status_shown and self.status_stream is not None:
+            self.status_stream.write("\r\x1b[K")
+            self.status_stream.flush()
+            self._status_shown = False
+
+
+class _Monitor:
+    """The launcher's own node: status line, swap requests, child supervision."""
+
+    def __init__(self, launcher: Launcher, context: Any) -> None:
+        from diagnostic_msgs.msg import DiagnosticArray
+        from rclpy.node import Node
+        from rclpy.task import Future
+        from std_msgs.msg import String
+
+        from psp_ros.ros import qos, topics
+        from psp_ros.ros.runtime import make_executor
+
+        self.launcher = launcher
+        self.node = Node(topics.LAUNCHER_NODE, namespace=topics.NAMESPACE, context=context)
+        self.executor = make_executor(context=context)
+        self.executor.add_node(self.node)
+        self.done = Future()
+        self.code = 0
+        self._raw_state: bytes | None = None
+        self._diag: dict[str, str] = {}
+        self._String = String
+        self.node.create_subscription(
+            self._world_state_type(), topics.WORLD_STATE, self._on_state, qos.MONITOR_QOS,
+            raw=True)
+        self.node.create_subscription(DiagnosticArray, topics.DIAGNOSTICS, self._on_diag,
+                                      qos.DIAGNOSTICS_QOS)
+        self.node.create_subscription(String, topics.SWAP_REQUEST, self._on_swap,
+                                      qos.CONTROL_QOS)
+        self._swap_result = self.node.create_publisher(String, topics.SWAP_RESULT,
+                                                       qos.CONTROL_QOS)
+        self._status_every = 0.5 if (launcher.status_stream is not None
+                                     and launcher.status_stream.isatty()) else 5.0
+        self._last_status = 0.0
+        self.node.create_timer(_POLL_S, self._tick)
+
+    @staticmethod
+    def _world_state_type() -> type:
+        from psp_ros_msgs.msg import WorldState
+
+        return WorldState
+
+    def _on_state(self, data: bytes) -> None:
+        self._raw_state = data  # decoded only when the status line is drawn
+
+    def _on_diag(self, msg: Any) -> None:
+        for status in msg.status:
+            if status.name == "psp_ros: referee":
+                self._diag = {kv.key: kv.value for kv in status.values}
+
+    def _on_swap(self, msg: Any) -> None:
+        result = self.launcher.swap_opponent(msg.data.strip())
+        self._swap_result.publish(self._String(data=result))
+
+    def _tick(self) -> None:
+        launcher = self.launcher
+        if launcher._stop_signal is not None:
+            launcher.say(f"stopping (signal {signal.Signals(launcher._stop_signal).name})")
+            self.code = 128 + launcher._stop_signal
+            self.done.set_result(True)
+            return
+        referee = launcher.children.get("referee")
+        for child in launcher.children.values():
+            if not child.running() and not child.reported and child is not referee:
+                child.reported = True
+                if child.proc.returncode != 0:
+                    launcher.say(f"{child.name} exited with code {child.proc.returncode}; "
+                                 f"see {child.log_path}")
+        if referee is not None and not referee.running():
+            self.code = referee.proc.returncode
+            if self.code != 0:
+                launcher.say(f"referee exited with code {self.code}; see {referee.log_path}")
+            self.done.set_result(True)
+            return
+        now = time.monotonic()
+        if now - self._last_status >= self._status_every:
+            self._last_status = now
+            line = self.status_line()
+            if line:
+                launcher.show_status(line)
+
+    def status_line(self) -> str | None:
+        if self._raw_state is None:
+            return None
+        from rclpy.serialization import deserialize_message
+
+        from psp_ros.experiments.match import goals_per_100s
+        from psp_ros.sim.state import PlayMode
+
+        msg = deserialize_message(self._raw_state, self._world_state_type())
+        left, right = msg.score_left, msg.score_right
+        d = self._diag
+        parts = [
+            f"cycle {msg.cycle} ({msg.sim_time:.0f} s)",
+            f"{PlayMode(msg.play_mode).name.lower()}",
+            f"score {left}-{right}",
+            f"goals/100s {goals_per_100s(left, msg.cycle):.2f}-"
+            f"{goals_per_100s(right, msg.cycle):.2f}",
+        ]
+        if d:
+            parts.append(f"misses {d.get('misses_total', '?')}")
+            parts.append(f"{d.get('cycles_per_second', '?')} cycles/s")
+        return "  ".join(parts)
+
+    def spin(self) -> int:
+        from psp_ros.ros.runtime import spin_until
+
+        spin_until(self.executor, self.done)
+        return self.code
+
+    def destroy(self) -> None:
+        with contextlib.suppress(Exception):
+            self.executor.shutdown()
+        with contextlib.suppress(Exception):
+            self.node.destroy_node()
+
+
+def format_summary(s: dict[str, Any]) -> str:
+    """The referee's summary for a human (the JSON line follows it)."""
+    cycles = s.get("cycles", 0)
+    score = s.get("score", [0, 0])
+    rate = [100.0 * g / (cycles / CYCLES_PER_SECOND) if cycles else 0.0 for g in score]
+    misses = s.get("misses", {})
+    dropped = {k: v for k, v in s.get("dropped", {}).items() if v}
+    lines = [
+        f"final: {score[0]} - {score[1]} after {cycles} cycles "
+        f"({cycles / CYCLES_PER_SECOND:.0f} s simulated, seed {s.get('seed')}, "
+        f"{s.get('mode')}); goals per 100 s {rate[0]:.2f} - {rate[1]:.2f}",
+        f"goals: {', '.join(f'{c} {side}' for c, side in s.get('goals', [])) or 'none'}",
+        f"misses: {misses.get('total', 0)} in {misses.get('cycles', 0)} cycles; dropped "
+        f"messages: {', '.join(f'{k} {v}' for k, v in dropped.items()) or 'none'}",
+        "commands: " + ", ".join(f"{k} {v}" for k, v in s.get("command_stats", {}).items()),
+        f"speed: {s.get('cycles_per_second', 0)} cycles/s over {s.get('wall_seconds', 0)} s",
+    ]
+    return "\n".join(lines)
+
+
+def default_run_dir() -> Path:
+    return Path("runs") / datetime.now().strftime("%Y%m%d-%H%M%S-%f")
+
+
+# --- CLI ------------------------------------------------------------------------------------
+def register(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser("launch", help="start a distributed match (referee, players, opponent)",
+                       description="Start the referee, the player nodes and the opponent as "
+                                   "child processes, show a live status line, and print the "
+                                   "summary when the match is over.")
+    p.add_argument("config", type=Path, nargs="?", default=None,
+                   help="match YAML (default: config/match.yaml)")
+    p.add_argument("--players-per-process", type=int, choices=(1, 11), default=None,
+                   help="1: a process per player; 11: all players in one process")
+    p.add_argument("--run-dir", type=Path, default=None,
+                   help="folder for logs and parameters (default: runs/<timestamp>/)")
+    p.add_argument("--seed", type=int, default=None, help="override the match seed")
+    p.add_argument("--max-cycles", type=int, default=None, help="override max_cycles")
+    p.add_argument("--away", default=None, help="override the opponent team")
+    p.add_argument("--quiet", action="store_true", help="no live status line")
+    p.set_defaults(func=run_launch)
+
+    s = sub.add_parser("swap-opponent", help="replace the running opponent node",
+                       description="Ask the running launcher to stop the opponent node and "
+                                   "start NAME in its place; the match goes on.")
+    s.add_argument("name", help="team of the new opponent (e.g. opp_b)")
+    s.add_argument("--timeout", type=float, default=20.0,
+                   help="seconds to wait for the launcher (default 20)")
+    s.set_defaults(func=run_swap)
+
+
+def run_launch(args: argparse.Namespace) -> int:
+    from psp_ros.config import config_dir
+
+    path = args.config if args.config is not None else config_dir() / "match.yaml"
+    cfg = load_match_config(path, players_per_process=args.players_per_process,
+                            seed=args.seed, max_cycles=args.max_cycles, away=args.away)
+    check_config(cfg)
+    launcher = Launcher(cfg, args.run_dir or default_run_dir(),
+                        status_stream=None if args.quiet else sys.stderr)
+    code, _ = launcher.run()
+    return code
+
+
+def run_swap(args: argparse.Namespace) -> int:
+    import rclpy
+    from rclpy.task import Future
+    from std_msgs.msg import String
+
+    from psp_ros.ros import qos, topics
+    from psp_ros.ros.runtime import make_executor, spin_until
+
+    if not math.isfinite(args.timeout) or args.timeout <= 0:
+        raise ValueError("--timeout must be > 0")
+    context = rclpy.Context()
+    rclpy.init(context=context)
+    executor = make_executor(context=context)
+    try:
+        node = rclpy.create_node(f"psp_swap_{os.getpid()}", context=context)
+        executor.add_node(node)
+        answer: Future = Future()
+        ready: Future = Future()
+        sub = node.create_subscription(
+            String, topics.SWAP_RESULT, lambda m: answer.done() or answer.set_result(m.data),
+            qos.CONTROL_QOS)
+        pub = node.create_publisher(String, topics.SWAP_REQUEST, qos.CONTROL_QOS)
+
+        def check() -> None:
+            # Both directions matched, so neither the request nor the answer is lost.
+            matched = pub.get_subscription_count() > 0 and sub.get_publisher_count() > 0
+            if matched and not ready.done():
+                ready.set_result(True)
+
+        node.create_timer(0.05, check)
+        deadline = time.monotonic() + args.timeout
+        if not spin_until(executor, ready, args.timeout):
+            print("psp-ros swap-opponent: error: no launcher found on "
+                  f"{topics.SWAP_REQUEST} within {args.timeout} s", file=sys.stderr)
+            return 2
+        pub.publish(String(data=args.name))
+        if not spin_until(executor, answer, max(0.1, deadline - time.monotonic())):
+            print("psp-ros swap-opponent: error: the launcher did not answer within "
+                  f"{args.timeout} s", file=sys.stderr)
+            return 1
+        result = answer.result()
+        print(result)
+        return 0 if result.startswith("ok") else 1
+    finally:
+        with contextlib.suppress(Exception):
+            executor.shutdown()
+        rclpy.try_shutdown(context=context)
+
+
+def check_config(cfg: MatchLaunchConfig) -> None:
+    """Problems the nodes would only find after start-up: report them before."""
+    if cfg.sim_config and not Path(cfg.sim_config).is_file():
+        raise ConfigError(f"sim_config: no such file {cfg.sim_config!r}")

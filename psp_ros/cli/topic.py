@@ -1,0 +1,346 @@
+"""``psp-ros topic list|info|echo|hz`` and ``psp-ros node list``: the live graph, no ros2cli.
+
+Each call joins the graph (the environment's ROS_DOMAIN_ID) with a hidden node
+(``_psp_ros_cli_<pid>``), lets discovery run for ``--spin-time`` seconds, then
+answers. ``echo`` and ``hz`` work for any topic whose message type is installed;
+``echo`` prints YAML the way ``ros2 topic echo`` does, a ``---`` after each message.
+Every wait is bounded: ``--timeout`` for the first message, ``--duration`` for ``hz``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import collections
+import contextlib
+import math
+import os
+import statistics
+import sys
+import time
+from collections.abc import Iterator
+from typing import Any
+
+DEFAULT_SPIN_TIME = 1.0
+_SETTLE_QUIET_S = 1.0
+_SETTLE_STEP_S = 0.25
+_SETTLE_LIMIT_S = 5.0
+
+
+def _nonneg_float(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a number, got {text!r}") from None
+    if not math.isfinite(value) or value < 0:
+        raise argparse.ArgumentTypeError(f"expected a number >= 0, got {text!r}")
+    return value
+
+
+def _positive_int(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected an integer, got {text!r}") from None
+    if value <= 0:
+        raise argparse.ArgumentTypeError(f"expected an integer > 0, got {text!r}")
+    return value
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    t = sub.add_parser("topic", help="inspect topics of the live graph (list, info, echo, hz)")
+    verbs = t.add_subparsers(dest="verb", required=True, metavar="{list,info,echo,hz}")
+
+    def common(p: argparse.ArgumentParser) -> None:
+        p.add_argument("--spin-time", type=_nonneg_float, default=DEFAULT_SPIN_TIME,
+                       help="seconds of discovery before answering (default 1; list, "
+                            "info and node list then wait until the graph is stable)")
+
+    p = verbs.add_parser("list", help="topics and their types")
+    p.add_argument("-t", "--show-types", action="store_true", help="show each topic's type")
+    common(p)
+    p.set_defaults(func=topic_list)
+
+    p = verbs.add_parser("info", help="type, publishers and subscriptions of a topic")
+    p.add_argument("topic")
+    p.add_argument("-v", "--verbose", action="store_true", help="every endpoint and its QoS")
+    common(p)
+    p.set_defaults(func=topic_info)
+
+    p = verbs.add_parser("echo", help="print messages of a topic as YAML")
+    p.add_argument("topic")
+    p.add_argument("type", nargs="?", default=None,
+                   help="message type (pkg/msg/Type); default: the type on the graph")
+    p.add_argument("--once", action="store_true", help="print one message and exit")
+    p.add_argument("-n", "--count", type=_positive_int, default=None,
+                   help="print N messages and exit")
+    p.add_argument("--timeout", type=_nonneg_float, default=None,
+                   help="give up (exit 1) when no message arrived within S seconds")
+    p.add_argument("--no-arr", action="store_true", help="do not print array contents")
+    common(p)
+    p.set_defaults(func=topic_echo)
+
+    p = verbs.add_parser("hz", help="the rate at which a topic is published")
+    p.add_argument("topic")
+    p.add_argument("-w", "--window", type=_positive_int, default=10000,
+                   help="compute over the last N messages (default 10000)")
+    p.add_argument("--duration", type=_nonneg_float, default=None,
+                   help="stop after S seconds (default: until Ctrl-C)")
+    p.add_argument("--timeout", type=_nonneg_float, default=None,
+                   help="give up (exit 1) when the topic has not appeared within S seconds")
+    common(p)
+    p.set_defaults(func=topic_hz)
+
+    n = sub.add_parser("node", help="inspect nodes of the live graph")
+    nverbs = n.add_subparsers(dest="verb", required=True, metavar="{list}")
+    p = nverbs.add_parser("list", help="fully qualified names of the running nodes")
+    p.add_argument("-a", "--all", action="store_true", help="include hidden nodes (_name)")
+    common(p)
+    p.set_defaults(func=node_list)
+
+
+# --- a short-lived graph participant ------------------------------------------------------
+class Graph:
+    """A hidden node and an executor on a context of its own; ``spin(s)`` is bounded."""
+
+    def __init__(self, node: Any, executor: Any) -> None:
+        self.node = node
+        self.executor = executor
+
+    def spin(self, seconds: float) -> None:
+        from rclpy.task import Future
+
+        from psp_ros.ros.runtime import spin_until
+
+        spin_until(self.executor, Future(), seconds)
+
+    def settle(self, quiet: float = _SETTLE_QUIET_S, limit: float = _SETTLE_LIMIT_S) -> None:
+        """Spin on while discovery still changes the graph (endpoints, nodes), bounded.
+
+        Without the ros2 daemon every call starts discovery from scratch, and a graph
+        of 14 nodes takes a few seconds to be known in full on a busy machine.
+        """
+        deadline = time.monotonic() + limit
+        last = self._signature()
+        stable_since = time.monotonic()
+        while time.monotonic() < deadline and time.monotonic() - stable_since < quiet:
+            self.spin(_SETTLE_STEP_S)
+            now = self._signature()
+            if now != last:
+                last, stable_since = now, time.monotonic()
+
+    def _signature(self) -> tuple:
+        node = self.node
+        topics = sorted((name, tuple(types)) for name, types in node.get_topic_names_and_types())
+        counts = tuple((name, node.count_publishers(name), node.count_subscribers(name))
+                       for name, _ in topics)
+        return tuple(topics), counts, tuple(sorted(node.get_node_names_and_namespaces()))
+
+    def spin_until(self, future: Any, seconds: float | None) -> bool:
+        from psp_ros.ros.runtime import spin_until
+
+        return spin_until(self.executor, future, seconds)
+
+    def topic_types(self) -> dict[str, list[str]]:
+        return dict(self.node.get_topic_names_and_types())
+
+    def wait_for_topic(self, topic: str, timeout: float | None) -> list[str] | None:
+        """The topic's types once it is on the graph, or None after ``timeout`` s."""
+        from rclpy.task import Future
+
+        found: Future = Future()
+
+        def check() -> None:
+            types = self.topic_types().get(topic)
+            if types and not found.done():
+                found.set_result(types)
+
+        check()
+        timer = self.node.create_timer(0.05, check)
+        try:
+            self.spin_until(found, timeout)
+        finally:
+            self.node.destroy_timer(timer)
+        return found.result() if found.done() else None
+
+
+@contextlib.contextmanager
+def graph(spin_time: float, settle: bool = False) -> Iterator[Graph]:
+    import rclpy
+    from rclpy.signals import SignalHandlerOptions
+
+    from psp_ros.ros.runtime import make_executor
+
+    context = rclpy.Context()
+    # No rclpy signal handlers: Ctrl-C raises KeyboardInterrupt (psp-ros reports it).
+    rclpy.init(context=context, signal_handler_options=SignalHandlerOptions.NO)
+    executor = make_executor(context=context)
+    node = rclpy.create_node(f"_psp_ros_cli_{os.getpid()}", context=context,
+                             start_parameter_services=False)
+    executor.add_node(node)
+    g = Graph(node, executor)
+    try:
+        g.spin(spin_time)
+        if settle:
+            g.settle()
+        yield g
+    finally:
+        with contextlib.suppress(Exception):
+            executor.shutdown()
+        with contextlib.suppress(Exception):
+            node.destroy_node()
+        rclpy.try_shutdown(context=context)
+
+
+def _resolve(topic: str) -> str:
+    return topic if topic.startswith("/") else "/" + topic
+
+
+# --- verbs ----------------------------------------------------------------------------------
+def topic_list(args: argparse.Namespace) -> int:
+    with graph(args.spin_time, settle=True) as g:
+        for name, types in sorted(g.topic_types().items()):
+            print(f"{name} [{', '.join(types)}]" if args.show_types else name)
+    return 0
+
+
+def _qos_text(qos: Any) -> str:
+    text = f"reliability {qos.reliability.name.lower()}, durability {qos.durability.name.lower()}"
+    if qos.history.name.lower() != "unknown":  # endpoints on the graph do not tell it
+        text += f", history {qos.history.name.lower()} depth {qos.depth}"
+    return text
+
+
+def topic_info(args: argparse.Namespace) -> int:
+    topic = _resolve(args.topic)
+    with graph(args.spin_time, settle=True) as g:
+        types = g.topic_types().get(topic)
+        if not types:
+            print(f"psp-ros topic info: unknown topic {topic}", file=sys.stderr)
+            return 1
+        pubs = g.node.get_publishers_info_by_topic(topic)
+        subs = [s for s in g.node.get_subscriptions_info_by_topic(topic)
+                if s.node_name != g.node.get_name()]
+        print(f"Type: {', '.join(types)}")
+        print(f"Publisher count: {len(pubs)}")
+        if args.verbose:
+            for info in pubs:
+                print(f"  {_fq(info)}: {_qos_text(info.qos_profile)}")
+        print(f"Subscription count: {len(subs)}")
+        if args.verbose:
+            for info in subs:
+                print(f"  {_fq(info)}: {_qos_text(info.qos_profile)}")
+    return 0
+
+
+def _fq(info: Any) -> str:
+    ns = info.node_namespace.rstrip("/")
+    return f"{ns}/{info.node_name}"
+
+
+def _subscriber_qos(g: Graph, topic: str) -> Any:
+    """Compatible with every publisher: best effort if one is, transient local if all are."""
+    from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+
+    pubs = g.node.get_publishers_info_by_topic(topic)
+    reliable = bool(pubs) and all(
+        p.qos_profile.reliability == ReliabilityPolicy.RELIABLE for p in pubs)
+    latched = bool(pubs) and all(
+        p.qos_profile.durability == DurabilityPolicy.TRANSIENT_LOCAL for p in pubs)
+    return QoSProfile(
+        history=HistoryPolicy.KEEP_LAST, depth=10,
+        reliability=ReliabilityPolicy.RELIABLE if reliable else ReliabilityPolicy.BEST_EFFORT,
+        durability=DurabilityPolicy.TRANSIENT_LOCAL if latched else DurabilityPolicy.VOLATILE)
+
+
+def topic_echo(args: argparse.Namespace) -> int:
+    from rclpy.task import Future
+
+    from psp_ros.ros.introspect import import_message_type, message_to_yaml
+
+    topic = _resolve(args.topic)
+    limit = 1 if args.once else args.count
+    with graph(args.spin_time) as g:
+        type_name = args.type
+        if type_name is None:
+            types = g.wait_for_topic(topic, args.timeout)
+            if not types:
+                print(f"psp-ros topic echo: topic {topic} not found"
+                      + (f" within {args.timeout} s" if args.timeout is not None else ""),
+                      file=sys.stderr)
+                return 1
+            type_name = types[0]
+        msg_type = import_message_type(type_name)
+        done: Future = Future()
+        first: Future = Future()
+        printed = [0]
+
+        def on_msg(msg: Any) -> None:
+            if done.done():
+                return
+            sys.stdout.write(message_to_yaml(msg, args.no_arr) + "---\n")
+            sys.stdout.flush()
+            printed[0] += 1
+            if not first.done():
+                first.set_result(True)
+            if limit is not None and printed[0] >= limit:
+                done.set_result(True)
+
+        g.node.create_subscription(msg_type, topic, on_msg, _subscriber_qos(g, topic))
+        if args.timeout is not None and not g.spin_until(first, args.timeout):
+            print(f"psp-ros topic echo: no message on {topic} within {args.timeout} s",
+                  file=sys.stderr)
+            return 1
+        g.spin_until(done, None)
+    return 0
+
+
+def hz_report(stamps: collections.deque[float]) -> str | None:
+    """``ros2 topic hz``'s report of the arrival times in ``stamps`` (None if < 2)."""
+    if len(stamps) < 2:
+        return None
+    gaps = [b - a for a, b in zip(stamps, list(stamps)[1:], strict=False)]
+    mean = statistics.fmean(gaps)
+    rate = 1.0 / mean if mean > 0 else float("inf")
+    std = statistics.pstdev(gaps)
+    return (f"average rate: {rate:.3f}\n\tmin: {min(gaps):.3f}s max: {max(gaps):.3f}s "
+            f"std dev: {std:.5f}s window: {len(stamps)}")
+
+
+def topic_hz(args: argparse.Namespace) -> int:
+    from rclpy.task import Future
+
+    from psp_ros.ros.introspect import import_message_type
+
+    topic = _resolve(args.topic)
+    with graph(args.spin_time) as g:
+        types = g.wait_for_topic(topic, args.timeout)
+        if not types:
+            print(f"psp-ros topic hz: topic {topic} not found", file=sys.stderr)
+            return 1
+        stamps: collections.deque[float] = collections.deque(maxlen=args.window + 1)
+        # raw=True: count messages without paying for deserialising them.
+        g.node.create_subscription(import_message_type(types[0]), topic,
+                                   lambda _data: stamps.append(time.monotonic()),
+                                   _subscriber_qos(g, topic), raw=True)
+
+        def report() -> None:
+            text = hz_report(stamps)
+            print(text if text else "no new messages", flush=True)
+
+        g.node.create_timer(1.0, report)
+        g.spin_until(Future(), args.duration)
+    return 0
+
+
+def node_list(args: argparse.Namespace) -> int:
+    with graph(args.spin_time, settle=True) as g:
+        me = g.node.get_fully_qualified_name()
+        names = set()
+        for name, ns in g.node.get_node_names_and_namespaces():
+            fq = f"{ns.rstrip('/')}/{name}"
+            if fq == me or (name.startswith("_") and not args.all):
+                continue
+            names.add(fq)
+        for fq in sorted(names):
+            print(fq)
+    return 0

@@ -1,0 +1,92 @@
+"""The brain a player node runs: a pluggable object between the world state and one command.
+
+A player node only translates messages; what it does with a world state is a
+``PlayerBrain``. ``TeamBrain`` wraps any ``Team`` (the non-planning team today, the
+PSP planning team later): the node's own copy of the team acts on the whole state,
+with the same seeded stream the headless ``Match`` gives the home team, and the node
+keeps only its own row, so 11 player processes reproduce the headless match exactly.
+A team that has a ``status()`` method (the PSP team: decision index, plan, theta
+digest) gets it published as PlanStatus; others publish none.
+"""
+
+from __future__ import annotations
+
+from typing import Any, Protocol, runtime_checkable
+
+import numpy as np
+
+from psp_ros.sim.config import SimConfig
+from psp_ros.sim.referee import derive_streams
+from psp_ros.sim.state import CommandKind, WorldState
+from psp_ros.teams import Team, make_team, team_names
+
+IDLE = "idle"  # a brain that answers NONE at once: the transport-ceiling benchmark
+HOME_STREAM, AWAY_STREAM = 1, 2  # indices into derive_streams(seed, 3), as in Match
+
+
+@runtime_checkable
+class PlayerBrain(Protocol):
+    """What a player node asks of its brain, once per cycle."""
+
+    def act(self, state: WorldState) -> tuple[int, float, float]:
+        """The ``(kind, power, direction)`` of this player for ``state`` (world frame)."""
+
+    def status(self) -> dict[str, Any] | None:
+        """The learner's status for PlanStatus (keys as the message's fields), or None."""
+
+
+class TeamBrain:
+    """One player's view of a team brain: the team acts, this player keeps its row."""
+
+    def __init__(self, team: Team, unum: int) -> None:
+        if not 1 <= unum <= 11:
+            raise ValueError(f"uniform number {unum} out of range 1..11")
+        self.team = team
+        self.unum = unum
+        self._i = unum - 1
+        self._status = getattr(team, "status", None)
+
+    def act(self, state: WorldState) -> tuple[int, float, float]:
+        cmd = self.team.act(state)
+        i = self._i
+        return int(cmd.kind[i]), float(cmd.power[i]), float(cmd.direction[i])
+
+    def status(self) -> dict[str, Any] | None:
+        return self._status() if self._status is not None else None
+
+
+class IdleBrain:
+    """Answers NONE without looking at the state (benchmarks: the transport alone)."""
+
+    def act(self, state: WorldState) -> tuple[int, float, float]:
+        return int(CommandKind.NONE), 0.0, 0.0
+
+    def status(self) -> dict[str, Any] | None:
+        return None
+
+
+def brain_names() -> list[str]:
+    """Names a player or opponent node accepts: every registered team, and ``idle``."""
+    return [*team_names(), IDLE]
+
+
+def team_stream(seed: int, stream: int) -> np.random.Generator:
+    """The generator ``Match`` gives the home (1) or away (2) team for ``seed``."""
+    return derive_streams(seed, 3)[stream]
+
+
+def make_home_team(name: str, config: SimConfig, seed: int) -> Team:
+    """The left team exactly as the headless ``Match(name, ..., seed)`` builds it."""
+    return make_team(name, config, team_stream(seed, HOME_STREAM))
+
+
+def make_away_team(name: str, config: SimConfig, seed: int) -> Team:
+    """The right team exactly as the headless ``Match(..., name, seed)`` builds it."""
+    return make_team(name, config, team_stream(seed, AWAY_STREAM))
+
+
+def make_player_brain(name: str, config: SimConfig, seed: int, unum: int) -> PlayerBrain:
+    """Player ``unum``'s brain: its own copy of team ``name``, or an IdleBrain."""
+    if name == IDLE:
+        return IdleBrain()
+    return TeamBrain(make_home_team(name, config, seed), unum)

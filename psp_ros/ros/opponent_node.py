@@ -1,0 +1,78 @@
+"""The opponent node: one brain drives the right team's 11 players.
+
+    python -m psp_ros.ros.opponent_node --ros-args -p team:=opp_a -p seed:=1
+
+The team acts on the mirrored world state (it attacks +x in its own frame, like
+every team), with the away stream of the match seed, exactly as in the headless
+``Match``; command directions are body-relative, so they need no conversion.
+Swapping opponents mid-match is stopping this node and starting another.
+"""
+
+from __future__ import annotations
+
+import sys
+from typing import Any
+
+from psp_ros_msgs.msg import TeamCommand
+from psp_ros_msgs.msg import WorldState as WorldStateMsg
+
+from psp_ros.ros import qos, topics
+from psp_ros.ros.brain import IDLE, brain_names, make_away_team
+from psp_ros.ros.codec import team_commands_to_msg, world_state_from_serialized
+from psp_ros.ros.params import SEED_MAX, ParamSpec, declare_all
+from psp_ros.ros.runtime import PspNode, run_nodes
+from psp_ros.sim.config import load_sim_config
+from psp_ros.sim.state import N_PER_TEAM, Commands, PlayMode, Side
+
+PARAMS = (
+    ParamSpec("team", "opp_a", "team brain of the right team (or idle)", choices=brain_names),
+    ParamSpec("seed", 1, "match seed (the away team's stream is derived from it)",
+              range=(0, SEED_MAX)),
+    ParamSpec("sim_config", "", "simulator YAML file; empty for config/sim.yaml"),
+    ParamSpec("exit_on_time_over", True, "end the node when the referee reports TIME_OVER"),
+)
+
+
+class OpponentNode(PspNode):
+    """World state in, the right team's TeamCommand out."""
+
+    def __init__(self, **kwargs: Any) -> None:
+        super().__init__(topics.OPPONENT_NODE, **kwargs)
+        p = declare_all(self, PARAMS)
+        self.p = p
+        self.team = None if p["team"] == IDLE else make_away_team(
+            p["team"], load_sim_config(p["sim_config"] or None), p["seed"])
+        self._idle = Commands.idle(N_PER_TEAM)
+        self._last_cycle = -1
+        self._msg = TeamCommand()
+        self._pub = self.create_publisher(TeamCommand, topics.RIGHT_COMMAND, qos.COMMAND_QOS)
+        self.create_subscription(WorldStateMsg, topics.WORLD_STATE, self._on_state,
+                                 qos.WORLD_STATE_QOS, raw=True)
+        self.get_logger().info(f"opponent {p['team']} ready")
+
+    def _on_state(self, data: bytes) -> None:
+        try:
+            state = world_state_from_serialized(data)
+        except ValueError as exc:
+            self.get_logger().warning(f"bad world state dropped: {exc}")
+            return
+        cycle = state.cycle
+        if cycle <= self._last_cycle:
+            if cycle == self._last_cycle:
+                self._pub.publish(self._msg)  # a republished cycle: the same answer
+            return
+        self._last_cycle = cycle
+        if state.play_mode is PlayMode.TIME_OVER:
+            if self.p["exit_on_time_over"]:
+                self.finish()
+            return
+        commands = self._idle if self.team is None else self.team.act(state.mirrored())
+        self._pub.publish(team_commands_to_msg(cycle, Side.RIGHT, commands, self._msg))
+
+
+def main(args: list[str] | None = None) -> int:
+    return run_nodes("opponent", lambda: [OpponentNode()], args)
+
+
+if __name__ == "__main__":
+    sys.exit(main())

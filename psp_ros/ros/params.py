@@ -1,0 +1,130 @@
+"""Declaring node parameters with a default, a descriptor and a range, checked at start-up.
+
+Every node lists its parameters as ``ParamSpec`` values and calls ``declare_all``:
+each is declared with a ``ParameterDescriptor`` (description, IntegerRange or
+FloatingPointRange, the allowed choices of a string in ``additional_constraints``),
+so rclpy itself refuses an out-of-range value from ``-p`` or ``--params-file``, and
+``declare_all`` turns every refusal into one ``NodeConfigError`` line that the node's
+``main`` prints before exiting with code 2.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+from typing import Any
+
+from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescriptor
+from rclpy.exceptions import (
+    InvalidParameterTypeException,
+    InvalidParameterValueException,
+    ParameterException,
+)
+from rclpy.node import Node
+
+SEED_MAX = 2**32 - 1
+
+
+class NodeConfigError(ValueError):
+    """A parameter value a node refuses; the message names the parameter and the fix."""
+
+
+@dataclass(frozen=True, slots=True)
+class ParamSpec:
+    """One parameter: name, default (its type is the parameter's type) and constraints."""
+
+    name: str
+    default: Any
+    description: str
+    range: tuple[float, float] | None = None  # inclusive; int or float by default's type
+    choices: Sequence[str] | Callable[[], Sequence[str]] | None = None
+    check: Callable[[Any], str | None] | None = None  # returns an error message or None
+
+    def descriptor(self) -> ParameterDescriptor:
+        d = ParameterDescriptor(description=self.description)
+        if self.range is not None:
+            lo, hi = self.range
+            if isinstance(self.default, bool):
+                raise TypeError(f"{self.name}: a bool parameter has no range")
+            if isinstance(self.default, int):
+                d.integer_range = [IntegerRange(from_value=int(lo), to_value=int(hi), step=1)]
+            else:
+                d.floating_point_range = [FloatingPointRange(from_value=float(lo),
+                                                             to_value=float(hi), step=0.0)]
+        choices = self._choices()
+        if choices:
+            d.additional_constraints = "one of: " + ", ".join(choices)
+        return d
+
+    def _choices(self) -> list[str]:
+        if self.choices is None:
+            return []
+        return list(self.choices() if callable(self.choices) else self.choices)
+
+    def validate(self, value: Any) -> None:
+        choices = self._choices()
+        if choices and value not in choices:
+            raise NodeConfigError(
+                f"parameter {self.name}: {value!r} is not one of {', '.join(choices)}")
+        if self.check is not None:
+            problem = self.check(value)
+            if problem:
+                raise NodeConfigError(f"parameter {self.name}: {problem}")
+
+
+def declare_all(node: Node, specs: Sequence[ParamSpec]) -> dict[str, Any]:
+    """Declare ``specs`` on ``node`` and return their values; NodeConfigError if one is bad."""
+    values: dict[str, Any] = {}
+    for spec in specs:
+        try:
+            param = node.declare_parameter(spec.name, spec.default, spec.descriptor())
+        except InvalidParameterTypeException:
+            given = node._parameter_overrides.get(spec.name)
+            shown = f" {given.value!r} ({given.type_.name.lower()})" if given is not None else ""
+            raise NodeConfigError(
+                f"parameter {spec.name}: expected {_type_name(spec.default)}, got{shown}"
+            ) from None
+        except InvalidParameterValueException as exc:
+            given = node._parameter_overrides.get(spec.name)
+            raise NodeConfigError(f"parameter {spec.name}: "
+                                  f"{_range_text(spec, exc, given)}") from None
+        except ParameterException as exc:
+            raise NodeConfigError(f"parameter {spec.name}: {exc}") from None
+        value = param.value
+        if isinstance(spec.default, list | tuple):
+            value = list(value)
+        spec.validate(value)
+        values[spec.name] = value
+    return values
+
+
+def _type_name(default: Any) -> str:
+    if isinstance(default, bool):
+        return "a bool (true/false)"
+    if isinstance(default, int):
+        return "an integer"
+    if isinstance(default, float):
+        return "a number"
+    if isinstance(default, str):
+        return "a string"
+    if isinstance(default, list | tuple):
+        return "a list"
+    return type(default).__name__
+
+
+def _range_text(spec: ParamSpec, exc: Exception, given: Any) -> str:
+    if spec.range is not None:
+        lo, hi = spec.range
+        value = f"{given.value!r} is" if given is not None else "value"
+        return f"{value} out of range [{lo}, {hi}]"
+    return str(exc)
+
+
+def unums_check(value: Any) -> str | None:
+    """Check for a list of distinct uniform numbers 1..11."""
+    unums = list(value)
+    if any(not isinstance(u, int) or not 1 <= u <= 11 for u in unums):
+        return f"uniform numbers must be integers 1..11, got {unums}"
+    if len(set(unums)) != len(unums):
+        return f"uniform numbers must be distinct, got {unums}"
+    return None

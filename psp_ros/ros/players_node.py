@@ -1,0 +1,52 @@
+"""Several player nodes in one process (``--players-per-process 11``): each its own Node.
+
+    python -m psp_ros.ros.players_node --unums 1-11 --ros-args -p team:=non-planning -p seed:=1
+
+The ``--unums`` list (``1-11``, ``1,2,5``) is read before ``--ros-args``; every other
+parameter comes from the ROS arguments and applies to all the nodes. The nodes share
+one executor but nothing else: each builds its own brain, as separate processes do.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+
+from rclpy.utilities import remove_ros_args
+
+from psp_ros.ros.player_node import PlayerNode
+from psp_ros.ros.runtime import EXIT_CONFIG, run_nodes
+
+
+def parse_unums(text: str) -> list[int]:
+    """``"1-11"`` or ``"1,3,5"`` (or a mix) as a list of distinct uniform numbers 1..11."""
+    unums: list[int] = []
+    try:
+        for part in text.split(","):
+            part = part.strip()
+            if "-" in part:
+                lo, hi = (int(v) for v in part.split("-", 1))
+                unums.extend(range(lo, hi + 1))
+            elif part:
+                unums.append(int(part))
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected uniform numbers like 1-11, got {text!r}")\
+            from None
+    if not unums or any(not 1 <= u <= 11 for u in unums) or len(set(unums)) != len(unums):
+        raise argparse.ArgumentTypeError(f"expected distinct uniform numbers 1..11, got {text!r}")
+    return unums
+
+
+def main(args: list[str] | None = None) -> int:
+    argv = list(sys.argv if args is None else args)
+    parser = argparse.ArgumentParser(prog="players", description=__doc__.splitlines()[0])
+    parser.add_argument("--unums", type=parse_unums, default=list(range(1, 12)))
+    try:
+        opts = parser.parse_args(remove_ros_args(argv)[1:])
+    except SystemExit as exc:
+        return EXIT_CONFIG if exc.code else 0
+    return run_nodes("players", lambda: [PlayerNode(unum=u) for u in opts.unums], argv)
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,46 @@
+"""Every QoS profile of the psp_ros graph, documented in one place.
+
+- World state and commands: RELIABLE, KEEP_LAST, VOLATILE, small depth. Lockstep
+  stepping means at most one world state and one command per player are in flight
+  at a time, so a depth of a few cycles is ample; reliability matters because a lost
+  world state would make a player's brain skip a cycle (its team brain may keep
+  state between cycles), and a lost command would cost a lockstep time-out.
+  VOLATILE, not TRANSIENT_LOCAL: a late joiner must not act on an old cycle.
+- ``/clock``: BEST_EFFORT, depth 1, like ``rclcpp::ClockQoS``; rclpy's TimeSource
+  subscribes to it best effort (``use_sim_time``).
+- ``/diagnostics``: the ROS default (RELIABLE, depth 10), as diagnostic aggregators expect.
+- PlanStatus: RELIABLE, depth 10 (per decision, rare).
+- Launcher control (swap requests and results): RELIABLE, depth 10.
+"""
+
+from __future__ import annotations
+
+from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+
+STATE_DEPTH = 5
+COMMAND_DEPTH = 5
+
+WORLD_STATE_QOS = QoSProfile(
+    history=HistoryPolicy.KEEP_LAST, depth=STATE_DEPTH,
+    reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.VOLATILE,
+)
+COMMAND_QOS = QoSProfile(
+    history=HistoryPolicy.KEEP_LAST, depth=COMMAND_DEPTH,
+    reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.VOLATILE,
+)
+CLOCK_QOS = QoSProfile(
+    history=HistoryPolicy.KEEP_LAST, depth=1,
+    reliability=ReliabilityPolicy.BEST_EFFORT, durability=DurabilityPolicy.VOLATILE,
+)
+DIAGNOSTICS_QOS = QoSProfile(
+    history=HistoryPolicy.KEEP_LAST, depth=10,
+    reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.VOLATILE,
+)
+STATUS_QOS = DIAGNOSTICS_QOS
+CONTROL_QOS = DIAGNOSTICS_QOS
+# A watcher that only shows the latest cycle (the launcher's status line): it must
+# never slow the referee down, and missing a message is harmless.
+MONITOR_QOS = QoSProfile(
+    history=HistoryPolicy.KEEP_LAST, depth=1,
+    reliability=ReliabilityPolicy.BEST_EFFORT, durability=DurabilityPolicy.VOLATILE,
+)

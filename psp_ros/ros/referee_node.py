@@ -1,0 +1,366 @@
+"""The referee node: owns the ``Referee``, publishes every cycle, collects the commands.
+
+    python -m psp_ros.ros.referee_node --ros-args -p seed:=1 -p max_cycles:=3000
+
+Lockstep mode (default): publish cycle t, hold the first valid command of cycle t
+from every controlled player and the opponent, then step at once. The wait is
+bounded by ``lockstep_timeout`` (like rcssserver's synch mode): a player that has
+not answered by then gets a no-op for that cycle and a miss is counted. Before the
+kick-off the referee republishes cycle 0 until every controlled node has answered
+once (or ``startup_timeout`` passes), so nodes that start late miss nothing.
+Real-time mode: one step every ``cycle_period`` seconds on a wall-clock timer.
+
+Commands are checked here only for where they come from (side, uniform number,
+topic, cycle, duplicates): anything else is dropped and counted. Values (NaN, inf,
+power out of range, unknown kinds) go through the Referee's own sanitise, which
+rejects or clamps and counts them, exactly as in a headless match.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+import sys
+import time
+from functools import partial
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+from psp_ros_msgs.msg import PlayerCommand, TeamCommand
+from psp_ros_msgs.msg import WorldState as WorldStateMsg
+from rosgraph_msgs.msg import Clock
+
+from psp_ros.ros import qos, topics
+from psp_ros.ros.codec import world_state_to_msg
+from psp_ros.ros.params import SEED_MAX, ParamSpec, declare_all, unums_check
+from psp_ros.ros.runtime import PspNode, run_nodes
+from psp_ros.ros.summary import match_fields
+from psp_ros.sim.config import SimConfig, load_sim_config
+from psp_ros.sim.referee import Referee, derive_streams
+from psp_ros.sim.state import N_PER_TEAM, N_PLAYERS, Commands, Side, WorldState
+
+LOCKSTEP, REALTIME = "lockstep", "realtime"
+_SIDE_LEFT, _SIDE_RIGHT = int(Side.LEFT), int(Side.RIGHT)
+_STARTUP_REPUBLISH_S = 0.25
+_DROP_KEYS = ("wrong_side", "unknown_unum", "not_controlled", "stale_cycle", "future_cycle",
+              "duplicate")
+
+PARAMS = (
+    ParamSpec("seed", 1, "match seed: spawns the physics, home and away streams",
+              range=(0, SEED_MAX)),
+    ParamSpec("sim_config", "", "simulator YAML file; empty for config/sim.yaml"),
+    ParamSpec("mode", LOCKSTEP, "lockstep (step when all commands are in) or realtime",
+              choices=(LOCKSTEP, REALTIME)),
+    ParamSpec("max_cycles", 0, "end the match (TIME_OVER) after this many cycles; 0: never",
+              range=(0, 1_000_000_000)),
+    ParamSpec("lockstep_timeout", 1.0,
+              "seconds to wait for a cycle's commands before no-ops are used and misses "
+              "counted", range=(0.001, 600.0)),
+    ParamSpec("startup_timeout", 60.0,
+              "seconds to wait before kick-off for every controlled node to answer once",
+              range=(0.0, 3600.0)),
+    ParamSpec("cycle_period", 0.1, "realtime mode: wall-clock seconds per cycle",
+              range=(0.001, 10.0)),
+    ParamSpec("left_unums", list(range(1, N_PER_TEAM + 1)),
+              "uniform numbers of the left team that have a player node (others: no-op)",
+              check=unums_check),
+    ParamSpec("expect_opponent", True, "whether an opponent node drives the right team"),
+    ParamSpec("diagnostics_period", 1.0, "seconds between /diagnostics messages",
+              range=(0.05, 3600.0)),
+    ParamSpec("summary_path", "", "also write the end-of-match summary JSON to this file"),
+    ParamSpec("linger", 0.5, "seconds to stay up after TIME_OVER so the last state is "
+              "delivered", range=(0.0, 60.0)),
+)
+
+
+def match_config(path: str, max_cycles: int) -> SimConfig:
+    """The sim config with the match length set to ``max_cycles`` (0: keep the file's)."""
+    cfg = load_sim_config(path or None)
+    if max_cycles > 0:
+        limit = cfg.rules.match_cycles
+        limit = max_cycles if limit == 0 else min(limit, max_cycles)
+        cfg = dataclasses.replace(cfg, rules=dataclasses.replace(cfg.rules, match_cycles=limit))
+    return cfg
+
+
+class RefereeNode(PspNode):
+    """Translate commands in, step the Referee, publish the world state, the clock, stats."""
+
+    def __init__(self, **kwargs: Any) -> None:
+        super().__init__(topics.REFEREE_NODE, **kwargs)
+        p = declare_all(self, PARAMS)
+        self.p = p
+        self.referee = Referee(match_config(p["sim_config"], p["max_cycles"]),
+                               derive_streams(p["seed"], 3)[0])
+        self.lockstep = p["mode"] == LOCKSTEP
+        self._controlled = np.zeros(N_PER_TEAM, dtype=bool)
+        self._controlled[[u - 1 for u in p["left_unums"]]] = True
+        self._expect_right = bool(p["expect_opponent"])
+        # Per cycle: what we still wait for, and the commands held so far (22 rows).
+        self._cmd = Commands.idle(N_PLAYERS)
+        self._held = np.zeros(N_PER_TEAM, dtype=bool)
+        self._held_right = False
+        self._missing = 0
+        self._waiting = False
+        self._deadline_at = 0.0
+        # Counters (never silent): misses per left unum and for the right team, drops.
+        self.misses_left = np.zeros(N_PER_TEAM, dtype=np.int64)
+        self.misses_right = 0
+        self.missed_cycles = 0
+        self.dropped = dict.fromkeys(_DROP_KEYS, 0)
+        self._started_at: float | None = None
+        self._started_cycle = 0
+        self._ended_at: float | None = None
+        self._summary_done = False
+
+        self._state = self.referee.state()
+        self._msg = WorldStateMsg()
+        self._clock_msg = Clock()
+        self._pub_state = self.create_publisher(WorldStateMsg, topics.WORLD_STATE,
+                                                qos.WORLD_STATE_QOS)
+        self._pub_clock = self.create_publisher(Clock, topics.CLOCK, qos.CLOCK_QOS)
+        self._pub_diag = self.create_publisher(DiagnosticArray, topics.DIAGNOSTICS,
+                                               qos.DIAGNOSTICS_QOS)
+        for unum in range(1, N_PER_TEAM + 1):
+            self.create_subscription(PlayerCommand, topics.player_command(unum),
+                                     partial(self._on_player_command, unum), qos.COMMAND_QOS)
+        self.create_subscription(TeamCommand, topics.RIGHT_COMMAND, self._on_team_command,
+                                 qos.COMMAND_QOS)
+        self.create_timer(p["diagnostics_period"], self._publish_diagnostics)
+        self._startup_deadline = time.monotonic() + p["startup_timeout"]
+        self._startup_timer = self.create_timer(_STARTUP_REPUBLISH_S, self._on_startup_tick)
+        self._step_timer = self.create_timer(
+            p["lockstep_timeout"] if self.lockstep else p["cycle_period"], self._on_step_timer)
+        self._step_timer.cancel()
+        self._startup = True
+        self._open_cycle()
+        self.get_logger().info(
+            f"{p['mode']} match, seed {p['seed']}, max_cycles {p['max_cycles']}, "
+            f"players {sorted(p['left_unums'])}, opponent {self._expect_right}")
+
+    # --- the cycle --------------------------------------------------------------------
+    def _open_cycle(self) -> None:
+        """Publish the current state and start waiting for its commands."""
+        cmd = self._cmd
+        cmd.kind[:] = 0
+        cmd.power[:] = 0.0
+        cmd.direction[:] = 0.0
+        self._held[:] = ~self._controlled
+        self._held_right = not self._expect_right
+        self._missing = int(np.count_nonzero(self._controlled)) + int(self._expect_right)
+        self._waiting = True
+        self._publish_state(self._state)
+        if self.lockstep and not self._startup:
+            self._deadline_at = time.monotonic() + self.p["lockstep_timeout"]
+            self._step_timer.reset()
+            if self._missing == 0:
+                self._advance()
+
+    def _advance(self) -> None:
+        """Step the Referee with the held commands; a missing node gets a no-op, counted."""
+        if not self._waiting:
+            return
+        self._waiting = False
+        if self._missing:
+            self.missed_cycles += 1
+            self.misses_left += ~self._held
+            self.misses_right += int(not self._held_right)
+        if self._started_at is None:
+            self._started_at = time.perf_counter()
+            self._started_cycle = self.referee.cycle
+        self._state = self.referee.step(self._cmd)
+        if self.referee.finished:
+            self._ended_at = time.perf_counter()
+            self._publish_state(self._state)
+            self._end_match()
+            return
+        self._open_cycle()
+
+    def _on_step_timer(self) -> None:
+        if not self.lockstep:
+            self._advance()
+        elif self._waiting and time.monotonic() >= self._deadline_at - 1e-3:
+            # (A timer event queued before the last reset is stale: the check skips it.)
+            self._advance()
+
+    def _on_startup_tick(self) -> None:
+        if not self._startup:
+            self._startup_timer.cancel()
+            return
+        if self._missing == 0 or time.monotonic() >= self._startup_deadline:
+            if self._missing:
+                self.get_logger().warning(
+                    f"kick-off without {self._missing_names()} after "
+                    f"{self.p['startup_timeout']} s")
+            self._kick_off()
+        else:
+            self._publish_state(self._state)  # for nodes that joined after the last one
+
+    def _kick_off(self) -> None:
+        self._startup = False
+        self._startup_timer.cancel()
+        if self._missing == 0:
+            self.get_logger().info("all nodes answered: kick-off")
+        if self.lockstep:
+            self._advance()
+        else:
+            self._step_timer.reset()
+
+    # --- receiving ------------------------------------------------------------------------
+    def _accept(self, cycle: int) -> bool:
+        if not self._waiting or cycle != self._state.cycle:
+            key = "stale_cycle" if cycle < self._state.cycle or not self._waiting \
+                else "future_cycle"
+            self.dropped[key] += 1
+            return False
+        return True
+
+    def _on_player_command(self, unum: int, msg: PlayerCommand) -> None:
+        if msg.side != _SIDE_LEFT:
+            self.dropped["wrong_side"] += 1
+            return
+        if msg.unum != unum:
+            self.dropped["unknown_unum"] += 1
+            return
+        i = unum - 1
+        if not self._controlled[i]:
+            self.dropped["not_controlled"] += 1
+            return
+        if not self._accept(msg.cycle):
+            return
+        if self._held[i]:
+            self.dropped["duplicate"] += 1
+            return
+        cmd = self._cmd
+        cmd.kind[i] = msg.kind if msg.kind < 128 else -1  # > 127: unknown, rejected
+        cmd.power[i] = msg.power
+        cmd.direction[i] = msg.direction
+        self._held[i] = True
+        self._got_one()
+
+    def _on_team_command(self, msg: TeamCommand) -> None:
+        if msg.side != _SIDE_RIGHT:
+            self.dropped["wrong_side"] += 1
+            return
+        if not self._expect_right:
+            self.dropped["not_controlled"] += 1
+            return
+        if not self._accept(msg.cycle):
+            return
+        if self._held_right:
+            self.dropped["duplicate"] += 1
+            return
+        cmd = self._cmd
+        for i, c in enumerate(msg.commands, start=N_PER_TEAM):
+            cmd.kind[i] = c.kind if c.kind < 128 else -1
+            cmd.power[i] = c.power
+            cmd.direction[i] = c.direction
+        self._held_right = True
+        self._got_one()
+
+    def _got_one(self) -> None:
+        self._missing -= 1
+        if self._missing == 0 and self.lockstep:
+            if self._startup:
+                self._kick_off()
+            else:
+                self._advance()
+
+    # --- publishing -------------------------------------------------------------------------
+    def _publish_state(self, state: WorldState) -> None:
+        msg = world_state_to_msg(state, self._msg)
+        self._pub_state.publish(msg)
+        self._clock_msg.clock = msg.header.stamp
+        self._pub_clock.publish(self._clock_msg)
+
+    def _missing_names(self) -> str:
+        names = [f"player_{i + 1}" for i in np.flatnonzero(~self._held)]
+        if not self._held_right:
+            names.append("opponent")
+        return ", ".join(names)
+
+    def counters(self) -> dict[str, Any]:
+        return {
+            "misses": {
+                "total": int(self.misses_left.sum()) + self.misses_right,
+                "cycles": self.missed_cycles,
+                "left": {str(u): int(m) for u, m in enumerate(self.misses_left, start=1)},
+                "right": self.misses_right,
+            },
+            "dropped": dict(self.dropped),
+        }
+
+    def _rate(self) -> tuple[float, float]:
+        if self._started_at is None:
+            return 0.0, 0.0
+        end = self._ended_at or time.perf_counter()
+        wall = end - self._started_at
+        cycles = self.referee.cycle - self._started_cycle
+        return wall, (cycles / wall if wall > 0 else 0.0)
+
+    def summary(self) -> dict[str, Any]:
+        wall, rate = self._rate()
+        return {
+            "event": "match_summary", "mode": self.p["mode"], "seed": self.p["seed"],
+            "time_over": self.referee.finished, **match_fields(self.referee),
+            **self.counters(), "wall_seconds": round(wall, 3),
+            "cycles_per_second": round(rate, 1),
+        }
+
+    def _publish_diagnostics(self) -> None:
+        c = self.counters()
+        _, rate = self._rate()
+        score = self.referee.score
+        status = DiagnosticStatus(
+            level=DiagnosticStatus.WARN if c["misses"]["total"] else DiagnosticStatus.OK,
+            name="psp_ros: referee", hardware_id="psp_ros",
+            message=f"cycle {self.referee.cycle}, score {score[0]}-{score[1]}, "
+                    f"misses {c['misses']['total']}",
+        )
+        values = {
+            "cycle": self.referee.cycle, "score_left": score[0], "score_right": score[1],
+            "play_mode": self.referee.play_mode.name.lower(), "mode": self.p["mode"],
+            "misses_total": c["misses"]["total"], "missed_cycles": c["misses"]["cycles"],
+            "misses_right": c["misses"]["right"], "cycles_per_second": round(rate, 1),
+        }
+        values.update({f"misses_player_{u}": m for u, m in c["misses"]["left"].items()})
+        values.update({f"dropped_{k}": v for k, v in c["dropped"].items()})
+        values.update({f"commands_{k}": v
+                       for k, v in self.referee.stats.commands.as_dict().items()})
+        status.values = [KeyValue(key=k, value=str(v)) for k, v in values.items()]
+        arr = DiagnosticArray(status=[status])
+        arr.header.stamp = self.get_clock().now().to_msg()
+        self._pub_diag.publish(arr)
+
+    def _end_match(self) -> None:
+        self._step_timer.cancel()
+        self.write_summary()
+        self.get_logger().info("time over: match ended")
+        self._publish_diagnostics()
+        self.create_timer(max(self.p["linger"], 0.001), lambda: self.finish())
+
+    def write_summary(self) -> None:
+        """Print the summary as one JSON line (and to ``summary_path``); once."""
+        if self._summary_done:
+            return
+        self._summary_done = True
+        line = json.dumps(self.summary(), separators=(",", ":"))
+        print(line, flush=True)
+        if self.p["summary_path"]:
+            path = Path(self.p["summary_path"])
+            tmp = path.with_name(path.name + ".tmp")
+            tmp.write_text(line + "\n")
+            tmp.replace(path)
+
+    def on_shutdown(self) -> None:
+        self.write_summary()
+
+
+def main(args: list[str] | None = None) -> int:
+    return run_nodes("referee", lambda: [RefereeNode()], args)
+
+
+if __name__ == "__main__":
+    sys.exit(main())

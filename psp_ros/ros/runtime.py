@@ -1,0 +1,143 @@
+"""What every node process shares: the executor, the main loop, clean exits, parent death.
+
+``run_nodes`` is the body of every node's ``main``: it initialises rclpy with the
+process arguments (so ``--ros-args -p ...`` and ``--params-file`` reach the nodes),
+builds the nodes, spins them until each has finished (``PspNode.done``) or the
+process is interrupted, and turns start-up errors into one line and exit code 2.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import ctypes
+import os
+import signal
+import sys
+import time
+from collections.abc import Callable, Sequence
+
+import rclpy
+from rclpy.exceptions import ParameterException
+from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
+from rclpy.node import Node
+from rclpy.task import Future
+
+from psp_ros.config import ConfigError
+from psp_ros.ros.params import NodeConfigError
+
+EXIT_OK = 0
+EXIT_CONFIG = 2
+EXIT_INTERRUPTED = 130
+PARENT_PID_ENV = "PSP_ROS_PARENT_PID"
+EXECUTOR_ENV = "PSP_ROS_EXECUTOR"  # "events" (default) or "single"
+_PR_SET_PDEATHSIG = 1
+_SPIN_SLICE_S = 1.0
+
+
+class PspNode(Node):
+    """A Node with a ``done`` future: set it to end the node's process cleanly."""
+
+    def __init__(self, name: str, **kwargs) -> None:
+        kwargs.setdefault("namespace", "/psp")
+        super().__init__(name, **kwargs)
+        self.done: Future = Future()
+        self.exit_code = EXIT_OK
+
+    def on_shutdown(self) -> None:
+        """Called once before the node is destroyed (end of spin, signal, or error)."""
+
+    def finish(self, code: int = EXIT_OK) -> None:
+        if not self.done.done():
+            self.exit_code = code
+            self.done.set_result(code)
+
+
+def make_executor(context=None):
+    """rclpy's EventsExecutor (about twice as fast here), else a SingleThreadedExecutor."""
+    if os.environ.get(EXECUTOR_ENV, "events") != "single":
+        try:
+            from rclpy.experimental import EventsExecutor
+
+            return EventsExecutor(context=context)
+        except (ImportError, AttributeError, RuntimeError):
+            pass
+    return SingleThreadedExecutor(context=context)
+
+
+def spin_until(executor, future: Future, timeout: float | None = None) -> bool:
+    """Spin ``executor`` until ``future`` is done or ``timeout`` s pass; True if done.
+
+    Always in bounded slices: rclpy 9.1's EventsExecutor busy-loops forever (100 % CPU,
+    never returning) in ``spin_until_future_complete`` without a timeout.
+    """
+    deadline = None if timeout is None else time.monotonic() + timeout
+    while not future.done():
+        left = _SPIN_SLICE_S if deadline is None else min(_SPIN_SLICE_S,
+                                                           deadline - time.monotonic())
+        if left <= 0:
+            break
+        executor.spin_until_future_complete(future, timeout_sec=left)
+    return future.done()
+
+
+def die_with_parent() -> None:
+    """Ask Linux to SIGTERM this process when the launcher that started it dies.
+
+    Only for children of the launcher (it sets PSP_ROS_PARENT_PID). If the parent has
+    already gone before the request was armed, exit at once: never an orphan.
+    """
+    parent = os.environ.get(PARENT_PID_ENV)
+    if not parent or not sys.platform.startswith("linux"):
+        return
+    try:
+        libc = ctypes.CDLL(None, use_errno=True)
+        libc.prctl(_PR_SET_PDEATHSIG, int(signal.SIGTERM), 0, 0, 0)
+    except (OSError, AttributeError):
+        return
+    if os.getppid() != int(parent):
+        os._exit(EXIT_INTERRUPTED)
+
+
+def run_nodes(prog: str, build: Callable[[], Sequence[PspNode]],
+              args: Sequence[str] | None = None) -> int:
+    """Init rclpy, build the nodes, spin until all are done; the process's exit code."""
+    die_with_parent()
+    argv = list(sys.argv if args is None else args)
+    try:
+        rclpy.init(args=argv)
+    except Exception as exc:  # rclpy raises RCLError (bad --ros-args, unreadable params file)
+        print(f"{prog}: error: {_one_line(exc)}", file=sys.stderr)
+        return EXIT_CONFIG
+    nodes: list[PspNode] = []
+    executor = None
+    code = EXIT_OK
+    try:
+        try:
+            nodes = list(build())
+        except (NodeConfigError, ConfigError, ParameterException, ValueError) as exc:
+            print(f"{prog}: error: {_one_line(exc)}", file=sys.stderr)
+            return EXIT_CONFIG
+        executor = make_executor()
+        for node in nodes:
+            executor.add_node(node)
+        for node in nodes:
+            spin_until(executor, node.done)
+        code = max((n.exit_code for n in nodes), default=EXIT_OK)
+    except (KeyboardInterrupt, ExternalShutdownException):
+        code = EXIT_OK
+    finally:
+        for node in nodes:  # best effort at teardown: one failure must not skip the rest
+            with contextlib.suppress(Exception):
+                node.on_shutdown()
+            with contextlib.suppress(Exception):
+                node.destroy_node()
+        if executor is not None:
+            with contextlib.suppress(Exception):
+                executor.shutdown()
+        rclpy.try_shutdown()
+    return code
+
+
+def _one_line(exc: BaseException) -> str:
+    text = " ".join(str(exc).split())
+    return text or type(exc).__name__

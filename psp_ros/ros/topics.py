@@ -1,0 +1,41 @@
+"""Topic and node names of the psp_ros graph, in one place (the contract is msg_schemas/).
+
+| topic | type | publisher | rate |
+|---|---|---|---|
+| ``/psp/world_state`` | psp_ros_msgs/WorldState (``reward`` is a field) | referee | every cycle |
+| ``/clock`` | rosgraph_msgs/Clock (simulated time, 0.1 s per cycle) | referee | every cycle |
+| ``/psp/left/player_N/command`` | psp_ros_msgs/PlayerCommand | player N (1..11) | every cycle |
+| ``/psp/left/player_N/psp_status`` | psp_ros_msgs/PlanStatus | player N (PSP) | per decision |
+| ``/psp/right/command`` | psp_ros_msgs/TeamCommand | opponent | every cycle |
+| ``/diagnostics`` | diagnostic_msgs/DiagnosticArray | referee | 1 Hz |
+| ``/psp/launcher/swap`` | std_msgs/String (a team name) | ``psp-ros swap-opponent`` | on demand |
+| ``/psp/launcher/swap_result`` | std_msgs/String (``ok NAME``/``error:``) | launcher | on demand |
+"""
+
+from __future__ import annotations
+
+NAMESPACE = "/psp"
+WORLD_STATE = "/psp/world_state"
+CLOCK = "/clock"
+RIGHT_COMMAND = "/psp/right/command"
+DIAGNOSTICS = "/diagnostics"
+SWAP_REQUEST = "/psp/launcher/swap"
+SWAP_RESULT = "/psp/launcher/swap_result"
+
+REFEREE_NODE = "referee"
+OPPONENT_NODE = "opponent"
+LAUNCHER_NODE = "launcher"
+
+
+def player_command(unum: int) -> str:
+    """The command topic of the left team's player ``unum``."""
+    return f"/psp/left/player_{unum}/command"
+
+
+def player_status(unum: int) -> str:
+    """The PlanStatus topic of the left team's player ``unum``."""
+    return f"/psp/left/player_{unum}/psp_status"
+
+
+def player_node(unum: int) -> str:
+    return f"player_{unum}"

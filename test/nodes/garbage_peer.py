@@ -1,0 +1,94 @@
+"""A hostile peer for the garbage test, run as a child process:
+
+    python garbage_peer.py UNUM
+
+It plays the left team's player UNUM, answering every cycle with a bad command
+(``garbage_row``: NaN, inf, power out of range, an unknown kind), and with each
+answer it also sends messages the referee must drop: a wrong cycle on its own
+topic, an unknown uniform number (12) on player 5's topic, a command with the
+right team's side on player 6's topic, and a TeamCommand with the left side on the
+opponent's topic. It ends on TIME_OVER (and is bounded: at most ``--timeout`` s).
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import sys
+import time
+
+import rclpy
+from psp_ros_msgs.msg import PlayerCommand, TeamCommand, WorldState
+
+from psp_ros.ros import qos, topics
+from psp_ros.ros.codec import player_command_to_msg, world_state_from_serialized
+from psp_ros.sim.state import CommandKind, PlayMode, Side
+
+WRONG_CYCLE_OFFSET = 1000
+
+
+def garbage_row(cycle: int) -> tuple[int, float, float]:
+    """The bad command of the garbage player for ``cycle`` (kind, power, direction)."""
+    k = cycle % 4
+    if k == 0:
+        return int(CommandKind.DASH), math.nan, 0.0  # rejected (NaN)
+    if k == 1:
+        return int(CommandKind.KICK), 50.0, math.inf  # rejected (inf)
+    if k == 2:
+        return int(CommandKind.DASH), 1.0e6, 0.5  # clamped (power out of range)
+    return 9, 10.0, 0.0  # rejected (unknown kind)
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser()
+    parser.add_argument("unum", type=int)
+    parser.add_argument("--timeout", type=float, default=120.0)
+    args = parser.parse_args(argv)
+    unum = args.unum
+    rclpy.init()
+    node = rclpy.create_node("garbage_peer", namespace="/psp")
+    own = node.create_publisher(PlayerCommand, topics.player_command(unum), qos.COMMAND_QOS)
+    other5 = node.create_publisher(PlayerCommand, topics.player_command(5), qos.COMMAND_QOS)
+    other6 = node.create_publisher(PlayerCommand, topics.player_command(6), qos.COMMAND_QOS)
+    right = node.create_publisher(TeamCommand, topics.RIGHT_COMMAND, qos.COMMAND_QOS)
+    state = {"last": -1, "sent": 0, "done": False}
+
+    def on_state(data: bytes) -> None:
+        ws = world_state_from_serialized(data)
+        if ws.play_mode is PlayMode.TIME_OVER:
+            state["done"] = True
+            return
+        kind, power, direction = garbage_row(ws.cycle)
+        real = player_command_to_msg(ws.cycle, Side.LEFT, unum, kind, power, direction)
+        if ws.cycle > state["last"]:
+            state["last"] = ws.cycle
+            state["sent"] += 1
+            own.publish(player_command_to_msg(ws.cycle + WRONG_CYCLE_OFFSET, Side.LEFT, unum,
+                                              CommandKind.DASH, 50.0))
+            other5.publish(player_command_to_msg(ws.cycle, Side.LEFT, 12, CommandKind.DASH,
+                                                 50.0))
+            other6.publish(player_command_to_msg(ws.cycle, Side.RIGHT, 6, CommandKind.DASH,
+                                                 50.0))
+            team = TeamCommand(cycle=ws.cycle, side=int(Side.LEFT))
+            for i, c in enumerate(team.commands):
+                c.cycle, c.side, c.unum, c.kind, c.power = ws.cycle, 0, i + 1, 1, 100.0
+            right.publish(team)
+        own.publish(real)  # again for a republished cycle (before kick-off)
+
+    node.create_subscription(WorldState, topics.WORLD_STATE, on_state, qos.WORLD_STATE_QOS,
+                             raw=True)
+    deadline = time.monotonic() + args.timeout
+    try:
+        while not state["done"] and time.monotonic() < deadline:
+            rclpy.spin_once(node, timeout_sec=0.1)
+    except KeyboardInterrupt:
+        pass
+    finally:
+        print(f"garbage peer: answered {state['sent']} cycles", flush=True)
+        node.destroy_node()
+        rclpy.try_shutdown()
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,185 @@
+"""Helpers for the tests that run the distributed match as real processes.
+
+Domain ids are reserved with the same machine-wide lock files as test/ros's
+harness, so the two suites never share a domain. Every wait here is bounded.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import fcntl
+import itertools
+import json
+import os
+import signal
+import subprocess
+import sys
+import tempfile
+import threading
+import time
+from collections.abc import Callable, Iterator
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import yaml
+
+_DOMAIN_IDS = range(1, 102)
+_next_offset = itertools.count()
+STOP_TIMEOUT_S = 5.0
+
+
+@contextlib.contextmanager
+def reserve_domain_id() -> Iterator[int]:
+    """A machine-wide lock on a free ROS domain id for the duration of the block."""
+    start = os.getpid() * 13 + next(_next_offset) * 3
+    lock_dir = Path(tempfile.gettempdir())
+    for k in range(len(_DOMAIN_IDS)):
+        domain_id = _DOMAIN_IDS[(start + k) % len(_DOMAIN_IDS)]
+        lock = open(lock_dir / f"psp_ros_test_domain_{domain_id}.lock", "a")  # noqa: SIM115
+        try:
+            fcntl.flock(lock, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except BlockingIOError:
+            lock.close()
+            continue
+        try:
+            yield domain_id
+        finally:
+            lock.close()
+        return
+    raise RuntimeError(f"every ROS domain id in {_DOMAIN_IDS} is in use")
+
+
+@dataclass
+class Proc:
+    """A child process leading its own session; output in ``log_path``."""
+
+    name: str
+    proc: subprocess.Popen[bytes]
+    log_path: Path
+
+    @property
+    def pid(self) -> int:
+        return self.proc.pid
+
+    def output(self) -> str:
+        return self.log_path.read_text(errors="replace") if self.log_path.exists() else ""
+
+    def wait(self, timeout: float) -> int:
+        try:
+            return self.proc.wait(timeout=timeout)
+        except subprocess.TimeoutExpired:
+            raise AssertionError(f"{self.name} still running after {timeout} s:\n"
+                                 f"{self.output()[-4000:]}") from None
+
+
+def stop_group(pid: int, proc: subprocess.Popen[bytes] | None = None) -> None:
+    """SIGTERM then SIGKILL to process group ``pid`` (a session leader), bounded."""
+    for sig in (signal.SIGTERM, signal.SIGKILL):
+        if proc is not None and proc.poll() is not None:
+            with contextlib.suppress(ProcessLookupError, PermissionError):
+                os.killpg(pid, signal.SIGKILL)  # leftovers of the group, if any
+            return
+        try:
+            os.killpg(pid, sig)
+        except (ProcessLookupError, PermissionError):
+            return
+        if proc is not None:
+            with contextlib.suppress(subprocess.TimeoutExpired):
+                proc.wait(timeout=STOP_TIMEOUT_S)
+        else:
+            wait_for(lambda: not alive(pid), STOP_TIMEOUT_S, raise_on_timeout=False)
+
+
+def alive(pid: int) -> bool:
+    """True while ``pid`` exists and is not a zombie."""
+    try:
+        stat = Path(f"/proc/{pid}/stat").read_text()
+    except OSError:
+        return False
+    return stat.rsplit(")", 1)[1].split()[0] not in ("Z", "X")
+
+
+def wait_for(predicate: Callable[[], Any], timeout: float, interval: float = 0.1,
+             what: str = "condition", raise_on_timeout: bool = True) -> Any:
+    """Poll ``predicate`` until truthy (returned) or ``timeout`` s (AssertionError)."""
+    deadline = time.monotonic() + timeout
+    while True:
+        value = predicate()
+        if value:
+            return value
+        if time.monotonic() >= deadline:
+            if raise_on_timeout:
+                raise AssertionError(f"timed out after {timeout} s waiting for {what}")
+            return value
+        time.sleep(interval)
+
+
+def write_match(path: Path, **values: Any) -> Path:
+    path.write_text(yaml.safe_dump(values, sort_keys=False))
+    return path
+
+
+def children_of(run_dir: Path) -> dict[str, int]:
+    try:
+        return json.loads((run_dir / "children.json").read_text())["children"]
+    except (OSError, ValueError, KeyError):
+        return {}
+
+
+def read_summary(run_dir: Path) -> dict[str, Any]:
+    return json.loads((run_dir / "summary.json").read_text())
+
+
+def python_module(module: str, *args: str) -> list[str]:
+    return [sys.executable, "-m", module, *args]
+
+
+class WorldWatcher:
+    """Records the cycle of every /psp/world_state message, in a background thread."""
+
+    def __init__(self, domain_id: int) -> None:
+        import rclpy
+        from psp_ros_msgs.msg import WorldState
+        from rclpy.qos import HistoryPolicy, QoSProfile, ReliabilityPolicy
+        from rclpy.signals import SignalHandlerOptions
+        from rclpy.task import Future
+
+        from psp_ros.ros.codec import world_state_from_serialized
+        from psp_ros.ros.runtime import make_executor
+
+        self.cycles: list[int] = []
+        self._decode = world_state_from_serialized
+        self.context = rclpy.Context()
+        rclpy.init(context=self.context, domain_id=domain_id,
+                   signal_handler_options=SignalHandlerOptions.NO)
+        self.node = rclpy.create_node(f"_psp_test_watcher_{os.getpid()}", context=self.context)
+        qos = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1000,
+                         reliability=ReliabilityPolicy.RELIABLE)
+        self.node.create_subscription(WorldState, "/psp/world_state", self._on_state, qos,
+                                      raw=True)
+        self.executor = make_executor(context=self.context)
+        self.executor.add_node(self.node)
+        self._stop = Future()
+        self._thread = threading.Thread(target=self._spin, daemon=True)
+        self._thread.start()
+
+    def _on_state(self, data: bytes) -> None:
+        self.cycles.append(self._decode(data).cycle)
+
+    def _spin(self) -> None:
+        from psp_ros.ros.runtime import spin_until
+
+        with contextlib.suppress(Exception):
+            spin_until(self.executor, self._stop, 600.0)
+
+    def close(self) -> None:
+        import rclpy
+
+        self._stop.set_result(True)
+        self._thread.join(timeout=5.0)
+        with contextlib.suppress(Exception):
+            self.executor.shutdown()
+        with contextlib.suppress(Exception):
+            self.node.destroy_node()
+        rclpy.try_shutdown(context=self.context)

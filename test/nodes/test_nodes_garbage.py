@@ -1,0 +1,83 @@
+"""Garbage on the command topics is rejected or clamped and counted; the match goes on
+and its result for the honest players is what it would be without the extra messages."""
+
+from __future__ import annotations
+
+import json
+import sys
+from collections.abc import Callable
+from pathlib import Path
+
+import numpy as np
+import pytest
+from garbage_peer import garbage_row
+from nodes_harness import python_module
+
+from psp_ros.experiments.match import Match
+from psp_ros.ros.brain import make_home_team
+from psp_ros.ros.summary import COMPARED_KEYS, headless_summary
+from psp_ros.sim.config import SimConfig, load_sim_config
+from psp_ros.sim.state import Commands, WorldState
+from psp_ros.teams import Team
+
+PEER = str(Path(__file__).with_name("garbage_peer.py"))
+CYCLES = 600
+SEED = 4
+GARBAGE_UNUM = 11
+
+
+class GarbageLast(Team):
+    """The home team with player 11 sending exactly what the garbage peer sends."""
+
+    name = "garbage-last"
+
+    def __init__(self, config: SimConfig, seed: int) -> None:
+        super().__init__(config, np.random.default_rng(0))
+        self.inner = make_home_team("non-planning", config, seed)
+
+    def act(self, obs: WorldState) -> Commands:
+        cmd = self.inner.act(obs).copy()
+        kind, power, direction = garbage_row(obs.cycle)
+        cmd.kind[GARBAGE_UNUM - 1] = kind
+        cmd.power[GARBAGE_UNUM - 1] = power
+        cmd.direction[GARBAGE_UNUM - 1] = direction
+        return cmd
+
+
+@pytest.mark.ros
+def test_garbage_is_counted_and_changes_nothing_else(spawn: Callable, tmp_path: Path) -> None:
+    summary_path = tmp_path / "summary.json"
+    referee = spawn("referee", python_module(
+        "psp_ros.ros.referee_node", "--ros-args", "-p", f"seed:={SEED}",
+        "-p", f"max_cycles:={CYCLES}", "-p", "lockstep_timeout:=10.0",
+        "-p", f"summary_path:={summary_path}"))
+    spawn("players", python_module("psp_ros.ros.players_node", "--unums", "1-10",
+                                   "--ros-args", "-p", f"seed:={SEED}"))
+    spawn("opponent", python_module("psp_ros.ros.opponent_node", "--ros-args",
+                                    "-p", f"seed:={SEED}", "-p", "team:=opp_a"))
+    peer = spawn("garbage", [sys.executable, PEER, str(GARBAGE_UNUM)])
+
+    assert referee.wait(timeout=120) == 0, referee.output()[-3000:]
+    peer.wait(timeout=30)
+    summary = json.loads(summary_path.read_text())
+
+    cfg = load_sim_config()
+    match = Match(GarbageLast(cfg, SEED), "opp_a", cfg, SEED)
+    match.run(CYCLES)
+    expected = headless_summary(match)
+
+    assert summary["time_over"] is True
+    assert summary["misses"]["total"] == 0, summary["misses"]
+    # Values: NaN, inf and unknown kinds rejected, out-of-range power clamped, by the
+    # Referee's own sanitise, counted exactly as in the headless match.
+    stats = summary["command_stats"]
+    assert stats["rejected"] >= CYCLES * 3 // 4 - 1
+    assert stats["clamped"] >= CYCLES // 4 - 1
+    assert {k: summary[k] for k in COMPARED_KEYS} == expected
+    # Wrong cycle, unknown unum and the other team's side: dropped before use, counted.
+    dropped = summary["dropped"]
+    answered = CYCLES  # the peer answers cycles 0 .. CYCLES-1
+    assert answered - 2 <= dropped["future_cycle"] <= answered
+    assert answered - 2 <= dropped["unknown_unum"] <= answered
+    assert 2 * (answered - 2) <= dropped["wrong_side"] <= 2 * answered
+    assert f"answered {answered} cycles" in peer.output()

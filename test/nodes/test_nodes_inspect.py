@@ -1,0 +1,63 @@
+"""``psp-ros topic`` and ``psp-ros node`` against a live match."""
+
+from __future__ import annotations
+
+import subprocess
+from collections.abc import Callable
+
+import pytest
+import yaml
+from nodes_harness import python_module, wait_for
+
+
+def cli(env: dict[str, str], *args: str, timeout: float = 60) -> subprocess.CompletedProcess:
+    return subprocess.run(python_module("psp_ros.cli.main", *args), env=env,
+                          capture_output=True, text=True, timeout=timeout)
+
+
+@pytest.mark.ros
+def test_inspector_sees_the_live_match(launch: Callable, ros_env: dict[str, str]) -> None:
+    _, run_dir = launch(max_cycles=0, players_per_process=11)
+    referee_log = run_dir / "referee.log"
+    wait_for(lambda: referee_log.exists() and "kick-off" in referee_log.read_text(), 90,
+             what="kick-off")
+
+    echo = cli(ros_env, "topic", "echo", "/psp/world_state", "--once", "--timeout", "30")
+    assert echo.returncode == 0, echo.stderr
+    text = echo.stdout
+    assert text.endswith("---\n")
+    msg = yaml.safe_load(text[: -len("---\n")])
+    assert msg["cycle"] > 0
+    assert list(msg)[:3] == ["header", "cycle", "play_mode"]  # declaration order
+    assert set(msg["ball"]) == {"x", "y", "vx", "vy"}
+    assert len(msg["players"]) == 22
+    assert msg["players"][11] | {"x": 0, "y": 0, "vx": 0, "vy": 0, "heading": 0} == {
+        "side": 1, "unum": 1, "x": 0, "y": 0, "vx": 0, "vy": 0, "heading": 0}
+
+    two = cli(ros_env, "topic", "echo", "/clock", "-n", "2", "--timeout", "30")
+    assert two.returncode == 0, two.stderr
+    assert two.stdout.count("---\n") == 2 and "clock:" in two.stdout
+
+    listing = cli(ros_env, "topic", "list", "-t")
+    assert listing.returncode == 0, listing.stderr
+    assert "/psp/world_state [psp_ros_msgs/msg/WorldState]" in listing.stdout
+    assert "/psp/right/command [psp_ros_msgs/msg/TeamCommand]" in listing.stdout
+
+    info = cli(ros_env, "topic", "info", "/psp/left/player_7/command", "-v")
+    assert info.returncode == 0, info.stderr
+    assert "Type: psp_ros_msgs/msg/PlayerCommand" in info.stdout
+    assert "Publisher count: 1" in info.stdout and "/psp/player_7" in info.stdout
+
+    nodes = cli(ros_env, "node", "list")
+    assert nodes.returncode == 0, nodes.stderr
+    names = nodes.stdout.split()
+    assert {"/psp/referee", "/psp/opponent", "/psp/launcher"} <= set(names)
+    assert {f"/psp/player_{u}" for u in range(1, 12)} <= set(names)
+
+    hz = cli(ros_env, "topic", "hz", "/psp/world_state", "--duration", "2.5",
+             "--timeout", "20")
+    assert hz.returncode == 0, hz.stderr
+    assert "average rate:" in hz.stdout
+
+    missing = cli(ros_env, "topic", "echo", "/psp/no_such_topic", "--timeout", "1")
+    assert missing.returncode == 1 and "not found" in missing.stderr

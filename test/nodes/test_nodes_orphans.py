@@ -1,0 +1,34 @@
+"""However the launcher ends, none of its node processes outlives it."""
+
+from __future__ import annotations
+
+import signal
+from collections.abc import Callable
+
+import pytest
+from nodes_harness import alive, children_of, wait_for
+
+
+@pytest.mark.ros
+@pytest.mark.parametrize(("sig", "players_per_process", "expected_children"), [
+    pytest.param(signal.SIGKILL, 1, 13, id="sigkill-13-processes"),
+    pytest.param(signal.SIGTERM, 11, 3, id="sigterm"),
+    pytest.param(signal.SIGINT, 11, 3, id="sigint"),
+])
+def test_killed_launcher_leaves_no_orphan(launch: Callable, sig: signal.Signals,
+                                          players_per_process: int,
+                                          expected_children: int) -> None:
+    launcher, run_dir = launch(max_cycles=0, players_per_process=players_per_process)
+    children = wait_for(lambda: len(children_of(run_dir)) == expected_children
+                        and children_of(run_dir), 60, what="all children started")
+    referee_log = run_dir / "referee.log"
+    wait_for(lambda: referee_log.exists() and "kick-off" in referee_log.read_text(), 90,
+             what="kick-off")
+    assert all(alive(pid) for pid in children.values())
+
+    launcher.proc.send_signal(sig)
+
+    rc = launcher.wait(timeout=30)
+    assert rc == (-signal.SIGKILL if sig == signal.SIGKILL else 128 + sig)
+    wait_for(lambda: not any(alive(pid) for pid in children.values()), 20,
+             what=f"no child alive ({children})")

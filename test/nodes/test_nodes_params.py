@@ -1,0 +1,74 @@
+"""Node parameters: ranges and choices refused at start-up (exit 2, one line), YAML files
+through --params-file, and the referee's bounded lockstep wait with misses counted."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+from pathlib import Path
+
+import pytest
+from nodes_harness import python_module
+
+from psp_ros.config import config_dir
+
+NODES = config_dir() / "nodes"
+
+
+def run(env: dict[str, str], module: str, *args: str) -> subprocess.CompletedProcess:
+    return subprocess.run(python_module(module, *args), env=env, capture_output=True,
+                          text=True, timeout=60)
+
+
+@pytest.mark.ros
+@pytest.mark.parametrize(("module", "args", "words"), [
+    ("psp_ros.ros.player_node", ["-p", "unum:=12"], "unum: 12 is out of range [1, 11]"),
+    ("psp_ros.ros.player_node", ["-p", "team:=nope"], "team: 'nope' is not one of"),
+    ("psp_ros.ros.player_node", ["-p", "seed:=-1"], "seed: -1 is out of range"),
+    ("psp_ros.ros.player_node", ["-p", "unum:=2.5"], "unum: expected an integer"),
+    ("psp_ros.ros.player_node", ["-p", "sim_config:=/no/such.yaml"], "cannot read"),
+    ("psp_ros.ros.opponent_node", ["-p", "team:=opp_z"], "team: 'opp_z' is not one of"),
+    ("psp_ros.ros.referee_node", ["-p", "mode:=fast"], "mode: 'fast' is not one of"),
+    ("psp_ros.ros.referee_node", ["-p", "lockstep_timeout:=0.0"], "lockstep_timeout"),
+    ("psp_ros.ros.referee_node", ["-p", "left_unums:=[1,1]"], "must be distinct"),
+    ("psp_ros.ros.referee_node", ["--params-file", "/no/such/params.yaml"],
+     "Couldn't parse params file"),
+])
+def test_bad_parameters_are_refused(ros_env: dict[str, str], module: str, args: list[str],
+                                    words: str) -> None:
+    result = run(ros_env, module, "--ros-args", *args)
+    assert result.returncode == 2, result.stderr
+    assert words in result.stderr
+    assert "Traceback" not in result.stderr
+    errors = [line for line in result.stderr.splitlines() if ": error: " in line]
+    assert len(errors) == 1, result.stderr
+
+
+@pytest.mark.ros
+def test_bad_value_in_a_params_file(ros_env: dict[str, str], tmp_path: Path) -> None:
+    params = tmp_path / "player.yaml"
+    params.write_text((NODES / "player.yaml").read_text().replace("unum: 1 ", "unum: 99 "))
+    result = run(ros_env, "psp_ros.ros.player_node", "--ros-args", "--params-file",
+                 str(params))
+    assert result.returncode == 2 and "unum: 99 is out of range" in result.stderr
+
+
+@pytest.mark.ros
+def test_referee_alone_counts_every_miss(ros_env: dict[str, str], tmp_path: Path) -> None:
+    """No player answers: each cycle waits lockstep_timeout, then no-ops, all counted."""
+    summary_path = tmp_path / "summary.json"
+    result = run(ros_env, "psp_ros.ros.referee_node", "--ros-args",
+                 "--params-file", str(NODES / "referee.yaml"),
+                 "-p", "max_cycles:=15", "-p", "startup_timeout:=0.3",
+                 "-p", "lockstep_timeout:=0.02", "-p", "linger:=0.0",
+                 "-p", f"summary_path:={summary_path}")
+    assert result.returncode == 0, result.stderr
+    printed = json.loads(result.stdout.strip().splitlines()[-1])
+    summary = json.loads(summary_path.read_text())
+    assert printed == summary
+    assert summary["time_over"] is True and summary["cycles"] == 15
+    assert summary["misses"]["cycles"] == 15
+    assert summary["misses"]["left"] == {str(u): 15 for u in range(1, 12)}
+    assert summary["misses"]["right"] == 15
+    assert summary["misses"]["total"] == 12 * 15
+    assert "kick-off without player_1" in result.stderr

@@ -1,0 +1,46 @@
+"""``psp-ros swap-opponent`` replaces the opponent mid-match; no cycle is lost."""
+
+from __future__ import annotations
+
+import subprocess
+from collections.abc import Callable
+
+import pytest
+from nodes_harness import WorldWatcher, children_of, python_module, read_summary, wait_for
+
+CYCLES = 2500
+SWAP_AT = 400
+
+
+@pytest.mark.ros
+def test_swap_opponent_mid_match(launch: Callable, ros_env: dict[str, str]) -> None:
+    watcher = WorldWatcher(int(ros_env["ROS_DOMAIN_ID"]))
+    try:
+        launcher, run_dir = launch(max_cycles=CYCLES, players_per_process=11, away="opp_a",
+                                   lockstep_timeout=2.0)
+        wait_for(lambda: watcher.cycles and watcher.cycles[-1] >= SWAP_AT, 90,
+                 what=f"cycle {SWAP_AT}")
+        players_pid = children_of(run_dir)["players"]
+        swap = subprocess.run(python_module("psp_ros.cli.main", "swap-opponent", "opp_b",
+                                            "--timeout", "30"),
+                              env=ros_env, capture_output=True, text=True, timeout=60)
+        assert swap.returncode == 0, swap.stderr
+        assert swap.stdout.strip() == "ok opp_b"
+        assert launcher.wait(timeout=120) == 0, launcher.output()[-3000:]
+    finally:
+        watcher.close()
+
+    summary = read_summary(run_dir)
+    children = children_of(run_dir)
+    assert summary["time_over"] is True and summary["cycles"] == CYCLES
+    # The players ran on through the swap: same process, never a missed cycle.
+    assert children["players"] == players_pid
+    assert summary["misses"]["left"] == {str(u): 0 for u in range(1, 12)}
+    # The gap between the two opponents was covered by the lockstep wait (counted).
+    assert summary["misses"]["right"] < 60, summary["misses"]
+    assert "opponent opp_b ready" in (run_dir / "opponent_2.log").read_text()
+    # On the wire: every cycle once, in order, none lost.
+    cycles = watcher.cycles
+    assert cycles == sorted(set(cycles)), "cycles not strictly increasing"
+    assert cycles[-1] == CYCLES
+    assert cycles == list(range(cycles[0], CYCLES + 1)), "a cycle was lost"
