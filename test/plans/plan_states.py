@@ -8,6 +8,7 @@ from collections.abc import Mapping
 import numpy as np
 
 from psp_ros.sim.state import N_PLAYERS, PlayMode, WorldState
+from psp_ros.teams.non_planning import ATTACKING, Style
 
 Pos = tuple[float, float]
 
@@ -29,3 +30,21 @@ def build_state(
         pos[index] = xy
     return WorldState(0, mode, (0, 0), np.array(ball, dtype=float), np.zeros(2), pos,
                       np.zeros((N_PLAYERS, 2)), np.zeros(N_PLAYERS), ball_owner=owner)
+
+
+def shifted(style: Style, ball: np.ndarray) -> np.ndarray:
+    """A team's formation shifted with the ball (own frame), keeper at home."""
+    pos = np.array(style.formation) + np.array([style.shift_x, style.shift_y]) * ball
+    pos[0] = style.formation[0]
+    return pos
+
+
+def midfield_state(ball: tuple[float, float], opponents: Style) -> WorldState:
+    """Both teams in formation around the ball; our nearest field player has it."""
+    b = np.array(ball)
+    ours = shifted(ATTACKING, b)
+    theirs = -shifted(opponents, -b)                 # their frame is ours turned by pi
+    carrier = 1 + int(np.argmin(np.linalg.norm(ours[1:] - b, axis=1)))
+    ours[carrier] = b
+    pos = np.vstack([ours, theirs])
+    return build_state({i: (float(x), float(y)) for i, (x, y) in enumerate(pos)}, ball, carrier)

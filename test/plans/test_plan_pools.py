@@ -13,13 +13,12 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from plan_states import build_state
+from plan_states import build_state, midfield_state
 
 from psp_ros.plans import active_plans, compile_plan, features_of, format_plan, load_pool
 from psp_ros.plans import nodes as n
 from psp_ros.sim.geometry import Pitch
 from psp_ros.sim.state import N_PER_TEAM, N_PLAYERS, PlayMode, WorldState
-from psp_ros.teams.non_planning import ATTACKING, Style
 from psp_ros.teams.opponents import OppA, OppB
 
 PITCH = Pitch()
@@ -51,24 +50,6 @@ def kind(plan: n.Plan) -> str:
     """'wing' or 'centre' from the plan's file (left_wing.plan, zz_extra_centre.plan...)."""
     stem = Path(plan.loc.file).stem
     return "wing" if stem.endswith("wing") else "centre" if stem.endswith("centre") else stem
-
-
-def shifted(style: Style, ball: np.ndarray) -> np.ndarray:
-    """A team's formation shifted with the ball (own frame), keeper at home."""
-    pos = np.array(style.formation) + np.array([style.shift_x, style.shift_y]) * ball
-    pos[0] = style.formation[0]
-    return pos
-
-
-def midfield_state(ball: tuple[float, float], opponents: Style) -> WorldState:
-    """Both teams in formation around the ball; our nearest field player has it."""
-    b = np.array(ball)
-    ours = shifted(ATTACKING, b)
-    theirs = -shifted(opponents, -b)                 # their frame is ours turned by pi
-    carrier = 1 + int(np.argmin(np.linalg.norm(ours[1:] - b, axis=1)))
-    ours[carrier] = b
-    pos = np.vstack([ours, theirs])
-    return build_state({i: (float(x), float(y)) for i, (x, y) in enumerate(pos)}, ball, carrier)
 
 
 def mirrored_y(state: WorldState) -> WorldState:
