@@ -14,7 +14,7 @@ MSGS_STAMP := $(VENV)/.msgs-stamp
 PKG_STAMP  := $(VENV)/.pkg-stamp
 MSG_SRC    := $(wildcard msg_schemas/msg/*.msg) msg_schemas/CMakeLists.txt msg_schemas/package.xml
 
-.PHONY: setup demo test lint bench clean
+.PHONY: setup demo test lint bench experiments clean
 
 setup: $(DEPS_STAMP) $(MSGS_STAMP) $(PKG_STAMP)
 
@@ -27,12 +27,16 @@ $(MSGS_STAMP): $(DEPS_STAMP) $(MSG_SRC) scripts/build_msgs.sh
 	bash scripts/build_msgs.sh $(VENV)
 	touch $@
 
-$(PKG_STAMP): $(DEPS_STAMP) setup.py setup.cfg package.xml
+$(PKG_STAMP): $(DEPS_STAMP) $(MSGS_STAMP) setup.py setup.cfg package.xml
 	$(PY) -m pip install -qq --disable-pip-version-check --no-deps --no-build-isolation -e .
+	@# A short match compiles the numba kernels once into their cache, so the 13 node
+	@# processes of a launch do not all compile them at the same time.
+	$(BIN)/psp-ros match --seconds 30 --quiet > /dev/null
 	touch $@
 
+# The main job: the distributed match (referee, 11 learning player processes, opponent).
 demo: setup
-	$(BIN)/psp-ros match --home non-planning --away opp_a --seconds 300 --seed 1
+	$(BIN)/psp-ros launch config/demo.yaml
 
 test: setup
 	$(BIN)/ruff check psp_ros test
@@ -43,6 +47,12 @@ lint: setup
 
 bench: setup
 	$(BIN)/psp-ros bench headless
+	$(BIN)/psp-ros bench distributed
+
+# The paper's figures at full budget (20 simulated hours x 5 seeds per method).
+experiments: setup
+	for f in fig4 fig5 fig6 fig7; do $(BIN)/psp-ros experiment config/experiments/$$f.yaml || exit 1; done
+	$(BIN)/psp-ros report results/
 
 clean:
 	rm -rf $(VENV) msg_schemas/build build *.egg-info

@@ -4,9 +4,10 @@
 # Discount of the eligibility trace z, in [0, 1); the paper uses 0.95. In units of t:
 # with time_index "decision", credit for a reward reaches ~20 decisions back.
 gamma: 0.95
-# alpha in theta <- theta + alpha * Delta (> 0). For features of order 1; scale by
-# 1/s^2 if the features are s times larger.
-step_size: 0.5
+# alpha in theta <- theta + alpha * Delta (> 0). Measured: with 0.5 theta hardly moves
+# in 20 simulated hours (rewards are rare, feature spreads 0.1-0.6); 50 moves it by a
+# few units within hours. Scale by 1/s^2 for features s times larger.
+step_size: 50.0
 # K: steps of t between theta updates (0 or 1 = online, after every step).
 update_every: 100
 # What t counts. "decision": decision points (forced choices included), and R(U_t) is

@@ -15,6 +15,7 @@ progress bar over all runs' cycles with an ETA.
 
 from __future__ import annotations
 
+import hashlib
 import json
 import multiprocessing as mp
 import os
@@ -32,6 +33,7 @@ from psp_ros.experiments.match import Match, build_team
 from psp_ros.experiments.metrics import WindowedRate
 from psp_ros.experiments.spec import ExperimentSpec, Method
 from psp_ros.learning import load_learner_config
+from psp_ros.plans import load_pool
 from psp_ros.sim.config import load_sim_config
 from psp_ros.teams.planning import PlanningTeam
 
@@ -62,10 +64,15 @@ def run_key(method: str, seed: int) -> str:
 
 
 def fingerprint(spec: ExperimentSpec, method: Method) -> str:
-    """What must be equal for a stored run or checkpoint to be reused."""
+    """What must be equal for a stored run or checkpoint to be reused: the spec's part
+    for this method, the plan pool's content, and the simulator and learner files."""
+    pool = None if method.pool is None else load_pool(config_dir() / method.pool).identity
+    files = {name: hashlib.sha256((config_dir() / name).read_bytes()).hexdigest()[:16]
+             for name in ("sim.yaml", "learning.yaml", "planning.yaml")}
     return json.dumps({"method": asdict(method), "opponent": spec.opponent,
                        "cycles": spec.cycles, "window": spec.window_cycles,
-                       "learning": spec.learning}, sort_keys=True)
+                       "learning": spec.learning, "pool": pool, "config": files},
+                      sort_keys=True)
 
 
 def policy_path(results_root: Path, experiment: str, method: str, seed: int) -> Path:

@@ -32,9 +32,12 @@ class LearnerConfig:
     # Discount gamma of the eligibility trace z_{t+1} = gamma z_t + score_t, in [0, 1);
     # the paper uses 0.95. Credit reaches about 1/(1-gamma) = 20 steps back.
     gamma: float = 0.95
-    # Step size alpha of theta <- theta + alpha * Delta (> 0). Tuned for features of
-    # order 1: scale it by 1/s**2 if the features are s times larger.
-    step_size: float = 0.5
+    # Step size alpha of theta <- theta + alpha * Delta (> 0). Measured on the soccer
+    # task (about 0.15 goals per decision, plan features spreading by 0.1-0.6 among the
+    # active plans): with 0.5 theta moves by ~0.01 in 20 simulated hours; 50 moves it by
+    # a few units within hours, enough to change the choice. Scale by 1/s**2 for
+    # features s times larger.
+    step_size: float = 50.0
     # K: estimator steps (units of t) between two theta updates; 0 and 1 both mean
     # "update after every step" (online).
     update_every: int = 100

@@ -240,6 +240,7 @@ def test_trace_credits_delayed_reward() -> None:
     # Each reward arrives one decision late, so it follows the *next* choice. Without a
     # trace (gamma = 0) it is credited to that, unrelated, choice and nothing is
     # learned; with gamma = .9 the trace still holds the causing choice's score.
-    # Over 20 seeds: gamma .9 gave P(best) >= 0.91, gamma 0 a random walk <= 0.48.
-    assert _bandit(LearnerConfig(gamma=0.9), 20_000, seed=2, delay=1) > 0.8
-    assert _bandit(LearnerConfig(gamma=0.0), 20_000, seed=2, delay=1) < 0.6
+    # Over 20 seeds: gamma .9 gave P(best) >= 0.91, gamma 0 a random walk <= 0.48 (with
+    # the bandit's step size 0.5: its rewards come every decision, unlike soccer goals).
+    assert _bandit(LearnerConfig(gamma=0.9, step_size=0.5), 20_000, seed=2, delay=1) > 0.8
+    assert _bandit(LearnerConfig(gamma=0.0, step_size=0.5), 20_000, seed=2, delay=1) < 0.6
