@@ -56,6 +56,6 @@ class OppB(DefensiveTeam):
             (-30.0, 9.0), (-32.0, 0.0), (-30.0, -9.0), (-22.0, 4.0),
             (-6.0, 6.0), (-6.0, -6.0),
         ),
-        shift_x=0.3, shift_y=0.15, press_cycles=4, press_cycles_centre=12, press_own_half=False,
-        move_power=60.0, chase_power=60.0,
+        shift_x=0.3, shift_y=0.15, press_cycles=4, press_cycles_centre=15, press_own_half=False,
+        move_power=60.0, chase_power=66.0,
     )
