@@ -28,7 +28,7 @@ def _match(decide_on: str, noise: bool, seed: int = 4) -> ElevenBrains:
                                  noise_seed=seed, decide_on=decide_on))
         return team[0]
 
-    Match(home, "opp_b", cfg, seed).run(CYCLES)
+    Match(home, "opp_a", cfg, seed).run(CYCLES)
     return team[0]
 
 
