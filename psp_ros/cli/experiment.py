@@ -57,6 +57,7 @@ def run(args: argparse.Namespace) -> int:
     bar = tqdm(total=runs * spec.cycles, unit="cyc", unit_scale=True, file=sys.stderr,
                disable=args.quiet or None, desc=spec.name, smoothing=0.05)
     start = time.perf_counter()
+    fresh: list[RunResult] = []
 
     def on_progress(n: int, total: int) -> None:
         bar.update(n)
@@ -68,12 +69,14 @@ def run(args: argparse.Namespace) -> int:
         if r.theta is not None:
             line += "  theta [" + ", ".join(f"{w:+.2f}" for w in r.theta) + "]"
         tqdm.write(line + f"  ({r.wall_seconds:.0f} s)", file=sys.stdout)
+        fresh.append(r)
 
     results = run_experiment(spec, out, args.jobs, on_progress, on_result)
     bar.close()
     summary = write_outputs(spec, results, out)
-    print(f"{spec.name} finished in {time.perf_counter() - start:.0f} s "
-          f"(runs already finished were reused)")
+    reused = len(results) - len(fresh)
+    print(f"{spec.name} finished in {time.perf_counter() - start:.0f} s"
+          + (f" ({reused} runs finished earlier were reused)" if reused else ""))
     for name, m in summary["methods"].items():
         theta = ("  theta [" + ", ".join(f"{w:+.2f}" for w in m["theta"]) + "]"
                  if "theta" in m else "")
