@@ -11,3 +11,6 @@ lockstep_timeout: 1.0    # wait at most this long for a cycle's commands (misses
 startup_timeout: 60.0    # wait at most this long before kick-off for every node to answer
 players_per_process: 1   # 1: 13 processes; 11: the 11 player nodes share one process
 ros_domain_id: null      # null: the environment's ROS_DOMAIN_ID
+pool: null               # planning home teams (psp, random-plans): plan pool; null = config/planning.yaml's
+learning: null           # planning home teams: a learner YAML, or a mapping overriding config/learning.yaml
+plot_window: 30.0        # RUN_DIR/goal_rate.png: simulated seconds per window; 0 = no plot

@@ -4,8 +4,12 @@ The launcher starts the referee, the player processes (11, or one process hostin
 11 nodes with ``--players-per-process 11``) and the opponent as child processes,
 each leading its own process group, with its stdout/stderr in ``RUN_DIR/NAME.log``
 and its parameters in a generated ``RUN_DIR/NAME.yaml`` (``--params-file``). It shows
-a live status line from ``/psp/world_state`` and ``/diagnostics`` and ends when the
-referee reports TIME_OVER and exits, printing the referee's summary.
+a live status line from ``/psp/world_state``, ``/diagnostics`` and, when the home
+team is a planning team, the players' PlanStatus (theta, and whether the 11 learners
+agree). It ends when the referee reports TIME_OVER and exits, then prints the
+referee's summary, the final theta and the agreement check of the players' final
+statuses (``RUN_DIR/final_status_player_N.json``), and writes ``RUN_DIR/goal_rate.png``
+(goals per 100 s per window of simulated time, both teams).
 
 No orphans: the children arm PR_SET_PDEATHSIG (psp_ros.ros.runtime.die_with_parent),
 so even a SIGKILLed launcher takes them down; a normal stop, Ctrl-C or SIGTERM sends
@@ -22,6 +26,7 @@ from __future__ import annotations
 import argparse
 import atexit
 import contextlib
+import itertools
 import json
 import math
 import os
@@ -70,6 +75,14 @@ class MatchLaunchConfig:
     players_per_process: int = 1
     # Whether an opponent node runs (false: the right team stands still).
     opponent: bool = True
+    # Planning home teams (psp, random-plans) only. Plan pool: a folder or .plan file
+    # (null: config/planning.yaml's). Relative paths: from the working directory.
+    pool: str | None = None
+    # Learner settings: a learner YAML file, or a mapping of keys that override
+    # config/learning.yaml (e.g. {update_every: 10}); null: config/learning.yaml.
+    learning: str | dict[str, Any] | None = None
+    # Goal-rate plot (RUN_DIR/goal_rate.png): simulated seconds per window; 0: no plot.
+    plot_window: float = 30.0
     # ROS_DOMAIN_ID for every node (null: inherit the environment's).
     ros_domain_id: int | None = None
     # Stop sequence: seconds to wait after SIGINT, then after SIGTERM, before SIGKILL.
@@ -98,6 +111,27 @@ class MatchLaunchConfig:
                 "ros_domain_id must be in 0..232")
         require(self.sigint_timeout >= 0 and self.sigterm_timeout >= 0,
                 "stop time-outs must be >= 0")
+        require(self.learning is None or isinstance(self.learning, str | dict),
+                "learning must be a learner YAML file or a mapping of learner settings")
+        if self.pool is not None or self.learning is not None:
+            from psp_ros.ros.brain import PLANNING_TEAMS
+
+            require(self.home in PLANNING_TEAMS, f"pool and learning apply to a planning "
+                    f"home team ({', '.join(PLANNING_TEAMS)}), not to {self.home!r}")
+        require(self.plot_window >= 0, "plot_window must be >= 0 (0: no plot)")
+
+    def learner_settings(self) -> dict[str, Any] | None:
+        """``learning`` as a full learner mapping (None: the defaults); checked."""
+        from psp_ros.config import config_dir
+        from psp_ros.learning import load_learner_config
+
+        if self.learning is None:
+            return None
+        if isinstance(self.learning, str):
+            return load_yaml(self.learning)
+        data = {**load_yaml(config_dir() / "learning.yaml"), **self.learning}
+        load_learner_config(data)  # ConfigError now, not in 11 nodes later
+        return data
 
 
 def load_match_config(path: str | Path | None, **overrides: Any) -> MatchLaunchConfig:
@@ -172,6 +206,7 @@ class Launcher:
         if self.cfg.ros_domain_id is not None:
             self.env["ROS_DOMAIN_ID"] = str(self.cfg.ros_domain_id)
         self.summary_path = self.run_dir / "summary.json"
+        self.plot_path = self.run_dir / "goal_rate.png"
         self._retired: list[Child] = []
         self._stop_signal: int | None = None
 
@@ -180,6 +215,15 @@ class Launcher:
         path = self.run_dir / f"{name}.yaml"
         path.write_text(yaml.safe_dump({"/**": {"ros__parameters": params}}, sort_keys=False))
         return path
+
+    def _learning_file(self) -> str:
+        """The learner YAML the players load ("" for config/learning.yaml)."""
+        data = self.cfg.learner_settings()
+        if data is None:
+            return ""
+        path = self.run_dir / "learning.yaml"
+        path.write_text(yaml.safe_dump(data, sort_keys=False))
+        return str(path.resolve())
 
     def _common(self) -> dict[str, Any]:
         sim = self.cfg.sim_config
@@ -216,7 +260,12 @@ class Launcher:
             "lockstep_timeout": c.lockstep_timeout, "startup_timeout": c.startup_timeout,
             "cycle_period": c.cycle_period, "left_unums": list(c.players),
             "expect_opponent": c.opponent, "summary_path": str(self.summary_path)})
-        player = {**common, "team": c.home}
+        for old in self.run_dir.glob("final_status_player_*.json"):
+            old.unlink()
+        player = {**common, "team": c.home,
+                  "pool": str(Path(c.pool).resolve()) if c.pool else "",
+                  "learning": self._learning_file(),
+                  "final_status_dir": str(self.run_dir.resolve())}
         if c.players_per_process == 11:
             if c.players:
                 self.spawn("players", "psp_ros.ros.players_node", player,
@@ -286,6 +335,9 @@ class Launcher:
             summary = self.read_summary()
             if summary is not None:
                 self.say(format_summary(summary))
+                if not self.report_learners(summary) and code == 0:
+                    code = 1
+                self.report_plot(summary)
                 print(json.dumps(summary), file=self.out, flush=True)
             elif code == 0:
                 code = 1
@@ -300,6 +352,45 @@ class Launcher:
             for s, h in previous.items():
                 signal.signal(s, h)
 
+    def final_agreement(self, board: Any = None) -> Any:
+        """The Agreement of the players' final statuses (files), else of the live board."""
+        from psp_ros.ros.status import Agreement, read_final_statuses
+
+        finals = read_final_statuses(self.run_dir, self.cfg.players)
+        if finals:
+            return Agreement(tuple(self.cfg.players), finals)
+        board = board if board is not None else self._board
+        if board is not None and board.latest is not None:
+            return board.agreement()
+        return None
+
+    def report_learners(self, summary: dict[str, Any]) -> bool:
+        """Print the final theta and whether the learners agree; False if they do not.
+
+        Nothing to say (True) when the home team has no learner status. A match that
+        reached TIME_OVER must end with every player at the same decision and digest.
+        """
+        agreement = self.final_agreement()
+        if agreement is None:
+            return True
+        from psp_ros.ros.status import theta_text
+
+        theta = agreement.theta()
+        self.say(f"theta: {theta_text(theta, 6) if theta is not None else '?'}")
+        self.say(agreement.text())
+        return agreement.agree or not summary.get("time_over", False)
+
+    def report_plot(self, summary: dict[str, Any]) -> None:
+        if self.cfg.plot_window <= 0 or not summary.get("cycles"):
+            return
+        try:
+            plot_goal_rate(summary, self.plot_path, self.cfg.plot_window,
+                           (self.cfg.home, self.cfg.away))
+        except Exception as exc:  # a plot must never cost the match's result
+            self.say(f"goal-rate plot not written: {type(exc).__name__}: {exc}")
+            return
+        self.say(f"goal-rate plot: {self.plot_path}")
+
     def _kill_all(self) -> None:
         for c in [*self.children.values(), *self._retired]:
             signal_group(c, signal.SIGKILL)
@@ -311,6 +402,7 @@ class Launcher:
             return None
 
     _status_shown = False
+    _board: Any = None
 
     def show_status(self, text: str) -> None:
         stream = self.status_stream
@@ -351,6 +443,15 @@ class _Monitor:
         self._raw_state: bytes | None = None
         self._diag: dict[str, str] = {}
         self._String = String
+        from psp_ros_msgs.msg import PlanStatus
+
+        from psp_ros.ros.status import StatusBoard
+
+        self.board = StatusBoard(launcher.cfg.players)
+        launcher._board = self.board
+        for unum in launcher.cfg.players:
+            self.node.create_subscription(PlanStatus, topics.player_status(unum),
+                                          self._on_status, qos.STATUS_SUB_QOS)
         self.node.create_subscription(
             self._world_state_type(), topics.WORLD_STATE, self._on_state, qos.MONITOR_QOS,
             raw=True)
@@ -373,6 +474,11 @@ class _Monitor:
 
     def _on_state(self, data: bytes) -> None:
         self._raw_state = data  # decoded only when the status line is drawn
+
+    def _on_status(self, msg: Any) -> None:
+        from psp_ros.ros.status import status_from_msg
+
+        self.board.add(status_from_msg(msg))
 
     def _on_diag(self, msg: Any) -> None:
         for status in msg.status:
@@ -428,6 +534,12 @@ class _Monitor:
             f"goals/100s {goals_per_100s(left, msg.cycle):.2f}-"
             f"{goals_per_100s(right, msg.cycle):.2f}",
         ]
+        latest = self.board.latest
+        if latest is not None:
+            from psp_ros.ros.status import theta_text
+
+            parts.append(f"theta {theta_text(latest['theta'], 3)}")
+            parts.append(self.board.agreement().brief())
         if d:
             parts.append(f"misses {d.get('misses_total', '?')}")
             parts.append(f"{d.get('cycles_per_second', '?')} cycles/s")
@@ -464,6 +576,64 @@ def format_summary(s: dict[str, Any]) -> str:
         f"speed: {s.get('cycles_per_second', 0)} cycles/s over {s.get('wall_seconds', 0)} s",
     ]
     return "\n".join(lines)
+
+
+def goal_rate_windows(summary: dict[str, Any], window_s: float
+                      ) -> tuple[list[float], list[float], list[float]]:
+    """(window edges in simulated minutes, left rates, right rates): goals per 100 s.
+
+    Windows of ``window_s`` simulated seconds from kick-off; the rest of the match
+    is a last, shorter window (merged into the one before if under half a window),
+    its rate taken over its own length. A goal counts in the window of the cycle it
+    was scored (start < cycle <= end).
+    """
+    cycles = int(summary.get("cycles", 0))
+    if cycles <= 0:
+        return [0.0], [], []
+    width = max(1, round(window_s * CYCLES_PER_SECOND))
+    edges = [*range(0, cycles, width), cycles]
+    if len(edges) > 2 and edges[-1] - edges[-2] < width / 2:
+        del edges[-2]
+    rates: dict[str, list[float]] = {"left": [], "right": []}
+    for lo, hi in itertools.pairwise(edges):
+        for side, out in rates.items():
+            n = sum(1 for c, s in summary.get("goals", []) if s == side and lo < c <= hi)
+            out.append(100.0 * n / ((hi - lo) / CYCLES_PER_SECOND))
+    minutes = [e / CYCLES_PER_SECOND / 60.0 for e in edges]
+    return minutes, rates["left"], rates["right"]
+
+
+def plot_goal_rate(summary: dict[str, Any], path: Path, window_s: float = 30.0,
+                   names: tuple[str, str] = ("left", "right")) -> Path:
+    """Write the goal rate over the match (both teams) as a PNG; matplotlib, Agg."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    minutes, left, right = goal_rate_windows(summary, window_s)
+    score = summary.get("score", [0, 0])
+    fig, ax = plt.subplots(figsize=(8, 4), dpi=100)
+    try:
+        for rates, name, side, goals in ((left, names[0], "left", score[0]),
+                                         (right, names[1], "right", score[1])):
+            ax.stairs(rates, minutes, linewidth=2,
+                      label=f"{name} ({side}): {goals} goal{'' if goals == 1 else 's'}")
+        ax.set_xlabel("simulated time (minutes)")
+        ax.set_ylabel(f"goals per 100 s (windows of {window_s:g} s)")
+        ax.set_title(f"goal rate, seed {summary.get('seed')}, {summary.get('mode')}: "
+                     f"{score[0]} - {score[1]} after {summary.get('cycles', 0)} cycles")
+        ax.set_xlim(minutes[0], minutes[-1])
+        ax.set_ylim(0, 1.3 * max([*left, *right, 1.0]))  # headroom for the legend
+        ax.grid(alpha=0.3)
+        ax.legend(loc="upper left", ncols=2)
+        fig.tight_layout()
+        tmp = path.with_name(path.stem + ".tmp.png")
+        fig.savefig(tmp)
+        tmp.replace(path)
+    finally:
+        plt.close(fig)
+    return path
 
 
 def default_run_dir() -> Path:
@@ -563,3 +733,8 @@ def check_config(cfg: MatchLaunchConfig) -> None:
     """Problems the nodes would only find after start-up: report them before."""
     if cfg.sim_config and not Path(cfg.sim_config).is_file():
         raise ConfigError(f"sim_config: no such file {cfg.sim_config!r}")
+    if cfg.pool and not Path(cfg.pool).exists():
+        raise ConfigError(f"pool: no such plan pool {cfg.pool!r}")
+    if isinstance(cfg.learning, str) and not Path(cfg.learning).is_file():
+        raise ConfigError(f"learning: no such file {cfg.learning!r}")
+    cfg.learner_settings()

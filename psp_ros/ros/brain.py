@@ -75,9 +75,26 @@ def team_stream(seed: int, stream: int) -> np.random.Generator:
     return derive_streams(seed, 3)[stream]
 
 
-def make_home_team(name: str, config: SimConfig, seed: int) -> Team:
-    """The left team exactly as the headless ``Match(name, ..., seed)`` builds it."""
-    return make_team(name, config, team_stream(seed, HOME_STREAM))
+PLANNING_TEAMS = ("psp", "random-plans")  # the teams that take a pool and learner settings
+
+
+def make_home_team(name: str, config: SimConfig, seed: int, pool: str = "",
+                   learning: str = "") -> Team:
+    """The left team exactly as the headless ``Match(name, ..., seed)`` builds it.
+
+    ``pool`` (a plan pool) and ``learning`` (a learner YAML) apply to the planning
+    teams only, as ``psp_ros.experiments.match.build_team`` takes them; empty: the
+    defaults of config/planning.yaml and config/learning.yaml.
+    """
+    rng = team_stream(seed, HOME_STREAM)
+    if not pool and not learning:
+        return make_team(name, config, rng)
+    if name not in PLANNING_TEAMS:
+        raise ValueError(f"pool and learning apply to {' and '.join(PLANNING_TEAMS)}, "
+                         f"not to team {name!r}")
+    from psp_ros.experiments.match import build_team
+
+    return build_team(name, config, rng, pool=pool or None, learning=learning or None)
 
 
 def make_away_team(name: str, config: SimConfig, seed: int) -> Team:
@@ -85,8 +102,9 @@ def make_away_team(name: str, config: SimConfig, seed: int) -> Team:
     return make_team(name, config, team_stream(seed, AWAY_STREAM))
 
 
-def make_player_brain(name: str, config: SimConfig, seed: int, unum: int) -> PlayerBrain:
+def make_player_brain(name: str, config: SimConfig, seed: int, unum: int, pool: str = "",
+                      learning: str = "") -> PlayerBrain:
     """Player ``unum``'s brain: its own copy of team ``name``, or an IdleBrain."""
     if name == IDLE:
         return IdleBrain()
-    return TeamBrain(make_home_team(name, config, seed), unum)
+    return TeamBrain(make_home_team(name, config, seed, pool, learning), unum)

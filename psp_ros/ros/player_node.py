@@ -7,7 +7,11 @@ command and publishes it with the cycle it answers. Each cycle is answered once:
 republished cycle (the referee does that before kick-off) gets the same command
 again without asking the brain, so the brain sees exactly the sequence of states the
 headless match gives it. PlanStatus is published only when the brain reports one
-and its decision index has changed.
+and its decision index has changed (transient local, so a late subscriber gets the
+last one). With ``final_status_dir`` set, the node writes its learner's final status
+(theta also as ``float.hex``, the learner digest) to
+``final_status_dir/final_status_player_N.json`` at TIME_OVER, or when it is stopped
+before (then ``time_over`` is false).
 
 ``python -m psp_ros.ros.players_node`` hosts several of these nodes in one process.
 """
@@ -16,6 +20,7 @@ from __future__ import annotations
 
 import array
 import sys
+from pathlib import Path
 from typing import Any
 
 from psp_ros_msgs.msg import PlanStatus, PlayerCommand
@@ -24,8 +29,9 @@ from psp_ros_msgs.msg import WorldState as WorldStateMsg
 from psp_ros.ros import qos, topics
 from psp_ros.ros.brain import PlayerBrain, brain_names, make_player_brain
 from psp_ros.ros.codec import player_command_to_msg, world_state_from_serialized
-from psp_ros.ros.params import SEED_MAX, ParamSpec, declare_all
+from psp_ros.ros.params import SEED_MAX, NodeConfigError, ParamSpec, declare_all
 from psp_ros.ros.runtime import PspNode, run_nodes
+from psp_ros.ros.status import final_status_record, write_final_status
 from psp_ros.sim.config import load_sim_config
 from psp_ros.sim.state import PlayMode, Side
 
@@ -36,6 +42,12 @@ PARAMS = (
     ParamSpec("seed", 1, "match seed (the home team's stream is derived from it)",
               range=(0, SEED_MAX)),
     ParamSpec("sim_config", "", "simulator YAML file; empty for config/sim.yaml"),
+    ParamSpec("pool", "", "plan pool (folder or .plan file) of a planning team; empty for "
+              "config/planning.yaml's"),
+    ParamSpec("learning", "", "learner YAML of a planning team; empty for "
+              "config/learning.yaml"),
+    ParamSpec("final_status_dir", "", "folder for final_status_player_N.json at TIME_OVER "
+              "(planning teams); empty: none"),
     ParamSpec("exit_on_time_over", True, "end the node when the referee reports TIME_OVER"),
 )
 
@@ -57,8 +69,11 @@ class PlayerNode(PspNode):
         self.p = p
         self.unum = int(p["unum"])
         if brain is None:
+            if p["final_status_dir"] and not Path(p["final_status_dir"]).is_dir():
+                raise NodeConfigError(f"parameter final_status_dir: no such folder "
+                                      f"{p['final_status_dir']!r}")
             brain = make_player_brain(p["team"], load_sim_config(p["sim_config"] or None),
-                                      p["seed"], self.unum)
+                                      p["seed"], self.unum, p["pool"], p["learning"])
         self.brain = brain
         self._last_cycle = -1
         self._last_decision: Any = None
@@ -70,6 +85,7 @@ class PlayerNode(PspNode):
         self.create_subscription(WorldStateMsg, topics.WORLD_STATE, self._on_state,
                                  qos.WORLD_STATE_QOS, raw=True)
         self.bad_states = 0
+        self._final_written = False
 
     def _on_state(self, data: bytes) -> None:
         try:
@@ -85,6 +101,7 @@ class PlayerNode(PspNode):
             return
         self._last_cycle = cycle
         if state.play_mode is PlayMode.TIME_OVER:
+            self.write_final_status(cycle, time_over=True)
             if self.p["exit_on_time_over"]:
                 self.finish()
             return
@@ -95,6 +112,21 @@ class PlayerNode(PspNode):
         if status is not None and status.get("decision_index") != self._last_decision:
             self._last_decision = status.get("decision_index")
             self._pub_status.publish(self._status_msg(cycle, status))
+
+    def write_final_status(self, cycle: int, time_over: bool) -> None:
+        """The learner's status at the end, to ``final_status_dir`` (once; if asked)."""
+        folder = self.p["final_status_dir"]
+        if self._final_written or not folder:
+            return
+        status = self.brain.status()
+        if status is None:
+            return
+        self._final_written = True
+        write_final_status(folder, final_status_record(self.unum, cycle, time_over, status))
+
+    def on_shutdown(self) -> None:
+        # Stopped before TIME_OVER (Ctrl-C, realtime): still leave the last status.
+        self.write_final_status(max(self._last_cycle, 0), time_over=False)
 
     def _status_msg(self, cycle: int, status: dict[str, Any]) -> PlanStatus:
         m = PlanStatus()
@@ -111,8 +143,28 @@ class PlayerNode(PspNode):
         return m
 
 
+def unum_from_parameters() -> int | None:
+    """The ``unum`` the process's ROS arguments give (``-p``, ``--params-file``), if an int.
+
+    A node's name cannot change once it exists, so a short-lived probe node reads the
+    parameter overrides first: the player node is then named ``player_N``, as it is
+    under ``players_node``, not ``player`` in all 11 processes. Anything but an integer
+    is left for the player node's own declaration to refuse with its usual message.
+    """
+    import rclpy
+
+    probe = rclpy.create_node("_player_probe", namespace="/psp",
+                              start_parameter_services=False)
+    try:
+        given = probe._parameter_overrides.get("unum")
+    finally:
+        probe.destroy_node()
+    value = None if given is None else given.value
+    return value if isinstance(value, int) and not isinstance(value, bool) else None
+
+
 def main(args: list[str] | None = None) -> int:
-    return run_nodes("player", lambda: [PlayerNode()], args)
+    return run_nodes("player", lambda: [PlayerNode(unum=unum_from_parameters())], args)
 
 
 if __name__ == "__main__":

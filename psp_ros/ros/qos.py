@@ -9,7 +9,11 @@
 - ``/clock``: BEST_EFFORT, depth 1, like ``rclcpp::ClockQoS``; rclpy's TimeSource
   subscribes to it best effort (``use_sim_time``).
 - ``/diagnostics``: the ROS default (RELIABLE, depth 10), as diagnostic aggregators expect.
-- PlanStatus: RELIABLE, depth 10 (per decision, rare).
+- PlanStatus: RELIABLE, KEEP_LAST depth 1, TRANSIENT_LOCAL ("latched"): only the
+  latest decision matters, and a late subscriber (``psp-ros team status``, a launcher
+  status line started mid-match) gets each player's last status at once. Subscribe
+  with ``STATUS_SUB_QOS`` (transient local too, a few deep so a burst is not dropped
+  on the reader's side); a VOLATILE subscriber is compatible but gets no history.
 - Launcher control (swap requests and results): RELIABLE, depth 10.
 """
 
@@ -36,7 +40,14 @@ DIAGNOSTICS_QOS = QoSProfile(
     history=HistoryPolicy.KEEP_LAST, depth=10,
     reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.VOLATILE,
 )
-STATUS_QOS = DIAGNOSTICS_QOS
+STATUS_QOS = QoSProfile(
+    history=HistoryPolicy.KEEP_LAST, depth=1,
+    reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL,
+)
+STATUS_SUB_QOS = QoSProfile(
+    history=HistoryPolicy.KEEP_LAST, depth=10,
+    reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL,
+)
 CONTROL_QOS = DIAGNOSTICS_QOS
 # A watcher that only shows the latest cycle (the launcher's status line): it must
 # never slow the referee down, and missing a message is harmless.

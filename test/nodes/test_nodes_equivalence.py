@@ -17,7 +17,7 @@ CYCLES = 3000
 @pytest.mark.ros
 @pytest.mark.parametrize(("players_per_process", "seed", "away"), [
     pytest.param(1, 1, "opp_a", id="13-processes"),
-    pytest.param(11, 2, "opp_b", id="players-in-one-process"),
+    pytest.param(11, 3, "opp_b", id="players-in-one-process"),
 ])
 def test_distributed_match_equals_headless(launch: Callable, players_per_process: int,
                                            seed: int, away: str) -> None:

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import subprocess
+import time
 from collections.abc import Callable
 
 import pytest
@@ -13,6 +14,20 @@ from nodes_harness import python_module, wait_for
 def cli(env: dict[str, str], *args: str, timeout: float = 60) -> subprocess.CompletedProcess:
     return subprocess.run(python_module("psp_ros.cli.main", *args), env=env,
                           capture_output=True, text=True, timeout=timeout)
+
+
+def until_complete(env: dict[str, str], args: tuple[str, ...], needles: list[str],
+                   timeout: float = 30.0) -> str:
+    """Run ``psp-ros ARGS`` until its output holds every needle (bounded); the output."""
+    deadline = time.monotonic() + timeout
+    while True:
+        result = cli(env, *args)
+        assert result.returncode == 0, result.stderr
+        missing = [n for n in needles if n not in result.stdout]
+        if not missing:
+            return result.stdout
+        assert time.monotonic() < deadline, \
+            f"psp-ros {' '.join(args)} never showed {missing}:\n{result.stdout}"
 
 
 @pytest.mark.ros
@@ -38,21 +53,16 @@ def test_inspector_sees_the_live_match(launch: Callable, ros_env: dict[str, str]
     assert two.returncode == 0, two.stderr
     assert two.stdout.count("---\n") == 2 and "clock:" in two.stdout
 
-    listing = cli(ros_env, "topic", "list", "-t")
-    assert listing.returncode == 0, listing.stderr
-    assert "/psp/world_state [psp_ros_msgs/msg/WorldState]" in listing.stdout
-    assert "/psp/right/command [psp_ros_msgs/msg/TeamCommand]" in listing.stdout
-
-    info = cli(ros_env, "topic", "info", "/psp/left/player_7/command", "-v")
-    assert info.returncode == 0, info.stderr
-    assert "Type: psp_ros_msgs/msg/PlayerCommand" in info.stdout
-    assert "Publisher count: 1" in info.stdout and "/psp/player_7" in info.stdout
-
-    nodes = cli(ros_env, "node", "list")
-    assert nodes.returncode == 0, nodes.stderr
-    names = nodes.stdout.split()
-    assert {"/psp/referee", "/psp/opponent", "/psp/launcher"} <= set(names)
-    assert {f"/psp/player_{u}" for u in range(1, 12)} <= set(names)
+    # Discovery starts from scratch in every call (no daemon) and, on a loaded
+    # machine, may not have heard every participant yet: ask again, bounded.
+    until_complete(ros_env, ("topic", "list", "-t"), [
+        "/psp/world_state [psp_ros_msgs/msg/WorldState]",
+        "/psp/right/command [psp_ros_msgs/msg/TeamCommand]"])
+    until_complete(ros_env, ("topic", "info", "/psp/left/player_7/command", "-v"), [
+        "Type: psp_ros_msgs/msg/PlayerCommand", "Publisher count: 1", "/psp/player_7"])
+    until_complete(ros_env, ("node", "list"), [
+        *(f"/psp/{n}\n" for n in ("referee", "opponent", "launcher")),
+        *(f"/psp/player_{u}\n" for u in range(1, 12))])
 
     hz = cli(ros_env, "topic", "hz", "/psp/world_state", "--duration", "2.5",
              "--timeout", "20")

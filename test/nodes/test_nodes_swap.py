@@ -40,7 +40,9 @@ def test_swap_opponent_mid_match(launch: Callable, ros_env: dict[str, str]) -> N
     assert summary["misses"]["right"] < 60, summary["misses"]
     assert "opponent opp_b ready" in (run_dir / "opponent_2.log").read_text()
     # On the wire: every cycle once, in order, none lost.
-    cycles = watcher.cycles
+    raw = watcher.cycles
+    # Before kick-off the referee republishes cycle 0 for late joiners: one counts.
+    cycles = [c for i, c in enumerate(raw) if not (c == 0 and i > 0 and raw[i - 1] == 0)]
     assert cycles == sorted(set(cycles)), "cycles not strictly increasing"
     assert cycles[-1] == CYCLES
     assert cycles == list(range(cycles[0], CYCLES + 1)), "a cycle was lost"

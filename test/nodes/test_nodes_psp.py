@@ -1,0 +1,97 @@
+"""The PSP team distributed: 11 player nodes, 11 learners, one headless learner's result.
+
+A distributed lockstep match with ``home: psp`` plays the headless ``Match`` of the
+same seed and learner settings bit for bit: the same score sequence and final world,
+and every player's final theta (``float.hex``) and learner digest equal to the headless
+learner's. While it runs, ``psp-ros team status`` sees the 11 learners agree.
+"""
+
+from __future__ import annotations
+
+import subprocess
+from collections.abc import Callable
+
+import pytest
+from nodes_harness import python_module, read_summary, wait_for
+
+from psp_ros.config import config_dir, load_yaml
+from psp_ros.experiments.match import Match, build_team
+from psp_ros.learning import load_learner_config
+from psp_ros.ros.status import read_final_statuses
+from psp_ros.ros.summary import COMPARED_KEYS, headless_summary
+from psp_ros.sim.config import load_sim_config
+
+CYCLES = 3000
+SEED = 1
+# config/learning.yaml updates theta every 100 decisions; a 3000-cycle match has ~45,
+# so theta would never move. Every 10 decisions it moves 4 times: a real check.
+LEARNING = {"update_every": 10}
+
+
+def cli(env: dict[str, str], *args: str, timeout: float = 60) -> subprocess.CompletedProcess:
+    return subprocess.run(python_module("psp_ros.cli.main", *args), env=env,
+                          capture_output=True, text=True, timeout=timeout)
+
+
+def headless_match() -> Match:
+    cfg = load_sim_config()
+    learner = load_learner_config({**load_yaml(config_dir() / "learning.yaml"), **LEARNING})
+    match = Match(lambda rng: build_team("psp", cfg, rng, learning=learner), "opp_a", cfg,
+                  SEED)
+    match.run(CYCLES)
+    return match
+
+
+@pytest.mark.ros
+def test_distributed_psp_equals_headless(launch: Callable, ros_env: dict[str, str]) -> None:
+    # A generous lockstep time-out: any miss would (rightly) change the match.
+    launcher, run_dir = launch(home="psp", away="opp_a", seed=SEED, max_cycles=CYCLES,
+                               players_per_process=11, lockstep_timeout=10.0,
+                               learning=LEARNING)
+    referee_log = run_dir / "referee.log"
+    wait_for(lambda: referee_log.exists() and "kick-off" in referee_log.read_text(), 90,
+             what="kick-off")
+
+    status = cli(ros_env, "team", "status", "--timeout", "20")
+    assert status.returncode == 0, status.stdout + status.stderr
+    lines = status.stdout.strip().splitlines()
+    assert lines[0].split()[:3] == ["unum", "decision", "plan"]
+    assert [int(line.split()[0]) for line in lines[1:12]] == list(range(1, 12))
+    assert lines[-1].startswith("11/11 players agree at decision ")
+
+    assert launcher.wait(timeout=180) == 0, launcher.output()[-3000:]
+    summary = read_summary(run_dir)
+    match = headless_match()
+    learner = match.home.chooser
+
+    assert summary["time_over"] is True
+    assert summary["misses"]["total"] == 0, summary["misses"]
+    assert {k: summary[k] for k in COMPARED_KEYS} == headless_summary(match)
+    assert summary["goals"], "a match with no goal proves little: pick another seed"
+
+    finals = read_final_statuses(run_dir)
+    assert sorted(finals) == list(range(1, 12))
+    theta_hex = [float(w).hex() for w in learner.theta]
+    assert any(float(w) != 0.0 for w in learner.theta), "theta never moved: a weak check"
+    for unum, final in finals.items():
+        assert final["time_over"] is True and final["cycle"] == CYCLES, unum
+        assert final["decision_index"] == learner.decisions, unum
+        assert final["theta_hex"] == theta_hex, unum
+        assert final["digest"] == learner.state_digest(), unum
+
+    out = launcher.output()
+    assert f"11/11 players agree at decision {learner.decisions}: digest " \
+           f"{learner.state_digest()[:12]}" in out
+    assert "theta: [" in out
+    png = run_dir / "goal_rate.png"
+    assert f"goal-rate plot: {png}" in out
+    assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+@pytest.mark.ros
+def test_team_status_without_a_match(ros_env: dict[str, str]) -> None:
+    result = cli(ros_env, "team", "status", "--timeout", "1.5")
+    assert result.returncode == 2, result.stdout + result.stderr
+    assert "no PlanStatus on /psp/left/player_N/psp_status within 1.5 s" in result.stderr
+    assert "home: psp" in result.stderr and "ROS_DOMAIN_ID" in result.stderr
+    assert "Traceback" not in result.stderr
