@@ -12,12 +12,12 @@ status arrived at all.
 from __future__ import annotations
 
 import argparse
-import math
 import os
 import sys
 import time
 from typing import Any
 
+from psp_ros.cli.args import positive_float
 from psp_ros.ros.status import ALL_UNUMS, Agreement, StatusBoard, short, theta_text
 
 DEFAULT_TIMEOUT = 10.0
@@ -25,14 +25,6 @@ _SETTLE_S = 1.0  # after all have reported: time to let one decision's 11 messag
 _POLL_S = 0.05
 
 
-def _positive_float(text: str) -> float:
-    try:
-        value = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected a number, got {text!r}") from None
-    if not math.isfinite(value) or value <= 0:
-        raise argparse.ArgumentTypeError(f"expected a number > 0, got {text!r}")
-    return value
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -43,7 +35,7 @@ def register(sub: argparse._SubParsersAction) -> None:
         description="Read every player's PlanStatus and check that the 11 learners agree "
                     "(same decision index and digest). Exit 0 if they agree, 1 if not, 2 "
                     "if no status arrived.")
-    p.add_argument("--timeout", type=_positive_float, default=DEFAULT_TIMEOUT,
+    p.add_argument("--timeout", type=positive_float, default=DEFAULT_TIMEOUT,
                    help=f"seconds to wait for the statuses (default {DEFAULT_TIMEOUT:g})")
     p.set_defaults(func=team_status)
 

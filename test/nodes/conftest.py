@@ -21,10 +21,10 @@ from nodes_harness import (
     alive,
     children_of,
     python_module,
-    reserve_domain_id,
     stop_group,
     write_match,
 )
+from ros_domains import reserve_domain_id
 
 
 @pytest.fixture

@@ -1,53 +1,29 @@
 """Helpers for the tests that run the distributed match as real processes.
 
-Domain ids are reserved with the same machine-wide lock files as test/ros's
-harness, so the two suites never share a domain. Every wait here is bounded.
+Domain ids come from test/ros_domains.py, shared with test/ros, so the two suites
+never share a domain. Every wait here is bounded.
 """
 
 from __future__ import annotations
 
 import contextlib
-import fcntl
-import itertools
 import json
 import os
 import signal
 import subprocess
 import sys
-import tempfile
 import threading
 import time
-from collections.abc import Callable, Iterator
+from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
 import yaml
 
-_DOMAIN_IDS = range(1, 102)
-_next_offset = itertools.count()
 STOP_TIMEOUT_S = 5.0
 
 
-@contextlib.contextmanager
-def reserve_domain_id() -> Iterator[int]:
-    """A machine-wide lock on a free ROS domain id for the duration of the block."""
-    start = os.getpid() * 13 + next(_next_offset) * 3
-    lock_dir = Path(tempfile.gettempdir())
-    for k in range(len(_DOMAIN_IDS)):
-        domain_id = _DOMAIN_IDS[(start + k) % len(_DOMAIN_IDS)]
-        lock = open(lock_dir / f"psp_ros_test_domain_{domain_id}.lock", "a")  # noqa: SIM115
-        try:
-            fcntl.flock(lock, fcntl.LOCK_EX | fcntl.LOCK_NB)
-        except BlockingIOError:
-            lock.close()
-            continue
-        try:
-            yield domain_id
-        finally:
-            lock.close()
-        return
-    raise RuntimeError(f"every ROS domain id in {_DOMAIN_IDS} is in use")
 
 
 @dataclass

@@ -15,7 +15,8 @@ from collections.abc import Callable, Iterator
 from pathlib import Path
 
 import pytest
-from ros_harness import Child, reserve_domain_id, stop
+from ros_domains import reserve_domain_id
+from ros_harness import Child, stop
 
 
 @pytest.fixture
