@@ -9,21 +9,11 @@ from pathlib import Path
 
 from tqdm import tqdm
 
-from psp_ros.cli.args import positive_float
+from psp_ros.cli.args import positive_float, positive_int
 from psp_ros.experiments.report import write_report
 from psp_ros.experiments.runner import RunResult, run_experiment
 from psp_ros.experiments.spec import load_spec
 from psp_ros.experiments.stats import write_outputs
-
-
-def _positive_int(text: str) -> int:
-    try:
-        value = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected a whole number, got {text!r}") from None
-    if value < 1:
-        raise argparse.ArgumentTypeError(f"expected a number >= 1, got {value}")
-    return value
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -33,9 +23,9 @@ def register(sub: argparse._SubParsersAction) -> None:
                     "Writes curves.csv, curves_mean.csv, summary.json and a PNG.")
     p.add_argument("spec", help="spec YAML, or a name in config/experiments (fig4..fig7)")
     p.add_argument("--out", type=Path, help="output folder (default results/<name>)")
-    p.add_argument("--jobs", type=_positive_int, help="parallel runs (default: cores)")
+    p.add_argument("--jobs", type=positive_int, help="parallel runs (default: cores)")
     p.add_argument("--hours", type=positive_float, help="override simulated hours per run")
-    p.add_argument("--seeds", type=_positive_int, help="use only the first N seeds")
+    p.add_argument("--seeds", type=positive_int, help="use only the first N seeds")
     p.add_argument("--window-minutes", type=positive_float, help="override the window")
     p.add_argument("--mode", choices=("headless",), default="headless",
                    help="headless (default); the distributed mode needs the ROS graph")
