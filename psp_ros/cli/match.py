@@ -41,6 +41,8 @@ def register(sub: argparse._SubParsersAction) -> None:
                    help="with --policy-in: keep theta, restart z and Delta")
     g.add_argument("--policy-out", type=Path, metavar="YAML",
                    help="save the learned policy at the end")
+    g.add_argument("--plan-stats", action="store_true",
+                   help="print, per plan, how often it was started and how its runs ended")
     p.add_argument("--window", type=positive_float, default=900.0,
                    help="report goals per 100 s every this many simulated seconds "
                         "(default 900: the paper's 15 minutes)")
@@ -95,6 +97,8 @@ def run(args: argparse.Namespace) -> int:
         print(f"plans: {sum(st.chosen.values())} started ({st.choices} chosen among several), "
               f"theta {_fmt(team.chooser.theta)}; endings: "
               + ", ".join(f"{k} {v}" for k, v in sorted(st.endings.items())))
+    if team is not None and args.plan_stats:
+        print(format_plan_stats(team))
     if args.policy_out:
         team.save_policy(args.policy_out)
         print(f"policy: {args.policy_out}")
@@ -105,6 +109,20 @@ def run(args: argparse.Namespace) -> int:
         render_gif(frames, args.replay, cfg.pitch, args.home, args.away, fps=5)
         print(f"replay: {args.replay} ({len(frames)} frames)")
     return 0
+
+
+def format_plan_stats(team: PlanningTeam) -> str:
+    """One line per plan started: runs, and the share of them ending each way."""
+    runs: dict[str, dict[str, int]] = {}
+    for (name, end), count in team.stats.by_plan.items():
+        runs.setdefault(name, {})[end] = count
+    endings = sorted({end for per in runs.values() for end in per})
+    lines = [f"{'plan':34s} {'runs':>5s} " + " ".join(f"{e:>10s}" for e in endings)]
+    for name, per in sorted(runs.items(), key=lambda kv: -sum(kv[1].values())):
+        n = sum(per.values())
+        lines.append(f"{name:34s} {n:5d} " + " ".join(f"{per.get(e, 0) / n:10.2f}"
+                                                       for e in endings))
+    return "\n".join(lines)
 
 
 def _fmt(theta) -> str:

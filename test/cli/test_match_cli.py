@@ -49,3 +49,15 @@ def test_bench_headless_ends_with_one_json_line(capsys):
     last = capsys.readouterr().out.strip().splitlines()[-1]
     figures = json.loads(last)
     assert figures["match_cycles_per_s"] > 0 and figures["world_cycles_per_s"] > 0
+
+
+def test_plan_stats_list_every_started_plan(capsys):
+    assert main(["match", "--home", "random-plans", "--seconds", "120", "--seed", "1",
+                 "--quiet", "--plan-stats"]) == 0
+    out = capsys.readouterr().out
+    table = out[out.index("plan ") :].splitlines()
+    assert table[0].split()[:2] == ["plan", "runs"]
+    rows = [line.split() for line in table[1:] if line.strip()]
+    assert rows and all(int(r[1]) >= 1 for r in rows)
+    for r in rows:  # the shares of a plan's endings add up to one
+        assert abs(sum(float(x) for x in r[2:]) - 1.0) < 0.02
