@@ -14,3 +14,4 @@ ros_domain_id: null      # null: the environment's ROS_DOMAIN_ID
 pool: null               # planning home teams (psp, random-plans): plan pool; null = config/planning.yaml's
 learning: null           # planning home teams: a learner YAML, or a mapping overriding config/learning.yaml
 plot_window: 30.0        # RUN_DIR/goal_rate.png: simulated seconds per window; 0 = no plot
+respawn: 2               # restart a crashed player/opponent node up to this many times (0: never)

@@ -88,6 +88,11 @@ class MatchLaunchConfig:
     # Stop sequence: seconds to wait after SIGINT, then after SIGTERM, before SIGKILL.
     sigint_timeout: float = 5.0
     sigterm_timeout: float = 3.0
+    # How many times a player or opponent node that crashes (exits with a non-zero code
+    # before the match is over) is started again; 0: never. A stateless brain rejoins
+    # seamlessly in lockstep (the referee waits for it); a PSP player restarts its
+    # learner from scratch, which the final agreement check reports.
+    respawn: int = 2
 
     def __post_init__(self) -> None:
         from psp_ros.ros.brain import brain_names
@@ -149,7 +154,9 @@ class Child:
     name: str
     proc: subprocess.Popen[bytes]
     log_path: Path
+    command: list[str]  # how it was started (to start it again)
     reported: bool = False  # its unexpected exit has been reported
+    respawns: int = 0
 
     @property
     def pid(self) -> int:
@@ -203,6 +210,7 @@ class Launcher:
         self.env = dict(os.environ)
         self.env["PSP_ROS_PARENT_PID"] = str(os.getpid())
         self.env["PYTHONUNBUFFERED"] = "1"
+        self.env["PYTHONFAULTHANDLER"] = "1"  # a crash leaves its Python stack in the log
         if self.cfg.ros_domain_id is not None:
             self.env["ROS_DOMAIN_ID"] = str(self.cfg.ros_domain_id)
         self.summary_path = self.run_dir / "summary.json"
@@ -236,13 +244,29 @@ class Launcher:
         log_path = self.run_dir / f"{name}.log"
         cmd = [sys.executable, "-m", module, *(extra or []), "--ros-args", "--params-file",
                str(params_file)]
-        with log_path.open("wb") as log:
-            proc = subprocess.Popen(cmd, env=self.env, stdin=subprocess.DEVNULL, stdout=log,
-                                    stderr=subprocess.STDOUT, start_new_session=True)
-        child = Child(name, proc, log_path)
+        child = Child(name, self._popen(cmd, log_path, "wb"), log_path, cmd)
         self.children[name] = child
         self._write_children()
         return child
+
+    def _popen(self, cmd: list[str], log_path: Path, mode: str) -> subprocess.Popen[bytes]:
+        with log_path.open(mode) as log:
+            return subprocess.Popen(cmd, env=self.env, stdin=subprocess.DEVNULL, stdout=log,
+                                    stderr=subprocess.STDOUT, start_new_session=True)
+
+    def respawn(self, child: Child) -> bool:
+        """Start a crashed node again (same command, log appended); False if it may not."""
+        if child.respawns >= self.cfg.respawn:
+            return False
+        self._retired.append(Child(child.name, child.proc, child.log_path, child.command,
+                                   reported=True))
+        with child.log_path.open("ab") as log:
+            log.write(f"\n--- respawned after exit code {child.proc.returncode} ---\n".encode())
+        child.proc = self._popen(child.command, child.log_path, "ab")
+        child.respawns += 1
+        child.reported = False
+        self._write_children()
+        return True
 
     def _write_children(self) -> None:
         data = {c.name: c.pid for c in [*self._retired, *self.children.values()]}
@@ -503,6 +527,9 @@ class _Monitor:
                 if child.proc.returncode != 0:
                     launcher.say(f"{child.name} exited with code {child.proc.returncode}; "
                                  f"see {child.log_path}")
+                    if launcher.respawn(child):
+                        launcher.say(f"{child.name} started again ({child.respawns} of "
+                                     f"{launcher.cfg.respawn})")
         if referee is not None and not referee.running():
             self.code = referee.proc.returncode
             if self.code != 0:

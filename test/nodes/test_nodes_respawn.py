@@ -1,0 +1,36 @@
+"""A player node that crashes mid-match is started again and the match goes on."""
+
+from __future__ import annotations
+
+import os
+import signal
+from collections.abc import Callable
+
+import pytest
+from nodes_harness import children_of, read_summary, wait_for
+
+from psp_ros.experiments.match import Match
+from psp_ros.ros.summary import COMPARED_KEYS, headless_summary
+from psp_ros.sim.config import load_sim_config
+
+CYCLES = 1500
+
+
+@pytest.mark.ros
+def test_crashed_player_is_respawned_and_the_match_is_unchanged(launch: Callable) -> None:
+    # Lockstep waits up to 10 s for the missing player while it starts again, so with a
+    # stateless brain (non-planning) the match is the same as if nothing had happened.
+    launcher, run_dir = launch(max_cycles=CYCLES, players_per_process=1, lockstep_timeout=10.0)
+    referee_log = run_dir / "referee.log"
+    wait_for(lambda: referee_log.exists() and "kick-off" in referee_log.read_text(), 90,
+             what="kick-off")
+    victim = children_of(run_dir)["player_4"]
+    os.kill(victim, signal.SIGSEGV)
+    assert launcher.wait(timeout=180) == 0, launcher.output()[-3000:]
+    assert "player_4 started again (1 of 2)" in launcher.output()
+    assert children_of(run_dir)["player_4"] != victim
+    summary = read_summary(run_dir)
+    assert summary["time_over"] is True and summary["cycles"] == CYCLES
+    match = Match("non-planning", "opp_a", load_sim_config(), 1)
+    match.run(CYCLES)
+    assert {k: summary[k] for k in COMPARED_KEYS} == headless_summary(match)
