@@ -45,10 +45,6 @@ class Pitch:
     def half_width(self) -> float:
         return self.width / 2
 
-    def goal_centre(self, attacking_right: bool = True) -> np.ndarray:
-        """Centre of the goal on the right (+x) or on the left (-x)."""
-        return np.array([self.half_length if attacking_right else -self.half_length, 0.0])
-
     def post_positions(self) -> np.ndarray:
         """(4, 2): left goal lower/upper post, right goal lower/upper post (post centres)."""
         x, y = self.half_length, self.goal_width / 2 + self.post_radius
@@ -61,9 +57,4 @@ class Pitch:
             x >= self.half_length - self.penalty_area_length
             and x <= self.half_length
             and abs(p[1]) <= self.penalty_area_width / 2
-        )
-
-    def inside(self, p: np.ndarray, margin: float = 0.0) -> bool:
-        return bool(
-            abs(p[0]) <= self.half_length + margin and abs(p[1]) <= self.half_width + margin
         )

@@ -17,7 +17,7 @@ import pymunk.batch
 
 from psp_ros.sim import kernels
 from psp_ros.sim.config import SimConfig
-from psp_ros.sim.state import N_PER_TEAM, N_PLAYERS, CommandKind, Commands
+from psp_ros.sim.state import N_PLAYERS, CommandKind, Commands
 
 _FIELDS = pymunk.batch.BodyFields.POSITION | pymunk.batch.BodyFields.VELOCITY
 # CommandKind values as plain ints: enum attribute look-ups are slow in per-cycle code.
@@ -121,14 +121,6 @@ class Physics:
         self.ball_pos[:] = ball_pos
         self.ball_vel[:] = 0.0
 
-    def kickable_mask(self, goalie_in_area: np.ndarray) -> np.ndarray:
-        """(22,) bool: who can kick the ball now."""
-        p = self.cfg.physics
-        reach = np.where(goalie_in_area, p.player_size + p.goalie_kickable_margin + p.ball_size,
-                         p.kickable_distance)
-        d = self.pos - self.ball_pos
-        return (d[:, 0] ** 2 + d[:, 1] ** 2) <= reach**2
-
     # --- commands -------------------------------------------------------------------
     def sanitise(self, cmd: Commands) -> Commands:
         """Reject NaN/inf and unknown kinds (-> NONE), clamp out-of-range values; count both."""
@@ -175,8 +167,3 @@ class Physics:
                              self.posts, p.ball_size + self.cfg.pitch.post_radius,
                              p.player_size + self.cfg.pitch.post_radius, p.post_restitution,
                              p.player_decay, p.ball_decay)
-
-    # --- helpers for the referee ------------------------------------------------------
-    def team_slice(self, side: int) -> slice:
-        return slice(side * N_PER_TEAM, (side + 1) * N_PER_TEAM)
-

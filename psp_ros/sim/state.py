@@ -165,11 +165,6 @@ class WorldState:
         """Simulated seconds since kick-off of the match (0.1 s per cycle)."""
         return self.cycle * 0.1
 
-    def owner_side(self) -> Side | None:
-        if self.ball_owner < 0:
-            return None
-        return Side.LEFT if self.ball_owner < N_PER_TEAM else Side.RIGHT
-
     def copy(self) -> WorldState:
         return WorldState(
             self.cycle, self.play_mode, self.score, self.ball_pos.copy(), self.ball_vel.copy(),
