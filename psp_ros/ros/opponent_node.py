@@ -14,15 +14,14 @@ import sys
 from typing import Any
 
 from psp_ros_msgs.msg import TeamCommand
-from psp_ros_msgs.msg import WorldState as WorldStateMsg
 
 from psp_ros.ros import qos, topics
 from psp_ros.ros.brain import IDLE, brain_names, make_away_team
-from psp_ros.ros.codec import team_commands_to_msg, world_state_from_serialized
+from psp_ros.ros.codec import team_commands_to_msg
 from psp_ros.ros.params import SEED_MAX, ParamSpec, declare_all
-from psp_ros.ros.runtime import PspNode, run_nodes
+from psp_ros.ros.runtime import LockstepResponder, run_nodes
 from psp_ros.sim.config import load_sim_config
-from psp_ros.sim.state import N_PER_TEAM, Commands, PlayMode, Side
+from psp_ros.sim.state import N_PER_TEAM, Commands, Side, WorldState
 
 PARAMS = (
     ParamSpec("team", "opp_a", "team brain of the right team (or idle)", choices=brain_names),
@@ -33,7 +32,7 @@ PARAMS = (
 )
 
 
-class OpponentNode(PspNode):
+class OpponentNode(LockstepResponder):
     """World state in, the right team's TeamCommand out."""
 
     def __init__(self, **kwargs: Any) -> None:
@@ -43,31 +42,14 @@ class OpponentNode(PspNode):
         self.team = None if p["team"] == IDLE else make_away_team(
             p["team"], load_sim_config(p["sim_config"] or None), p["seed"])
         self._idle = Commands.idle(N_PER_TEAM)
-        self._last_cycle = -1
         self._msg = TeamCommand()
-        self._pub = self.create_publisher(TeamCommand, topics.RIGHT_COMMAND, qos.COMMAND_QOS)
-        self.create_subscription(WorldStateMsg, topics.WORLD_STATE, self._on_state,
-                                 qos.WORLD_STATE_QOS, raw=True)
+        self.respond_on(self.create_publisher(TeamCommand, topics.RIGHT_COMMAND,
+                                              qos.COMMAND_QOS), p["exit_on_time_over"])
         self.get_logger().info(f"opponent {p['team']} ready")
 
-    def _on_state(self, data: bytes) -> None:
-        try:
-            state = world_state_from_serialized(data)
-        except ValueError as exc:
-            self.get_logger().warning(f"bad world state dropped: {exc}")
-            return
-        cycle = state.cycle
-        if cycle <= self._last_cycle:
-            if cycle == self._last_cycle:
-                self._pub.publish(self._msg)  # a republished cycle: the same answer
-            return
-        self._last_cycle = cycle
-        if state.play_mode is PlayMode.TIME_OVER:
-            if self.p["exit_on_time_over"]:
-                self.finish()
-            return
+    def answer(self, state: WorldState) -> TeamCommand:
         commands = self._idle if self.team is None else self.team.act(state.mirrored())
-        self._pub.publish(team_commands_to_msg(cycle, Side.RIGHT, commands, self._msg))
+        return team_commands_to_msg(state.cycle, Side.RIGHT, commands, self._msg)
 
 
 def main(args: list[str] | None = None) -> int:

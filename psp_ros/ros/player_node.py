@@ -24,16 +24,15 @@ from pathlib import Path
 from typing import Any
 
 from psp_ros_msgs.msg import PlanStatus, PlayerCommand
-from psp_ros_msgs.msg import WorldState as WorldStateMsg
 
 from psp_ros.ros import qos, topics
 from psp_ros.ros.brain import PlayerBrain, brain_names, make_player_brain
-from psp_ros.ros.codec import player_command_to_msg, world_state_from_serialized
+from psp_ros.ros.codec import player_command_to_msg
 from psp_ros.ros.params import SEED_MAX, NodeConfigError, ParamSpec, declare_all
-from psp_ros.ros.runtime import PspNode, run_nodes
+from psp_ros.ros.runtime import LockstepResponder, run_nodes
 from psp_ros.ros.status import final_status_record, write_final_status
 from psp_ros.sim.config import load_sim_config
-from psp_ros.sim.state import PlayMode, Side
+from psp_ros.sim.state import Side, WorldState
 
 PARAMS = (
     ParamSpec("unum", 1, "uniform number of this player (left team)", range=(1, 11)),
@@ -52,7 +51,7 @@ PARAMS = (
 )
 
 
-class PlayerNode(PspNode):
+class PlayerNode(LockstepResponder):
     """World state in, this player's PlayerCommand (and PlanStatus) out."""
 
     def __init__(self, brain: PlayerBrain | None = None, **kwargs: Any) -> None:
@@ -75,43 +74,26 @@ class PlayerNode(PspNode):
             brain = make_player_brain(p["team"], load_sim_config(p["sim_config"] or None),
                                       p["seed"], self.unum, p["pool"], p["learning"])
         self.brain = brain
-        self._last_cycle = -1
         self._last_decision: Any = None
         self._cmd_msg = PlayerCommand()
         self._pub = self.create_publisher(PlayerCommand, topics.player_command(self.unum),
                                           qos.COMMAND_QOS)
         self._pub_status = self.create_publisher(PlanStatus, topics.player_status(self.unum),
                                                  qos.STATUS_QOS)
-        self.create_subscription(WorldStateMsg, topics.WORLD_STATE, self._on_state,
-                                 qos.WORLD_STATE_QOS, raw=True)
-        self.bad_states = 0
         self._final_written = False
+        self.respond_on(self._pub, p["exit_on_time_over"])
 
-    def _on_state(self, data: bytes) -> None:
-        try:
-            state = world_state_from_serialized(data)
-        except ValueError as exc:
-            self.bad_states += 1
-            self.get_logger().warning(f"bad world state dropped: {exc}")
-            return
-        cycle = state.cycle
-        if cycle <= self._last_cycle:
-            if cycle == self._last_cycle:
-                self._pub.publish(self._cmd_msg)  # a republished cycle: the same answer
-            return
-        self._last_cycle = cycle
-        if state.play_mode is PlayMode.TIME_OVER:
-            self.write_final_status(cycle, time_over=True)
-            if self.p["exit_on_time_over"]:
-                self.finish()
-            return
+    def answer(self, state: WorldState) -> PlayerCommand:
         kind, power, direction = self.brain.act(state)
-        self._pub.publish(player_command_to_msg(cycle, Side.LEFT, self.unum, kind, power,
-                                                direction, self._cmd_msg))
         status = self.brain.status()
         if status is not None and status.get("decision_index") != self._last_decision:
             self._last_decision = status.get("decision_index")
-            self._pub_status.publish(self._status_msg(cycle, status))
+            self._pub_status.publish(self._status_msg(state.cycle, status))
+        return player_command_to_msg(state.cycle, Side.LEFT, self.unum, kind, power,
+                                     direction, self._cmd_msg)
+
+    def on_time_over(self, cycle: int) -> None:
+        self.write_final_status(cycle, time_over=True)
 
     def write_final_status(self, cycle: int, time_over: bool) -> None:
         """The learner's status at the end, to ``final_status_dir`` (once; if asked)."""
@@ -126,7 +108,7 @@ class PlayerNode(PspNode):
 
     def on_shutdown(self) -> None:
         # Stopped before TIME_OVER (Ctrl-C, realtime): still leave the last status.
-        self.write_final_status(max(self._last_cycle, 0), time_over=False)
+        self.write_final_status(max(self.last_cycle, 0), time_over=False)
 
     def _status_msg(self, cycle: int, status: dict[str, Any]) -> PlanStatus:
         m = PlanStatus()

@@ -17,13 +17,17 @@ import time
 from collections.abc import Callable, Sequence
 
 import rclpy
+from psp_ros_msgs.msg import WorldState as WorldStateMsg
 from rclpy.exceptions import ParameterException
 from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 from rclpy.node import Node
 from rclpy.task import Future
 
 from psp_ros.config import ConfigError
+from psp_ros.ros import qos, topics
+from psp_ros.ros.codec import world_state_from_serialized
 from psp_ros.ros.params import NodeConfigError
+from psp_ros.sim.state import PlayMode, WorldState
 
 EXIT_OK = 0
 EXIT_CONFIG = 2
@@ -50,6 +54,63 @@ class PspNode(Node):
         if not self.done.done():
             self.exit_code = code
             self.done.set_result(code)
+
+
+class LockstepResponder(PspNode):
+    """A node that answers every cycle's world state once: the player and opponent nodes.
+
+    The rule of the lockstep protocol lives here, not in each node's callback: a new
+    cycle is answered by ``answer(state)`` (returning the message to publish); the
+    referee republishes cycle 0 until every node has answered, so a repeated cycle gets
+    the same message again without asking the brain (late starters cannot change the
+    match); older cycles are ignored; TIME_OVER calls ``on_time_over`` and, if
+    ``exit_on_time_over``, ends the node. An undecodable message is counted and dropped.
+    """
+
+    def __init__(self, name: str, **kwargs) -> None:
+        super().__init__(name, **kwargs)
+        self.last_cycle = -1
+        self.bad_states = 0
+        self._answer_pub = None
+        self._answer_msg = None
+        self._exit_on_time_over = True
+
+    def respond_on(self, publisher, exit_on_time_over: bool) -> None:
+        """Subscribe to the world state; answers go out on ``publisher``."""
+
+
+        self._answer_pub = publisher
+        self._exit_on_time_over = exit_on_time_over
+        self.create_subscription(WorldStateMsg, topics.WORLD_STATE, self._on_state,
+                                 qos.WORLD_STATE_QOS, raw=True)
+
+    def answer(self, state: WorldState) -> object:
+        """The message answering ``state`` (a new cycle); subclasses define it."""
+        raise NotImplementedError
+
+    def on_time_over(self, cycle: int) -> None:
+        """Called once when the referee announces TIME_OVER."""
+
+    def _on_state(self, data: bytes) -> None:
+        try:
+            state = world_state_from_serialized(data)
+        except ValueError as exc:
+            self.bad_states += 1
+            self.get_logger().warning(f"bad world state dropped: {exc}")
+            return
+        cycle = state.cycle
+        if cycle <= self.last_cycle:
+            if cycle == self.last_cycle and self._answer_msg is not None:
+                self._answer_pub.publish(self._answer_msg)  # a republished cycle
+            return
+        self.last_cycle = cycle
+        if state.play_mode is PlayMode.TIME_OVER:
+            self.on_time_over(cycle)
+            if self._exit_on_time_over:
+                self.finish()
+            return
+        self._answer_msg = self.answer(state)
+        self._answer_pub.publish(self._answer_msg)
 
 
 def make_executor(context=None):
