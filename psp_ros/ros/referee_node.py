@@ -8,6 +8,10 @@ bounded by ``lockstep_timeout`` (like rcssserver's synch mode): a player that ha
 not answered by then gets a no-op for that cycle and a miss is counted. Before the
 kick-off the referee republishes cycle 0 until every controlled node has answered
 once (or ``startup_timeout`` passes), so nodes that start late miss nothing.
+During the match, a cycle still open after ``_REPUBLISH_S`` is published again, so a
+node that was restarted (or lost a message) answers it within ``lockstep_timeout``
+and the match is the same as if nothing had happened; answering nodes repeat their
+answer, and the repeats are dropped and counted as duplicates.
 Real-time mode: one step every ``cycle_period`` seconds on a wall-clock timer.
 
 Commands are checked here only for where they come from (side, uniform number,
@@ -44,6 +48,7 @@ from psp_ros.sim.state import N_PER_TEAM, N_PLAYERS, Commands, Side, WorldState
 LOCKSTEP, REALTIME = "lockstep", "realtime"
 _SIDE_LEFT, _SIDE_RIGHT = int(Side.LEFT), int(Side.RIGHT)
 _STARTUP_REPUBLISH_S = 0.25
+_REPUBLISH_S = 0.5  # an open lockstep cycle older than this is published again
 _DROP_KEYS = ("wrong_side", "unknown_unum", "not_controlled", "stale_cycle", "future_cycle",
               "duplicate")
 
@@ -131,6 +136,9 @@ class RefereeNode(PspNode):
         self.create_timer(p["diagnostics_period"], self._publish_diagnostics)
         self._startup_deadline = time.monotonic() + p["startup_timeout"]
         self._startup_timer = self.create_timer(_STARTUP_REPUBLISH_S, self._on_startup_tick)
+        self._opened_at = time.monotonic()
+        if self.lockstep:
+            self.create_timer(_REPUBLISH_S / 2, self._on_republish_tick)
         self._step_timer = self.create_timer(
             p["lockstep_timeout"] if self.lockstep else p["cycle_period"], self._on_step_timer)
         self._step_timer.cancel()
@@ -152,6 +160,7 @@ class RefereeNode(PspNode):
         self._missing = int(np.count_nonzero(self._controlled)) + int(self._expect_right)
         self._waiting = True
         self._publish_state(self._state)
+        self._opened_at = time.monotonic()
         if self.lockstep and not self._startup:
             self._deadline_at = time.monotonic() + self.p["lockstep_timeout"]
             self._step_timer.reset()
@@ -184,6 +193,12 @@ class RefereeNode(PspNode):
         elif self._waiting and time.monotonic() >= self._deadline_at - 1e-3:
             # (A timer event queued before the last reset is stale: the check skips it.)
             self._advance()
+
+    def _on_republish_tick(self) -> None:
+        if (self._waiting and not self._startup
+                and time.monotonic() - self._opened_at >= _REPUBLISH_S):
+            self._publish_state(self._state)  # for a node that restarted since
+            self._opened_at = time.monotonic()
 
     def _on_startup_tick(self) -> None:
         if not self._startup:

@@ -18,9 +18,10 @@ CYCLES = 1500
 
 @pytest.mark.ros
 def test_crashed_player_is_respawned_and_the_match_is_unchanged(launch: Callable) -> None:
-    # Lockstep waits up to 10 s for the missing player while it starts again, so with a
-    # stateless brain (non-planning) the match is the same as if nothing had happened.
-    launcher, run_dir = launch(max_cycles=CYCLES, players_per_process=1, lockstep_timeout=10.0)
+    # Lockstep waits (up to 30 s) for the missing player while it starts again, and the
+    # referee republishes the open cycle for it, so with a stateless brain
+    # (non-planning) the match is the same as if nothing had happened: no miss at all.
+    launcher, run_dir = launch(max_cycles=CYCLES, players_per_process=1, lockstep_timeout=30.0)
     referee_log = run_dir / "referee.log"
     wait_for(lambda: referee_log.exists() and "kick-off" in referee_log.read_text(), 90,
              what="kick-off")
@@ -31,6 +32,7 @@ def test_crashed_player_is_respawned_and_the_match_is_unchanged(launch: Callable
     assert children_of(run_dir)["player_4"] != victim
     summary = read_summary(run_dir)
     assert summary["time_over"] is True and summary["cycles"] == CYCLES
+    assert summary["misses"]["total"] == 0, summary["misses"]
     match = Match("non-planning", "opp_a", load_sim_config(), 1)
     match.run(CYCLES)
     assert {k: summary[k] for k in COMPARED_KEYS} == headless_summary(match)
