@@ -84,9 +84,10 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("-w", "--window", type=_positive_int, default=10000,
                    help="compute over the last N messages (default 10000)")
     p.add_argument("--duration", type=_nonneg_float, default=None,
-                   help="stop after S seconds (default: until Ctrl-C)")
+                   help="stop S seconds after the first message (default: until Ctrl-C)")
     p.add_argument("--timeout", type=_nonneg_float, default=None,
-                   help="give up (exit 1) when the topic has not appeared within S seconds")
+                   help="give up (exit 1) when the topic has not appeared, or no message "
+                        "arrived, within S seconds")
     common(p)
     p.set_defaults(func=topic_hz)
 
@@ -169,7 +170,9 @@ def graph(spin_time: float, settle: bool = False) -> Iterator[Graph]:
     from rclpy.signals import SignalHandlerOptions
 
     from psp_ros.ros.runtime import make_executor
+    from psp_ros.ros.transport import use_default_transport
 
+    use_default_transport()
     context = rclpy.Context()
     # No rclpy signal handlers: Ctrl-C raises KeyboardInterrupt (psp-ros reports it).
     rclpy.init(context=context, signal_handler_options=SignalHandlerOptions.NO)
@@ -318,10 +321,22 @@ def topic_hz(args: argparse.Namespace) -> int:
             print(f"psp-ros topic hz: topic {topic} not found", file=sys.stderr)
             return 1
         stamps: collections.deque[float] = collections.deque(maxlen=args.window + 1)
+        first = Future()
+
+        def on_msg(_data: bytes) -> None:
+            stamps.append(time.monotonic())
+            if not first.done():
+                first.set_result(True)
+
         # raw=True: count messages without paying for deserialising them.
-        g.node.create_subscription(import_message_type(types[0]), topic,
-                                   lambda _data: stamps.append(time.monotonic()),
+        g.node.create_subscription(import_message_type(types[0]), topic, on_msg,
                                    _subscriber_qos(g, topic), raw=True)
+        # The window starts at the first message: matching a new subscription can take
+        # seconds on a loaded machine, and that is not the topic's rate.
+        if not g.spin_until(first, args.timeout):
+            print(f"psp-ros topic hz: no message on {topic} within {args.timeout} s",
+                  file=sys.stderr)
+            return 1
 
         def report() -> None:
             text = hz_report(stamps)
