@@ -42,6 +42,7 @@ from typing import Any, TextIO
 import yaml
 
 from psp_ros.config import ConfigError, from_mapping, load_yaml, require
+from psp_ros.ros.transport import use_default_transport
 
 CYCLES_PER_SECOND = 10
 _POLL_S = 0.25
@@ -211,6 +212,8 @@ class Launcher:
         self.env["PSP_ROS_PARENT_PID"] = str(os.getpid())
         self.env["PYTHONUNBUFFERED"] = "1"
         self.env["PYTHONFAULTHANDLER"] = "1"  # a crash leaves its Python stack in the log
+        use_default_transport(self.env)  # and this process's own node, below
+        use_default_transport()
         if self.cfg.ros_domain_id is not None:
             self.env["ROS_DOMAIN_ID"] = str(self.cfg.ros_domain_id)
         self.summary_path = self.run_dir / "summary.json"
@@ -485,6 +488,8 @@ class _Monitor:
                                       qos.CONTROL_QOS)
         self._swap_result = self.node.create_publisher(String, topics.SWAP_RESULT,
                                                        qos.CONTROL_QOS)
+        self._kicked_off = False
+        self._last_graph_check = 0.0
         self._status_every = 0.5 if (launcher.status_stream is not None
                                      and launcher.status_stream.isatty()) else 5.0
         self._last_status = 0.0
@@ -537,11 +542,42 @@ class _Monitor:
             self.done.set_result(True)
             return
         now = time.monotonic()
+        if not self._kicked_off and now - self._last_graph_check >= 1.0:
+            self._last_graph_check = now
+            if self._another_match():
+                self.code = 1
+                self.done.set_result(True)
+                return
         if now - self._last_status >= self._status_every:
             self._last_status = now
             line = self.status_line()
             if line:
                 launcher.show_status(line)
+
+    def _another_match(self) -> bool:
+        """Before our kick-off: is a second referee on the graph (another match here)?
+
+        Two matches in one ROS domain hear each other's topics, and the one starting
+        stalls; it stops with a message instead. A match past its kick-off never stops
+        for a newcomer.
+        """
+        from psp_ros.ros import topics
+
+        log = self.launcher.children.get("referee")
+        if log is not None and log.log_path.exists() and "kick-off" in log.log_path.read_text(
+                errors="replace"):
+            self._kicked_off = True
+            return False
+        names = self.node.get_node_names_and_namespaces()
+        referees = sum(1 for n, ns in names if n == "referee" and ns == topics.NAMESPACE)
+        if referees < 2:
+            return False
+        domain = self.launcher.env.get("ROS_DOMAIN_ID", "0 (unset)")
+        self.launcher.say(
+            f"error: another psp_ros match is running in ROS_DOMAIN_ID {domain} "
+            f"({referees} /psp/referee nodes on the graph); stop it, or give this match "
+            "its own domain (ros_domain_id in the launch config, or ROS_DOMAIN_ID)")
+        return True
 
     def status_line(self) -> str | None:
         if self._raw_state is None:
@@ -717,6 +753,7 @@ def run_swap(args: argparse.Namespace) -> int:
 
     if not math.isfinite(args.timeout) or args.timeout <= 0:
         raise ValueError("--timeout must be > 0")
+    use_default_transport()
     context = rclpy.Context()
     rclpy.init(context=context)
     executor = make_executor(context=context)

@@ -68,6 +68,13 @@ def test_inspector_sees_the_live_match(launch: Callable, ros_env: dict[str, str]
              "--timeout", "20")
     assert hz.returncode == 0, hz.stderr
     assert "average rate:" in hz.stdout
+    rate = float(hz.stdout.split("average rate:")[1].split()[0])
+    assert rate > 5.0, hz.stdout  # lockstep runs far faster than real time
+
+    # On the graph (the launcher's publisher) but silent: a clear exit 1, not a hang.
+    silent = cli(ros_env, "topic", "hz", "/psp/launcher/swap_result", "--duration", "1",
+                 "--timeout", "3")
+    assert silent.returncode == 1 and "no message on /psp/launcher/swap_result" in silent.stderr
 
     missing = cli(ros_env, "topic", "echo", "/psp/no_such_topic", "--timeout", "1")
     assert missing.returncode == 1 and "not found" in missing.stderr

@@ -1,0 +1,38 @@
+"""A second match started in the same ROS domain stops with a message; the first goes on."""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+
+import pytest
+from nodes_harness import read_summary, wait_for
+
+from psp_ros.experiments.match import Match
+from psp_ros.ros.summary import COMPARED_KEYS, headless_summary
+from psp_ros.sim.config import load_sim_config
+
+CYCLES = 1200
+
+
+@pytest.mark.ros
+def test_a_second_match_in_the_same_domain_is_refused(launch: Callable) -> None:
+    first, first_dir = launch("first", max_cycles=CYCLES, players_per_process=11)
+    referee_log = first_dir / "referee.log"
+    wait_for(lambda: referee_log.exists() and "kick-off" in referee_log.read_text(), 90,
+             what="kick-off of the first match")
+
+    second, _ = launch("second", max_cycles=CYCLES, players_per_process=11)
+    assert second.wait(timeout=90) == 1, second.output()[-3000:]
+    out = second.output()
+    assert "another psp_ros match is running in ROS_DOMAIN_ID" in out
+    assert "Traceback" not in out
+
+    # The first match never stopped for the newcomer, and its result is unchanged: the
+    # newcomer's commands were stale for it (dropped, counted), its world states old.
+    assert first.wait(timeout=180) == 0, first.output()[-3000:]
+    summary = read_summary(first_dir)
+    assert summary["time_over"] is True and summary["cycles"] == CYCLES
+    assert summary["misses"]["total"] == 0
+    match = Match("non-planning", "opp_a", load_sim_config(), 1)
+    match.run(CYCLES)
+    assert {k: summary[k] for k in COMPARED_KEYS} == headless_summary(match)
