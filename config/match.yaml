@@ -13,5 +13,7 @@ players_per_process: 1   # 1: 13 processes; 11: the 11 player nodes share one pr
 ros_domain_id: null      # null: the environment's ROS_DOMAIN_ID
 pool: null               # planning home teams (psp, random-plans): plan pool; null = config/planning.yaml's
 learning: null           # planning home teams: a learner YAML, or a mapping overriding config/learning.yaml
+policy_in: null          # psp: a legacy policy YAML the players start from; null = theta 0
+reset_trace: false       # psp with policy_in: keep theta, restart the trace and the estimate
 plot_window: 30.0        # RUN_DIR/goal_rate.png: simulated seconds per window; 0 = no plot
 respawn: 2               # restart a crashed player/opponent node up to this many times (0: never)

@@ -82,6 +82,11 @@ class MatchLaunchConfig:
     # Learner settings: a learner YAML file, or a mapping of keys that override
     # config/learning.yaml (e.g. {update_every: 10}); null: config/learning.yaml.
     learning: str | dict[str, Any] | None = None
+    # psp only: a legacy policy YAML every player starts from (null: theta 0), and
+    # whether to restart its trace and gradient estimate (keeping theta). Each learning
+    # player leaves its final policy in the run folder (policy_player_N.yaml).
+    policy_in: str | None = None
+    reset_trace: bool = False
     # Goal-rate plot (RUN_DIR/goal_rate.png): simulated seconds per window; 0: no plot.
     plot_window: float = 30.0
     # ROS_DOMAIN_ID for every node (null: inherit the environment's).
@@ -119,6 +124,10 @@ class MatchLaunchConfig:
                 "stop time-outs must be >= 0")
         require(self.learning is None or isinstance(self.learning, str | dict),
                 "learning must be a learner YAML file or a mapping of learner settings")
+        require((self.policy_in is None and not self.reset_trace) or self.home == "psp",
+                f"policy_in and reset_trace apply to a psp home team, not to {self.home!r}")
+        require(not self.reset_trace or self.policy_in is not None,
+                "reset_trace needs a policy_in")
         if self.pool is not None or self.learning is not None:
             from psp_ros.ros.brain import PLANNING_TEAMS
 
@@ -287,11 +296,14 @@ class Launcher:
             "lockstep_timeout": c.lockstep_timeout, "startup_timeout": c.startup_timeout,
             "cycle_period": c.cycle_period, "left_unums": list(c.players),
             "expect_opponent": c.opponent, "summary_path": str(self.summary_path)})
-        for old in self.run_dir.glob("final_status_player_*.json"):
-            old.unlink()
+        for pattern in ("final_status_player_*.json", "policy_player_*.yaml"):
+            for old in self.run_dir.glob(pattern):
+                old.unlink()
         player = {**common, "team": c.home,
                   "pool": str(Path(c.pool).resolve()) if c.pool else "",
                   "learning": self._learning_file(),
+                  "policy_in": str(Path(c.policy_in).resolve()) if c.policy_in else "",
+                  "reset_trace": c.reset_trace,
                   "final_status_dir": str(self.run_dir.resolve())}
         if c.players_per_process == 11:
             if c.players:
@@ -801,4 +813,6 @@ def check_config(cfg: MatchLaunchConfig) -> None:
         raise ConfigError(f"pool: no such plan pool {cfg.pool!r}")
     if isinstance(cfg.learning, str) and not Path(cfg.learning).is_file():
         raise ConfigError(f"learning: no such file {cfg.learning!r}")
+    if cfg.policy_in and not Path(cfg.policy_in).is_file():
+        raise ConfigError(f"policy_in: no such file {cfg.policy_in!r}")
     cfg.learner_settings()

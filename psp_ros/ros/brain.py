@@ -54,6 +54,15 @@ class TeamBrain:
     def status(self) -> dict[str, Any] | None:
         return self._status() if self._status is not None else None
 
+    def save_policy(self, path: str) -> bool:
+        """Write the team's learned policy (a legacy policy YAML); False if it has none."""
+        from psp_ros.learning import PSPLearner
+
+        if not isinstance(getattr(self.team, "chooser", None), PSPLearner):
+            return False
+        self.team.save_policy(path)
+        return True
+
 
 class IdleBrain:
     """Answers NONE without looking at the state (benchmarks: the transport alone)."""
@@ -79,22 +88,24 @@ PLANNING_TEAMS = ("psp", "random-plans")  # the teams that take a pool and learn
 
 
 def make_home_team(name: str, config: SimConfig, seed: int, pool: str = "",
-                   learning: str = "") -> Team:
+                   learning: str = "", policy: str = "", reset_trace: bool = False) -> Team:
     """The left team exactly as the headless ``Match(name, ..., seed)`` builds it.
 
-    ``pool`` (a plan pool) and ``learning`` (a learner YAML) apply to the planning
-    teams only, as ``psp_ros.experiments.match.build_team`` takes them; empty: the
-    defaults of config/planning.yaml and config/learning.yaml.
+    ``pool`` (a plan pool), ``learning`` (a learner YAML) and ``policy`` (a saved
+    legacy policy, with ``reset_trace``) apply to the planning teams only, as
+    ``psp_ros.experiments.match.build_team`` takes them; empty: the defaults of
+    config/planning.yaml and config/learning.yaml, and a fresh policy.
     """
     rng = team_stream(seed, HOME_STREAM)
-    if not pool and not learning:
+    if not pool and not learning and not policy:
         return make_team(name, config, rng)
     if name not in PLANNING_TEAMS:
-        raise ValueError(f"pool and learning apply to {' and '.join(PLANNING_TEAMS)}, "
+        raise ValueError(f"pool, learning and policy apply to {' and '.join(PLANNING_TEAMS)}, "
                          f"not to team {name!r}")
     from psp_ros.experiments.match import build_team
 
-    return build_team(name, config, rng, pool=pool or None, learning=learning or None)
+    return build_team(name, config, rng, pool=pool or None, learning=learning or None,
+                      policy=policy or None, reset_trace=reset_trace)
 
 
 def make_away_team(name: str, config: SimConfig, seed: int) -> Team:
@@ -103,8 +114,10 @@ def make_away_team(name: str, config: SimConfig, seed: int) -> Team:
 
 
 def make_player_brain(name: str, config: SimConfig, seed: int, unum: int, pool: str = "",
-                      learning: str = "") -> PlayerBrain:
+                      learning: str = "", policy: str = "",
+                      reset_trace: bool = False) -> PlayerBrain:
     """Player ``unum``'s brain: its own copy of team ``name``, or an IdleBrain."""
     if name == IDLE:
         return IdleBrain()
-    return TeamBrain(make_home_team(name, config, seed, pool, learning), unum)
+    return TeamBrain(make_home_team(name, config, seed, pool, learning, policy, reset_trace),
+                     unum)

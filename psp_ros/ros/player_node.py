@@ -11,7 +11,8 @@ and its decision index has changed (transient local, so a late subscriber gets t
 last one). With ``final_status_dir`` set, the node writes its learner's final status
 (theta also as ``float.hex``, the learner digest) to
 ``final_status_dir/final_status_player_N.json`` at TIME_OVER, or when it is stopped
-before (then ``time_over`` is false).
+before (then ``time_over`` is false); a learning team also leaves its legacy policy,
+``policy_player_N.yaml``, at TIME_OVER (``psp-ros match --policy-in`` reads it).
 
 ``python -m psp_ros.ros.players_node`` hosts several of these nodes in one process.
 """
@@ -45,8 +46,12 @@ PARAMS = (
               "config/planning.yaml's"),
     ParamSpec("learning", "", "learner YAML of a planning team; empty for "
               "config/learning.yaml"),
-    ParamSpec("final_status_dir", "", "folder for final_status_player_N.json at TIME_OVER "
-              "(planning teams); empty: none"),
+    ParamSpec("policy_in", "", "legacy policy YAML a psp team starts from; empty: a fresh "
+              "policy (theta 0)"),
+    ParamSpec("reset_trace", False, "with policy_in: keep theta, restart the trace and the "
+              "gradient estimate"),
+    ParamSpec("final_status_dir", "", "folder for final_status_player_N.json and, for a "
+              "learning team, policy_player_N.yaml at TIME_OVER; empty: none"),
     ParamSpec("exit_on_time_over", True, "end the node when the referee reports TIME_OVER"),
 )
 
@@ -71,8 +76,11 @@ class PlayerNode(LockstepResponder):
             if p["final_status_dir"] and not Path(p["final_status_dir"]).is_dir():
                 raise NodeConfigError(f"parameter final_status_dir: no such folder "
                                       f"{p['final_status_dir']!r}")
+            if p["policy_in"] and not Path(p["policy_in"]).is_file():
+                raise NodeConfigError(f"parameter policy_in: no such file {p['policy_in']!r}")
             brain = make_player_brain(p["team"], load_sim_config(p["sim_config"] or None),
-                                      p["seed"], self.unum, p["pool"], p["learning"])
+                                      p["seed"], self.unum, p["pool"], p["learning"],
+                                      p["policy_in"], p["reset_trace"])
         self.brain = brain
         self._last_decision: Any = None
         self._cmd_msg = PlayerCommand()
@@ -94,6 +102,10 @@ class PlayerNode(LockstepResponder):
 
     def on_time_over(self, cycle: int) -> None:
         self.write_final_status(cycle, time_over=True)
+        folder = self.p["final_status_dir"]
+        save = getattr(self.brain, "save_policy", None)
+        if folder and save is not None:
+            save(str(policy_path(folder, self.unum)))
 
     def write_final_status(self, cycle: int, time_over: bool) -> None:
         """The learner's status at the end, to ``final_status_dir`` (once; if asked)."""
@@ -123,6 +135,11 @@ class PlayerNode(LockstepResponder):
         m.theta = array.array("d", [float(v) for v in status.get("theta", ())])
         m.digest = str(status.get("digest", ""))
         return m
+
+
+def policy_path(folder: str | Path, unum: int) -> Path:
+    """Where player ``unum`` leaves its learned policy at TIME_OVER."""
+    return Path(folder) / f"policy_player_{unum}.yaml"
 
 
 def unum_from_parameters() -> int | None:

@@ -1,0 +1,29 @@
+"""Bad launch configs are refused before any node starts: exit 2, one line naming the key."""
+
+import pytest
+import yaml
+
+from psp_ros.cli.main import main
+
+
+@pytest.mark.parametrize(("values", "needle"), [
+    ({"home": "brazil"}, "home: unknown team 'brazil'"),
+    ({"max_cycles": -1}, "max_cycles must be >= 0"),
+    ({"players_per_process": 4}, "players_per_process must be 1 or 11"),
+    ({"ros_domain_id": 300}, "ros_domain_id must be in 0..232"),
+    ({"home": "non-planning", "policy_in": "p.yaml"}, "policy_in and reset_trace apply to "
+                                                     "a psp home team"),
+    ({"home": "psp", "reset_trace": True}, "reset_trace needs a policy_in"),
+    ({"home": "psp", "policy_in": "no/such/policy.yaml"}, "policy_in: no such file"),
+    ({"home": "psp", "pool": "no/such/pool"}, "pool: no such plan pool"),
+    ({"home": "psp", "learning": {"step_size": -1}}, "step_size"),
+    ({"speed": 3}, "speed"),
+])
+def test_bad_launch_config_is_one_clear_line(tmp_path, capsys, values, needle):
+    cfg = tmp_path / "match.yaml"
+    cfg.write_text(yaml.safe_dump(values))
+    assert main(["launch", str(cfg), "--run-dir", str(tmp_path / "run"), "--quiet"]) == 2
+    err = capsys.readouterr().err
+    assert needle in err, err
+    assert "Traceback" not in err and len(err.strip().splitlines()) == 1
+    assert not (tmp_path / "run" / "children.json").exists()  # nothing was started
