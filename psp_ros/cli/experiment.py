@@ -19,7 +19,8 @@ from psp_ros.experiments.stats import write_outputs
 def register(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser(
         "experiment", help="run an experiment spec (a figure of the paper)",
-        description="Run every method x seed of a spec headless, in parallel; resumable. "
+        description="Run every method x seed of a spec headless, in parallel, resumable "
+                    "(or, with --mode distributed, one ROS 2 lockstep match after another). "
                     "Writes curves.csv, curves_mean.csv, summary.json and a PNG.")
     p.add_argument("spec", help="spec YAML, or a name in config/experiments (fig4..fig7)")
     p.add_argument("--out", type=Path, help="output folder (default results/<name>)")
@@ -27,8 +28,13 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--hours", type=positive_float, help="override simulated hours per run")
     p.add_argument("--seeds", type=positive_int, help="use only the first N seeds")
     p.add_argument("--window-minutes", type=positive_float, help="override the window")
-    p.add_argument("--mode", choices=("headless",), default="headless",
-                   help="headless (default); the distributed mode needs the ROS graph")
+    p.add_argument("--mode", choices=("headless", "distributed"), default="headless",
+                   help="headless (default: fast, in parallel) or distributed: each run is "
+                        "a lockstep match of referee, player and opponent nodes (the same "
+                        "match, far slower: use a short budget)")
+    p.add_argument("--players-per-process", type=int, choices=(1, 11), default=11,
+                   help="distributed: 11 (default) player nodes in one process, or 1 "
+                        "process per player")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.set_defaults(func=run)
     r = sub.add_parser("report", help="one Markdown page with every figure and the table")
@@ -61,8 +67,20 @@ def run(args: argparse.Namespace) -> int:
         tqdm.write(line + f"  ({r.wall_seconds:.0f} s)", file=sys.stdout)
         fresh.append(r)
 
-    results = run_experiment(spec, out, args.jobs, on_progress, on_result)
-    bar.close()
+    if args.mode == "distributed":
+        bar.close()
+        from psp_ros.experiments.distributed import run_experiment_distributed
+
+        def on_start(method, seed: int, index: int, count: int) -> None:
+            print(f"  run {index}/{count}: {method.name} seed {seed}, distributed "
+                  f"({spec.cycles} cycles) -> {out}/distributed/", flush=True)
+
+        results = run_experiment_distributed(
+            spec, out, args.players_per_process, on_start=on_start, on_result=on_result,
+            status_stream=None if args.quiet else sys.stderr)
+    else:
+        results = run_experiment(spec, out, args.jobs, on_progress, on_result)
+        bar.close()
     summary = write_outputs(spec, results, out)
     reused = len(results) - len(fresh)
     print(f"{spec.name} finished in {time.perf_counter() - start:.0f} s"

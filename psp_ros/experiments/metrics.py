@@ -38,3 +38,21 @@ class WindowedRate:
         self._start_goals = goals_so_far
         self.rates.append(rate)
         return rate
+
+
+def rates_from_goals(goal_cycles: list[int], cycles: int, window_cycles: int) -> list[float]:
+    """The rates ``WindowedRate`` gives for a match whose goals came at ``goal_cycles``.
+
+    A goal at cycle c (the referee's count after the step that scored it) belongs to
+    the window that holds step c: window k covers cycles k*W+1 .. (k+1)*W. A last,
+    partial window is left out, as in ``WindowedRate``.
+    """
+    if window_cycles <= 0:
+        raise ValueError(f"window_cycles must be > 0, got {window_cycles}")
+    n = cycles // window_cycles
+    counts = [0] * n
+    for c in goal_cycles:
+        k = (c - 1) // window_cycles
+        if 0 <= k < n:
+            counts[k] += 1
+    return [goals_per_100s(g, window_cycles) for g in counts]

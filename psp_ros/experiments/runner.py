@@ -79,18 +79,27 @@ def policy_path(results_root: Path, experiment: str, method: str, seed: int) -> 
     return results_root / experiment / "policies" / f"{run_key(method, seed)}.yaml"
 
 
+def start_policy(method: Method, seed: int, results_root: Path) -> Path | None:
+    """The legacy policy ``method`` starts from for ``seed`` (None: a fresh one).
+
+    Raises ConfigError saying which experiment to run first when it is missing.
+    """
+    if method.policy_from is None:
+        return None
+    src = method.policy_from
+    policy = policy_path(results_root, src.experiment, src.method, seed)
+    if not policy.exists():
+        raise ConfigError(
+            f"method {method.name} starts from the policy of {src.experiment}/{src.method} "
+            f"seed {seed}, but {policy} does not exist: run "
+            f"'psp-ros experiment config/experiments/{src.experiment}.yaml' first "
+            f"(with the same --out root and seeds)")
+    return policy
+
+
 def _make_match(spec: ExperimentSpec, method: Method, seed: int, results_root: Path) -> Match:
     cfg = load_sim_config()
-    policy = None
-    if method.policy_from is not None:
-        src = method.policy_from
-        policy = policy_path(results_root, src.experiment, src.method, seed)
-        if not policy.exists():
-            raise ConfigError(
-                f"method {method.name} starts from the policy of {src.experiment}/{src.method} "
-                f"seed {seed}, but {policy} does not exist: run "
-                f"'psp-ros experiment config/experiments/{src.experiment}.yaml' first "
-                f"(with the same --out root and seeds)")
+    policy = start_policy(method, seed, results_root)
     learner = None
     if method.team == "psp":
         learner = load_learner_config({**load_yaml(config_dir() / "learning.yaml"),

@@ -10,6 +10,7 @@ import pytest
 
 from psp_ros.cli.main import main
 from psp_ros.config import ConfigError
+from psp_ros.experiments.metrics import WindowedRate, rates_from_goals
 from psp_ros.experiments.runner import run_experiment, run_one
 from psp_ros.experiments.spec import ExperimentSpec, Method, load_spec
 from psp_ros.experiments.stats import mean_ci, write_outputs
@@ -115,3 +116,14 @@ def test_method_validation():
     spec = load_spec("fig4")
     with pytest.raises(ConfigError, match="distinct names"):
         replace(spec, methods=(spec.methods[0], spec.methods[0]))
+
+
+@pytest.mark.parametrize("window", [1, 7, 50])
+def test_rates_from_goal_cycles_equal_the_windowed_rate(window: int) -> None:
+    # A goal at cycle c is in the score after step c: the runner's WindowedRate.
+    goals = [1, 7, 8, 49, 50, 51, 99, 100, 140, 150]
+    rate = WindowedRate(window)
+    for step in range(1, 151):
+        rate.update(sum(1 for c in goals if c <= step))
+    assert rates_from_goals(goals, 150, window) == rate.rates
+    assert len(rates_from_goals(goals, 149, 50)) == 2  # a partial window is left out

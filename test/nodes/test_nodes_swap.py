@@ -39,10 +39,13 @@ def test_swap_opponent_mid_match(launch: Callable, ros_env: dict[str, str]) -> N
     # The gap between the two opponents was covered by the lockstep wait (counted).
     assert summary["misses"]["right"] < 60, summary["misses"]
     assert "opponent opp_b ready" in (run_dir / "opponent_2.log").read_text()
-    # On the wire: every cycle once, in order, none lost.
+    # On the wire: every cycle in order, none lost. The referee republishes a cycle
+    # it is still waiting on (cycle 0 before kick-off, the swap's gap): repeats of a
+    # cycle come back to back, and one counts.
     raw = watcher.cycles
-    # Before kick-off the referee republishes cycle 0 for late joiners: one counts.
-    cycles = [c for i, c in enumerate(raw) if not (c == 0 and i > 0 and raw[i - 1] == 0)]
+    cycles = [c for i, c in enumerate(raw) if not (i > 0 and raw[i - 1] == c)]
     assert cycles == sorted(set(cycles)), "cycles not strictly increasing"
+    repeated = {c for i, c in enumerate(raw) if i > 0 and raw[i - 1] == c}
+    assert any(c > SWAP_AT for c in repeated), "the open cycle was not republished in the gap"
     assert cycles[-1] == CYCLES
     assert cycles == list(range(cycles[0], CYCLES + 1)), "a cycle was lost"
