@@ -4,7 +4,11 @@ active (precondition holds, roles mapped) -> running -> stages in order. Every c
 for the current stage: success moves to the next stage (after the last one the plan
 has succeeded), failure aborts it, else abandons it (docs/plan-language.md); a stage
 that runs longer than ``stage_timeout_cycles`` is abandoned too, so no plan deadlocks.
-A plan also ends when the ball is lost to the opponents or play stops for a restart.
+A plan also ends when the ball is lost to the opponents or play stops for a restart,
+and when one of ours has the ball within ``shot_range`` of the opponent goal: a plan
+builds an attack to create a shot, so it gives way to the individual skills, which
+shoot there (as the non-planning team does), rather than make its player pass a
+chance away or dribble on.
 Until its precondition holds, a stage waits with its roles on individual skills; once
 it holds, the stage's action targets are fixed and the mapped players carry them out
 through the skills. Players outside the plan keep their individual skills.
@@ -37,6 +41,7 @@ class PlanEnd(enum.Enum):
     TIMED_OUT = "timed_out"  # a stage ran past stage_timeout_cycles
     LOST_BALL = "lost_ball"  # the opponents touched the ball
     SCORED = "scored"  # we scored while it ran
+    SHOT_CHANCE = "shot_chance"  # one of ours has the ball in shooting range
     RESTART = "restart"  # play stopped (out of play, their set piece, goal against)
 
 
@@ -71,12 +76,18 @@ class PlanExecutor:
     """Starts, advances and carries out plans of one pool (compiled for one pitch)."""
 
     def __init__(self, plans: Sequence[CompiledPlan], stage_timeout_cycles: int = 100,
-                 pass_speed: float = 0.9) -> None:
+                 pass_speed: float = 0.9, shot_range: float | None = None,
+                 goal_x: float = 52.5, kickable_distance: float = 1.085) -> None:
         if stage_timeout_cycles <= 0:
             raise ValueError("stage_timeout_cycles must be > 0")
+        if shot_range is not None and shot_range <= 0:
+            raise ValueError("shot_range must be > 0 (or None: plans never give way)")
         self.plans = tuple(plans)
         self.stage_timeout = stage_timeout_cycles
         self.pass_speed = pass_speed
+        self.shot_range = shot_range
+        self.goal_x = goal_x
+        self.kickable_distance = kickable_distance
 
     def active(self, state: WorldState) -> list[tuple[int, dict[str, int]]]:
         """(plan index, role binding) of every plan active in ``state`` (our frame)."""
@@ -118,9 +129,25 @@ class PlanExecutor:
             return PlanEnd.ABANDONED
         elif state.cycle - run.stage_start > self.stage_timeout:
             return PlanEnd.TIMED_OUT
+        if self.shot_chance(state):  # after the stage checks: a stage it completed counts
+            return PlanEnd.SHOT_CHANCE
         if run.actions is None:
             self._try_start_stage(run, state)
         return None
+
+    def shot_chance(self, state: WorldState) -> bool:
+        """In open play, one of ours has the ball at his feet within ``shot_range`` of
+        the goal (never, with ``shot_range`` None): no plan runs or starts then."""
+        if self.shot_range is None or state.play_mode is not PlayMode.PLAY_ON:
+            return False
+        owner = state.ball_owner
+        if not 0 <= owner < N_PER_TEAM:
+            return False
+        bx, by = float(state.ball_pos[0]), float(state.ball_pos[1])
+        if (self.goal_x - bx) ** 2 + by ** 2 >= self.shot_range ** 2:
+            return False
+        dx, dy = float(state.pos[owner, 0]) - bx, float(state.pos[owner, 1]) - by
+        return dx * dx + dy * dy <= self.kickable_distance ** 2
 
     def _try_start_stage(self, run: PlanRun, state: WorldState) -> None:
         stage = run.plan.stages[run.stage]

@@ -58,12 +58,17 @@ class PlanningConfig:
     retry_cycles: int = 5
     # Close the learner's episode after every goal (its trace z restarts at kick-off).
     end_episode_on_goal: bool = True
+    # A running plan gives way to the individual skills (which shoot) when one of ours
+    # has the ball within this distance (m) of the opponent goal; null: never.
+    shot_range: float | None = 22.0
 
     def __post_init__(self) -> None:
         require(self.chooser in CHOOSERS,
                 f"planning.chooser must be one of {', '.join(CHOOSERS)}, got {self.chooser!r}")
         require(self.stage_timeout_cycles > 0, "planning.stage_timeout_cycles must be > 0")
         require(self.retry_cycles >= 1, "planning.retry_cycles must be >= 1")
+        require(self.shot_range is None or self.shot_range > 0,
+                "planning.shot_range must be > 0 (or null: never)")
 
     def pool_path(self) -> Path:
         p = Path(self.pool)
@@ -149,7 +154,7 @@ class PlanningTeam(SkillTeam):
         self.learner_config = learner or load_learner_config(config_dir() / "learning.yaml")
         self.pool = pool if pool is not None else load_pool(self.planning.pool_path())
         self.compiled = [compile_plan(p, config.pitch) for p in self.pool]
-        self.executor = PlanExecutor(self.compiled, self.planning.stage_timeout_cycles)
+        self.executor = self._executor()
         # Every copy of the team draws the same seed from the same (shared-seed) stream.
         self.seed = int(rng.integers(0, 2**62))
         if chooser is not None:
@@ -172,6 +177,12 @@ class PlanningTeam(SkillTeam):
         self.next_decision = 0
         self.stats = PlanStats()
 
+    def _executor(self) -> PlanExecutor:
+        return PlanExecutor(self.compiled, self.planning.stage_timeout_cycles,
+                            shot_range=self.planning.shot_range,
+                            goal_x=self.cfg.pitch.half_length,
+                            kickable_distance=self.cfg.physics.kickable_distance)
+
     # --- pickling (experiment checkpoints): compiled plans are closures -------------------
     def __getstate__(self) -> dict[str, Any]:
         state = self.__dict__.copy()
@@ -183,7 +194,7 @@ class PlanningTeam(SkillTeam):
     def __setstate__(self, state: dict[str, Any]) -> None:
         self.__dict__.update(state)
         self.compiled = [compile_plan(p, self.cfg.pitch) for p in self.pool]
-        self.executor = PlanExecutor(self.compiled, self.planning.stage_timeout_cycles)
+        self.executor = self._executor()
         if self.run is not None:
             self.run.plan = self.compiled[self.run.index]
 
@@ -210,7 +221,7 @@ class PlanningTeam(SkillTeam):
             if end is not None:
                 self._finish(end, shared.cycle)
         if self.run is None and shared.cycle >= self.next_decision \
-                and self.is_decision_point(shared):
+                and self.is_decision_point(shared) and not self.executor.shot_chance(shared):
             self._decide(shared)
 
     @staticmethod

@@ -11,7 +11,7 @@ from psp_ros.plans import compile_plan, parse_plans
 from psp_ros.plans.executor import PlanEnd, PlanExecutor
 from psp_ros.sim.config import load_sim_config
 from psp_ros.sim.referee import Referee, derive_streams
-from psp_ros.sim.state import N_PER_TEAM, N_PLAYERS, Commands, PlayMode
+from psp_ros.sim.state import N_PER_TEAM, N_PLAYERS, CommandKind, Commands, PlayMode
 from psp_ros.skills import TeamView
 from psp_ros.teams.non_planning import NonPlanningTeam
 from psp_ros.teams.planning import PlanningTeam, load_planning_config
@@ -147,3 +147,40 @@ def test_planning_team_decides_and_runs_plans_in_a_match():
     assert st.stages_done > 0
     assert set(st.endings) <= {e.value for e in PlanEnd}
     assert st.choices > 0  # some decisions had more than one active plan
+
+
+def _shot_executor(shot_range: float | None) -> PlanExecutor:
+    cfg = load_sim_config()
+    plans = [compile_plan(p, cfg.pitch) for p in parse_plans(PLAN, "two_stage.plan")]
+    return PlanExecutor(plans, stage_timeout_cycles=50, shot_range=shot_range,
+                        goal_x=cfg.pitch.half_length,
+                        kickable_distance=cfg.physics.kickable_distance)
+
+
+@pytest.mark.parametrize(("holder", "ball", "shot_range", "end"), [
+    ((36.0, 5.0), (36.5, 5.0), 22.0, PlanEnd.SHOT_CHANCE),  # 16.8 m from goal, at his feet
+    ((36.0, 5.0), (36.5, 5.0), None, None),  # the rule switched off
+    ((25.0, 5.0), (25.5, 5.0), 22.0, None),  # 27.5 m: out of range, the plan goes on
+    ((36.0, 5.0), (38.0, 5.0), 22.0, None),  # 2 m away: a ball in flight, not a chance
+])
+def test_a_plan_gives_way_at_a_shot_chance(holder, ball, shot_range, end):
+    ex = _shot_executor(shot_range)
+    run, state = _start(ex)
+    state = build_state({3: (0.0, 0.0), 8: holder}, ball=ball, owner=8)
+    state.cycle = 5  # stage 1 succeeded (the receiver has it) before the chance is seen
+    assert ex.advance(run, state) is end
+    assert run.stages_done == 1
+    assert ex.shot_chance(state) is (end is PlanEnd.SHOT_CHANCE)
+
+
+def test_no_plan_starts_at_a_shot_chance_and_the_skills_shoot():
+    cfg = load_sim_config()
+    planning = replace(load_planning_config(), chooser="random")
+    team = PlanningTeam(cfg, np.random.default_rng(1), planning=planning)
+    state = build_state({9: (40.0, 2.0)}, ball=(40.6, 2.0), owner=9)
+    team.act(state)
+    assert team.run is None and team.stats.choices == 0 and not team.stats.chosen
+    # The holder shoots: the individual skill's kick, hard, toward the goal.
+    cmd = team.act(state)
+    assert cmd.kind[9] == CommandKind.KICK and cmd.power[9] > 90.0
+    assert abs(float(cmd.direction[9]) - float(np.arctan2(-2.0, 52.5 - 40.6))) < 0.3
