@@ -62,7 +62,7 @@ class Referee:
         self.ball_owner = -1
         self.reward = 0.0
         self._spot = np.zeros(2)  # where the ball waits during a set piece
-        self._place_for_kick_off()
+        self._place_for_kick_off(keep_sides=False)
 
     # --- observation --------------------------------------------------------------
     def state(self) -> WorldState:
@@ -138,7 +138,7 @@ class Referee:
             self._hold_ball()
             if waited >= rules.goal_pause_cycles:
                 conceding = Side.RIGHT if mode is PlayMode.GOAL_LEFT else Side.LEFT
-                self._place_for_kick_off()
+                self._place_for_kick_off(keep_sides=True)
                 self._set_mode(PlayMode.KICK_OFF_LEFT if conceding is Side.LEFT
                                else PlayMode.KICK_OFF_RIGHT)
         elif mode is PlayMode.BEFORE_KICK_OFF:
@@ -230,9 +230,30 @@ class Referee:
     def _in_own_area(self, p: np.ndarray, side: Side) -> bool:
         return self.cfg.pitch.in_penalty_area(p, right=side is Side.RIGHT)
 
-    def _place_for_kick_off(self) -> None:
+    def _place_for_kick_off(self, keep_sides: bool) -> None:
+        """Both teams to the kick-off formation (the right team's rotated by pi).
+
+        At the first kick-off player i takes slot i. After a goal the keeper takes slot
+        0 and the field players take the field slots in the order of where they stand
+        across the pitch (left to right in their own frame): nobody is teleported to
+        the other wing. Slot i is only right for player i if the team's own formation
+        is laid out like the kick-off formation; the opponents' shapes are not, and one
+        of their midfielders crossed the whole pitch after every goal, so the play was
+        thinner on one wing than on the other.
+        """
         f = self._formation
-        pos = np.vstack([f, -f])
+        if keep_sides:
+            order = np.lexsort((f[1:, 0], f[1:, 1])) + 1  # field slots by (y, then x)
+            left, right = self.physics.pos[:N_PER_TEAM], -self.physics.pos[N_PER_TEAM:]
+            pos = np.empty((N_PLAYERS, 2))
+            for team, own in ((0, left), (N_PER_TEAM, right)):
+                players = np.lexsort((own[1:, 0], own[1:, 1])) + 1
+                slots = np.empty((N_PER_TEAM, 2))
+                slots[0] = f[0]
+                slots[players] = f[order]
+                pos[team:team + N_PER_TEAM] = slots if team == 0 else -slots
+        else:
+            pos = np.vstack([f, -f])
         heading = np.r_[np.zeros(N_PER_TEAM), np.full(N_PER_TEAM, np.pi)]
         self._spot = np.zeros(2)
         self.physics.place(pos, heading, self._spot)
