@@ -65,8 +65,18 @@ class TeamView:
         return self.ball_path[min(int(self.reach_cycles[i]), HORIZON - 1)]
 
     def fastest(self, candidates: np.ndarray) -> int:
-        """The candidate index (0..21) reaching the ball first; ties go to the lower index."""
-        return int(candidates[np.argmin(self.reach_cycles[candidates])])
+        """The candidate index (0..21) reaching the ball first.
+
+        Reach times are whole cycles, so ties are common; they go to the candidate
+        nearer the ball now, not to the lower index: an index rule made every team
+        press harder on one wing (its low-numbered side), and plans down the other
+        wing look worse than their mirror images."""
+        reach = self.reach_cycles[candidates]
+        near = candidates[reach == reach.min()]
+        if near.size == 1:
+            return int(near[0])
+        d = self.state.pos[near] - self.state.ball_pos
+        return int(near[np.argmin(d[:, 0] * d[:, 0] + d[:, 1] * d[:, 1])])
 
     @property
     def goal(self) -> np.ndarray:

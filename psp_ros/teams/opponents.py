@@ -25,9 +25,17 @@ class DefensiveTeam(SkillTeam):
 
     def clear_target(self, view: TeamView) -> np.ndarray:
         s = view.state
-        # Long ball toward the forwards, away from the nearest opponent side.
+        # Long ball toward the most advanced forward; between forwards level with each
+        # other (at every kick-off), the one with more room, and if that is a tie too,
+        # a draw from the team's own stream: an index rule sent every kick-off, and so
+        # the play after each of our goals, down the same wing.
         fwd = s.pos[8:N_PER_TEAM]
-        j = int(np.argmax(fwd[:, 0]))
+        level = np.flatnonzero(fwd[:, 0] >= fwd[:, 0].max() - 1.0)
+        if level.size > 1:
+            theirs = s.pos[N_PER_TEAM:]
+            room = np.array([np.min(np.hypot(*(theirs - fwd[j]).T)) for j in level])
+            level = level[room >= room.max() - 1e-6]
+        j = int(level[0] if level.size == 1 else level[self.rng.integers(level.size)])
         return fwd[j] + np.array([4.0, 0.0])
 
 

@@ -157,3 +157,21 @@ def test_marking_point_is_between_opponent_and_our_goal(cfg):
     opp = np.array([-20.0, 10.0])
     assert np.hypot(*(p - opp)) == pytest.approx(2.0)
     assert np.hypot(*(goal - p)) < np.hypot(*(goal - opp))
+
+
+def test_fastest_breaks_equal_reach_times_by_distance_not_index():
+    cfg = load_sim_config()
+    # Two players 2 m either side of a ball at rest: both reach it in the same whole
+    # number of cycles; the one a little nearer must win whatever his index.
+    for near, far in ((3, 7), (7, 3)):
+        pos = np.zeros((N_PLAYERS, 2))
+        pos[:, 0] = np.linspace(-50, 50, N_PLAYERS)
+        pos[:, 1] = -34.0
+        pos[near], pos[far] = (0.0, 2.0), (0.0, -2.05)
+        heading = np.zeros(N_PLAYERS)
+        heading[near], heading[far] = -np.pi / 2, np.pi / 2  # both facing the ball
+        state = WorldState(0, PlayMode.PLAY_ON, (0, 0), np.zeros(2), np.zeros(2), pos,
+                           np.zeros((N_PLAYERS, 2)), heading, -1)
+        view = TeamView.build(state, cfg)
+        assert view.reach_cycles[near] == view.reach_cycles[far]
+        assert view.fastest(np.array([3, 7])) == near
