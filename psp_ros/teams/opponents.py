@@ -41,16 +41,22 @@ class DefensiveTeam(SkillTeam):
 
 @register("opp_a")
 class OppA(DefensiveTeam):
-    """Defends from the sides: wide back four and wide midfield, a thin centre."""
+    """Defends from the sides: wide back four and wide midfield, an empty centre.
+
+    Nobody stands within 15 m of the centre line of the pitch and nobody presses there
+    (press_cycles_centre 0); on the wings it presses hard. (An earlier shape kept its
+    centre backs at 13 m: its centre was not thin, and with the kick-off fixed no plan
+    direction changed the goal rate against it.)
+    """
 
     style = Style(
         formation=(
-            (-50.0, 0.0), (-38.0, 25.0), (-40.0, 13.0), (-40.0, -13.0), (-38.0, -25.0),
-            (-26.0, 27.0), (-24.0, 15.0), (-24.0, -15.0), (-26.0, -27.0),
-            (-8.0, 22.0), (-8.0, -22.0),
+            (-50.0, 0.0), (-38.0, 25.0), (-40.0, 15.0), (-40.0, -15.0), (-38.0, -25.0),
+            (-26.0, 28.0), (-24.0, 18.0), (-24.0, -18.0), (-26.0, -28.0),
+            (-8.0, 24.0), (-8.0, -24.0),
         ),
-        shift_x=0.3, shift_y=0.1, press_cycles=12, press_cycles_centre=4, press_own_half=False,
-        move_power=60.0, chase_power=60.0,
+        shift_x=0.3, shift_y=0.05, press_cycles=20, press_cycles_centre=0,
+        press_own_half=False, move_power=60.0, chase_power=60.0,
     )
 
 

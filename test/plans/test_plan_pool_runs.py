@@ -41,7 +41,7 @@ def starts() -> dict[str, list[tuple[str, WorldState]]]:
         for cycle in range(6000):
             state = match.step()
             set_piece = state.play_mode in OUR_SET_PIECES
-            if (cycle % 7 and not set_piece) or team.run is not None:
+            if (cycle % 3 and not set_piece) or team.run is not None:
                 continue
             for i, _ in team.executor.active(state):
                 name = team.pool.plans[i].name
@@ -53,6 +53,14 @@ def starts() -> dict[str, list[tuple[str, WorldState]]]:
     compiled = [compile_plan(p, cfg.pitch) for p in POOL]
     synthetic = [(away, midfield_state((x, y), style)) for away, style in OPPONENTS.items()
                  for x in range(-30, 45, 8) for y in range(-28, 29, 7)]
+    # ... and the same with our carrier under pressure: their nearest player 3 m from
+    # the ball, on its goal side (plans that switch play away from a press need it).
+    for away, state in list(synthetic):
+        pressed = state.copy()
+        nearest = N_PER_TEAM + int(np.argmin(np.linalg.norm(
+            pressed.pos[N_PER_TEAM:] - pressed.ball_pos, axis=1)))
+        pressed.pos[nearest] = pressed.ball_pos + (3.0, 0.0)
+        synthetic.append((away, pressed))
     for mode, ball in SET_PIECES:
         base = midfield_state((0.0, 0.0), OppA.style)
         synthetic.append(("opp_a", build_state(dict(enumerate(map(tuple, base.pos))), ball,
