@@ -15,9 +15,11 @@ max_cycles: 3600         # TIME_OVER after 6 simulated minutes
 players_per_process: 1   # 13 processes: referee, player_1..player_11, opponent
 lockstep_timeout: 2.0    # generous: a miss would change the match (and is counted)
 startup_timeout: 60.0
-# config/learning.yaml updates theta every 100 decisions, and a 6-minute match has
-# 45-60: theta would never move. Here it updates every 10 decisions, so the demo
-# shows learning (theta moves 4-5 times); every other learner setting is the file's.
+# config/learning.yaml updates theta every 3000 cycles (5 simulated minutes): in a
+# 6-minute match theta would move once. Here it updates every 300 cycles, with alpha
+# scaled by the same factor (alpha / K stays 10), so the demo shows learning (theta
+# moves about 12 times); every other learner setting is the file's.
 learning:
-  update_every: 10
+  update_every: 300
+  step_size: 3000.0
 plot_window: 30.0        # goal-rate PNG: goals per 100 s over windows of 30 simulated s

@@ -1,19 +1,26 @@
 # PSP learner (psp_ros/learning/config.py: LearnerConfig). Every agent of the team must
 # load the same values and the same seed, or their choices and theta drift apart.
 
-# Discount of the eligibility trace z, in [0, 1); the paper uses 0.95. In units of t:
-# with time_index "decision", credit for a reward reaches ~20 decisions back.
+# What t counts. "cycle" (default): simulation cycles, the POMDP's own time step, and
+# R(U_t) is the reward of cycle t; the score is the choice's at a decision cycle and 0
+# in between. "decision": decision points, and R(U_t) is the reward summed from
+# decision t to decision t+1; that optimises goals per decision, not per second, and
+# was measured to prefer plans that score per decision but take longer (theta moved
+# while the goal rate fell), so it is kept for comparison only.
+time_index: cycle
+# Discount of the eligibility trace z, in [0, 1); the paper uses 0.95. Per cycle, a
+# goal credits the choices of the last few seconds (0.95^50 = 0.08 after 5 s).
 gamma: 0.95
-# alpha in theta <- theta + alpha * Delta (> 0). Measured: with 0.5 theta hardly moves
-# in 20 simulated hours (rewards are rare, feature spreads 0.1-0.6); 50 moves it by a
-# few units within hours. Scale by 1/s^2 for features s times larger.
-step_size: 50.0
-# K: steps of t between theta updates (0 or 1 = online, after every step).
-update_every: 100
-# What t counts. "decision": decision points (forced choices included), and R(U_t) is
-# the reward summed from decision t to decision t+1. "cycle": simulation cycles, and
-# R(U_t) is the reward of cycle t.
-time_index: decision
+# K: steps of t between theta updates (0 or 1 = online, after every step): 3000 cycles
+# = 5 simulated minutes, about 12-25 goals.
+update_every: 3000
+# alpha in theta <- theta + alpha * Delta (> 0). Delta is a mean over K cycles in which
+# a goal comes every 200-700 cycles, so it is small: each goal moves theta by about
+# (alpha / K) * z, with z ~ 0.1-0.5. Scale alpha with K to keep alpha / K (here 10).
+# Measured (6 simulated hours, seeds 1-2, against an OppA with an empty centre): theta
+# moved to the centre, (-6.4, -6.1, +5.4) and (-7.4, -6.5, +5.5), and the goal rate rose
+# from 3.6-3.8 to 3.8-3.9 goals per 100 s; fixed theta there: 0 gives 3.5, centre 3.9.
+step_size: 30000.0
 # Boltzmann temperature T: mu(phi) ∝ exp(theta · f(phi) / T), > 0.
 temperature: 1.0
 # Initial weights (left sideline, right sideline, opponent goal); zeros = uniform

@@ -32,17 +32,15 @@ class LearnerConfig:
     # Discount gamma of the eligibility trace z_{t+1} = gamma z_t + score_t, in [0, 1);
     # the paper uses 0.95. Credit reaches about 1/(1-gamma) = 20 steps back.
     gamma: float = 0.95
-    # Step size alpha of theta <- theta + alpha * Delta (> 0). Measured on the soccer
-    # task (about 0.15 goals per decision, plan features spreading by 0.1-0.6 among the
-    # active plans): with 0.5 theta moves by ~0.01 in 20 simulated hours; 50 moves it by
-    # a few units within hours, enough to change the choice. Scale by 1/s**2 for
-    # features s times larger.
-    step_size: float = 50.0
+    # alpha in theta <- theta + alpha Delta, > 0. With t in cycles Delta is a mean over
+    # K cycles in which a goal comes every 200-700 cycles: each goal moves theta by
+    # about (alpha / K) z. Keep alpha / K when changing K (config/learning.yaml).
+    step_size: float = 30000.0
     # K: estimator steps (units of t) between two theta updates; 0 and 1 both mean
     # "update after every step" (online).
-    update_every: int = 100
-    # What t counts: "decision" (decision points) or "cycle" (simulation cycles).
-    time_index: str = "decision"
+    update_every: int = 3000
+    # What t counts: "cycle" (simulation cycles) or "decision" (decision points).
+    time_index: str = "cycle"
     # Boltzmann temperature T: mu(phi) ∝ exp(theta·f(phi) / T), > 0.
     temperature: float = 1.0
     # Initial theta, one weight per feature; zeros = uniform choice among active

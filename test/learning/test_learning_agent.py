@@ -5,6 +5,7 @@ from __future__ import annotations
 import os
 import subprocess
 import sys
+from functools import partial
 from pathlib import Path
 
 import numpy as np
@@ -14,6 +15,11 @@ from psp_ros.learning.agent import PSPLearner, decision_uniform
 from psp_ros.learning.config import LearnerConfig
 from psp_ros.learning.gpomdp import GPOMDP
 from psp_ros.learning.policy import BoltzmannPolicy
+
+# The estimator tests count t in decisions, with the learner settings of that mode
+# (config/learning.yaml now counts cycles).
+DecisionConfig = partial(LearnerConfig, time_index="decision", step_size=50.0,
+                         update_every=100)
 
 REPO = Path(__file__).resolve().parents[2]
 TWO_PLANS = [[1.0, 0.0, 0.0], [0.0, 0.0, 0.0]]
@@ -51,7 +57,7 @@ def test_decision_mode_reward_attribution_by_hand() -> None:
     #   z1 = s(c0);               Delta1 = R0 z1 = 3 s(c0)
     #   z2 = .5 s(c0) + s(c1);    Delta2 = Delta1 + (0 - Delta1)/2 = 1.5 s(c0)
     # end_episode then zeroes z. A reward after it is dropped again.
-    learner = PSPLearner(LearnerConfig(gamma=0.5, update_every=1000), seed=3)
+    learner = PSPLearner(DecisionConfig(gamma=0.5, update_every=1000), seed=3)
     learner.reward(5.0)
     c0 = learner.decide(TWO_PLANS)
     learner.reward(1.0)
@@ -94,7 +100,7 @@ def test_forced_choice_advances_the_stream_and_is_a_trace_step() -> None:
     # decision 2 closes the forced step:
     #   z1 = s(c0), Delta1 = s(c0); z2 = .5 s(c0) + 0, Delta2 = Delta1 + (z2 - Delta1)/2
     #   = .75 s(c0). Decision 2 draws u_2: forced decisions advance the index too.
-    learner = PSPLearner(LearnerConfig(gamma=0.5, update_every=1000), seed=11)
+    learner = PSPLearner(DecisionConfig(gamma=0.5, update_every=1000), seed=11)
     s0 = _score(learner.decide(TWO_PLANS))
     learner.reward(1.0)
     assert learner.decide([[4.0, -1.0, 2.0]]) == 0
@@ -108,7 +114,7 @@ def test_forced_choice_advances_the_stream_and_is_a_trace_step() -> None:
 
 
 def test_invalid_decision_leaves_the_state_unchanged() -> None:
-    learner = PSPLearner(LearnerConfig(), seed=1)
+    learner = PSPLearner(DecisionConfig(), seed=1)
     learner.decide(TWO_PLANS)
     learner.reward(1.0)
     before = learner.state_digest()
@@ -118,7 +124,7 @@ def test_invalid_decision_leaves_the_state_unchanged() -> None:
         learner.reward(float("inf"))
     assert learner.state_digest() == before
     with pytest.raises(ValueError, match="seed"):
-        PSPLearner(LearnerConfig(), seed=-1)
+        PSPLearner(DecisionConfig(), seed=-1)
 
 
 def _manual_run(config: LearnerConfig, seed: int, script: list) -> str:
@@ -150,7 +156,7 @@ def _script(n: int, seed: int) -> list:
 
 
 def test_learner_matches_manual_composition() -> None:
-    config = LearnerConfig(update_every=7, step_size=2.0)
+    config = DecisionConfig(update_every=7, step_size=2.0)
     script = _script(500, seed=4)
     learner = PSPLearner(config, seed=77)
     for features, rewards in script:
@@ -163,7 +169,7 @@ def test_learner_matches_manual_composition() -> None:
 
 
 def test_eleven_agents_stay_bit_identical() -> None:
-    config = LearnerConfig(update_every=10, step_size=1.0)
+    config = DecisionConfig(update_every=10, step_size=1.0)
     seed = 2008
     agents = [PSPLearner(config, seed) for _ in range(11)]
     stranger = PSPLearner(config, seed + 1)  # shows the digest notices a difference
@@ -202,7 +208,7 @@ def test_agreement_across_processes() -> None:
 
 
 def run_for_digest() -> str:
-    learner = PSPLearner(LearnerConfig(update_every=5), seed=99)
+    learner = PSPLearner(DecisionConfig(update_every=5), seed=99)
     for features, rewards in _script(2000, seed=6):
         learner.decide(features)
         for r in rewards:
@@ -233,7 +239,7 @@ def _bandit(config: LearnerConfig, n: int, seed: int, delay: int = 0) -> float:
 def test_contextual_bandit_learns_the_best_plan() -> None:
     # gamma = 0: a bandit has no delayed reward (with the default 0.95 the trace only
     # adds noise). Over 20 seeds P(best) after 10 000 decisions was >= 0.93.
-    assert _bandit(LearnerConfig(gamma=0.0), 10_000, seed=1) > 0.8
+    assert _bandit(DecisionConfig(gamma=0.0), 10_000, seed=1) > 0.8
 
 
 def test_trace_credits_delayed_reward() -> None:
@@ -242,5 +248,5 @@ def test_trace_credits_delayed_reward() -> None:
     # learned; with gamma = .9 the trace still holds the causing choice's score.
     # Over 20 seeds: gamma .9 gave P(best) >= 0.91, gamma 0 a random walk <= 0.48 (with
     # the bandit's step size 0.5: its rewards come every decision, unlike soccer goals).
-    assert _bandit(LearnerConfig(gamma=0.9, step_size=0.5), 20_000, seed=2, delay=1) > 0.8
-    assert _bandit(LearnerConfig(gamma=0.0, step_size=0.5), 20_000, seed=2, delay=1) < 0.6
+    assert _bandit(DecisionConfig(gamma=0.9, step_size=0.5), 20_000, seed=2, delay=1) > 0.8
+    assert _bandit(DecisionConfig(gamma=0.0, step_size=0.5), 20_000, seed=2, delay=1) < 0.6

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+from functools import partial
 from pathlib import Path
 
 import numpy as np
@@ -15,6 +16,11 @@ from psp_ros.learning.agent import LearnerState, PSPLearner
 from psp_ros.learning.checkpoint import PoolIdentity, load_checkpoint, save_checkpoint
 from psp_ros.learning.config import LearnerConfig
 from psp_ros.learning.gpomdp import EstimatorState
+
+# The estimator tests count t in decisions, with the learner settings of that mode
+# (config/learning.yaml now counts cycles).
+DecisionConfig = partial(LearnerConfig, time_index="decision", step_size=50.0,
+                         update_every=100)
 
 FEATURES = "psp-features/v1"
 POOL30 = PoolIdentity("pool30", "sha256:30aa")
@@ -39,7 +45,7 @@ def _continue(learner: PSPLearner, plans: int) -> str:
 
 
 def test_round_trip_is_bit_exact_and_continues_identically(tmp_path: Path) -> None:
-    config = LearnerConfig(update_every=10, step_size=1.0, max_theta_norm=8.0)
+    config = DecisionConfig(update_every=10, step_size=1.0, max_theta_norm=8.0)
     learner = _trained(config)
     assert learner.snapshot().pending_score is not None
     path = tmp_path / "policy.yaml"
@@ -78,7 +84,7 @@ def test_awkward_floats_round_trip(tmp_path: Path) -> None:
         pending_score=(0.7, -1e-300, 2.5e-310),
         pending_reward=0.30000000000000004,
     )
-    learner = PSPLearner.restore(LearnerConfig(), state)
+    learner = PSPLearner.restore(DecisionConfig(), state)
     path = tmp_path / "awkward.yaml"
     save_checkpoint(path, learner, pool=POOL30, feature_definition=FEATURES)
     back = load_checkpoint(path, pool=POOL30, feature_definition=FEATURES).learner.snapshot()
@@ -88,7 +94,7 @@ def test_awkward_floats_round_trip(tmp_path: Path) -> None:
 
 
 def test_pool30_policy_drives_pool45(tmp_path: Path) -> None:
-    learner = _trained(LearnerConfig(update_every=10, step_size=1.0), plans=4)
+    learner = _trained(DecisionConfig(update_every=10, step_size=1.0), plans=4)
     path = tmp_path / "pool30.yaml"
     save_checkpoint(path, learner, pool=POOL30, feature_definition=FEATURES)
 
@@ -112,14 +118,14 @@ def test_pool30_policy_drives_pool45(tmp_path: Path) -> None:
 
 def test_same_name_other_content_counts_as_transfer(tmp_path: Path) -> None:
     path = tmp_path / "p.yaml"
-    save_checkpoint(path, _trained(LearnerConfig(), 20), pool=POOL30, feature_definition=FEATURES)
+    save_checkpoint(path, _trained(DecisionConfig(), 20), pool=POOL30, feature_definition=FEATURES)
     edited = PoolIdentity("pool30", "sha256:other")
     assert load_checkpoint(path, pool=edited, feature_definition=FEATURES).transferred
 
 
 def test_refusals(tmp_path: Path) -> None:
     path = tmp_path / "p.yaml"
-    save_checkpoint(path, _trained(LearnerConfig(), 20), pool=POOL30, feature_definition=FEATURES)
+    save_checkpoint(path, _trained(DecisionConfig(), 20), pool=POOL30, feature_definition=FEATURES)
     with pytest.raises(ConfigError, match=r"'psp-features/v1'.*'psp-features/v2'"):
         load_checkpoint(path, pool=POOL45, feature_definition="psp-features/v2")
     with pytest.raises(ConfigError, match="n_features is 2"):
@@ -127,7 +133,7 @@ def test_refusals(tmp_path: Path) -> None:
             path,
             pool=POOL30,
             feature_definition=FEATURES,
-            config=LearnerConfig(n_features=2, theta_init=(0.0, 0.0)),
+            config=DecisionConfig(n_features=2, theta_init=(0.0, 0.0)),
         )
     cycle = LearnerConfig(time_index="cycle")
     with pytest.raises(ConfigError, match="reset_estimator=True"):
@@ -156,7 +162,7 @@ def test_refusals(tmp_path: Path) -> None:
 
 
 def test_config_override_keeps_theta(tmp_path: Path) -> None:
-    learner = _trained(LearnerConfig(update_every=10, step_size=1.0))
+    learner = _trained(DecisionConfig(update_every=10, step_size=1.0))
     path = tmp_path / "p.yaml"
     save_checkpoint(path, learner, pool=POOL30, feature_definition=FEATURES)
     new = dataclasses.replace(learner.config, step_size=0.1, theta_init=(9.0, 9.0, 9.0))

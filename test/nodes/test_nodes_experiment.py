@@ -16,13 +16,13 @@ from psp_ros.experiments.stats import write_outputs
 
 SPECS = {
     # Like fig5 and fig6, at 3 simulated minutes with 30-s windows; theta moves (every
-    # 10 decisions), and the second spec starts from the first one's legacy policy.
+    # 300 cycles), and the second spec starts from the first one's legacy policy.
     "mini5": {"opponent": "opp_a", "hours": 0.05, "window_minutes": 0.5, "seeds": [2],
-              "learning": {"update_every": 10},
+              "learning": {"update_every": 300, "step_size": 3000.0},
               "methods": [{"name": "random", "team": "random-plans", "pool": "plans/pool30"},
                           {"name": "psp", "team": "psp", "pool": "plans/pool30"}]},
     "mini6": {"opponent": "opp_a", "hours": 0.05, "window_minutes": 0.5, "seeds": [2],
-              "learning": {"update_every": 10},
+              "learning": {"update_every": 300, "step_size": 3000.0},
               "methods": [{"name": "legacy", "team": "psp", "pool": "plans/pool45",
                            "policy_from": {"experiment": "mini5", "method": "psp"},
                            "reset_trace": True}]},

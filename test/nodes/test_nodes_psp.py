@@ -25,7 +25,7 @@ CYCLES = 3000
 SEED = 1
 # config/learning.yaml updates theta every 100 decisions; a 3000-cycle match has ~45,
 # so theta would never move. Every 10 decisions it moves 4 times: a real check.
-LEARNING = {"update_every": 10}
+LEARNING = {"update_every": 300, "step_size": 3000.0}
 
 
 def cli(env: dict[str, str], *args: str, timeout: float = 60) -> subprocess.CompletedProcess:
