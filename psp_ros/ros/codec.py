@@ -204,6 +204,11 @@ def world_state_from_serialized(data: bytes) -> DomainWorldState:
     buf = memoryview(data)[4:]  # CDR alignment counts from after the encapsulation header
     (frame_len,) = _U32.unpack_from(buf, 8)
     o = _align(12 + frame_len, 4)
+    # Everything after frame_id has a fixed layout: check the size before reading it
+    # (the same offsets as below), so a short message is a ValueError, not struct.error.
+    x0 = _align(_align(_align(o + 5, 4) + 8, 8) + 40 + 2 + 2, 8)
+    if len(buf) < x0 + 40 + (N_PLAYERS - 1) * _PLAYER_SIZE + 8:
+        raise ValueError(f"serialized WorldState too short ({len(data)} bytes)")
     cycle, play_mode = _U32_U8.unpack_from(buf, o)
     o = _align(o + 5, 4)
     mode_cycle, score_left, score_right = _U32_U16_U16.unpack_from(buf, o)
@@ -215,8 +220,6 @@ def world_state_from_serialized(data: bytes) -> DomainWorldState:
     x0 = _align(first + 2, 8)
     rest = x0 + 40  # players 1..21 are 8-aligned: a fixed stride
     end = rest + (N_PLAYERS - 1) * _PLAYER_SIZE
-    if len(buf) < end + 8:
-        raise ValueError(f"serialized WorldState too short ({len(data)} bytes)")
     players = np.empty((N_PLAYERS, 5))
     players[0] = np.frombuffer(buf, _F8, 5, x0)
     players[1:] = np.ndarray((N_PLAYERS - 1, 5), _F8, buf, rest + 8, (_PLAYER_SIZE, 8))

@@ -3,8 +3,12 @@
     python -m psp_ros.ros.players_node --unums 1-11 --ros-args -p team:=non-planning -p seed:=1
 
 The ``--unums`` list (``1-11``, ``1,2,5``) is read before ``--ros-args``; every other
-parameter comes from the ROS arguments and applies to all the nodes. The nodes share
-one executor but nothing else: each builds its own brain, as separate processes do.
+parameter comes from the ROS arguments and applies to all the nodes. Each node builds
+its own brain (its own team copy and learner), as separate processes do. They share
+one executor and, unless ``--no-fan-out``, one world-state subscription: a
+``StateFanOut`` on the first node receives and decodes each world state once and
+hands it to every node (11 subscriptions of the same bytes cost the process, and the
+referee, far more than the brains do; see docs/ros.md).
 """
 
 from __future__ import annotations
@@ -15,7 +19,7 @@ import sys
 from rclpy.utilities import remove_ros_args
 
 from psp_ros.ros.player_node import PlayerNode
-from psp_ros.ros.runtime import EXIT_CONFIG, run_nodes
+from psp_ros.ros.runtime import EXIT_CONFIG, StateFanOut, run_nodes
 
 
 def parse_unums(text: str) -> list[int]:
@@ -41,11 +45,21 @@ def main(args: list[str] | None = None) -> int:
     argv = list(sys.argv if args is None else args)
     parser = argparse.ArgumentParser(prog="players", description=__doc__.splitlines()[0])
     parser.add_argument("--unums", type=parse_unums, default=list(range(1, 12)))
+    parser.add_argument("--fan-out", action=argparse.BooleanOptionalAction, default=True,
+                        help="one world-state subscription for all the nodes (default)")
     try:
         opts = parser.parse_args(remove_ros_args(argv)[1:])
     except SystemExit as exc:
         return EXIT_CONFIG if exc.code else 0
-    return run_nodes("players", lambda: [PlayerNode(unum=u) for u in opts.unums], argv)
+    return run_nodes("players", lambda: build_players(opts.unums, opts.fan_out), argv)
+
+
+def build_players(unums: list[int], fan_out: bool = True) -> list[PlayerNode]:
+    """One PlayerNode per uniform number; with ``fan_out``, fed by one StateFanOut."""
+    nodes = [PlayerNode(unum=u, subscribe=not fan_out) for u in unums]
+    if fan_out:
+        StateFanOut(nodes[0], nodes)
+    return nodes
 
 
 if __name__ == "__main__":

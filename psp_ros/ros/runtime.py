@@ -66,6 +66,9 @@ class LockstepResponder(PspNode):
     the same message again without asking the brain (late starters cannot change the
     match); older cycles are ignored; TIME_OVER calls ``on_time_over`` and, if
     ``exit_on_time_over``, ends the node. An undecodable message is counted and dropped.
+
+    The node subscribes to the world state itself, or (``subscribe=False``) is fed by a
+    ``StateFanOut`` shared with the other responders of its process.
     """
 
     def __init__(self, name: str, **kwargs) -> None:
@@ -76,14 +79,13 @@ class LockstepResponder(PspNode):
         self._answer_msg = None
         self._exit_on_time_over = True
 
-    def respond_on(self, publisher, exit_on_time_over: bool) -> None:
-        """Subscribe to the world state; answers go out on ``publisher``."""
-
-
+    def respond_on(self, publisher, exit_on_time_over: bool, subscribe: bool = True) -> None:
+        """Answer on ``publisher``; subscribe to the world state unless a fan-out feeds us."""
         self._answer_pub = publisher
         self._exit_on_time_over = exit_on_time_over
-        self.create_subscription(WorldStateMsg, topics.WORLD_STATE, self._on_state,
-                                 qos.WORLD_STATE_QOS, raw=True)
+        if subscribe:
+            self.create_subscription(WorldStateMsg, topics.WORLD_STATE, self._on_state,
+                                     qos.WORLD_STATE_QOS, raw=True)
 
     def answer(self, state: WorldState) -> object:
         """The message answering ``state`` (a new cycle); subclasses define it."""
@@ -96,9 +98,22 @@ class LockstepResponder(PspNode):
         try:
             state = world_state_from_serialized(data)
         except ValueError as exc:
-            self.bad_states += 1
-            self.get_logger().warning(f"bad world state dropped: {exc}")
+            self.drop_bad_state(exc)
             return
+        self.on_world_state(state)
+
+    def drop_bad_state(self, exc: ValueError) -> None:
+        """Count (and log) a world state that could not be decoded."""
+        self.bad_states += 1
+        self.get_logger().warning(f"bad world state dropped: {exc}")
+
+    def on_world_state(self, state: WorldState) -> None:
+        """Handle one decoded world state by the lockstep rule above.
+
+        ``state`` may be shared with the other nodes of a ``StateFanOut``: it is read,
+        never changed (team brains treat their observation as read-only, as the
+        headless ``Match`` relies on too).
+        """
         cycle = state.cycle
         if cycle <= self.last_cycle:
             if cycle == self.last_cycle and self._answer_msg is not None:
@@ -112,6 +127,36 @@ class LockstepResponder(PspNode):
             return
         self._answer_msg = self.answer(state)
         self._answer_pub.publish(self._answer_msg)
+
+
+class StateFanOut:
+    """One world-state subscription for all the lockstep responders of one process.
+
+    With 11 player nodes in one process, 11 subscriptions would each receive, take,
+    acknowledge and decode the same message every cycle; the fan-out subscribes once
+    (on ``host``, one of the nodes), decodes once, and hands the same read-only domain
+    state to every responder in turn, which then applies its own lockstep rule and
+    its own brain exactly as if it had subscribed itself. Each node stays its own
+    rclpy Node with its own publishers, parameters and brain; only the reception of
+    the world state, which is the same bytes for all, is shared.
+    """
+
+    def __init__(self, host: PspNode, responders: Sequence[LockstepResponder]) -> None:
+        if not responders:
+            raise ValueError("a fan-out needs at least one responder")
+        self.responders = tuple(responders)
+        self.subscription = host.create_subscription(
+            WorldStateMsg, topics.WORLD_STATE, self._on_state, qos.WORLD_STATE_QOS, raw=True)
+
+    def _on_state(self, data: bytes) -> None:
+        try:
+            state = world_state_from_serialized(data)
+        except ValueError as exc:
+            for r in self.responders:
+                r.drop_bad_state(exc)
+            return
+        for r in self.responders:
+            r.on_world_state(state)
 
 
 def make_executor(context=None):

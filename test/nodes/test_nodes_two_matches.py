@@ -11,7 +11,7 @@ from psp_ros.experiments.match import Match
 from psp_ros.ros.summary import COMPARED_KEYS, headless_summary
 from psp_ros.sim.config import load_sim_config
 
-CYCLES = 1200
+CYCLES = 4000  # long enough to outlast the second launcher's start-up (the first must be running)
 
 
 @pytest.mark.ros
