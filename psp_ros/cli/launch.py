@@ -311,7 +311,8 @@ class Launcher:
                            ["--unums", ",".join(str(u) for u in c.players)])
         else:
             for u in c.players:
-                self.spawn(f"player_{u}", "psp_ros.ros.player_node", {**player, "unum": u})
+                self.spawn(f"player_{u}", "psp_ros.ros.player_node", {**player, "unum": u},
+                           ["--unum", str(u)])
         if c.opponent:
             self.start_opponent(c.away)
 

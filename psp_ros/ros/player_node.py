@@ -19,18 +19,20 @@ before (then ``time_over`` is false); a learning team also leaves its legacy pol
 
 from __future__ import annotations
 
+import argparse
 import array
 import sys
 from pathlib import Path
 from typing import Any
 
 from psp_ros_msgs.msg import PlanStatus, PlayerCommand
+from rclpy.utilities import remove_ros_args
 
 from psp_ros.ros import qos, topics
 from psp_ros.ros.brain import PlayerBrain, brain_names, make_player_brain
 from psp_ros.ros.codec import player_command_to_msg
 from psp_ros.ros.params import SEED_MAX, NodeConfigError, ParamSpec, declare_all
-from psp_ros.ros.runtime import LockstepResponder, run_nodes
+from psp_ros.ros.runtime import EXIT_CONFIG, LockstepResponder, run_nodes
 from psp_ros.ros.status import final_status_record, write_final_status
 from psp_ros.sim.config import load_sim_config
 from psp_ros.sim.state import Side, WorldState
@@ -57,9 +59,14 @@ PARAMS = (
 
 
 class PlayerNode(LockstepResponder):
-    """World state in, this player's PlayerCommand (and PlanStatus) out."""
+    """World state in, this player's PlayerCommand (and PlanStatus) out.
 
-    def __init__(self, brain: PlayerBrain | None = None, **kwargs: Any) -> None:
+    ``subscribe=False``: the node does not subscribe to the world state itself; a
+    ``StateFanOut`` of its process feeds it (``players_node``).
+    """
+
+    def __init__(self, brain: PlayerBrain | None = None, subscribe: bool = True,
+                 **kwargs: Any) -> None:
         unum = kwargs.pop("unum", None)
         name = topics.player_node(unum) if unum is not None else "player"
         if unum is not None:
@@ -89,7 +96,7 @@ class PlayerNode(LockstepResponder):
         self._pub_status = self.create_publisher(PlanStatus, topics.player_status(self.unum),
                                                  qos.STATUS_QOS)
         self._final_written = False
-        self.respond_on(self._pub, p["exit_on_time_over"])
+        self.respond_on(self._pub, p["exit_on_time_over"], subscribe=subscribe)
 
     def answer(self, state: WorldState) -> PlayerCommand:
         kind, power, direction = self.brain.act(state)
@@ -152,7 +159,7 @@ def unum_from_parameters() -> int | None:
     """
     import rclpy
 
-    probe = rclpy.create_node("_player_probe", namespace="/psp",
+    probe = rclpy.create_node("_player_probe", namespace="/psp", enable_rosout=False,
                               start_parameter_services=False)
     try:
         given = probe._parameter_overrides.get("unum")
@@ -163,7 +170,28 @@ def unum_from_parameters() -> int | None:
 
 
 def main(args: list[str] | None = None) -> int:
-    return run_nodes("player", lambda: [PlayerNode(unum=unum_from_parameters())], args)
+    """``--unum N`` before ``--ros-args`` names the node at once (the launcher passes it);
+    without it the ``unum`` parameter is read by a probe node. Eleven processes creating
+    and destroying probe nodes at the same moment hung Fast DDS 3.2.3's discovery twice
+    in about 30 launches (a lock-order deadlock between its receive and event threads,
+    eProsima/Fast-DDS#6502), so the launcher never relies on the probe."""
+    argv = list(sys.argv if args is None else args)
+    parser = argparse.ArgumentParser(prog="player", description=__doc__.splitlines()[0])
+    parser.add_argument("--unum", type=int, default=None,
+                        help="uniform number 1..11 (else: the unum parameter)")
+    try:
+        opts = parser.parse_args(remove_ros_args(argv)[1:])
+    except SystemExit as exc:
+        return EXIT_CONFIG if exc.code else 0
+    if opts.unum is not None and not 1 <= opts.unum <= 11:
+        print(f"player: error: --unum must be in 1..11, got {opts.unum}", file=sys.stderr)
+        return EXIT_CONFIG
+
+    def build() -> list[PlayerNode]:
+        unum = opts.unum if opts.unum is not None else unum_from_parameters()
+        return [PlayerNode(unum=unum)]
+
+    return run_nodes("player", build, argv)
 
 
 if __name__ == "__main__":

@@ -59,7 +59,7 @@ def starts() -> dict[str, list[tuple[str, WorldState]]]:
         pressed = state.copy()
         nearest = N_PER_TEAM + int(np.argmin(np.linalg.norm(
             pressed.pos[N_PER_TEAM:] - pressed.ball_pos, axis=1)))
-        pressed.pos[nearest] = pressed.ball_pos + (3.0, 0.0)
+        pressed.pos[nearest] = pressed.ball_pos + np.array([3.0, 0.0])
         synthetic.append((away, pressed))
     for mode, ball in SET_PIECES:
         base = midfield_state((0.0, 0.0), OppA.style)

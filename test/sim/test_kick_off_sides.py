@@ -17,7 +17,7 @@ def test_players_keep_their_wing_at_the_kick_off_after_a_goal():
     ref = Referee(cfg, np.random.default_rng(0))
     # Both teams in their own shapes, attacking; OppA's index 8 plays on its right wing
     # (our left), where the kick-off formation's slot 8 is on the other wing.
-    ours = np.array(ATTACKING.formation) + [30.0, 0.0]
+    ours = np.array(ATTACKING.formation) + np.array([30.0, 0.0])
     theirs = -np.array(OppA.style.formation)
     before = np.vstack([ours, theirs])
     heading = np.r_[np.zeros(N_PER_TEAM), np.full(N_PER_TEAM, np.pi)]
