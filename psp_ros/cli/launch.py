@@ -46,6 +46,7 @@ from psp_ros.ros.transport import use_default_transport
 
 CYCLES_PER_SECOND = 10
 _POLL_S = 0.25
+_ANOTHER_MATCH_WINDOW_S = 15.0  # a launcher looks for another match this long after start
 
 
 # --- the match file ---------------------------------------------------------------------
@@ -501,7 +502,7 @@ class _Monitor:
                                       qos.CONTROL_QOS)
         self._swap_result = self.node.create_publisher(String, topics.SWAP_RESULT,
                                                        qos.CONTROL_QOS)
-        self._kicked_off = False
+        self._started = time.monotonic()
         self._last_graph_check = 0.0
         self._status_every = 0.5 if (launcher.status_stream is not None
                                      and launcher.status_stream.isatty()) else 5.0
@@ -555,7 +556,8 @@ class _Monitor:
             self.done.set_result(True)
             return
         now = time.monotonic()
-        if not self._kicked_off and now - self._last_graph_check >= 1.0:
+        if now - self._started < _ANOTHER_MATCH_WINDOW_S \
+                and now - self._last_graph_check >= 1.0:
             self._last_graph_check = now
             if self._another_match():
                 self.code = 1
@@ -568,19 +570,17 @@ class _Monitor:
                 launcher.show_status(line)
 
     def _another_match(self) -> bool:
-        """Before our kick-off: is a second referee on the graph (another match here)?
+        """In our first seconds: is a second referee on the graph (another match here)?
 
         Two matches in one ROS domain hear each other's topics, and the one starting
-        stalls; it stops with a message instead. A match past its kick-off never stops
-        for a newcomer.
+        stalls; it stops with a message instead. Only a launcher in its first
+        ``_ANOTHER_MATCH_WINDOW_S`` seconds looks (discovery takes a second or two), so
+        a match that has been running longer never stops for a newcomer. (Waiting for
+        our own kick-off instead was not enough: the newcomer's players can answer, and
+        its referee kick off, before the other referee has been discovered.)
         """
         from psp_ros.ros import topics
 
-        log = self.launcher.children.get("referee")
-        if log is not None and log.log_path.exists() and "kick-off" in log.log_path.read_text(
-                errors="replace"):
-            self._kicked_off = True
-            return False
         names = self.node.get_node_names_and_namespaces()
         referees = sum(1 for n, ns in names if n == "referee" and ns == topics.NAMESPACE)
         if referees < 2:

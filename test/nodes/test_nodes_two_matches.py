@@ -2,24 +2,31 @@
 
 from __future__ import annotations
 
+import time
 from collections.abc import Callable
 
 import pytest
 from nodes_harness import read_summary, wait_for
 
+from psp_ros.cli.launch import _ANOTHER_MATCH_WINDOW_S as ANOTHER_MATCH_WINDOW_S
 from psp_ros.experiments.match import Match
 from psp_ros.ros.summary import COMPARED_KEYS, headless_summary
 from psp_ros.sim.config import load_sim_config
 
-CYCLES = 4000  # long enough to outlast the second launcher's start-up (the first must be running)
+CYCLES = 12000  # long enough to outlast the second launcher's start-up (the first must be running)
 
 
 @pytest.mark.ros
 def test_a_second_match_in_the_same_domain_is_refused(launch: Callable) -> None:
+    started = time.monotonic()
     first, first_dir = launch("first", max_cycles=CYCLES, players_per_process=11)
     referee_log = first_dir / "referee.log"
     wait_for(lambda: referee_log.exists() and "kick-off" in referee_log.read_text(), 90,
              what="kick-off of the first match")
+    # A launcher only looks for another match in its first seconds: the first one is
+    # past that when the second starts (two started together would both stop).
+    time.sleep(max(0.0, ANOTHER_MATCH_WINDOW_S + 1.0 - (time.monotonic() - started)))
+    assert first.proc.poll() is None, "the first match ended before the second started"
 
     second, _ = launch("second", max_cycles=CYCLES, players_per_process=11)
     assert second.wait(timeout=90) == 1, second.output()[-3000:]
@@ -29,7 +36,7 @@ def test_a_second_match_in_the_same_domain_is_refused(launch: Callable) -> None:
 
     # The first match never stopped for the newcomer, and its result is unchanged: the
     # newcomer's commands were stale for it (dropped, counted), its world states old.
-    assert first.wait(timeout=180) == 0, first.output()[-3000:]
+    assert first.wait(timeout=240) == 0, first.output()[-3000:]
     summary = read_summary(first_dir)
     assert summary["time_over"] is True and summary["cycles"] == CYCLES
     assert summary["misses"]["total"] == 0
