@@ -4,33 +4,35 @@ from __future__ import annotations
 
 import argparse
 import math
+from collections.abc import Callable
+
+
+def _checked(text: str, parse: Callable[[str], float], kind: str, ok: Callable[[float], bool],
+             expected: str) -> float:
+    """``parse(text)`` if it gives a value that is ``ok``; else an ArgumentTypeError."""
+    try:
+        value = parse(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected {kind}, got {text!r}") from None
+    if not ok(value):
+        raise argparse.ArgumentTypeError(f"{expected}, got {text!r}")
+    return value
 
 
 def positive_float(text: str) -> float:
-    try:
-        value = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected a number, got {text!r}") from None
-    if not math.isfinite(value) or value <= 0.0:
-        raise argparse.ArgumentTypeError(f"expected a number > 0, got {text!r}")
-    return value
+    return _checked(text, float, "a number", lambda v: math.isfinite(v) and v > 0.0,
+                    "expected a number > 0")
+
+
+def nonneg_float(text: str) -> float:
+    return _checked(text, float, "a number", lambda v: math.isfinite(v) and v >= 0.0,
+                    "expected a number >= 0")
 
 
 def seed(text: str) -> int:
-    try:
-        value = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected an integer seed, got {text!r}") from None
-    if value < 0:
-        raise argparse.ArgumentTypeError(f"seeds are >= 0, got {value}")
-    return value
+    return int(_checked(text, int, "an integer seed", lambda v: v >= 0, "seeds are >= 0"))
 
 
 def positive_int(text: str) -> int:
-    try:
-        value = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected a whole number, got {text!r}") from None
-    if value < 1:
-        raise argparse.ArgumentTypeError(f"expected a number >= 1, got {value}")
-    return value
+    return int(_checked(text, int, "a whole number", lambda v: v >= 1,
+                        "expected a number >= 1"))

@@ -222,8 +222,7 @@ class Launcher:
         self.env["PSP_ROS_PARENT_PID"] = str(os.getpid())
         self.env["PYTHONUNBUFFERED"] = "1"
         self.env["PYTHONFAULTHANDLER"] = "1"  # a crash leaves its Python stack in the log
-        use_default_transport(self.env)  # and this process's own node, below
-        use_default_transport()
+        use_default_transport(self.env)
         if self.cfg.ros_domain_id is not None:
             self.env["ROS_DOMAIN_ID"] = str(self.cfg.ros_domain_id)
         self.summary_path = self.run_dir / "summary.json"
@@ -361,6 +360,7 @@ class Launcher:
         for s in previous:
             signal.signal(s, on_signal)
         atexit.register(self._kill_all)
+        use_default_transport()  # the launcher's own node, as its children
         context = rclpy.Context()
         rclpy.init(context=context, domain_id=self.cfg.ros_domain_id,
                    signal_handler_options=SignalHandlerOptions.NO)
@@ -393,14 +393,14 @@ class Launcher:
             for s, h in previous.items():
                 signal.signal(s, h)
 
-    def final_agreement(self, board: Any = None) -> Any:
+    def final_agreement(self) -> Any:
         """The Agreement of the players' final statuses (files), else of the live board."""
         from psp_ros.ros.status import Agreement, read_final_statuses
 
         finals = read_final_statuses(self.run_dir, self.cfg.players)
         if finals:
             return Agreement(tuple(self.cfg.players), finals)
-        board = board if board is not None else self._board
+        board = self._board
         if board is not None and board.latest is not None:
             return board.agreement()
         return None
@@ -663,6 +663,8 @@ def goal_rate_windows(summary: dict[str, Any], window_s: float
     its rate taken over its own length. A goal counts in the window of the cycle it
     was scored (start < cycle <= end).
     """
+    from psp_ros.experiments.metrics import goals_in_windows, goals_per_100s
+
     cycles = int(summary.get("cycles", 0))
     if cycles <= 0:
         return [0.0], [], []
@@ -670,11 +672,12 @@ def goal_rate_windows(summary: dict[str, Any], window_s: float
     edges = [*range(0, cycles, width), cycles]
     if len(edges) > 2 and edges[-1] - edges[-2] < width / 2:
         del edges[-2]
-    rates: dict[str, list[float]] = {"left": [], "right": []}
-    for lo, hi in itertools.pairwise(edges):
-        for side, out in rates.items():
-            n = sum(1 for c, s in summary.get("goals", []) if s == side and lo < c <= hi)
-            out.append(100.0 * n / ((hi - lo) / CYCLES_PER_SECOND))
+    goals = summary.get("goals", [])
+    rates = {}
+    for side in ("left", "right"):
+        counts = goals_in_windows([c for c, s in goals if s == side], edges)
+        rates[side] = [goals_per_100s(n, hi - lo)
+                       for n, (lo, hi) in zip(counts, itertools.pairwise(edges), strict=True)]
     minutes = [e / CYCLES_PER_SECOND / 60.0 for e in edges]
     return minutes, rates["left"], rates["right"]
 

@@ -12,7 +12,6 @@ from __future__ import annotations
 import argparse
 import collections
 import contextlib
-import math
 import os
 import statistics
 import sys
@@ -20,30 +19,12 @@ import time
 from collections.abc import Iterator
 from typing import Any
 
+from psp_ros.cli.args import nonneg_float, positive_int
+
 DEFAULT_SPIN_TIME = 1.0
 _SETTLE_QUIET_S = 1.0
 _SETTLE_STEP_S = 0.25
 _SETTLE_LIMIT_S = 5.0
-
-
-def _nonneg_float(text: str) -> float:
-    try:
-        value = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected a number, got {text!r}") from None
-    if not math.isfinite(value) or value < 0:
-        raise argparse.ArgumentTypeError(f"expected a number >= 0, got {text!r}")
-    return value
-
-
-def _positive_int(text: str) -> int:
-    try:
-        value = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected an integer, got {text!r}") from None
-    if value <= 0:
-        raise argparse.ArgumentTypeError(f"expected an integer > 0, got {text!r}")
-    return value
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -51,7 +32,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     verbs = t.add_subparsers(dest="verb", required=True, metavar="{list,info,echo,hz}")
 
     def common(p: argparse.ArgumentParser) -> None:
-        p.add_argument("--spin-time", type=_nonneg_float, default=DEFAULT_SPIN_TIME,
+        p.add_argument("--spin-time", type=nonneg_float, default=DEFAULT_SPIN_TIME,
                        help="seconds of discovery before answering (default 1; list, "
                             "info and node list then wait until the graph is stable)")
 
@@ -71,9 +52,9 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("type", nargs="?", default=None,
                    help="message type (pkg/msg/Type); default: the type on the graph")
     p.add_argument("--once", action="store_true", help="print one message and exit")
-    p.add_argument("-n", "--count", type=_positive_int, default=None,
+    p.add_argument("-n", "--count", type=positive_int, default=None,
                    help="print N messages and exit")
-    p.add_argument("--timeout", type=_nonneg_float, default=None,
+    p.add_argument("--timeout", type=nonneg_float, default=None,
                    help="give up (exit 1) when no message arrived within S seconds")
     p.add_argument("--no-arr", action="store_true", help="do not print array contents")
     common(p)
@@ -81,11 +62,11 @@ def register(sub: argparse._SubParsersAction) -> None:
 
     p = verbs.add_parser("hz", help="the rate at which a topic is published")
     p.add_argument("topic")
-    p.add_argument("-w", "--window", type=_positive_int, default=10000,
+    p.add_argument("-w", "--window", type=positive_int, default=10000,
                    help="compute over the last N messages (default 10000)")
-    p.add_argument("--duration", type=_nonneg_float, default=None,
+    p.add_argument("--duration", type=nonneg_float, default=None,
                    help="stop S seconds after the first message (default: until Ctrl-C)")
-    p.add_argument("--timeout", type=_nonneg_float, default=None,
+    p.add_argument("--timeout", type=nonneg_float, default=None,
                    help="give up (exit 1) when the topic has not appeared, or no message "
                         "arrived, within S seconds")
     common(p)

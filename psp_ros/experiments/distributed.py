@@ -28,11 +28,11 @@ from psp_ros.config import config_dir
 from psp_ros.experiments.metrics import rates_from_goals
 from psp_ros.experiments.runner import (
     RunResult,
-    _atomic_write,
     fingerprint,
     load_finished,
     policy_path,
     run_key,
+    save_result,
     start_policy,
 )
 from psp_ros.experiments.spec import ExperimentSpec, Method
@@ -115,7 +115,7 @@ def run_one_distributed(spec: ExperimentSpec, method: Method, seed: int, out: Pa
     result = RunResult(method.name, seed, spec.cycles, spec.window_cycles, rates,
                        list(summary["score"]), theta, decisions,
                        round(time.perf_counter() - start, 2), fingerprint(spec, method))
-    _atomic_write(out / "runs" / f"{key}.json", result.to_json().encode())
+    save_result(out, result)
     return result
 
 

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import bisect
 from dataclasses import dataclass, field
 
 CYCLES_PER_SECOND = 10
@@ -40,19 +41,24 @@ class WindowedRate:
         return rate
 
 
+def goals_in_windows(goal_cycles: list[int], edges: list[int]) -> list[int]:
+    """Goals per window (edges[k], edges[k+1]]: a goal at cycle c (the referee's count
+    after the step that scored it) belongs to the window that holds step c."""
+    counts = [0] * (len(edges) - 1)
+    for c in goal_cycles:
+        k = bisect.bisect_left(edges, c) - 1
+        if 0 <= k < len(counts):
+            counts[k] += 1
+    return counts
+
+
 def rates_from_goals(goal_cycles: list[int], cycles: int, window_cycles: int) -> list[float]:
     """The rates ``WindowedRate`` gives for a match whose goals came at ``goal_cycles``.
 
-    A goal at cycle c (the referee's count after the step that scored it) belongs to
-    the window that holds step c: window k covers cycles k*W+1 .. (k+1)*W. A last,
-    partial window is left out, as in ``WindowedRate``.
+    Window k covers cycles k*W+1 .. (k+1)*W; a last, partial window is left out, as in
+    ``WindowedRate``.
     """
     if window_cycles <= 0:
         raise ValueError(f"window_cycles must be > 0, got {window_cycles}")
-    n = cycles // window_cycles
-    counts = [0] * n
-    for c in goal_cycles:
-        k = (c - 1) // window_cycles
-        if 0 <= k < n:
-            counts[k] += 1
-    return [goals_per_100s(g, window_cycles) for g in counts]
+    edges = list(range(0, (cycles // window_cycles) * window_cycles + 1, window_cycles))
+    return [goals_per_100s(g, window_cycles) for g in goals_in_windows(goal_cycles, edges)]

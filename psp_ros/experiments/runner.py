@@ -158,11 +158,16 @@ def run_one(spec: ExperimentSpec, method: Method, seed: int, out: Path,
     result = RunResult(method.name, seed, spec.cycles, spec.window_cycles, window.rates,
                        list(match.referee.score), theta, decisions,
                        round(time.perf_counter() - start, 2), fp)
-    runs = out / "runs"
-    runs.mkdir(parents=True, exist_ok=True)
-    _atomic_write(runs / f"{key}.json", result.to_json().encode())
+    save_result(out, result)
     ckpt.unlink(missing_ok=True)
     return result
+
+
+def save_result(out: Path, result: RunResult) -> Path:
+    """Write a finished run to ``out/runs/`` (where ``load_finished`` looks)."""
+    path = out / "runs" / f"{run_key(result.method, result.seed)}.json"
+    _atomic_write(path, result.to_json().encode())
+    return path
 
 
 def _atomic_write(path: Path, data: bytes) -> None:

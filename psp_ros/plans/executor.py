@@ -24,8 +24,11 @@ import numpy as np
 
 from psp_ros.plans.eval import CompiledPlan, ResolvedAction
 from psp_ros.plans.nodes import ActionKind
+from psp_ros.sim.config import PhysicsConfig, Pitch
 from psp_ros.sim.state import N_PER_TEAM, PlayMode, WorldState
 from psp_ros.skills import Orders, TeamView, dribble, kick_to, mark_point, shot_target
+
+_DEFAULT_PITCH, _DEFAULT_PHYSICS = Pitch(), PhysicsConfig()  # rcssserver's sizes
 
 # The play modes during which a plan may run: open play and our own set pieces.
 _RUNNING_MODES = frozenset({PlayMode.PLAY_ON, PlayMode.KICK_OFF_LEFT, PlayMode.KICK_IN_LEFT,
@@ -77,7 +80,8 @@ class PlanExecutor:
 
     def __init__(self, plans: Sequence[CompiledPlan], stage_timeout_cycles: int = 100,
                  pass_speed: float = 0.9, shot_range: float | None = None,
-                 goal_x: float = 52.5, kickable_distance: float = 1.085) -> None:
+                 goal_x: float = _DEFAULT_PITCH.half_length,
+                 kickable_distance: float = _DEFAULT_PHYSICS.kickable_distance) -> None:
         if stage_timeout_cycles <= 0:
             raise ValueError("stage_timeout_cycles must be > 0")
         if shot_range is not None and shot_range <= 0:

@@ -34,6 +34,9 @@ class PlayerBrain(Protocol):
     def status(self) -> dict[str, Any] | None:
         """The learner's status for PlanStatus (keys as the message's fields), or None."""
 
+    def save_policy(self, path: str) -> bool:
+        """Write the learned policy (a legacy policy YAML); False if there is none."""
+
 
 class TeamBrain:
     """One player's view of a team brain: the team acts, this player keeps its row."""
@@ -72,6 +75,9 @@ class IdleBrain:
 
     def status(self) -> dict[str, Any] | None:
         return None
+
+    def save_policy(self, path: str) -> bool:
+        return False
 
 
 def brain_names() -> list[str]:

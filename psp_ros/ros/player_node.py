@@ -110,9 +110,8 @@ class PlayerNode(LockstepResponder):
     def on_time_over(self, cycle: int) -> None:
         self.write_final_status(cycle, time_over=True)
         folder = self.p["final_status_dir"]
-        save = getattr(self.brain, "save_policy", None)
-        if folder and save is not None:
-            save(str(policy_path(folder, self.unum)))
+        if folder:
+            self.brain.save_policy(str(policy_path(folder, self.unum)))
 
     def write_final_status(self, cycle: int, time_over: bool) -> None:
         """The learner's status at the end, to ``final_status_dir`` (once; if asked)."""

@@ -47,8 +47,8 @@ from psp_ros.sim.state import N_PER_TEAM, N_PLAYERS, Commands, Side, WorldState
 
 LOCKSTEP, REALTIME = "lockstep", "realtime"
 _SIDE_LEFT, _SIDE_RIGHT = int(Side.LEFT), int(Side.RIGHT)
-_STARTUP_REPUBLISH_S = 0.25
-_REPUBLISH_S = 0.5  # an open lockstep cycle older than this is published again
+_TICK_S = 0.25  # before kick-off: republish cycle 0 this often
+_REPUBLISH_S = 0.5  # in the match: an open lockstep cycle older than this is published again
 _DROP_KEYS = ("wrong_side", "unknown_unum", "not_controlled", "stale_cycle", "future_cycle",
               "duplicate")
 
@@ -135,10 +135,7 @@ class RefereeNode(PspNode):
                                  qos.COMMAND_QOS)
         self.create_timer(p["diagnostics_period"], self._publish_diagnostics)
         self._startup_deadline = time.monotonic() + p["startup_timeout"]
-        self._startup_timer = self.create_timer(_STARTUP_REPUBLISH_S, self._on_startup_tick)
-        self._opened_at = time.monotonic()
-        if self.lockstep:
-            self.create_timer(_REPUBLISH_S / 2, self._on_republish_tick)
+        self.create_timer(_TICK_S, self._on_tick)
         self._step_timer = self.create_timer(
             p["lockstep_timeout"] if self.lockstep else p["cycle_period"], self._on_step_timer)
         self._step_timer.cancel()
@@ -194,28 +191,24 @@ class RefereeNode(PspNode):
             # (A timer event queued before the last reset is stale: the check skips it.)
             self._advance()
 
-    def _on_republish_tick(self) -> None:
-        if (self._waiting and not self._startup
-                and time.monotonic() - self._opened_at >= _REPUBLISH_S):
-            self._publish_state(self._state)  # for a node that restarted since
-            self._opened_at = time.monotonic()
-
-    def _on_startup_tick(self) -> None:
-        if not self._startup:
-            self._startup_timer.cancel()
-            return
-        if self._missing == 0 or time.monotonic() >= self._startup_deadline:
-            if self._missing:
-                self.get_logger().warning(
-                    f"kick-off without {self._missing_names()} after "
-                    f"{self.p['startup_timeout']} s")
-            self._kick_off()
-        else:
-            self._publish_state(self._state)  # for nodes that joined after the last one
+    def _on_tick(self) -> None:
+        """Republish the open cycle for nodes that joined (or restarted) since."""
+        now = time.monotonic()
+        if self._startup:
+            if self._missing == 0 or now >= self._startup_deadline:
+                if self._missing:
+                    self.get_logger().warning(
+                        f"kick-off without {self._missing_names()} after "
+                        f"{self.p['startup_timeout']} s")
+                self._kick_off()
+            else:
+                self._publish_state(self._state)
+        elif self.lockstep and self._waiting and now - self._opened_at >= _REPUBLISH_S:
+            self._publish_state(self._state)
+            self._opened_at = now
 
     def _kick_off(self) -> None:
         self._startup = False
-        self._startup_timer.cancel()
         if self._missing == 0:
             self.get_logger().info("all nodes answered: kick-off")
         if self.lockstep:
