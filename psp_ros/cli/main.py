@@ -10,7 +10,7 @@ from psp_ros.config import ConfigError
 
 
 def build_parser() -> argparse.ArgumentParser:
-    from psp_ros.cli import bench, experiment, launch, match, team, topic
+    from psp_ros.cli import bench, experiment, launch, match, plan_values, team, topic
     from psp_ros.plans import cli as plans
 
     parser = argparse.ArgumentParser(
@@ -18,7 +18,7 @@ def build_parser() -> argparse.ArgumentParser:
         description="Policy Search Planning on ROS 2: matches, plans, learning, tools.",
     )
     sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
-    for module in (match, bench, plans, experiment, launch, topic, team):
+    for module in (match, bench, plans, experiment, plan_values, launch, topic, team):
         module.register(sub)
     return parser
 

@@ -1,0 +1,141 @@
+"""``psp-ros plan-values``: what the plan choice is worth against an opponent.
+
+Counterfactual branching at the decisions of planning without learning (see
+psp_ros/experiments/plan_values.py). Writes ``samples.csv`` (one row per decision and
+active plan), ``summary.json`` and ``advantages.png`` to ``--out``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import json
+import multiprocessing as mp
+import os
+import sys
+from concurrent.futures import ProcessPoolExecutor, as_completed
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from tqdm import tqdm
+
+from psp_ros.cli.args import nonneg_float, positive_float, positive_int, seed
+from psp_ros.config import config_dir
+from psp_ros.experiments import plan_values as pv
+from psp_ros.sim.config import load_sim_config
+from psp_ros.teams import make_team
+
+#: Decisions per parallel task: each task replays its seed's match up to its first one.
+CHUNK = 10
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser(
+        "plan-values", help="what the plan choice is worth against an opponent",
+        description="At decisions of planning without learning that have a choice, copy "
+                    "the match once per active plan, force that plan, and count our goals "
+                    "in the next --horizon seconds. Prints the uniform choice's value, the "
+                    "best fixed theta (chosen on half the decisions, scored on the other), "
+                    "and each plan's advantage.")
+    p.add_argument("--opponent", default="opp_b",
+                   help="the right team (default opp_b), any registered team")
+    p.add_argument("--pool", type=Path, default=Path("plans/pool45"),
+                   help="plan pool, relative to config/ or a path (default plans/pool45)")
+    p.add_argument("--decisions", type=positive_int, default=100,
+                   help="decisions with a choice per seed (default 100)")
+    p.add_argument("--seeds", type=seed, nargs="+", default=[21, 22],
+                   help="match seeds (default 21 22)")
+    p.add_argument("--horizon", type=positive_float, default=30.0,
+                   help="simulated seconds counted after each choice (default 30)")
+    p.add_argument("--warmup", type=nonneg_float, default=60.0,
+                   help="simulated seconds before the first sampled decision (default 60)")
+    p.add_argument("--jobs", type=positive_int, help="parallel processes (default: cores)")
+    p.add_argument("--out", type=Path, help="output folder (default "
+                   "results/plan_values_<opponent>)")
+    p.add_argument("--quiet", action="store_true", help="no progress bar")
+    p.set_defaults(func=run)
+
+
+def _pool_path(pool: Path) -> Path:
+    path = pool if pool.is_absolute() or pool.exists() else config_dir() / pool
+    if not path.exists():
+        raise FileNotFoundError(f"no plan pool {str(pool)!r} (looked in . and config/)")
+    return path.resolve()
+
+
+def _task(opponent: str, pool: Path, seed_: int, cycles: list[int], horizon: int
+          ) -> list[pv.DecisionSample]:
+    return pv.branch_values(opponent, pool, load_sim_config(), seed_, cycles, horizon)
+
+
+def run(args: argparse.Namespace) -> int:
+    cfg = load_sim_config()
+    make_team(args.opponent, cfg, np.random.default_rng(0))  # unknown names: listed
+    pool = _pool_path(args.pool)
+    horizon, warmup = round(args.horizon * 10), round(args.warmup * 10)
+    out = args.out or Path("results") / f"plan_values_{args.opponent}"
+    print(f"plan-values: {args.opponent}, pool {pool.name}, seeds {args.seeds}, "
+          f"{args.decisions} decisions each, horizon {args.horizon:g} s -> {out}/")
+    tasks: list[tuple[int, list[int]]] = []
+    for s in args.seeds:
+        cycles = pv.choice_cycles(args.opponent, pool, cfg, s, args.decisions, warmup)
+        if len(cycles) < args.decisions:
+            print(f"  seed {s}: only {len(cycles)} decisions with a choice", file=sys.stderr)
+        tasks += [(s, cycles[i:i + CHUNK]) for i in range(0, len(cycles), CHUNK)]
+    total = sum(len(c) for _, c in tasks)
+    jobs = max(1, min(args.jobs or os.cpu_count() or 1, len(tasks)))
+    results: dict[tuple[int, int], list[pv.DecisionSample]] = {}
+    with tqdm(total=total, unit="decision", file=sys.stderr, disable=args.quiet or None,
+              desc="plan-values") as bar, \
+            ProcessPoolExecutor(jobs, mp_context=mp.get_context("spawn")) as ex:
+        futures = {ex.submit(_task, args.opponent, pool, s, c, horizon): (s, c[0])
+                   for s, c in tasks}
+        for fut in as_completed(futures):
+            results[futures[fut]] = fut.result()
+            bar.update(len(results[futures[fut]]))
+    samples = [x for key in sorted(results) for x in results[key]]
+    summary = pv.summarise(samples)
+    summary.update(opponent=args.opponent, pool=pool.name, seeds=list(args.seeds),
+                   horizon_s=args.horizon, warmup_s=args.warmup)
+    write(out, samples, summary)
+    print(pv.format_summary(summary, horizon))
+    print(f"wrote {out}/samples.csv, summary.json, advantages.png")
+    return 0
+
+
+def write(out: Path, samples: list[pv.DecisionSample], summary: dict[str, Any]) -> None:
+    out.mkdir(parents=True, exist_ok=True)
+    rows = pv.sample_rows(samples)
+    with open(out / "samples.csv", "w", newline="") as fh:
+        w = csv.DictWriter(fh, fieldnames=list(rows[0]))
+        w.writeheader()
+        w.writerows(rows)
+    (out / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
+    plot(summary, out / "advantages.png")
+
+
+def plot(summary: dict[str, Any], path: Path, min_n: int = 5) -> None:
+    """Each plan's advantage with its 95 % interval, and the held-out theta gain."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    items = [(k, v) for k, v in summary["plans"].items() if v["n"] >= min_n][::-1]
+    h = summary["held_out_gain"]
+    names = [f"{k} (n={v['n']})" for k, v in items] + ["best fixed theta, held out"]
+    means = [v["mean"] for _, v in items] + [h["mean"]]
+    cis = [v["ci95"] for _, v in items] + [h["ci95"]]
+    fig, ax = plt.subplots(figsize=(8, 0.28 * len(names) + 1.6))
+    colors = ["tab:blue"] * len(items) + ["tab:red"]
+    ax.barh(range(len(names)), means, xerr=cis, color=colors, alpha=0.8, capsize=2)
+    ax.set_yticks(range(len(names)), names, fontsize=7)
+    ax.axvline(0.0, color="black", lw=0.8)
+    ax.set_xlabel(f"goals in {summary['horizon_s']:g} s after the choice, minus the "
+                  f"uniform choice's {summary['uniform']['mean']:.2f}")
+    ax.set_title(f"Plan choice against {summary['opponent']} ({summary['pool']}, "
+                 f"{summary['decisions']} decisions)", fontsize=9)
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
