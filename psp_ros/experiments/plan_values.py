@@ -172,6 +172,26 @@ def _best_theta(samples: Sequence[DecisionSample], grid: Sequence[np.ndarray]) -
     return grid[int(np.argmax(gains))]
 
 
+def _advantages(samples: Sequence[DecisionSample]) -> dict[str, list[float]]:
+    adv: dict[str, list[float]] = {}
+    for s in samples:
+        for name, g in zip(s.plans, s.goals, strict=True):
+            adv.setdefault(name, []).append(float(g - s.goals.mean()))
+    return adv
+
+
+def _preference_gain(train: Sequence[DecisionSample], test: Sequence[DecisionSample]
+                     ) -> np.ndarray:
+    """Per test sample: goals of the active plan with the best mean advantage on
+    ``train`` (unseen plans count 0; ties go to the first listed), minus the uniform."""
+    adv = {k: float(np.mean(v)) for k, v in _advantages(train).items()}
+    out = []
+    for s in test:
+        k = int(np.argmax([adv.get(name, 0.0) for name in s.plans]))
+        out.append(s.goals[k] - s.goals.mean())
+    return np.array(out)
+
+
 def summarise(samples: Sequence[DecisionSample],
               grid_values: Sequence[float] = THETA_GRID) -> dict[str, Any]:
     """Value of the uniform choice, plan advantages, and the best fixed theta (held out).
@@ -180,7 +200,9 @@ def summarise(samples: Sequence[DecisionSample],
     its mean advantage (its goals minus the mean over the plans active with it) and a
     95 % interval. ``best_theta``: the grid point that gains most on all samples, and
     ``held_out_gain``: the gain of the theta chosen on the other half, per sample (its
-    mean and interval, also relative to ``uniform``).
+    mean and interval, also relative to ``uniform``). ``plan_preference_held_out_gain``:
+    the same for always choosing the plan with the best advantage on the other half,
+    whatever its features: what any features that tell the plans apart could gain.
     """
     if len(samples) < 2:
         raise ValueError("need at least 2 decision samples")
@@ -191,10 +213,8 @@ def summarise(samples: Sequence[DecisionSample],
                            for h in (0, 1)])
     best = _best_theta(samples, grid)
     best_gain = _policy_gain(samples, best)
-    adv: dict[str, list[float]] = {}
-    for s in samples:
-        for name, g in zip(s.plans, s.goals, strict=True):
-            adv.setdefault(name, []).append(float(g - s.goals.mean()))
+    preference = np.concatenate([_preference_gain(halves[h], halves[1 - h]) for h in (0, 1)])
+    adv = _advantages(samples)
     base = float(uniform.mean())
 
     def interval(values: np.ndarray, relative: bool = False) -> dict[str, float]:
@@ -212,6 +232,7 @@ def summarise(samples: Sequence[DecisionSample],
         "best_theta": [float(w) for w in best],
         "best_theta_gain_in_sample": interval(best_gain, relative=True),
         "held_out_gain": interval(held, relative=True),
+        "plan_preference_held_out_gain": interval(preference, relative=True),
         "plans": dict(sorted(plans.items(), key=lambda kv: -kv[1]["mean"])),
     }
 
@@ -229,6 +250,7 @@ def sample_rows(samples: Sequence[DecisionSample]) -> list[dict[str, Any]]:
 def format_summary(summary: dict[str, Any], horizon: int, top: int = 8) -> str:
     """The summary as a few lines for the terminal."""
     u, h, b = summary["uniform"], summary["held_out_gain"], summary["best_theta_gain_in_sample"]
+    q = summary["plan_preference_held_out_gain"]
 
     def rel(x: dict[str, float]) -> str:
         return f" ({x['relative']:+.0%} of uniform)" if "relative" in x else ""
@@ -241,10 +263,13 @@ def format_summary(summary: dict[str, Any], horizon: int, top: int = 8) -> str:
         f"{b['mean']:+.3f} ± {b['ci95']:.3f}{rel(b)} in sample",
         f"  theta chosen on the other half: {h['mean']:+.3f} ± {h['ci95']:.3f}{rel(h)} "
         "held out",
+        f"  best plan by the other half's advantages: {q['mean']:+.3f} ± {q['ci95']:.3f}"
+        f"{rel(q)} held out (any features could gain at most about this)",
         "  plan advantage over the plans active with it (most and least):",
     ]
     items = [(k, v) for k, v in summary["plans"].items() if v["n"] >= 5]
-    shown = items[:top // 2] + items[-(top // 2):] if len(items) > top else items
+    half = max(top, 0) // 2
+    shown = items[:half] + items[len(items) - half:] if len(items) > top else items
     for name, v in shown:
         lines.append(f"    {name:36s} n={v['n']:4d} {v['mean']:+.3f} ± {v['ci95']:.3f}")
     return "\n".join(lines)

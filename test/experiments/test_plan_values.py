@@ -57,6 +57,18 @@ def test_summarise_by_hand():
     assert out["held_out_gain"]["mean"] == pytest.approx(0.0, abs=1e-6)
     assert out["held_out_gain"]["relative"] == pytest.approx(0.0, abs=1e-6)
     assert out["decisions"] == 2 and out["mean_active"] == 2.0
+    # By plan: on s1 alone a is best, but s2 has neither a nor b (all count 0), so its
+    # first plan, c, is chosen: -0.5. On s2 alone d is best; on s1 neither is active,
+    # first plan a: +0.5. Mean 0.
+    assert out["plan_preference_held_out_gain"]["mean"] == pytest.approx(0.0)
+    s3 = _sample([[0, 0, 0], [0, 0, 0]], [1, 0], "ab")
+    s4 = _sample([[0, 0, 0], [0, 0, 0]], [0, 1], "ba")
+    # The same plan a scores in both: a preference learned on either half picks a on
+    # the other (+0.5 each), while no theta can (equal features: uniform, 0).
+    both = pv.summarise([s3, s4], grid_values=(-16.0, 0.0, 16.0))
+    assert both["plan_preference_held_out_gain"]["mean"] == pytest.approx(0.5)
+    assert both["plan_preference_held_out_gain"]["relative"] == pytest.approx(1.0)
+    assert both["held_out_gain"]["mean"] == pytest.approx(0.0)
     with pytest.raises(ValueError, match="at least 2"):
         pv.summarise([s1])
 
