@@ -244,3 +244,148 @@ _U32_U8 = struct.Struct("<IB")
 _U32_U16_U16 = struct.Struct("<IHH")
 _I16 = struct.Struct("<h")
 _F64 = struct.Struct("<d")
+
+
+# --- fast path: the referee's and the players' messages straight to CDR bytes -----------
+# rclpy.Publisher.publish takes ``bytes`` as an already serialized message
+# (publish_raw), which skips building the nested Python message and converting it to C.
+# These encoders write plain little-endian CDR (XCDR1), exactly what rmw_fastrtps's
+# serializer writes for these types, except that our alignment padding is always zero
+# (Fast CDR leaves whatever was in its buffer there; receivers never read it). The
+# tests compare every other byte with rclpy.serialization.serialize_message.
+_CDR_HEADER = b"\x00\x01\x00\x00"  # encapsulation CDR_LE, options 0
+# WorldState with an empty frame_id: offsets after the 4-byte encapsulation header.
+_WS_SIZE = 1136
+_WS_HEAD = struct.Struct("<iIIxxxxIB3xIHHd4dh")  # stamp, frame len 1 + NUL + pad, ..., owner
+_WS_P0_FLOATS = 80  # player 0: side @74, unum @75, floats @80
+_WS_PN = 120  # players 1..21: side @120 + 48 k, floats 8 bytes further
+_PC = struct.Struct("<4sIBBBxdd")  # PlayerCommand: cycle, side, unum, kind, power, direction
+_TC_HEAD = struct.Struct("<4sIB3x")  # TeamCommand: cycle, side; then 11 PlayerCommands
+_TC_CMD = struct.Struct("<IBBBxdd")
+_TC_SIZE = _TC_HEAD.size + N_PER_TEAM * _TC_CMD.size  # with the encapsulation header
+_CLOCK = struct.Struct("<4siI")
+
+
+class WorldStateEncoder:
+    """Serializes domain world states to WorldState CDR bytes, reusing one buffer.
+
+    ``encode(state)`` gives the same message as ``serialize_message(world_state_to_msg(
+    state))`` (header stamp, empty frame_id, side and unum of every player by index),
+    in about a tenth of the time. Integer fields out of their message type's range
+    raise ``struct.error`` (the message would refuse them too).
+    """
+
+    def __init__(self) -> None:
+        buf = bytearray(4 + _WS_SIZE)
+        buf[:4] = _CDR_HEADER
+        self._buf = buf
+        body = memoryview(buf)[4:]
+        self._body = body
+        for i, (side, unum) in enumerate(_SIDE_UNUM):
+            at = 74 if i == 0 else _WS_PN + (i - 1) * _PLAYER_SIZE
+            body[at] = side
+            body[at + 1] = unum
+        self._p0 = np.ndarray((5,), _F8, body, _WS_P0_FLOATS)
+        rest = np.ndarray((N_PLAYERS - 1, 5), _F8, body, _WS_PN + 8, (_PLAYER_SIZE, 8))
+        self._rest = rest
+        self._rest_pos = rest[:, 0:2]
+        self._rest_vel = rest[:, 2:4]
+        self._rest_heading = rest[:, 4]
+
+    def encode(self, state: DomainWorldState) -> bytes:
+        cycle = int(state.cycle)
+        seconds, tenths = divmod(cycle, CYCLES_PER_SECOND)
+        (bx, by), (bvx, bvy) = state.ball_pos.tolist(), state.ball_vel.tolist()
+        body = self._body
+        _WS_HEAD.pack_into(
+            body, 0, seconds, tenths * _NANOSECONDS_PER_CYCLE, 1, cycle,
+            int(state.play_mode), int(state.mode_cycle), int(state.score[0]),
+            int(state.score[1]), float(state.sim_time), bx, by, bvx, bvy,
+            int(state.ball_owner))
+        pos, vel, heading = state.pos, state.vel, state.heading
+        p0 = self._p0
+        p0[0:2] = pos[0]
+        p0[2:4] = vel[0]
+        p0[4] = heading[0]
+        self._rest_pos[...] = pos[1:]
+        self._rest_vel[...] = vel[1:]
+        self._rest_heading[...] = heading[1:]
+        _F64.pack_into(body, _WS_SIZE - 8, float(state.reward))
+        return bytes(self._buf)
+
+
+def world_state_to_serialized(state: DomainWorldState) -> bytes:
+    """``serialize_message(world_state_to_msg(state))`` (zero padding); see WorldStateEncoder."""
+    return WorldStateEncoder().encode(state)
+
+
+def player_command_to_serialized(cycle: int, side: int, unum: int, kind: int,
+                                 power: float = 0.0, direction: float = 0.0) -> bytes:
+    """``serialize_message(player_command_to_msg(...))`` with zero padding, fast."""
+    return _PC.pack(_CDR_HEADER, int(cycle), int(side), int(unum), int(kind), float(power),
+                    float(direction))
+
+
+def team_commands_to_serialized(cycle: int, side: int, commands: Commands) -> bytes:
+    """``serialize_message(team_commands_to_msg(...))`` with zero padding, fast.
+
+    Raises ValueError unless ``commands`` holds exactly 11 entries.
+    """
+    if len(commands) != N_PER_TEAM:
+        raise ValueError(f"a team command holds {N_PER_TEAM} commands, got {len(commands)}")
+    cycle = int(cycle)
+    side = int(side)
+    buf = bytearray(_TC_SIZE)
+    _TC_HEAD.pack_into(buf, 0, _CDR_HEADER, cycle, side)
+    at = _TC_HEAD.size
+    for unum, kind, power, direction in zip(_UNUMS, commands.kind.tolist(),
+                                            commands.power.tolist(),
+                                            commands.direction.tolist(), strict=True):
+        _TC_CMD.pack_into(buf, at, cycle, side, unum, kind, power, direction)
+        at += _TC_CMD.size
+    return bytes(buf)
+
+
+def clock_to_serialized(cycle: int) -> bytes:
+    """A rosgraph_msgs/Clock holding the simulated time of ``cycle``, serialized."""
+    seconds, tenths = divmod(int(cycle), CYCLES_PER_SECOND)
+    return _CLOCK.pack(_CDR_HEADER, seconds, tenths * _NANOSECONDS_PER_CYCLE)
+
+
+# --- fast path: serialized commands into raw values (the referee's raw subscriptions) ----
+def player_command_from_serialized(data: bytes) -> tuple[int, int, int, int, float, float]:
+    """``(cycle, side, unum, kind, power, direction)`` of a serialized PlayerCommand.
+
+    The same values as the fields of ``deserialize_message(data, PlayerCommand)``, not
+    validated. Anything but plain little-endian CDR goes through rclpy's deserializer.
+    Raises ValueError for data that does not hold a PlayerCommand.
+    """
+    if data[:2] == _CDR_LE and len(data) >= _PC.size:
+        return _PC.unpack_from(data)[1:]
+    m = _deserialize(data, PlayerCommand)
+    return m.cycle, m.side, m.unum, m.kind, m.power, m.direction
+
+
+def team_command_from_serialized(data: bytes) -> tuple[int, int, list[tuple]]:
+    """``(cycle, side, [(cycle, side, unum, kind, power, direction)] * 11)`` of a
+    serialized TeamCommand, as ``deserialize_message(data, TeamCommand)`` has them.
+
+    Not validated. Raises ValueError for data that does not hold a TeamCommand.
+    """
+    if data[:2] == _CDR_LE and len(data) >= _TC_SIZE:
+        _, cycle, side = _TC_HEAD.unpack_from(data)
+        return cycle, side, list(_TC_CMD.iter_unpack(
+            memoryview(data)[_TC_HEAD.size:_TC_HEAD.size + N_PER_TEAM * _TC_CMD.size]))
+    m = _deserialize(data, TeamCommand)
+    return m.cycle, m.side, [(c.cycle, c.side, c.unum, c.kind, c.power, c.direction)
+                             for c in m.commands]
+
+
+def _deserialize(data: bytes, msg_type: type):
+    from rclpy.serialization import deserialize_message
+
+    try:
+        return deserialize_message(data, msg_type)
+    except Exception as exc:  # rclpy raises its own error types for undecodable bytes
+        raise ValueError(f"not a {msg_type.__name__} ({len(data)} bytes): "
+                         f"{' '.join(str(exc).split())[:200]}") from None
