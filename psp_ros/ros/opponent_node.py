@@ -17,7 +17,7 @@ from psp_ros_msgs.msg import TeamCommand
 
 from psp_ros.ros import qos, topics
 from psp_ros.ros.brain import IDLE, brain_names, make_away_team
-from psp_ros.ros.codec import team_commands_to_msg
+from psp_ros.ros.codec import team_commands_to_serialized
 from psp_ros.ros.params import SEED_MAX, ParamSpec, declare_all
 from psp_ros.ros.runtime import LockstepResponder, run_nodes
 from psp_ros.sim.config import load_sim_config
@@ -42,14 +42,15 @@ class OpponentNode(LockstepResponder):
         self.team = None if p["team"] == IDLE else make_away_team(
             p["team"], load_sim_config(p["sim_config"] or None), p["seed"])
         self._idle = Commands.idle(N_PER_TEAM)
-        self._msg = TeamCommand()
         self.respond_on(self.create_publisher(TeamCommand, topics.RIGHT_COMMAND,
-                                              qos.COMMAND_QOS), p["exit_on_time_over"])
+                                              qos.COMMAND_PUB_QOS), p["exit_on_time_over"])
         self.get_logger().info(f"opponent {p['team']} ready")
 
-    def answer(self, state: WorldState) -> TeamCommand:
+    def answer(self, state: WorldState) -> bytes:
+        """The right team's TeamCommand for ``state``, as ready CDR bytes (tested equal to
+        ``team_commands_to_msg``'s message)."""
         commands = self._idle if self.team is None else self.team.act(state.mirrored())
-        return team_commands_to_msg(state.cycle, Side.RIGHT, commands, self._msg)
+        return team_commands_to_serialized(state.cycle, Side.RIGHT, commands)
 
 
 def main(args: list[str] | None = None) -> int:

@@ -30,7 +30,7 @@ from rclpy.utilities import remove_ros_args
 
 from psp_ros.ros import qos, topics
 from psp_ros.ros.brain import PlayerBrain, brain_names, make_player_brain
-from psp_ros.ros.codec import player_command_to_msg
+from psp_ros.ros.codec import player_command_to_serialized
 from psp_ros.ros.params import SEED_MAX, NodeConfigError, ParamSpec, declare_all
 from psp_ros.ros.runtime import EXIT_CONFIG, LockstepResponder, run_nodes
 from psp_ros.ros.status import final_status_record, write_final_status
@@ -90,22 +90,23 @@ class PlayerNode(LockstepResponder):
                                       p["policy_in"], p["reset_trace"])
         self.brain = brain
         self._last_decision: Any = None
-        self._cmd_msg = PlayerCommand()
         self._pub = self.create_publisher(PlayerCommand, topics.player_command(self.unum),
-                                          qos.COMMAND_QOS)
+                                          qos.COMMAND_PUB_QOS)
         self._pub_status = self.create_publisher(PlanStatus, topics.player_status(self.unum),
                                                  qos.STATUS_QOS)
         self._final_written = False
         self.respond_on(self._pub, p["exit_on_time_over"], subscribe=subscribe)
 
-    def answer(self, state: WorldState) -> PlayerCommand:
+    def answer(self, state: WorldState) -> bytes:
+        """This player's PlayerCommand for ``state``, as ready CDR bytes (the same message
+        as ``player_command_to_msg`` would give, tested; ``publish`` takes bytes)."""
         kind, power, direction = self.brain.act(state)
         status = self.brain.status()
         if status is not None and status.get("decision_index") != self._last_decision:
             self._last_decision = status.get("decision_index")
             self._pub_status.publish(self._status_msg(state.cycle, status))
-        return player_command_to_msg(state.cycle, Side.LEFT, self.unum, kind, power,
-                                     direction, self._cmd_msg)
+        return player_command_to_serialized(state.cycle, Side.LEFT, self.unum, kind, power,
+                                            direction)
 
     def on_time_over(self, cycle: int) -> None:
         self.write_final_status(cycle, time_over=True)

@@ -6,6 +6,13 @@
   world state would make a player's brain skip a cycle (its team brain may keep
   state between cycles), and a lost command would cost a lockstep time-out.
   VOLATILE, not TRANSIENT_LOCAL: a late joiner must not act on an old cycle.
+  The *writers* of these topics keep a deeper history (``*_PUB_QOS``, depth 50), for
+  speed only: Fast DDS piggybacks a heartbeat on every sample while a reliable writer's
+  history is full, and every reader answers each heartbeat with an ACKNACK datagram.
+  With depth 5 (acked samples leave a volatile writer's history) that was a heartbeat
+  every ~5 samples; with 50, one every ~50. Readers keep depth 5; depth is not part of
+  QoS compatibility. Loss recovery does not depend on it: an open lockstep cycle is
+  republished after 0.5 s, and every node answers a republished cycle again.
 - ``/clock``: BEST_EFFORT, depth 1, like ``rclcpp::ClockQoS``; rclpy's TimeSource
   subscribes to it best effort (``use_sim_time``).
 - ``/diagnostics``: the ROS default (RELIABLE, depth 10), as diagnostic aggregators expect.
@@ -23,6 +30,7 @@ from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPo
 
 STATE_DEPTH = 5
 COMMAND_DEPTH = 5
+WRITER_DEPTH = 50  # the writers of the lockstep topics (see above)
 
 WORLD_STATE_QOS = QoSProfile(
     history=HistoryPolicy.KEEP_LAST, depth=STATE_DEPTH,
@@ -30,6 +38,14 @@ WORLD_STATE_QOS = QoSProfile(
 )
 COMMAND_QOS = QoSProfile(
     history=HistoryPolicy.KEEP_LAST, depth=COMMAND_DEPTH,
+    reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.VOLATILE,
+)
+WORLD_STATE_PUB_QOS = QoSProfile(
+    history=HistoryPolicy.KEEP_LAST, depth=WRITER_DEPTH,
+    reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.VOLATILE,
+)
+COMMAND_PUB_QOS = QoSProfile(
+    history=HistoryPolicy.KEEP_LAST, depth=WRITER_DEPTH,
     reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.VOLATILE,
 )
 CLOCK_QOS = QoSProfile(
@@ -49,9 +65,3 @@ STATUS_SUB_QOS = QoSProfile(
     reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL,
 )
 CONTROL_QOS = DIAGNOSTICS_QOS
-# A watcher that only shows the latest cycle (the launcher's status line): it must
-# never slow the referee down, and missing a message is harmless.
-MONITOR_QOS = QoSProfile(
-    history=HistoryPolicy.KEEP_LAST, depth=1,
-    reliability=ReliabilityPolicy.BEST_EFFORT, durability=DurabilityPolicy.VOLATILE,
-)

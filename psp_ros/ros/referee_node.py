@@ -37,7 +37,12 @@ from psp_ros_msgs.msg import WorldState as WorldStateMsg
 from rosgraph_msgs.msg import Clock
 
 from psp_ros.ros import qos, topics
-from psp_ros.ros.codec import world_state_to_msg
+from psp_ros.ros.codec import (
+    WorldStateEncoder,
+    clock_to_serialized,
+    player_command_from_serialized,
+    team_command_from_serialized,
+)
 from psp_ros.ros.params import SEED_MAX, ParamSpec, declare_all, unums_check
 from psp_ros.ros.runtime import PspNode, run_nodes
 from psp_ros.ros.summary import match_fields
@@ -50,7 +55,8 @@ _SIDE_LEFT, _SIDE_RIGHT = int(Side.LEFT), int(Side.RIGHT)
 _TICK_S = 0.25  # before kick-off: republish cycle 0 this often
 _REPUBLISH_S = 0.5  # in the match: an open lockstep cycle older than this is published again
 _DROP_KEYS = ("wrong_side", "unknown_unum", "not_controlled", "stale_cycle", "future_cycle",
-              "duplicate")
+              "duplicate", "malformed")
+_MALFORMED_LOG_S = 5.0  # a stream of undecodable commands is logged once per this period
 
 PARAMS = (
     ParamSpec("seed", 1, "match seed: spawns the physics, home and away streams",
@@ -121,18 +127,20 @@ class RefereeNode(PspNode):
         self._summary_done = False
 
         self._state = self.referee.state()
-        self._msg = WorldStateMsg()
-        self._clock_msg = Clock()
+        self._encoder = WorldStateEncoder()  # the world state goes out as ready CDR bytes
         self._pub_state = self.create_publisher(WorldStateMsg, topics.WORLD_STATE,
-                                                qos.WORLD_STATE_QOS)
+                                                qos.WORLD_STATE_PUB_QOS)
         self._pub_clock = self.create_publisher(Clock, topics.CLOCK, qos.CLOCK_QOS)
         self._pub_diag = self.create_publisher(DiagnosticArray, topics.DIAGNOSTICS,
                                                qos.DIAGNOSTICS_QOS)
+        # Commands arrive raw (CDR bytes) and are decoded with struct: rclpy would build
+        # a message object (12 nested ones for a TeamCommand) per command.
         for unum in range(1, N_PER_TEAM + 1):
             self.create_subscription(PlayerCommand, topics.player_command(unum),
-                                     partial(self._on_player_command, unum), qos.COMMAND_QOS)
+                                     partial(self._on_player_command, unum), qos.COMMAND_QOS,
+                                     raw=True)
         self.create_subscription(TeamCommand, topics.RIGHT_COMMAND, self._on_team_command,
-                                 qos.COMMAND_QOS)
+                                 qos.COMMAND_QOS, raw=True)
         self.create_timer(p["diagnostics_period"], self._publish_diagnostics)
         self._startup_deadline = time.monotonic() + p["startup_timeout"]
         self.create_timer(_TICK_S, self._on_tick)
@@ -225,46 +233,61 @@ class RefereeNode(PspNode):
             return False
         return True
 
-    def _on_player_command(self, unum: int, msg: PlayerCommand) -> None:
-        if msg.side != _SIDE_LEFT:
+    def _malformed(self, topic: str, exc: ValueError) -> None:
+        self.dropped["malformed"] += 1
+        self.get_logger().warning(f"undecodable message on {topic} dropped: {exc}",
+                                  throttle_duration_sec=_MALFORMED_LOG_S)
+
+    def _on_player_command(self, unum: int, data: bytes) -> None:
+        try:
+            cycle, side, msg_unum, kind, power, direction = player_command_from_serialized(data)
+        except ValueError as exc:
+            self._malformed(topics.player_command(unum), exc)
+            return
+        if side != _SIDE_LEFT:
             self.dropped["wrong_side"] += 1
             return
-        if msg.unum != unum:
+        if msg_unum != unum:
             self.dropped["unknown_unum"] += 1
             return
         i = unum - 1
         if not self._controlled[i]:
             self.dropped["not_controlled"] += 1
             return
-        if not self._accept(msg.cycle):
+        if not self._accept(cycle):
             return
         if self._held[i]:
             self.dropped["duplicate"] += 1
             return
         cmd = self._cmd
-        cmd.kind[i] = msg.kind if msg.kind < 128 else -1  # > 127: unknown, rejected
-        cmd.power[i] = msg.power
-        cmd.direction[i] = msg.direction
+        cmd.kind[i] = kind if kind < 128 else -1  # > 127: unknown, rejected
+        cmd.power[i] = power
+        cmd.direction[i] = direction
         self._held[i] = True
         self._got_one()
 
-    def _on_team_command(self, msg: TeamCommand) -> None:
-        if msg.side != _SIDE_RIGHT:
+    def _on_team_command(self, data: bytes) -> None:
+        try:
+            cycle, side, commands = team_command_from_serialized(data)
+        except ValueError as exc:
+            self._malformed(topics.RIGHT_COMMAND, exc)
+            return
+        if side != _SIDE_RIGHT:
             self.dropped["wrong_side"] += 1
             return
         if not self._expect_right:
             self.dropped["not_controlled"] += 1
             return
-        if not self._accept(msg.cycle):
+        if not self._accept(cycle):
             return
         if self._held_right:
             self.dropped["duplicate"] += 1
             return
         cmd = self._cmd
-        for i, c in enumerate(msg.commands, start=N_PER_TEAM):
-            cmd.kind[i] = c.kind if c.kind < 128 else -1
-            cmd.power[i] = c.power
-            cmd.direction[i] = c.direction
+        for i, (_, _, _, kind, power, direction) in enumerate(commands, start=N_PER_TEAM):
+            cmd.kind[i] = kind if kind < 128 else -1
+            cmd.power[i] = power
+            cmd.direction[i] = direction
         self._held_right = True
         self._got_one()
 
@@ -278,10 +301,10 @@ class RefereeNode(PspNode):
 
     # --- publishing -------------------------------------------------------------------------
     def _publish_state(self, state: WorldState) -> None:
-        msg = world_state_to_msg(state, self._msg)
-        self._pub_state.publish(msg)
-        self._clock_msg.clock = msg.header.stamp
-        self._pub_clock.publish(self._clock_msg)
+        # Ready CDR bytes: the same message as world_state_to_msg would give (tested),
+        # without building 24 Python message objects and converting them to C.
+        self._pub_state.publish(self._encoder.encode(state))
+        self._pub_clock.publish(clock_to_serialized(state.cycle))
 
     def _missing_names(self) -> str:
         names = [f"player_{i + 1}" for i in np.flatnonzero(~self._held)]

@@ -61,7 +61,8 @@ class LockstepResponder(PspNode):
     """A node that answers every cycle's world state once: the player and opponent nodes.
 
     The rule of the lockstep protocol lives here, not in each node's callback: a new
-    cycle is answered by ``answer(state)`` (returning the message to publish); the
+    cycle is answered by ``answer(state)`` (returning the message to publish, or
+    its serialized bytes, which ``publish`` sends as they are); the
     referee republishes cycle 0 until every node has answered, so a repeated cycle gets
     the same message again without asking the brain (late starters cannot change the
     match); older cycles are ignored; TIME_OVER calls ``on_time_over`` and, if

@@ -6,8 +6,9 @@ It plays the left team's player UNUM, answering every cycle with a bad command
 (``garbage_row``: NaN, inf, power out of range, an unknown kind), and with each
 answer it also sends messages the referee must drop: a wrong cycle on its own
 topic, an unknown uniform number (12) on player 5's topic, a command with the
-right team's side on player 6's topic, and a TeamCommand with the left side on the
-opponent's topic. It ends on TIME_OVER (and is bounded: at most ``--timeout`` s).
+right team's side on player 6's topic, a TeamCommand with the left side on the
+opponent's topic, and bytes that are no command at all (``MALFORMED``) on player 7's
+and on the opponent's topics. It ends on TIME_OVER (and is bounded: at most ``--timeout`` s).
 """
 
 from __future__ import annotations
@@ -25,6 +26,7 @@ from psp_ros.ros.codec import player_command_to_msg, world_state_from_serialized
 from psp_ros.sim.state import CommandKind, PlayMode, Side
 
 WRONG_CYCLE_OFFSET = 1000
+MALFORMED = b"\x00\x01\x00\x00\x07"  # a CDR header and one byte: too short for any command
 
 
 def garbage_row(cycle: int) -> tuple[int, float, float]:
@@ -50,6 +52,7 @@ def main(argv: list[str] | None = None) -> int:
     own = node.create_publisher(PlayerCommand, topics.player_command(unum), qos.COMMAND_QOS)
     other5 = node.create_publisher(PlayerCommand, topics.player_command(5), qos.COMMAND_QOS)
     other6 = node.create_publisher(PlayerCommand, topics.player_command(6), qos.COMMAND_QOS)
+    other7 = node.create_publisher(PlayerCommand, topics.player_command(7), qos.COMMAND_QOS)
     right = node.create_publisher(TeamCommand, topics.RIGHT_COMMAND, qos.COMMAND_QOS)
     state = {"last": -1, "sent": 0, "done": False}
 
@@ -73,6 +76,8 @@ def main(argv: list[str] | None = None) -> int:
             for i, c in enumerate(team.commands):
                 c.cycle, c.side, c.unum, c.kind, c.power = ws.cycle, 0, i + 1, 1, 100.0
             right.publish(team)
+            other7.publish(MALFORMED)  # bytes are sent as they are (publish_raw)
+            right.publish(MALFORMED)
         own.publish(real)  # again for a republished cycle (before kick-off)
 
     node.create_subscription(WorldState, topics.WORLD_STATE, on_state, qos.WORLD_STATE_QOS,

@@ -17,7 +17,7 @@ from rclpy.parameter import Parameter
 from rclpy.serialization import serialize_message
 
 from psp_ros.experiments.match import Match
-from psp_ros.ros.codec import world_state_to_msg
+from psp_ros.ros.codec import player_command_from_serialized, world_state_to_msg
 from psp_ros.ros.player_node import PlayerNode
 from psp_ros.ros.runtime import StateFanOut
 from psp_ros.sim.config import load_sim_config
@@ -32,8 +32,9 @@ class Recorder:
     def __init__(self) -> None:
         self.sent: list[tuple[int, int, int, float, float]] = []
 
-    def publish(self, msg) -> None:
-        self.sent.append((msg.cycle, msg.unum, msg.kind, msg.power, msg.direction))
+    def publish(self, data: bytes) -> None:  # a serialized PlayerCommand
+        cycle, _, unum, kind, power, direction = player_command_from_serialized(data)
+        self.sent.append((cycle, unum, kind, power, direction))
 
 
 @pytest.fixture

@@ -74,10 +74,12 @@ def test_garbage_is_counted_and_changes_nothing_else(spawn: Callable, tmp_path: 
     assert stats["rejected"] >= CYCLES * 3 // 4 - 1
     assert stats["clamped"] >= CYCLES // 4 - 1
     assert {k: summary[k] for k in COMPARED_KEYS} == expected
-    # Wrong cycle, unknown unum and the other team's side: dropped before use, counted.
+    # Wrong cycle, unknown unum, the other team's side, undecodable bytes: dropped before
+    # use, counted.
     dropped = summary["dropped"]
     answered = CYCLES  # the peer answers cycles 0 .. CYCLES-1
     assert answered - 2 <= dropped["future_cycle"] <= answered
     assert answered - 2 <= dropped["unknown_unum"] <= answered
     assert 2 * (answered - 2) <= dropped["wrong_side"] <= 2 * answered
+    assert 2 * (answered - 2) <= dropped["malformed"] <= 2 * answered
     assert f"answered {answered} cycles" in peer.output()
