@@ -4,7 +4,7 @@ The launcher starts the referee, the player processes (11, or one process hostin
 11 nodes with ``--players-per-process 11``) and the opponent as child processes,
 each leading its own process group, with its stdout/stderr in ``RUN_DIR/NAME.log``
 and its parameters in a generated ``RUN_DIR/NAME.yaml`` (``--params-file``). It shows
-a live status line from ``/psp/world_state``, ``/diagnostics`` and, when the home
+a live status line from the referee's ``/diagnostics`` (1 Hz) and, when the home
 team is a planning team, the players' PlanStatus (theta, and whether the 11 learners
 agree). It ends when the referee reports TIME_OVER and exits, then prints the
 referee's summary, the final theta and the agreement check of the players' final
@@ -481,7 +481,6 @@ class _Monitor:
         self.executor.add_node(self.node)
         self.done = Future()
         self.code = 0
-        self._raw_state: bytes | None = None
         self._diag: dict[str, str] = {}
         self._String = String
         from psp_ros_msgs.msg import PlanStatus
@@ -493,9 +492,9 @@ class _Monitor:
         for unum in launcher.cfg.players:
             self.node.create_subscription(PlanStatus, topics.player_status(unum),
                                           self._on_status, qos.STATUS_SUB_QOS)
-        self.node.create_subscription(
-            self._world_state_type(), topics.WORLD_STATE, self._on_state, qos.MONITOR_QOS,
-            raw=True)
+        # The status line comes from /diagnostics (1 Hz), not from /psp/world_state: a
+        # reader of the per-cycle stream costs the referee one more send every cycle
+        # and this process a wake-up per cycle, on a machine whose cores the match needs.
         self.node.create_subscription(DiagnosticArray, topics.DIAGNOSTICS, self._on_diag,
                                       qos.DIAGNOSTICS_QOS)
         self.node.create_subscription(String, topics.SWAP_REQUEST, self._on_swap,
@@ -508,15 +507,6 @@ class _Monitor:
                                      and launcher.status_stream.isatty()) else 5.0
         self._last_status = 0.0
         self.node.create_timer(_POLL_S, self._tick)
-
-    @staticmethod
-    def _world_state_type() -> type:
-        from psp_ros_msgs.msg import WorldState
-
-        return WorldState
-
-    def _on_state(self, data: bytes) -> None:
-        self._raw_state = data  # decoded only when the status line is drawn
 
     def _on_status(self, msg: Any) -> None:
         from psp_ros.ros.status import status_from_msg
@@ -593,22 +583,19 @@ class _Monitor:
         return True
 
     def status_line(self) -> str | None:
-        if self._raw_state is None:
-            return None
-        from rclpy.serialization import deserialize_message
-
-        from psp_ros.experiments.match import goals_per_100s
-        from psp_ros.sim.state import PlayMode
-
-        msg = deserialize_message(self._raw_state, self._world_state_type())
-        left, right = msg.score_left, msg.score_right
+        """The live status line, from the referee's last /diagnostics (None before it)."""
         d = self._diag
+        try:
+            cycle, left, right = (int(d[k]) for k in ("cycle", "score_left", "score_right"))
+        except (KeyError, ValueError):
+            return None
+        from psp_ros.experiments.match import goals_per_100s
+
         parts = [
-            f"cycle {msg.cycle} ({msg.sim_time:.0f} s)",
-            f"{PlayMode(msg.play_mode).name.lower()}",
+            f"cycle {cycle} ({cycle * 0.1:.0f} s)",
+            d.get("play_mode", "?"),
             f"score {left}-{right}",
-            f"goals/100s {goals_per_100s(left, msg.cycle):.2f}-"
-            f"{goals_per_100s(right, msg.cycle):.2f}",
+            f"goals/100s {goals_per_100s(left, cycle):.2f}-{goals_per_100s(right, cycle):.2f}",
         ]
         latest = self.board.latest
         if latest is not None:
@@ -616,9 +603,8 @@ class _Monitor:
 
             parts.append(f"theta {theta_text(latest['theta'], 3)}")
             parts.append(self.board.agreement().brief())
-        if d:
-            parts.append(f"misses {d.get('misses_total', '?')}")
-            parts.append(f"{d.get('cycles_per_second', '?')} cycles/s")
+        parts.append(f"misses {d.get('misses_total', '?')}")
+        parts.append(f"{d.get('cycles_per_second', '?')} cycles/s")
         return "  ".join(parts)
 
     def spin(self) -> int:
