@@ -4,7 +4,8 @@ Three figures, each a real launched match (referee + players + opponent):
 (a) the transport ceiling: the same 13-process graph with trivial (``idle``) brains
     that answer at once; (b) the full system, one process per node; (c) the 11 player
     nodes composed in one process. The rate is the referee's own, from the first step
-    after kick-off to TIME_OVER (start-up excluded). The last line is one JSON object.
+    after kick-off to TIME_OVER (start-up excluded). The last line is one JSON object;
+    its ``transport`` says what carried the data (``transport_in_use``).
 """
 
 from __future__ import annotations
@@ -12,6 +13,7 @@ from __future__ import annotations
 import argparse
 import io
 import json
+import os
 import tempfile
 from pathlib import Path
 from typing import Any
@@ -29,6 +31,20 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--run-dir", type=Path, default=None,
                    help="keep the three runs' logs here (default: a temporary folder)")
     p.set_defaults(func=run)
+
+
+def transport_in_use(env: dict[str, str] | None = None) -> str:
+    """The Fast DDS transport the launched nodes use, as the environment decides it.
+
+    ``ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST`` makes rmw_fastrtps install shared memory
+    and UDPv4 itself, whatever ``FASTDDS_BUILTIN_TRANSPORTS`` says (docs/ros.md).
+    """
+    from psp_ros.ros.transport import DEFAULT_TRANSPORTS, TRANSPORTS_ENV
+
+    env = os.environ if env is None else env
+    if env.get("ROS_AUTOMATIC_DISCOVERY_RANGE", "").upper() == "LOCALHOST":
+        return "SHM+UDPv4 (ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST)"
+    return env.get(TRANSPORTS_ENV, DEFAULT_TRANSPORTS)
 
 
 def measure(name: str, run_dir: Path, **cfg: Any) -> dict[str, Any]:
@@ -70,5 +86,6 @@ def run(args: argparse.Namespace) -> int:
                       "a_transport_ceiling_cycles_per_s": a,
                       "b_full_13_processes_cycles_per_s": b,
                       "c_players_in_one_process_cycles_per_s": c,
-                      "b_over_a": round(b / a, 3) if a else None, "misses": misses}))
+                      "b_over_a": round(b / a, 3) if a else None, "misses": misses,
+                      "transport": transport_in_use()}))
     return 0
