@@ -34,6 +34,10 @@ class PlayerBrain(Protocol):
     def status(self) -> dict[str, Any] | None:
         """The learner's status for PlanStatus (keys as the message's fields), or None."""
 
+    def decision_index(self) -> int | None:
+        """The status's ``decision_index``, cheaply (asked every cycle; the full status,
+        with its learner digest, only when this changes), or None without a status."""
+
     def save_policy(self, path: str) -> bool:
         """Write the learned policy (a legacy policy YAML); False if there is none."""
 
@@ -57,6 +61,10 @@ class TeamBrain:
     def status(self) -> dict[str, Any] | None:
         return self._status() if self._status is not None else None
 
+    def decision_index(self) -> int | None:
+        chooser = getattr(self.team, "chooser", None)
+        return None if self._status is None or chooser is None else chooser.decisions
+
     def save_policy(self, path: str) -> bool:
         """Write the team's learned policy (a legacy policy YAML); False if it has none."""
         from psp_ros.learning import PSPLearner
@@ -74,6 +82,9 @@ class IdleBrain:
         return int(CommandKind.NONE), 0.0, 0.0
 
     def status(self) -> dict[str, Any] | None:
+        return None
+
+    def decision_index(self) -> int | None:
         return None
 
     def save_policy(self, path: str) -> bool:

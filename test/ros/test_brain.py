@@ -1,0 +1,27 @@
+"""The player brain: its cheap decision index agrees with the full status it stands for."""
+
+from psp_ros.experiments.match import Match
+from psp_ros.ros.brain import IdleBrain, make_player_brain
+from psp_ros.sim.config import load_sim_config
+
+
+def test_decision_index_is_the_status_decision_index_every_cycle():
+    cfg = load_sim_config()
+    match = Match("psp", "opp_a", cfg, 2)
+    brain = make_player_brain("psp", cfg, 2, 7)
+    changes = 0
+    last = brain.decision_index()
+    for _ in range(1500):
+        state = match.step()
+        brain.act(state)
+        index = brain.decision_index()
+        assert index == brain.status()["decision_index"]
+        changes += index != last
+        last = index
+    assert changes > 5  # decisions were taken: the index moved
+
+
+def test_brains_without_a_learner_have_no_decision_index():
+    cfg = load_sim_config()
+    assert make_player_brain("non-planning", cfg, 1, 3).decision_index() is None
+    assert IdleBrain().decision_index() is None
