@@ -42,12 +42,12 @@ def register(sub: argparse._SubParsersAction) -> None:
                    help="the right team (default opp_b), any registered team")
     p.add_argument("--pool", type=Path, default=Path("plans/pool45"),
                    help="plan pool, relative to config/ or a path (default plans/pool45)")
-    p.add_argument("--decisions", type=positive_int, default=100,
-                   help="decisions with a choice per seed (default 100)")
+    p.add_argument("--decisions", type=positive_int, default=120,
+                   help="decisions with a choice per seed (default 120)")
     p.add_argument("--seeds", type=seed, nargs="+", default=[21, 22],
                    help="match seeds (default 21 22)")
-    p.add_argument("--horizon", type=positive_float, default=30.0,
-                   help="simulated seconds counted after each choice (default 30)")
+    p.add_argument("--horizon", type=positive_float, default=20.0,
+                   help="simulated seconds counted after each choice (default 20)")
     p.add_argument("--warmup", type=nonneg_float, default=60.0,
                    help="simulated seconds before the first sampled decision (default 60)")
     p.add_argument("--jobs", type=positive_int, help="parallel processes (default: cores)")
