@@ -97,7 +97,8 @@ def run(args: argparse.Namespace) -> int:
     samples = [x for key in sorted(results) for x in results[key]]
     summary = pv.summarise(samples)
     summary.update(opponent=args.opponent, pool=pool.name, seeds=list(args.seeds),
-                   horizon_s=args.horizon, warmup_s=args.warmup)
+                   decisions_per_seed=args.decisions, horizon_s=args.horizon,
+                   warmup_s=args.warmup)
     write(out, samples, summary)
     print(pv.format_summary(summary, horizon))
     print(f"wrote {out}/samples.csv, summary.json, advantages.png")

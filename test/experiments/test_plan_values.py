@@ -136,3 +136,21 @@ def test_cli_bad_input_is_one_clear_line(tmp_path, capsys, args, needle):
     err = capsys.readouterr().err
     assert needle in err and "Traceback" not in err
     assert not (tmp_path / "x").exists()
+
+
+def test_report_shows_plan_values_beside_the_experiments(tmp_path):
+    from psp_ros.cli.plan_values import write
+    from psp_ros.experiments.report import write_report
+
+    samples = [_sample([[1, 0, 0], [0, 0, 0]], [1, 0], "ab"),
+               _sample([[0, 1, 0], [0, 0, 0]], [0, 1], "cd")]
+    summary = pv.summarise(samples)
+    summary.update(opponent="opp_b", pool="pool45", seeds=[21, 22], decisions_per_seed=1,
+                   horizon_s=20.0, warmup_s=60.0)
+    write(tmp_path / "plan_values_opp_b", samples, summary)
+    page = write_report(tmp_path).read_text()
+    assert "## What the plan choice is worth" in page
+    assert "| opp_b | pool45 | 2 | 20 s | 0.500 ± " in page
+    assert "--opponent opp_b --pool plans/pool45 --seeds 21 22 --decisions 1 --horizon 20`" \
+        in page
+    assert "](plan_values_opp_b/advantages.png)" in page
