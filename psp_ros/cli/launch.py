@@ -592,7 +592,7 @@ class _Monitor:
         from psp_ros.experiments.match import goals_per_100s
 
         parts = [
-            f"cycle {cycle} ({cycle * 0.1:.0f} s)",
+            f"cycle {cycle} ({cycle / CYCLES_PER_SECOND:.0f} s)",
             d.get("play_mode", "?"),
             f"score {left}-{right}",
             f"goals/100s {goals_per_100s(left, cycle):.2f}-{goals_per_100s(right, cycle):.2f}",

@@ -23,7 +23,7 @@ from tqdm import tqdm
 from psp_ros.cli.args import nonneg_float, positive_float, positive_int, seed
 from psp_ros.config import config_dir
 from psp_ros.experiments import plan_values as pv
-from psp_ros.sim.config import load_sim_config
+from psp_ros.sim.config import SimConfig, load_sim_config
 from psp_ros.teams import make_team
 
 #: Decisions per parallel task: each task replays its seed's match up to its first one.
@@ -64,9 +64,9 @@ def _pool_path(pool: Path) -> Path:
     return path.resolve()
 
 
-def _task(opponent: str, pool: Path, seed_: int, cycles: list[int], horizon: int
-          ) -> list[pv.DecisionSample]:
-    return pv.branch_values(opponent, pool, load_sim_config(), seed_, cycles, horizon)
+def _task(opponent: str, pool: Path, config: SimConfig, seed_: int, cycles: list[int],
+          horizon: int) -> list[pv.DecisionSample]:
+    return pv.branch_values(opponent, pool, config, seed_, cycles, horizon)
 
 
 def run(args: argparse.Namespace) -> int:
@@ -89,7 +89,7 @@ def run(args: argparse.Namespace) -> int:
     with tqdm(total=total, unit="decision", file=sys.stderr, disable=args.quiet or None,
               desc="plan-values") as bar, \
             ProcessPoolExecutor(jobs, mp_context=mp.get_context("spawn")) as ex:
-        futures = {ex.submit(_task, args.opponent, pool, s, c, horizon): (s, c[0])
+        futures = {ex.submit(_task, args.opponent, pool, cfg, s, c, horizon): (s, c[0])
                    for s, c in tasks}
         for fut in as_completed(futures):
             results[futures[fut]] = fut.result()

@@ -52,6 +52,7 @@ class TeamBrain:
         self.unum = unum
         self._i = unum - 1
         self._status = getattr(team, "status", None)
+        self._chooser = getattr(team, "chooser", None)  # a planning team's: it learns
 
     def act(self, state: WorldState) -> tuple[int, float, float]:
         cmd = self.team.act(state)
@@ -62,14 +63,15 @@ class TeamBrain:
         return self._status() if self._status is not None else None
 
     def decision_index(self) -> int | None:
-        chooser = getattr(self.team, "chooser", None)
-        return None if self._status is None or chooser is None else chooser.decisions
+        if self._status is None or self._chooser is None:
+            return None
+        return self._chooser.decisions
 
     def save_policy(self, path: str) -> bool:
         """Write the team's learned policy (a legacy policy YAML); False if it has none."""
         from psp_ros.learning import PSPLearner
 
-        if not isinstance(getattr(self.team, "chooser", None), PSPLearner):
+        if not isinstance(self._chooser, PSPLearner):
             return False
         self.team.save_policy(path)
         return True

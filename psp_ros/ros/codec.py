@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import struct
 from operator import attrgetter
+from typing import NamedTuple
 
 import numpy as np
 from psp_ros_msgs.msg import PlayerCommand, TeamCommand, WorldState
@@ -190,6 +191,35 @@ def _align(offset: int, n: int) -> int:
     return (offset + n - 1) & -n
 
 
+class _WorldStateLayout(NamedTuple):
+    """Offsets of a serialized WorldState's fields, after the encapsulation header."""
+
+    cycle: int  # uint32 cycle, uint8 play_mode
+    mode_cycle: int  # uint32 mode_cycle, uint16 score_left, uint16 score_right
+    head: int  # float64 sim_time, ball x, y, vx, vy
+    owner: int  # int16 ball_owner
+    first: int  # player 0: uint8 side, uint8 unum
+    first_floats: int  # player 0: five float64 (pos, vel, heading)
+    rest: int  # players 1..21: side at rest + 48 k, their floats 8 bytes further
+    reward: int  # float64 reward
+    size: int
+
+
+def _ws_layout(frame_len: int) -> _WorldStateLayout:
+    """The layout for a header.frame_id of ``frame_len`` bytes (with its NUL): everything
+    after it is fixed, but for the alignment the frame_id's length shifts."""
+    cycle = _align(12 + frame_len, 4)  # stamp (8), frame_id length (4), frame_id
+    mode_cycle = _align(cycle + 5, 4)
+    head = _align(mode_cycle + 8, 8)
+    owner = head + 40
+    first = owner + 2
+    first_floats = _align(first + 2, 8)
+    rest = first_floats + 40
+    reward = rest + (N_PLAYERS - 1) * _PLAYER_SIZE
+    return _WorldStateLayout(cycle, mode_cycle, head, owner, first, first_floats, rest,
+                             reward, reward + 8)
+
+
 def world_state_from_serialized(data: bytes) -> DomainWorldState:
     """A domain world state from a serialized WorldState (a raw subscription's bytes).
 
@@ -203,27 +233,17 @@ def world_state_from_serialized(data: bytes) -> DomainWorldState:
         return world_state_from_msg(deserialize_message(data, WorldState))
     buf = memoryview(data)[4:]  # CDR alignment counts from after the encapsulation header
     (frame_len,) = _U32.unpack_from(buf, 8)
-    o = _align(12 + frame_len, 4)
-    # Everything after frame_id has a fixed layout: check the size before reading it
-    # (the same offsets as below), so a short message is a ValueError, not struct.error.
-    x0 = _align(_align(_align(o + 5, 4) + 8, 8) + 40 + 2 + 2, 8)
-    if len(buf) < x0 + 40 + (N_PLAYERS - 1) * _PLAYER_SIZE + 8:
+    at = _ws_layout(frame_len)
+    if len(buf) < at.size:  # so a short message is a ValueError, not struct.error
         raise ValueError(f"serialized WorldState too short ({len(data)} bytes)")
-    cycle, play_mode = _U32_U8.unpack_from(buf, o)
-    o = _align(o + 5, 4)
-    mode_cycle, score_left, score_right = _U32_U16_U16.unpack_from(buf, o)
-    o = _align(o + 8, 8)
-    head = np.frombuffer(buf, _F8, 5, o)  # sim_time, ball x, y, vx, vy
-    o += 40
-    (ball_owner,) = _I16.unpack_from(buf, o)
-    first = o + 2  # player 0: side, unum, then the floats at the next multiple of 8
-    x0 = _align(first + 2, 8)
-    rest = x0 + 40  # players 1..21 are 8-aligned: a fixed stride
-    end = rest + (N_PLAYERS - 1) * _PLAYER_SIZE
+    cycle, play_mode = _U32_U8.unpack_from(buf, at.cycle)
+    mode_cycle, score_left, score_right = _U32_U16_U16.unpack_from(buf, at.mode_cycle)
+    head = np.frombuffer(buf, _F8, 5, at.head)  # sim_time, ball x, y, vx, vy
+    (ball_owner,) = _I16.unpack_from(buf, at.owner)
     players = np.empty((N_PLAYERS, 5))
-    players[0] = np.frombuffer(buf, _F8, 5, x0)
-    players[1:] = np.ndarray((N_PLAYERS - 1, 5), _F8, buf, rest + 8, (_PLAYER_SIZE, 8))
-    (reward,) = _F64.unpack_from(buf, end)
+    players[0] = np.frombuffer(buf, _F8, 5, at.first_floats)
+    players[1:] = np.ndarray((N_PLAYERS - 1, 5), _F8, buf, at.rest + 8, (_PLAYER_SIZE, 8))
+    (reward,) = _F64.unpack_from(buf, at.reward)
     return DomainWorldState(
         cycle=cycle,
         play_mode=PlayMode(play_mode),
@@ -254,11 +274,10 @@ _F64 = struct.Struct("<d")
 # (Fast CDR leaves whatever was in its buffer there; receivers never read it). The
 # tests compare every other byte with rclpy.serialization.serialize_message.
 _CDR_HEADER = b"\x00\x01\x00\x00"  # encapsulation CDR_LE, options 0
-# WorldState with an empty frame_id: offsets after the 4-byte encapsulation header.
-_WS_SIZE = 1136
+# WorldState with an empty frame_id (its length 1: the NUL alone).
+_WS = _ws_layout(1)
 _WS_HEAD = struct.Struct("<iIIxxxxIB3xIHHd4dh")  # stamp, frame len 1 + NUL + pad, ..., owner
-_WS_P0_FLOATS = 80  # player 0: side @74, unum @75, floats @80
-_WS_PN = 120  # players 1..21: side @120 + 48 k, floats 8 bytes further
+assert _WS_HEAD.size == _WS.first  # the struct and the layout agree
 _PC = struct.Struct("<4sIBBBxdd")  # PlayerCommand: cycle, side, unum, kind, power, direction
 _TC_HEAD = struct.Struct("<4sIB3x")  # TeamCommand: cycle, side; then 11 PlayerCommands
 _TC_CMD = struct.Struct("<IBBBxdd")
@@ -276,18 +295,17 @@ class WorldStateEncoder:
     """
 
     def __init__(self) -> None:
-        buf = bytearray(4 + _WS_SIZE)
+        buf = bytearray(4 + _WS.size)
         buf[:4] = _CDR_HEADER
         self._buf = buf
         body = memoryview(buf)[4:]
         self._body = body
         for i, (side, unum) in enumerate(_SIDE_UNUM):
-            at = 74 if i == 0 else _WS_PN + (i - 1) * _PLAYER_SIZE
+            at = _WS.first if i == 0 else _WS.rest + (i - 1) * _PLAYER_SIZE
             body[at] = side
             body[at + 1] = unum
-        self._p0 = np.ndarray((5,), _F8, body, _WS_P0_FLOATS)
-        rest = np.ndarray((N_PLAYERS - 1, 5), _F8, body, _WS_PN + 8, (_PLAYER_SIZE, 8))
-        self._rest = rest
+        self._p0 = np.ndarray((5,), _F8, body, _WS.first_floats)
+        rest = np.ndarray((N_PLAYERS - 1, 5), _F8, body, _WS.rest + 8, (_PLAYER_SIZE, 8))
         self._rest_pos = rest[:, 0:2]
         self._rest_vel = rest[:, 2:4]
         self._rest_heading = rest[:, 4]
@@ -310,13 +328,8 @@ class WorldStateEncoder:
         self._rest_pos[...] = pos[1:]
         self._rest_vel[...] = vel[1:]
         self._rest_heading[...] = heading[1:]
-        _F64.pack_into(body, _WS_SIZE - 8, float(state.reward))
+        _F64.pack_into(body, _WS.reward, float(state.reward))
         return bytes(self._buf)
-
-
-def world_state_to_serialized(state: DomainWorldState) -> bytes:
-    """``serialize_message(world_state_to_msg(state))`` (zero padding); see WorldStateEncoder."""
-    return WorldStateEncoder().encode(state)
 
 
 def player_command_to_serialized(cycle: int, side: int, unum: int, kind: int,

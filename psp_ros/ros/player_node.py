@@ -101,12 +101,10 @@ class PlayerNode(LockstepResponder):
         """This player's PlayerCommand for ``state``, as ready CDR bytes (the same message
         as ``player_command_to_msg`` would give, tested; ``publish`` takes bytes)."""
         kind, power, direction = self.brain.act(state)
-        index = self.brain.decision_index()
+        index = self.brain.decision_index()  # None: the brain has no status to publish
         if index is not None and index != self._last_decision:
-            status = self.brain.status()
-            if status is not None:
-                self._last_decision = index
-                self._pub_status.publish(self._status_msg(state.cycle, status))
+            self._last_decision = index
+            self._pub_status.publish(self._status_msg(state.cycle, self.brain.status()))
         return player_command_to_serialized(state.cycle, Side.LEFT, self.unum, kind, power,
                                             direction)
 

@@ -32,22 +32,18 @@ STATE_DEPTH = 5
 COMMAND_DEPTH = 5
 WRITER_DEPTH = 50  # the writers of the lockstep topics (see above)
 
-WORLD_STATE_QOS = QoSProfile(
-    history=HistoryPolicy.KEEP_LAST, depth=STATE_DEPTH,
-    reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.VOLATILE,
-)
-COMMAND_QOS = QoSProfile(
-    history=HistoryPolicy.KEEP_LAST, depth=COMMAND_DEPTH,
-    reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.VOLATILE,
-)
-WORLD_STATE_PUB_QOS = QoSProfile(
-    history=HistoryPolicy.KEEP_LAST, depth=WRITER_DEPTH,
-    reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.VOLATILE,
-)
-COMMAND_PUB_QOS = QoSProfile(
-    history=HistoryPolicy.KEEP_LAST, depth=WRITER_DEPTH,
-    reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.VOLATILE,
-)
+
+def _lockstep(depth: int) -> QoSProfile:
+    """The lockstep topics' profile (see above), with a history of ``depth``."""
+    return QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=depth,
+                      reliability=ReliabilityPolicy.RELIABLE,
+                      durability=DurabilityPolicy.VOLATILE)
+
+
+WORLD_STATE_QOS = _lockstep(STATE_DEPTH)
+COMMAND_QOS = _lockstep(COMMAND_DEPTH)
+WORLD_STATE_PUB_QOS = _lockstep(WRITER_DEPTH)
+COMMAND_PUB_QOS = _lockstep(WRITER_DEPTH)
 CLOCK_QOS = QoSProfile(
     history=HistoryPolicy.KEEP_LAST, depth=1,
     reliability=ReliabilityPolicy.BEST_EFFORT, durability=DurabilityPolicy.VOLATILE,

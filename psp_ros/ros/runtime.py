@@ -68,8 +68,8 @@ class LockstepResponder(PspNode):
     match); older cycles are ignored; TIME_OVER calls ``on_time_over`` and, if
     ``exit_on_time_over``, ends the node. An undecodable message is counted and dropped.
 
-    The node subscribes to the world state itself, or (``subscribe=False``) is fed by a
-    ``StateFanOut`` shared with the other responders of its process.
+    The node subscribes to the world state through a ``StateFanOut`` of its own, or
+    (``subscribe=False``) is fed by one shared with the other responders of its process.
     """
 
     def __init__(self, name: str, **kwargs) -> None:
@@ -85,8 +85,7 @@ class LockstepResponder(PspNode):
         self._answer_pub = publisher
         self._exit_on_time_over = exit_on_time_over
         if subscribe:
-            self.create_subscription(WorldStateMsg, topics.WORLD_STATE, self._on_state,
-                                     qos.WORLD_STATE_QOS, raw=True)
+            self.fan_out = StateFanOut(self, [self])
 
     def answer(self, state: WorldState) -> object:
         """The message answering ``state`` (a new cycle); subclasses define it."""
@@ -94,14 +93,6 @@ class LockstepResponder(PspNode):
 
     def on_time_over(self, cycle: int) -> None:
         """Called once when the referee announces TIME_OVER."""
-
-    def _on_state(self, data: bytes) -> None:
-        try:
-            state = world_state_from_serialized(data)
-        except ValueError as exc:
-            self.drop_bad_state(exc)
-            return
-        self.on_world_state(state)
 
     def drop_bad_state(self, exc: ValueError) -> None:
         """Count (and log) a world state that could not be decoded."""
@@ -131,7 +122,8 @@ class LockstepResponder(PspNode):
 
 
 class StateFanOut:
-    """One world-state subscription for all the lockstep responders of one process.
+    """One world-state subscription for the lockstep responders of one process (for a
+    responder alone, its own).
 
     With 11 player nodes in one process, 11 subscriptions would each receive, take,
     acknowledge and decode the same message every cycle; the fan-out subscribes once

@@ -97,14 +97,14 @@ def edge_states() -> list[DomainState]:
 
 @pytest.mark.parametrize("index", range(5))
 def test_world_state_encoder_writes_what_rclpy_serializes(index: int) -> None:
-    from psp_ros.ros.codec import WorldStateEncoder, world_state_to_serialized
+    from psp_ros.ros.codec import WorldStateEncoder
 
     state = edge_states()[index]
     encoder = WorldStateEncoder()
     encoder.encode(edge_states()[(index + 1) % 5])  # the buffer is reused: nothing stale
     ours = encoder.encode(state)
     same_but_padding(ours, serialize_message(world_state_to_msg(state)), padding_world_state())
-    assert world_state_to_serialized(state) == ours
+    assert WorldStateEncoder().encode(state) == ours  # a reused buffer keeps nothing
     back = deserialize_message(ours, WorldState)
     same(world_state_from_msg(back), world_state_from_serialized(ours))
     assert back.header.stamp.sec == state.cycle // 10

@@ -81,9 +81,10 @@ def test_fan_out_gives_every_node_its_own_commands(context: rclpy.Context, team:
         n.destroy_node()
 
     alone = players(context, team)
+    own = [StateFanOut(n, [n]) for n in alone]  # as a node that subscribes itself
     for d in data:
-        for n in alone:
-            n._on_state(d)
+        for f in own:
+            f._on_state(d)
     alone_sent = [n._answer_pub.sent for n in alone]
 
     assert all(len(s) == len(data) for s in fanned_sent)
