@@ -9,20 +9,27 @@ plan's passes and dribbles in order, clamped to the pitch. The final shot is lef
 nearly every plan ends with one, so it would tell the plans apart by nothing. With G the
 opponent goal centre:
 
-    f1 = max(0, max_j B_j.y - B_0.y) / half_width     the furthest it takes the ball left
-    f2 = max(0, B_0.y - min_j B_j.y) / half_width     ... and right
-    f3 = (|B_0 - G| - min_j |B_j - G|) / length       how much closer to goal it gets
+    f1 = max(0, max_{j>=1} B_j.y) / half_width     how far out on the left it takes the ball
+    f2 = max(0, -min_{j>=1} B_j.y) / half_width    ... and on the right
+    f3 = (|B_0 - G| - min_j |B_j - G|) / length    how much closer to goal it gets
 
-so f1, f2 are in [0, 2] and f3 in [0, sqrt(L^2 + (W/2)^2) / L] (1.05 on 105 x 68). A
+so f1, f2 are in [0, 1] and f3 in [0, sqrt(L^2 + (W/2)^2) / L] (1.05 on 105 x 68). A
 plan that cannot be mapped, or never moves the ball before its shot, has (0, 0, 0).
 
-Why the ball's excursion rather than a sum over every movement of ball and players: a
-wing attack takes the ball out to the wing and back into the middle for the finish. A
-sum of movements counts the way back as much "toward the other sideline" as the way
-out, so wing and centre plans end up with nearly the same features; measured against
-OppA, no theta then changed the goal rate beyond noise. With the excursion, a left-wing
-attack has a large f1 and a small f2, a centre attack small f1 and f2. Players' runs
-only serve the ball's path, and are left out. docs/plan-language.md has a worked example.
+Why the sideline features say where on the pitch's width the plan takes the ball
+(measured from the halfway line along the pitch, y = 0), not how far it moves it
+sideways: so that one theta means "the wings" or "the centre" wherever the decision is
+taken. With the ball on the left wing, the attack that stays on that wing moves it
+sideways by little and the attacks that come inside move it a lot toward the right;
+with the ball in the middle, the wing attacks are the ones that move it far. Measured
+as the sideways excursion (psp-features/v2), a wing attack's weight therefore changed
+sign with the side the ball was on: against a team that defends the centre, the wing
+attacks differed from the other active plans by (+0.15, -0.44) in (f1, f2) with the
+ball on the left, (-0.43, +0.15) on the right and (+0.13, +0.12) in the middle, about
+nothing on average, and no theta preferred them. (v1 summed every movement of ball and
+players, so attacks that go out and come back in looked like centre attacks.) Players'
+runs only serve the ball's path, and are left out. docs/plan-language.md has a worked
+example.
 """
 
 from __future__ import annotations
@@ -39,7 +46,7 @@ from psp_ros.sim.state import WorldState
 N_FEATURES = 3
 FEATURE_NAMES = ("toward_left_sideline", "toward_right_sideline", "toward_opponent_goal")
 #: Identifies this definition in saved policies: theta means nothing under another one.
-FEATURE_DEFINITION = "psp-features/v2: ball-path excursion left, right, goalward"
+FEATURE_DEFINITION = "psp-features/v3: ball-path reach left, right, goalward"
 
 
 def ball_path(plan: CompiledPlan, state: WorldState,
@@ -80,11 +87,11 @@ def features_of(
     if len(path) < 2:
         return np.zeros(N_FEATURES)
     pitch = plan.pitch
-    y0 = path[0, 1]
+    ys = path[1:, 1]  # where the plan takes the ball, not where it is now
     to_goal = np.hypot(path[:, 0] - pitch.half_length, path[:, 1])
     return np.array([
-        max(0.0, float(path[:, 1].max()) - y0) / pitch.half_width,
-        max(0.0, y0 - float(path[:, 1].min())) / pitch.half_width,
+        max(0.0, float(ys.max())) / pitch.half_width,
+        max(0.0, -float(ys.min())) / pitch.half_width,
         (float(to_goal[0]) - float(to_goal.min())) / pitch.length,
     ])
 

@@ -48,6 +48,9 @@ class Style:
     # Dash power of positioning moves and of the player going for the ball.
     move_power: float = 100.0
     chase_power: float = 100.0
+    # A line the field players hold: none of them goes deeper than this x (own frame),
+    # to hold the shape or to go for the ball (None: anywhere). The keeper is not held.
+    deepest: float | None = None
 
 
 ATTACKING = Style(
@@ -131,6 +134,9 @@ class SkillTeam(Team):
                 orders.written(GOALIE)
             else:
                 orders.go(GOALIE, keeper, st.move_power, 0.3)
+        if st.deepest is not None:
+            line = orders.targets[1:, 0]
+            np.maximum(line, st.deepest, out=line)
         return orders
 
     def clear_target(self, view: TeamView) -> np.ndarray:

@@ -62,7 +62,20 @@ class OppA(DefensiveTeam):
 
 @register("opp_b")
 class OppB(DefensiveTeam):
-    """Defends the centre: a compact block around the middle channel, open wings."""
+    """Defends the centre: a compact block around the middle channel, open wings.
+
+    Everyone but the forwards stands within 9 m of the centre line of the pitch, and the
+    block holds a line at the edge of its penalty area (``deepest`` -40: no field
+    player goes deeper, not even for the ball). In the centre channel it presses hard
+    and fast (press_cycles_centre 30, chase_power 90); on the wings it hardly presses
+    (press_cycles 4). So an attack through the middle runs into the block and loses the
+    ball, while one down a wing gets behind the line, where only the keeper is.
+
+    An earlier shape held no line, so as the ball came near its formation (shifted
+    0.3 x ball_x) dropped onto the goal line and stood across the whole goal mouth, and
+    it pressed the centre less (15 cycles, power 66). Against it the wing attacks ended
+    in shots into that wall, and no fixed theta scored more than a uniform choice.
+    """
 
     style = Style(
         formation=(
@@ -70,6 +83,6 @@ class OppB(DefensiveTeam):
             (-30.0, 9.0), (-32.0, 0.0), (-30.0, -9.0), (-22.0, 4.0),
             (-6.0, 6.0), (-6.0, -6.0),
         ),
-        shift_x=0.3, shift_y=0.15, press_cycles=4, press_cycles_centre=15, press_own_half=False,
-        move_power=60.0, chase_power=66.0,
+        shift_x=0.3, shift_y=0.15, press_cycles=4, press_cycles_centre=30, press_own_half=False,
+        move_power=60.0, chase_power=90.0, deepest=-40.0,
     )

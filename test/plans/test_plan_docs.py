@@ -111,5 +111,6 @@ def test_feature_example() -> None:
        (:action1 (pass passer wall)) (:action2 (move passer (point 40 20))))
       ((:stage_2_success true) (:action1 (pass wall passer))))"""
     f = features_of(compile_plan(parse_plans(text)[0], PITCH), STATE)
-    assert np.round(f, 4).tolist() == [0.0, 0.4412, 0.1985]
-    assert "f1 = 0; f2 = (25 − 10)/34 = 0.441; f3 = (41.003 − 20.156)/105 = 0.199" in DOC
+    assert np.round(f, 4).tolist() == [0.5882, 0.0, 0.1985]
+    assert "f1 = 20/34 = 0.588" in DOC
+    assert "f2 = 0 (the ball\nnever goes right of y = 0); f3 = (41.003 − 20.156)/105 = 0.199" in DOC

@@ -69,6 +69,25 @@ def test_a_wing_attack_that_comes_back_inside_counts_toward_its_own_sideline(mak
     assert np.allclose(features_of(p, state), [25 / 34, 0, (52.5 - np.hypot(8.5, 2)) / 105])
 
 
+def test_sideline_features_say_where_the_plan_plays_not_where_it_started(make_state):
+    # The ball is on the left wing at (10, 25). Staying on the wing and coming inside:
+    stay = plan("(role w (unum 2))", "(dribble w (point 40 26))")
+    inside = plan("(role w (unum 2)) (role c (unum 3))", "(pass w (point 30 -3))")
+    state = make_state({1: (10, 25), 2: (0, 0)}, ball=(10, 25))
+    # stay:   path (10, 25), (40, 26): f1 = 26 / 34, f2 = 0
+    #         |Bj - G| = |(-42.5, 25)| = 49.307, |(-12.5, 26)| = 28.849
+    # inside: path (10, 25), (30, -3): f1 = 0 (never left of y = 0), f2 = 3 / 34
+    #         |(-22.5, -3)| = 22.699
+    b0 = np.hypot(42.5, 25)
+    assert np.allclose(features_of(stay, state),
+                       [26 / 34, 0, (b0 - np.hypot(12.5, 26)) / 105])
+    assert np.allclose(features_of(inside, state), [0, 3 / 34, (b0 - np.hypot(22.5, 3)) / 105])
+    # The same wing attack from the middle of the pitch has the same f1: one weight on
+    # f1 prefers the left wing wherever the decision is taken.
+    middle = make_state({1: (10, 0), 2: (0, 0)}, ball=(10, 0))
+    assert features_of(stay, middle)[0] == features_of(stay, state)[0]
+
+
 def test_dribble_moves_ball_and_player_and_the_shot_is_left_out(make_state) -> None:
     p = plan("(role a (unum 2))", "(dribble a (point 42.5 0))", "(shoot a)")
     state = make_state({1: (22.5, 0)}, ball=(22.5, 0))
@@ -132,7 +151,7 @@ def test_plan_features_of_a_pool_and_bounds(make_state) -> None:
         compiled = plan_features([compile_plan(q, PITCH) for q in pool.plans], state, PITCH)
         assert plain.shape == (len(pool), 3)
         assert np.array_equal(plain, compiled)
-        assert np.all((plain[:, :2] >= 0) & (plain[:, :2] <= 2))
+        assert np.all((plain[:, :2] >= 0) & (plain[:, :2] <= 1))
         bound = np.hypot(PITCH.length, PITCH.half_width) / PITCH.length
         assert np.all((plain[:, 2] >= 0) & (plain[:, 2] <= bound))
 
