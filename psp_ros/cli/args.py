@@ -36,3 +36,15 @@ def seed(text: str) -> int:
 def positive_int(text: str) -> int:
     return int(_checked(text, int, "a whole number", lambda v: v >= 1,
                         "expected a number >= 1"))
+
+
+def weights(text: str) -> tuple[float, ...]:
+    """``"16,16,0"``: finite numbers separated by commas (a theta)."""
+    try:
+        values = tuple(float(v) for v in text.split(","))
+    except ValueError:
+        raise argparse.ArgumentTypeError(
+            f"expected numbers separated by commas like 16,16,0, got {text!r}") from None
+    if not all(math.isfinite(v) for v in values):
+        raise argparse.ArgumentTypeError(f"expected finite numbers, got {text!r}")
+    return values

@@ -4,14 +4,17 @@ from __future__ import annotations
 
 import argparse
 import sys
+from dataclasses import replace
 from pathlib import Path
 
 from tqdm import tqdm
 
-from psp_ros.cli.args import positive_float, seed
+from psp_ros.cli.args import positive_float, seed, weights
+from psp_ros.config import config_dir
 from psp_ros.experiments.match import CYCLES_PER_SECOND, Match, MatchResult, build_team
 from psp_ros.experiments.metrics import WindowedRate
 from psp_ros.experiments.render import render_gif, render_png
+from psp_ros.learning import LearnerConfig, load_learner_config
 from psp_ros.sim.config import load_sim_config
 from psp_ros.sim.state import Side, WorldState
 from psp_ros.teams import team_names
@@ -41,6 +44,9 @@ def register(sub: argparse._SubParsersAction) -> None:
                    help="with --policy-in: keep theta, restart z and Delta")
     g.add_argument("--policy-out", type=Path, metavar="YAML",
                    help="save the learned policy at the end")
+    g.add_argument("--theta", type=weights, metavar="W1,W2,W3",
+                   help="psp: hold theta fixed at these weights (left sideline, right "
+                        "sideline, goal; no learning), to see what one policy scores")
     g.add_argument("--plan-stats", action="store_true",
                    help="print, per plan, how often it was started and how its runs ended")
     p.add_argument("--window", type=positive_float, default=900.0,
@@ -63,13 +69,14 @@ def run(args: argparse.Namespace) -> int:
     if args.policy_out and args.home != "psp":
         raise ValueError("--policy-out needs --home psp (only psp learns a policy)")
     cfg = load_sim_config(args.config)
+    cycles = round(args.seconds * CYCLES_PER_SECOND)
+    learning = args.learning if args.theta is None else fixed_theta(args, cycles)
 
     def home(rng):
         return build_team(args.home, cfg, rng, pool=args.pool, policy=args.policy_in,
-                          reset_trace=args.reset_trace, learning=args.learning)
+                          reset_trace=args.reset_trace, learning=learning)
 
     match = Match(home, args.away, cfg, args.seed)
-    cycles = round(args.seconds * CYCLES_PER_SECOND)
     window = WindowedRate(max(1, round(args.window * CYCLES_PER_SECOND)))
     keep = round(args.replay_seconds * CYCLES_PER_SECOND) if args.replay else 0
     frames: list[WorldState] = []
@@ -109,6 +116,20 @@ def run(args: argparse.Namespace) -> int:
         render_gif(frames, args.replay, cfg.pitch, args.home, args.away, fps=5)
         print(f"replay: {args.replay} ({len(frames)} frames)")
     return 0
+
+
+def fixed_theta(args: argparse.Namespace, cycles: int) -> LearnerConfig:
+    """The learner settings (``--learning`` or the default) with theta starting at
+    ``--theta`` and never updated: the first update would come after the match."""
+    if args.home != "psp":
+        raise ValueError("--theta needs --home psp (random-plans has no theta)")
+    if args.policy_in or args.policy_out:
+        raise ValueError("--theta holds theta fixed: it takes no --policy-in or --policy-out")
+    base = load_learner_config(args.learning or config_dir() / "learning.yaml")
+    if len(args.theta) != base.n_features:
+        raise ValueError(f"--theta needs {base.n_features} weights (left sideline, right "
+                         f"sideline, goal), got {len(args.theta)}")
+    return replace(base, theta_init=args.theta, update_every=cycles + 1)
 
 
 def format_plan_stats(team: PlanningTeam) -> str:

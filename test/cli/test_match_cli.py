@@ -61,3 +61,34 @@ def test_plan_stats_list_every_started_plan(capsys):
     assert rows and all(int(r[1]) >= 1 for r in rows)
     for r in rows:  # the shares of a plan's endings add up to one
         assert abs(sum(float(x) for x in r[2:]) - 1.0) < 0.02
+
+
+def test_theta_is_held_fixed_where_learning_would_move_it(capsys, tmp_path):
+    # A learner whose update would come after 100 cycles: with --theta it never does.
+    fast = tmp_path / "fast.yaml"
+    fast.write_text("update_every: 100\n")
+    argv = ["match", "--home", "psp", "--seconds", "120", "--seed", "3", "--quiet",
+            "--learning", str(fast)]
+    assert main(argv) == 0
+    learned = capsys.readouterr().out
+    assert "theta [+0.000, +0.000, +0.000]" not in learned  # 12 updates moved it
+    assert main([*argv, "--theta", "4,-2.5,1"]) == 0
+    assert "theta [+4.000, -2.500, +1.000]; endings" in capsys.readouterr().out
+
+
+@pytest.mark.parametrize(("extra", "message"), [
+    (["--home", "random-plans", "--theta", "1,2,3"], "--theta needs --home psp"),
+    (["--home", "psp", "--theta", "1,2"], "--theta needs 3 weights"),
+    (["--home", "psp", "--theta", "1,2,3", "--policy-out", "p.yaml"], "takes no --policy-in"),
+])
+def test_bad_theta_use_is_a_one_line_error(capsys, extra, message):
+    assert main(["match", "--seconds", "1", "--quiet", *extra]) == 2
+    err = capsys.readouterr().err
+    assert message in err and "Traceback" not in err
+
+
+def test_theta_that_is_not_numbers_is_rejected_by_argparse(capsys):
+    with pytest.raises(SystemExit) as exc:
+        main(["match", "--home", "psp", "--theta", "1,inf,2"])
+    assert exc.value.code == 2
+    assert "expected finite numbers" in capsys.readouterr().err
