@@ -46,7 +46,8 @@ def register(sub: argparse._SubParsersAction) -> None:
                    help="save the learned policy at the end")
     g.add_argument("--theta", type=weights, metavar="W1,W2,W3",
                    help="psp: hold theta fixed at these weights (left sideline, right "
-                        "sideline, goal; no learning), to see what one policy scores")
+                        "sideline, goal; no learning), to see what one policy scores; "
+                        "write --theta=-16,-16,0 when the first weight is negative")
     g.add_argument("--plan-stats", action="store_true",
                    help="print, per plan, how often it was started and how its runs ended")
     p.add_argument("--window", type=positive_float, default=900.0,

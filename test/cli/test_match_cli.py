@@ -72,8 +72,8 @@ def test_theta_is_held_fixed_where_learning_would_move_it(capsys, tmp_path):
     assert main(argv) == 0
     learned = capsys.readouterr().out
     assert "theta [+0.000, +0.000, +0.000]" not in learned  # 12 updates moved it
-    assert main([*argv, "--theta", "4,-2.5,1"]) == 0
-    assert "theta [+4.000, -2.500, +1.000]; endings" in capsys.readouterr().out
+    assert main([*argv, "--theta=-4,-2.5,1"]) == 0  # (a leading "-" needs the "=")
+    assert "theta [-4.000, -2.500, +1.000]; endings" in capsys.readouterr().out
 
 
 @pytest.mark.parametrize(("extra", "message"), [
