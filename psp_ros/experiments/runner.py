@@ -34,6 +34,7 @@ from psp_ros.experiments.metrics import WindowedRate
 from psp_ros.experiments.spec import ExperimentSpec, Method
 from psp_ros.learning import load_learner_config
 from psp_ros.plans import load_pool
+from psp_ros.plans.features import FEATURE_DEFINITION
 from psp_ros.sim.config import load_sim_config
 from psp_ros.teams.planning import PlanningTeam
 
@@ -65,14 +66,17 @@ def run_key(method: str, seed: int) -> str:
 
 def fingerprint(spec: ExperimentSpec, method: Method) -> str:
     """What must be equal for a stored run or checkpoint to be reused: the spec's part
-    for this method, the plan pool's content, and the simulator and learner files."""
+    for this method, the plan pool's content, the simulator and learner files, and for
+    a learning team the feature definition (a run learned under another one is stale)."""
     pool = None if method.pool is None else load_pool(config_dir() / method.pool).identity
     files = {name: hashlib.sha256((config_dir() / name).read_bytes()).hexdigest()[:16]
              for name in ("sim.yaml", "learning.yaml", "planning.yaml")}
-    return json.dumps({"method": asdict(method), "opponent": spec.opponent,
-                       "cycles": spec.cycles, "window": spec.window_cycles,
-                       "learning": spec.learning, "pool": pool, "config": files},
-                      sort_keys=True)
+    parts = {"method": asdict(method), "opponent": spec.opponent, "cycles": spec.cycles,
+             "window": spec.window_cycles, "learning": spec.learning, "pool": pool,
+             "config": files}
+    if method.team == "psp":
+        parts["features"] = FEATURE_DEFINITION
+    return json.dumps(parts, sort_keys=True)
 
 
 def policy_path(results_root: Path, experiment: str, method: str, seed: int) -> Path:

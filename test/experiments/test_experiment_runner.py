@@ -127,3 +127,18 @@ def test_rates_from_goal_cycles_equal_the_windowed_rate(window: int) -> None:
         rate.update(sum(1 for c in goals if c <= step))
     assert rates_from_goals(goals, 150, window) == rate.rates
     assert len(rates_from_goals(goals, 149, 50)) == 2  # a partial window is left out
+
+
+def test_a_learning_run_is_stale_under_another_feature_definition(monkeypatch):
+    from psp_ros.experiments import runner
+
+    spec = ExperimentSpec("f", "t", "opp_a", (Method("psp", "psp", "plans/pool30"),
+                                              Method("rnd", "random-plans", "plans/pool30")))
+    psp, rnd = spec.methods
+    before = runner.fingerprint(spec, psp), runner.fingerprint(spec, rnd)
+    assert json.loads(before[0])["features"] == runner.FEATURE_DEFINITION
+    monkeypatch.setattr(runner, "FEATURE_DEFINITION", "psp-features/v99: other")
+    # theta means something else now: the psp run must be replayed; random choice
+    # ignores the features, so its run stays valid.
+    assert runner.fingerprint(spec, psp) != before[0]
+    assert runner.fingerprint(spec, rnd) == before[1]
