@@ -66,16 +66,20 @@ def run_key(method: str, seed: int) -> str:
 
 def fingerprint(spec: ExperimentSpec, method: Method) -> str:
     """What must be equal for a stored run or checkpoint to be reused: the spec's part
-    for this method, the plan pool's content, the simulator and learner files, and for
-    a learning team the feature definition (a run learned under another one is stale)."""
+    for this method, the plan pool's content, the simulator and planning files, and
+    for a learning team (psp) the learner settings and the feature definition. Random
+    choice and individual skills use neither, so changing them replays only the psp
+    runs."""
+    learns = method.team == "psp"
     pool = None if method.pool is None else load_pool(config_dir() / method.pool).identity
+    names = ("sim.yaml", "learning.yaml", "planning.yaml") if learns \
+        else ("sim.yaml", "planning.yaml")
     files = {name: hashlib.sha256((config_dir() / name).read_bytes()).hexdigest()[:16]
-             for name in ("sim.yaml", "learning.yaml", "planning.yaml")}
+             for name in names}
     parts = {"method": asdict(method), "opponent": spec.opponent, "cycles": spec.cycles,
-             "window": spec.window_cycles, "learning": spec.learning, "pool": pool,
-             "config": files}
-    if method.team == "psp":
-        parts["features"] = FEATURE_DEFINITION
+             "window": spec.window_cycles, "pool": pool, "config": files}
+    if learns:
+        parts.update(learning=spec.learning, features=FEATURE_DEFINITION)
     return json.dumps(parts, sort_keys=True)
 
 

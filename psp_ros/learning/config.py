@@ -48,10 +48,12 @@ class LearnerConfig:
     theta_init: tuple[float, ...] = (0.0, 0.0, 0.0)
     # Length of f(phi): left sideline, right sideline, opponent goal in the paper.
     n_features: int = 3
-    # Safety cap on |theta| (Euclidean), applied after each update by rescaling theta
-    # onto the ball; null = no cap (the paper has none). A cap keeps every active plan
-    # selectable (exploration) if the updates run away.
-    max_theta_norm: float | None = None
+    # Cap on |theta| (Euclidean), applied after each update by rescaling theta onto
+    # the ball; None = no cap (the paper has none). It keeps every active plan
+    # selectable: a softmax policy that has become nearly deterministic almost never
+    # tries the plans it ranks low, so its gradient vanishes and it cannot adapt when
+    # the opponent changes (config/learning.yaml has the measurement behind 10).
+    max_theta_norm: float | None = 10.0
     # After each theta update, restart Delta's running average (Delta = 0, t = 0) so
     # each update uses only the last K steps' gradient estimate (GPOMDP batches,
     # OLPOMDP when K = 1). false keeps averaging from the start: with 1/(t+1) weights

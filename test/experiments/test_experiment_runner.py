@@ -129,7 +129,7 @@ def test_rates_from_goal_cycles_equal_the_windowed_rate(window: int) -> None:
     assert len(rates_from_goals(goals, 149, 50)) == 2  # a partial window is left out
 
 
-def test_a_learning_run_is_stale_under_another_feature_definition(monkeypatch):
+def test_a_learning_run_is_stale_under_other_features_or_learner_settings(monkeypatch):
     from psp_ros.experiments import runner
 
     spec = ExperimentSpec("f", "t", "opp_a", (Method("psp", "psp", "plans/pool30"),
@@ -142,3 +142,7 @@ def test_a_learning_run_is_stale_under_another_feature_definition(monkeypatch):
     # ignores the features, so its run stays valid.
     assert runner.fingerprint(spec, psp) != before[0]
     assert runner.fingerprint(spec, rnd) == before[1]
+    # The same for the learner settings of the spec.
+    tuned = replace(spec, learning={"step_size": 1.0})
+    assert runner.fingerprint(tuned, psp) != runner.fingerprint(spec, psp)
+    assert runner.fingerprint(tuned, rnd) == runner.fingerprint(spec, rnd)
