@@ -16,8 +16,16 @@ From the samples (one per decision: the active plans' features and the goals aft
 each) :func:`summarise` gives the value of the uniform choice, each plan's advantage
 over it, and the best *fixed* theta on a grid: chosen on half of the decisions and
 scored on the other half (two-fold cross-validation), so noise that favours one theta
-on these samples does not count as a gain. What theta can gain here bounds what the
-learner can gain with these plans and features against this opponent.
+on these samples does not count as a gain.
+
+What this measures is the worth of *one* decision, with every later one uniform, over
+``horizon`` cycles. It is not a bound on what a policy gains: a policy changes every
+decision, and with them where the play goes and which plans are active at the next
+decision, which one branched decision does not show. Against the opp_b that holds a
+line, the held-out gain here was within noise of zero while a fixed wing-leaning theta
+scored about a third more than the uniform choice over whole matches (README, "What the
+plan choice is worth"). A large gain here means the choice matters; a small one does
+not mean it does not: compare fixed thetas over whole matches before concluding that.
 """
 
 from __future__ import annotations
@@ -202,7 +210,7 @@ def summarise(samples: Sequence[DecisionSample],
     ``held_out_gain``: the gain of the theta chosen on the other half, per sample (its
     mean and interval, also relative to ``uniform``). ``plan_preference_held_out_gain``:
     the same for always choosing the plan with the best advantage on the other half,
-    whatever its features: what any features that tell the plans apart could gain.
+    whatever its features (per decision, as everything here: module doc).
     """
     if len(samples) < 2:
         raise ValueError("need at least 2 decision samples")
@@ -264,7 +272,9 @@ def format_summary(summary: dict[str, Any], horizon: int, top: int = 8) -> str:
         f"  theta chosen on the other half: {h['mean']:+.3f} ± {h['ci95']:.3f}{rel(h)} "
         "held out",
         f"  best plan by the other half's advantages: {q['mean']:+.3f} ± {q['ci95']:.3f}"
-        f"{rel(q)} held out (any features could gain at most about this)",
+        f"{rel(q)} held out",
+        "  (the worth of one decision, the later ones uniform; a policy changes them all and"
+        " can gain more: compare fixed thetas over whole matches)",
         "  plan advantage over the plans active with it (most and least):",
     ]
     items = [(k, v) for k, v in summary["plans"].items() if v["n"] >= 5]
