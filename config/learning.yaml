@@ -29,11 +29,12 @@ theta_init: [0.0, 0.0, 0.0]
 # Length of the feature vector f(phi).
 n_features: 3
 # Cap on |theta| (rescaled onto the ball after each update); null = none (the paper
-# has none). 10 keeps the policy stochastic enough to adapt to a new opponent: the
-# policy learned against opp_a without a cap (|theta| about 24) stayed at 0.3 goals per
-# 100 s against opp_b for 20 h, its gradient vanishing since it never tried a wing
-# plan; capped, it rose from 0.5 to 1.6-1.8. Against opp_a a fixed theta of norm 11
-# (-8, -8, 0) scores as well as one of norm 23 (-16, -16, 0): 3.86 and 3.88.
+# has none). 10 keeps the policy stochastic enough to adapt to a new opponent: with
+# null, the policy fig6 learns against opp_a (|theta| about 24) stayed at 0.3 goals per
+# 100 s against opp_b in fig7 for 20 h, its gradient vanishing since it never tried a
+# wing plan; with 10, fig7's psp rises from 0.79 to 1.52. Against opp_a a fixed theta of
+# norm 11 (-8, -8, 0) scores as well as one of norm 23 (-16, -16, 0): 3.86 and 3.88
+# (psp-ros match --theta, README).
 max_theta_norm: 10.0
 # Restart Delta's running average after each update (each update uses the last K
 # steps only). false averages from the start, so Delta goes stale as theta moves.

@@ -123,7 +123,7 @@ def fixed_theta(args: argparse.Namespace, cycles: int) -> LearnerConfig:
     """The learner settings (``--learning`` or the default) with theta starting at
     ``--theta`` and never updated: the first update would come after the match."""
     if args.home != "psp":
-        raise ValueError("--theta needs --home psp (random-plans has no theta)")
+        raise ValueError(f"--theta needs --home psp (only psp has a theta, not {args.home})")
     if args.policy_in or args.policy_out:
         raise ValueError("--theta holds theta fixed: it takes no --policy-in or --policy-out")
     base = load_learner_config(args.learning or config_dir() / "learning.yaml")

@@ -17,19 +17,18 @@ so f1, f2 are in [0, 1] and f3 in [0, sqrt(L^2 + (W/2)^2) / L] (1.05 on 105 x 68
 plan that cannot be mapped, or never moves the ball before its shot, has (0, 0, 0).
 
 Why the sideline features say where on the pitch's width the plan takes the ball
-(measured from the halfway line along the pitch, y = 0), not how far it moves it
-sideways: so that one theta means "the wings" or "the centre" wherever the decision is
-taken. With the ball on the left wing, the attack that stays on that wing moves it
-sideways by little and the attacks that come inside move it a lot toward the right;
-with the ball in the middle, the wing attacks are the ones that move it far. Measured
-as the sideways excursion (psp-features/v2), a wing attack's weight therefore changed
-sign with the side the ball was on: against a team that defends the centre, the wing
-attacks differed from the other active plans by (+0.15, -0.44) in (f1, f2) with the
-ball on the left, (-0.43, +0.15) on the right and (+0.13, +0.12) in the middle, about
-nothing on average, and no theta preferred them. (v1 summed every movement of ball and
-players, so attacks that go out and come back in looked like centre attacks.) Players'
-runs only serve the ball's path, and are left out. docs/plan-language.md has a worked
-example.
+(measured from the pitch's long axis, y = 0), not how far it moves it sideways: so that
+one theta means "the wings" or "the centre" wherever the decision is taken. With the
+ball on the left wing, the attack that stays on that wing moves it sideways by little
+and the attacks that come inside move it a lot toward the right; with the ball in the
+middle, the wing attacks are the ones that move it far. Measured as the sideways
+excursion (psp-features/v2), a wing attack's weight therefore changed sign with the side
+the ball was on, and across the decisions of a match against a centre-defending team the
+wing attacks differed from the other active plans by about nothing (commit 01a3296 has
+the figures): no theta preferred them. test_sideline_features_say_where_the_plan_plays
+shows the property on a hand-built state. (v1 summed every movement of ball and players,
+so attacks that go out and come back in looked like centre attacks.) Players' runs only
+serve the ball's path, and are left out. docs/plan-language.md has a worked example.
 """
 
 from __future__ import annotations

@@ -64,7 +64,7 @@ class OppA(DefensiveTeam):
 class OppB(DefensiveTeam):
     """Defends the centre: a compact block around the middle channel, open wings.
 
-    Everyone but the forwards stands within 9 m of the centre line of the pitch, and the
+    Everyone but the forwards stands within 9 m of the pitch's long axis (y = 0), and the
     block holds a line at the edge of its penalty area (``deepest`` -40: no field
     player goes deeper, not even for the ball). In the centre channel it presses hard
     and fast (press_cycles_centre 30, chase_power 90); on the wings it hardly presses
