@@ -31,6 +31,7 @@ from typing import Any
 from psp_ros.config import ConfigError, config_dir, load_yaml
 from psp_ros.experiments.match import Match, build_team
 from psp_ros.experiments.metrics import WindowedRate
+from psp_ros.experiments.provenance import match_code_digest
 from psp_ros.experiments.spec import ExperimentSpec, Method
 from psp_ros.learning import load_learner_config
 from psp_ros.plans import load_pool
@@ -69,7 +70,8 @@ def fingerprint(spec: ExperimentSpec, method: Method) -> str:
     for this method, the plan pool's content, the simulator and planning files, and
     for a learning team (psp) the learner settings and the feature definition. Random
     choice and individual skills use neither, so changing them replays only the psp
-    runs."""
+    runs. The code that plays the match counts too (``match_code_digest``: edits to
+    docstrings and comments do not), so a changed team is replayed, not reused."""
     learns = method.team == "psp"
     pool = None if method.pool is None else load_pool(config_dir() / method.pool).identity
     names = ("sim.yaml", "learning.yaml", "planning.yaml") if learns \
@@ -77,7 +79,8 @@ def fingerprint(spec: ExperimentSpec, method: Method) -> str:
     files = {name: hashlib.sha256((config_dir() / name).read_bytes()).hexdigest()[:16]
              for name in names}
     parts = {"method": asdict(method), "opponent": spec.opponent, "cycles": spec.cycles,
-             "window": spec.window_cycles, "pool": pool, "config": files}
+             "window": spec.window_cycles, "pool": pool, "config": files,
+             "code": match_code_digest()}
     if learns:
         parts.update(learning=spec.learning, features=FEATURE_DEFINITION)
     return json.dumps(parts, sort_keys=True)

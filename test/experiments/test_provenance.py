@@ -1,0 +1,69 @@
+"""The code digest in run fingerprints: blind to prose, not to code."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import psp_ros
+from psp_ros.experiments import provenance, runner
+from psp_ros.experiments.spec import ExperimentSpec, Method
+
+TEAM = '''"""A team."""
+
+# the shape
+DEEPEST = -40.0
+
+
+class Team:
+    """Holds a line."""
+
+    def line(self) -> float:
+        """Where."""
+        return DEEPEST
+'''
+
+
+def _digest(tmp_path: Path, text: str, name: str = "team.py") -> str:
+    for old in tmp_path.glob("*.py"):
+        old.unlink()
+    path = tmp_path / name
+    path.write_text(text)
+    return provenance.source_digest(tmp_path, [path])
+
+
+def test_prose_does_not_change_the_digest(tmp_path: Path) -> None:
+    base = _digest(tmp_path, TEAM)
+    reworded = (TEAM.replace('"""A team."""', '"""A team that defends.\n\nAt length."""')
+                .replace("# the shape", "# where the back four stand")
+                .replace('"""Where."""', "'''The x of the line.'''"))
+    assert _digest(tmp_path, reworded) == base
+    # A function whose only statement was its docstring still parses the same way.
+    undocumented = TEAM.replace('        """Where."""\n', "")
+    assert _digest(tmp_path, undocumented) == base
+
+
+def test_code_changes_the_digest(tmp_path: Path) -> None:
+    base = _digest(tmp_path, TEAM)
+    assert _digest(tmp_path, TEAM.replace("-40.0", "-38.0")) != base
+    assert _digest(tmp_path, TEAM.replace("return DEEPEST", "return -DEEPEST")) != base
+    assert _digest(tmp_path, TEAM, name="other.py") != base
+
+
+def test_the_match_code_includes_the_teams_and_the_simulator() -> None:
+    root = Path(psp_ros.__file__).resolve().parent
+    names = {p.relative_to(root).as_posix() for p in provenance.match_files(root)}
+    assert {"teams/opponents.py", "sim/referee.py", "learning/gpomdp.py",
+            "experiments/match.py"} <= names
+    assert all((root / n).is_file() for n in names)
+    assert len(provenance.match_code_digest()) == 16
+
+
+def test_a_code_change_replays_every_method(monkeypatch) -> None:
+    spec = ExperimentSpec("f", "t", "opp_a", (Method("psp", "psp", "plans/pool30"),
+                                              Method("np", "non-planning")))
+    before = [runner.fingerprint(spec, m) for m in spec.methods]
+    assert all(json.loads(fp)["code"] == provenance.match_code_digest() for fp in before)
+    monkeypatch.setattr(runner, "match_code_digest", lambda: "0123456789abcdef")
+    after = [runner.fingerprint(spec, m) for m in spec.methods]
+    assert all(a != b for a, b in zip(after, before, strict=True))
