@@ -1,8 +1,8 @@
 """The opponents. OppA defends from the sides, OppB defends the centre.
 
 Both play the same skills as the baseline; what differs is where they defend: OppA
-keeps its back line and midfield wide and presses hard only on the wings, leaving the
-centre channel thin and slack, so attacks through the centre pay against it; OppB packs
+keeps its back line and midfield wide and presses hard on the wings, leaving the
+centre channel thin and slack, so passes through the centre pay against it; OppB packs
 the centre, presses hard there and lets the wings be, so attacks down the wings pay.
 When they win the ball they clear it long instead of building up.
 """
@@ -41,22 +41,31 @@ class DefensiveTeam(SkillTeam):
 
 @register("opp_a")
 class OppA(DefensiveTeam):
-    """Defends from the sides: wide back four and wide midfield, an empty centre.
+    """Defends from the sides: wide and hard on the wings, thin in the centre.
 
-    Nobody stands within 15 m of the centre line of the pitch and nobody presses there
-    (press_cycles_centre 0); on the wings it presses hard. (An earlier shape kept its
-    centre backs at 13 m: its centre was not thin, and with the kick-off fixed no plan
-    direction changed the goal rate against it.)
+    The full backs and the wide midfielders stand 18-28 m off the pitch's long axis
+    (y = 0) and press hard and fast on the wings (press_cycles 30, chase_power 90). The
+    centre has only the two centre backs, 9 m off the axis, and they step out briefly
+    (press_cycles_centre 8). Like OppB, the block holds a line at the edge of its
+    penalty area (``deepest`` -40). So wing attacks lose the ball, and the centre is
+    where plans pay: over whole matches, plans kept to the middle score more than the
+    individual skills' dribble at goal, which runs into a centre back (README, "Teams").
+
+    An earlier shape left the centre empty (nobody within 15 m of the axis, no press
+    there, no line) and pressed the wings softly (20 cycles, power 60). It conceded to
+    almost any attack: nearly every plan led to a goal, and a dribble straight at goal
+    scored as often as the best plans, so no plan choice could beat the individual
+    skills.
     """
 
     style = Style(
         formation=(
-            (-50.0, 0.0), (-38.0, 25.0), (-40.0, 15.0), (-40.0, -15.0), (-38.0, -25.0),
+            (-50.0, 0.0), (-38.0, 25.0), (-40.0, 9.0), (-40.0, -9.0), (-38.0, -25.0),
             (-26.0, 28.0), (-24.0, 18.0), (-24.0, -18.0), (-26.0, -28.0),
             (-8.0, 24.0), (-8.0, -24.0),
         ),
-        shift_x=0.3, shift_y=0.05, press_cycles=20, press_cycles_centre=0,
-        press_own_half=False, move_power=60.0, chase_power=60.0,
+        shift_x=0.3, shift_y=0.05, press_cycles=30, press_cycles_centre=8,
+        press_own_half=False, move_power=60.0, chase_power=90.0, deepest=-40.0,
     )
 
 
