@@ -10,7 +10,7 @@ from psp_ros.learning import load_learner_config
 from psp_ros.sim.config import load_sim_config
 from psp_ros.teams.planning import PSPTeam, load_planning_config
 
-CYCLES = 1200
+CYCLES = 2400  # 4 simulated minutes: long enough for goals, so theta moves
 
 
 def _match(decide_on: str, noise: bool, seed: int = 4) -> ElevenBrains:

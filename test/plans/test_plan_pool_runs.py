@@ -1,5 +1,11 @@
 """Every plan of pool45 (which holds pool30) runs: from a state where its precondition
-holds, its roles are mapped and its stages advance in the real world."""
+holds, its roles are mapped and its stages advance in the real world.
+
+The opponents stand where the start state put them and do not move: this checks the
+plan's own mechanics (a stage whose condition can never hold, a role bound twice), not
+whether it beats a defence. That is what plan-values and --plan-stats measure, and a
+hard press (opp_a's on the wings) stops some plans from every start.
+"""
 
 from collections import defaultdict
 from dataclasses import replace
@@ -14,7 +20,6 @@ from psp_ros.plans.executor import PlanEnd
 from psp_ros.sim.config import load_sim_config
 from psp_ros.sim.referee import Referee, derive_streams
 from psp_ros.sim.state import N_PER_TEAM, N_PLAYERS, Commands, PlayMode, WorldState
-from psp_ros.teams import make_team
 from psp_ros.teams.non_planning import OUR_SET_PIECES
 from psp_ros.teams.opponents import OppA, OppB
 from psp_ros.teams.planning import PlanningTeam, load_planning_config
@@ -72,22 +77,22 @@ def starts() -> dict[str, list[tuple[str, WorldState]]]:
     return found
 
 
-def _run_plan(name: str, away: str, start: WorldState, seed: int
+def _run_plan(name: str, start: WorldState, seed: int
               ) -> tuple[dict, int, PlanEnd | None]:
-    """Put the world in ``start``, let a one-plan team start it and play until it ends."""
+    """Put the world in ``start``, let a one-plan team start it against opponents
+    standing still, and play until it ends."""
     cfg = load_sim_config()
     index = POOL.index(name)
     pool = replace(POOL, plans=(POOL.plans[index],))
     team = PlanningTeam(cfg, np.random.default_rng(seed), pool=pool,
                         planning=replace(load_planning_config(), chooser="random"))
-    opponent = make_team(away, cfg, np.random.default_rng(seed))
     ref = Referee(cfg, np.random.default_rng(seed))
     ref.set_situation(start.play_mode, start.pos, start.heading, start.ball_pos, start.ball_vel,
                       start.vel, start.ball_owner)
     ref.cycle = ref.mode_cycle = start.cycle
     state, binding, stages = ref.state(), {}, 0
     for _ in range(800):
-        left, right = team.act(state), opponent.act(state.mirrored())
+        left, right = team.act(state), Commands.idle()
         cmd = Commands.idle(N_PLAYERS)
         for arr, a, b in ((cmd.kind, left.kind, right.kind), (cmd.power, left.power, right.power),
                           (cmd.direction, left.direction, right.direction)):
@@ -108,8 +113,8 @@ def test_plan_maps_its_roles_and_advances(starts, name):
     assert starts[name], f"{name} was never active (six matches, hand-built starts)"
     plan = POOL.plans[POOL.index(name)]
     advanced = False
-    for k, (away, start) in enumerate(starts[name]):
-        binding, stages, end = _run_plan(name, away, start, seed=k)
+    for k, (_, start) in enumerate(starts[name]):
+        binding, stages, end = _run_plan(name, start, seed=k)
         assert set(binding) == set(plan.role_names), f"{name}: roles not mapped"
         assert len(set(binding.values())) == len(binding)  # one player per role
         assert end is not None, f"{name} never ended from start {k}"
