@@ -89,7 +89,8 @@ def run(args: argparse.Namespace) -> int:
         theta = ("  theta [" + ", ".join(f"{w:+.2f}" for w in m["theta"]) + "]"
                  if "theta" in m else "")
         print(f"  {name:14s} start {m['start']:5.2f}  end {m['end']:5.2f} +- "
-              f"{m['end_ci95']:.2f}{theta}")
+              f"{m['end_ci95']:.2f}  last {m['final_hours']:g} h {m['final']:5.2f} +- "
+              f"{m['final_ci95']:.2f}{theta}")
     print(f"wrote {out}/curves.csv, curves_mean.csv, summary.json, {spec.name}.png")
     return 0
 

@@ -14,15 +14,17 @@ def _row(exp: dict, name: str, m: dict) -> str:
     hours = "-" if m["hours_to_90"] is None else f"{m['hours_to_90']:g}"
     theta = "" if "theta" not in m else "[" + ", ".join(f"{w:+.2f}" for w in m["theta"]) + "]"
     paper = exp.get("paper", {}).get(name, "")
+    final = ("-" if "final" not in m  # summaries written before the field existed
+             else f"{m['final']:.2f} ± {m['final_ci95']:.2f} ({m['final_hours']:g} h)")
     return (f"| {exp['experiment']} | {name} | {paper} | {m['start']:.2f} | {m['end']:.2f} "
-            f"± {m['end_ci95']:.2f} | {hours} | {theta} | "
+            f"± {m['end_ci95']:.2f} | {final} | {hours} | {theta} | "
             f"`psp-ros experiment config/experiments/{exp['experiment']}.yaml` |")
 
 
 def results_table(summaries: list[dict]) -> str:
     lines = ["| figure | method | paper | start (first h) | end (last h) ± 95% CI "
-             "| h to 90% | theta | reproduce |",
-             "|---|---|---|---|---|---|---|---|"]
+             "| last quarter ± 95% CI | h to 90% | theta | reproduce |",
+             "|---|---|---|---|---|---|---|---|---|"]
     for exp in summaries:
         for name, m in exp["methods"].items():
             lines.append(_row(exp, name, m))

@@ -3,7 +3,10 @@
 Per window, a method's rate is the mean over its seeds with a 95 % confidence
 interval from Student's t (n - 1 degrees of freedom). The summary reads, per method:
 ``start`` and ``end`` as the mean rate of the first and the last simulated hour (per
-seed, then averaged, with the CI of that average), the ``rise`` between them, the
+seed, then averaged, with the CI of that average), ``final`` the same over the last
+quarter of the run (5 of 20 hours: an hour holds about a twentieth of a run's goals, so
+``end`` is noisy, and ``final`` is the steadier figure for "where the run ended"; it is
+reported beside ``end``, not instead of it), the ``rise`` between start and end, the
 ``fluctuation`` (standard deviation of the window rates within a run, averaged over
 seeds), and ``hours_to_90`` as the first time the hour-smoothed mean curve reaches 90 %
 of ``end``.
@@ -81,12 +84,16 @@ def summarise(spec: ExperimentSpec, cs: list[MethodCurve]) -> dict[str, Any]:
         k = min(per_hour, c.rates.shape[1])
         start_mean, start_half = mean_ci(c.rates[:, :k].mean(axis=1))
         end_mean, end_half = mean_ci(c.rates[:, -k:].mean(axis=1))
+        q = max(1, c.rates.shape[1] // 4)
+        final_mean, final_half = mean_ci(c.rates[:, -q:].mean(axis=1))
         smooth = np.convolve(c.mean, np.ones(k) / k, mode="valid")
         reach = np.flatnonzero(smooth >= 0.9 * float(end_mean))
         entry: dict[str, Any] = {
             "seeds": int(c.rates.shape[0]),
             "start": round(float(start_mean), 3), "start_ci95": round(float(start_half), 3),
             "end": round(float(end_mean), 3), "end_ci95": round(float(end_half), 3),
+            "final": round(float(final_mean), 3), "final_ci95": round(float(final_half), 3),
+            "final_hours": round(float(q * spec.window_cycles / 36000), 2),
             "rise": round(float(end_mean - start_mean), 3),
             "fluctuation": round(float(c.rates.std(axis=1).mean()), 3),
             "hours_to_90": None if reach.size == 0 else round(float(c.hours[reach[0] + k - 1]), 2),

@@ -1,0 +1,44 @@
+"""The experiment summary against values computed by hand."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from psp_ros.experiments.spec import ExperimentSpec, Method
+from psp_ros.experiments.stats import MethodCurve, mean_ci, summarise
+
+
+def _curve(rates: list[list[float]]) -> MethodCurve:
+    arr = np.array(rates)
+    hours = (np.arange(arr.shape[1]) + 1) * 0.5
+    mean, half = mean_ci(arr)
+    return MethodCurve("m", hours, arr, mean, half, None)
+
+
+def test_start_end_and_last_quarter_by_hand() -> None:
+    # 4 simulated hours in 30-minute windows: 8 windows, 2 per hour, the last quarter
+    # is the last 2 windows (1 h).
+    spec = ExperimentSpec("x", "t", "opp_a", (Method("m", "non-planning"),), hours=4,
+                          window_minutes=30, seeds=(1, 2))
+    rates = [[1.0, 2.0, 2.0, 2.0, 3.0, 3.0, 4.0, 6.0],
+             [2.0, 3.0, 2.0, 2.0, 3.0, 3.0, 5.0, 4.0]]
+    m = summarise(spec, [_curve(rates)])["methods"]["m"]
+    # start: seeds 1.5 and 2.5 -> 2.0; CI t(1) = 12.706 * sd 0.7071 / sqrt 2 = 6.353.
+    assert m["start"] == 2.0 and m["start_ci95"] == pytest.approx(6.353, abs=1e-3)
+    # end (last hour): 5.0 and 4.5 -> 4.75, CI 12.706 * 0.35355 / 1.41421 = 3.1765.
+    assert m["end"] == 4.75 and m["end_ci95"] == pytest.approx(3.177, abs=1e-3)
+    # The last quarter of 8 windows is 2 windows: here the same hour.
+    assert (m["final"], m["final_hours"]) == (4.75, 1.0)
+    assert m["rise"] == 2.75
+
+
+def test_last_quarter_is_longer_than_the_last_hour_in_a_long_run() -> None:
+    # 8 h in 1-hour windows: the last quarter is 2 windows (2 h), the end is 1 window.
+    spec = ExperimentSpec("x", "t", "opp_a", (Method("m", "non-planning"),), hours=8,
+                          window_minutes=60, seeds=(1, 2, 3))
+    rates = [[0.0] * 6 + [2.0, 4.0], [0.0] * 6 + [3.0, 3.0], [0.0] * 6 + [1.0, 5.0]]
+    m = summarise(spec, [_curve(rates)])["methods"]["m"]
+    assert m["end"] == 4.0 and m["final"] == 3.0 and m["final_hours"] == 2.0
+    # Per seed the last quarter is 3, 3, 3: no spread, so no interval.
+    assert m["final_ci95"] == 0.0
