@@ -76,8 +76,9 @@ def fingerprint(spec: ExperimentSpec, method: Method) -> str:
     pool = None if method.pool is None else load_pool(config_dir() / method.pool).identity
     names = ("sim.yaml", "learning.yaml", "planning.yaml") if learns \
         else ("sim.yaml", "planning.yaml")
-    files = {name: hashlib.sha256((config_dir() / name).read_bytes()).hexdigest()[:16]
-             for name in names}
+    # By content, not bytes: rewording a comment in a config file replays nothing.
+    files = {name: hashlib.sha256(json.dumps(load_yaml(config_dir() / name), sort_keys=True)
+                                  .encode()).hexdigest()[:16] for name in names}
     parts = {"method": asdict(method), "opponent": spec.opponent, "cycles": spec.cycles,
              "window": spec.window_cycles, "pool": pool, "config": files,
              "code": match_code_digest()}

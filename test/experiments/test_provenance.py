@@ -3,9 +3,11 @@
 from __future__ import annotations
 
 import json
+import shutil
 from pathlib import Path
 
 import psp_ros
+from psp_ros.config import config_dir
 from psp_ros.experiments import provenance, runner
 from psp_ros.experiments.spec import ExperimentSpec, Method
 
@@ -67,3 +69,16 @@ def test_a_code_change_replays_every_method(monkeypatch) -> None:
     monkeypatch.setattr(runner, "match_code_digest", lambda: "0123456789abcdef")
     after = [runner.fingerprint(spec, m) for m in spec.methods]
     assert all(a != b for a, b in zip(after, before, strict=True))
+
+
+def test_config_files_count_by_content_not_comments(monkeypatch, tmp_path: Path) -> None:
+    shutil.copytree(config_dir(), tmp_path / "config")
+    monkeypatch.setattr(runner, "config_dir", lambda: tmp_path / "config")
+    spec = ExperimentSpec("f", "t", "opp_a", (Method("psp", "psp", "plans/pool30"),))
+    (psp,) = spec.methods
+    learning = tmp_path / "config" / "learning.yaml"
+    before = runner.fingerprint(spec, psp)
+    learning.write_text("# a reworded note\n" + learning.read_text())
+    assert runner.fingerprint(spec, psp) == before
+    learning.write_text(learning.read_text().replace("gamma: 0.95", "gamma: 0.9"))
+    assert runner.fingerprint(spec, psp) != before
