@@ -17,6 +17,11 @@ update_every: 3000
 # alpha in theta <- theta + alpha * Delta (> 0). Delta is a mean over K cycles in which
 # a goal comes every 200-700 cycles, so it is small: each goal moves theta by about
 # (alpha / K) * z, with z ~ 0.1-0.5. Scale alpha with K to keep alpha / K (here 10).
+# Against opp_b (under half of opp_a's goals) this is slow: in fig7 theta climbs the
+# fixed-theta landscape but is still climbing after 20 h. 90000 was faster on one seed
+# and noisier on others: 20-hour averages 1.17-1.40 goals per 100 s on four seeds,
+# 1.23-1.40 at 30000 (both from the fig6 policies of the opp_a before this one);
+# 300000 jumps across the cap's ball between updates (README, Fig. 7).
 # Measured (6 simulated hours, seeds 1-2, against an OppA with an empty centre): theta
 # moved to the centre, (-6.4, -6.1, +5.4) and (-7.4, -6.5, +5.5), and the goal rate rose
 # from 3.6-3.8 to 3.8-3.9 goals per 100 s; fixed theta there: 0 gives 3.5, centre 3.9.
@@ -32,9 +37,9 @@ n_features: 3
 # has none). 10 keeps the policy stochastic enough to adapt to a new opponent: with
 # null, the policy fig6 learns against opp_a (|theta| about 24) stayed at 0.3 goals per
 # 100 s against opp_b in fig7 for 20 h, its gradient vanishing since it never tried a
-# wing plan; with 10, fig7's psp rises from 0.79 to 1.52. Against opp_a a fixed theta of
-# norm 11 (-8, -8, 0) scores as well as one of norm 23 (-16, -16, 0): 3.86 and 3.88
-# (psp-ros match --theta, README).
+# wing plan; with 10 it rises all through fig7, from 0.74 to 1.32. Against opp_a a fixed
+# theta of norm 11 (-8, -8, 0) scores within 2 % of one of norm 23 (-16, -16, 0):
+# 3.60-3.74 and 3.67-3.81 (psp-ros match --theta, README).
 max_theta_norm: 10.0
 # Restart Delta's running average after each update (each update uses the last K
 # steps only). false averages from the start, so Delta goes stale as theta moves.
