@@ -8,7 +8,9 @@ from collections.abc import Callable
 import pytest
 from nodes_harness import WorldWatcher, children_of, python_module, read_summary, wait_for
 
-CYCLES = 2500
+# Long enough that the swap (a CLI start, the old opponent's shutdown, the new one's
+# start: several seconds) always lands well inside the match, at ~250 cycles/s.
+CYCLES = 5000
 SWAP_AT = 400
 
 
@@ -26,6 +28,8 @@ def test_swap_opponent_mid_match(launch: Callable, ros_env: dict[str, str]) -> N
                               env=ros_env, capture_output=True, text=True, timeout=60)
         assert swap.returncode == 0, swap.stderr
         assert swap.stdout.strip() == "ok opp_b"
+        swapped_by = watcher.cycles[-1]
+        assert swapped_by < CYCLES - 500, f"the swap ended at cycle {swapped_by}: too late"
         assert launcher.wait(timeout=120) == 0, launcher.output()[-3000:]
     finally:
         watcher.close()
