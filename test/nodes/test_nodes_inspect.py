@@ -18,16 +18,20 @@ def cli(env: dict[str, str], *args: str, timeout: float = 60) -> subprocess.Comp
 
 def until_complete(env: dict[str, str], args: tuple[str, ...], needles: list[str],
                    timeout: float = 30.0) -> str:
-    """Run ``psp-ros ARGS`` until its output holds every needle (bounded); the output."""
+    """Run ``psp-ros ARGS`` until its output holds every needle (bounded); the output.
+
+    A topic not discovered yet is "unknown topic" (exit 1) the first times round: that
+    is retried too, any other failure is not."""
     deadline = time.monotonic() + timeout
     while True:
         result = cli(env, *args)
-        assert result.returncode == 0, result.stderr
+        undiscovered = result.returncode == 1 and "unknown topic" in result.stderr
+        assert result.returncode == 0 or undiscovered, result.stderr
         missing = [n for n in needles if n not in result.stdout]
-        if not missing:
+        if not missing and not undiscovered:
             return result.stdout
         assert time.monotonic() < deadline, \
-            f"psp-ros {' '.join(args)} never showed {missing}:\n{result.stdout}"
+            f"psp-ros {' '.join(args)} never showed {missing}:\n{result.stdout}{result.stderr}"
 
 
 @pytest.mark.ros
