@@ -6,18 +6,21 @@ files alone do not say how a team plays: a change to an opponent's shape in
 digest of the code that decides a match (the simulator, skills, teams, plans,
 learner and the match loop). The digest is taken over each file's syntax tree with
 docstrings removed (comments never reach the tree), so editing documentation keeps the
-stored runs and editing code replays them.
+stored runs and editing code replays them. Config files count the same way, by their
+parsed content (``config_digest``): a reworded comment in learning.yaml replays nothing.
 """
 
 from __future__ import annotations
 
 import ast
 import hashlib
+import json
 from collections.abc import Iterable
 from functools import cache
 from pathlib import Path
 
 import psp_ros
+from psp_ros.config import load_yaml
 
 # What a headless match runs, relative to the package root: sub-packages, then modules.
 MATCH_PACKAGES = ("sim", "skills", "teams", "plans", "learning")
@@ -47,6 +50,12 @@ def source_digest(root: Path, files: Iterable[Path]) -> str:
         h.update(ast.dump(tree).encode())
         h.update(b"\0")
     return h.hexdigest()[:16]
+
+
+def config_digest(path: Path) -> str:
+    """sha256 (16 hex digits) of a YAML file's parsed content, blind to comments and layout."""
+    content = json.dumps(load_yaml(path), sort_keys=True)
+    return hashlib.sha256(content.encode()).hexdigest()[:16]
 
 
 def match_files(root: Path) -> list[Path]:

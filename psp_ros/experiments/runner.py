@@ -15,7 +15,6 @@ progress bar over all runs' cycles with an ETA.
 
 from __future__ import annotations
 
-import hashlib
 import json
 import multiprocessing as mp
 import os
@@ -31,7 +30,7 @@ from typing import Any
 from psp_ros.config import ConfigError, config_dir, load_yaml
 from psp_ros.experiments.match import Match, build_team
 from psp_ros.experiments.metrics import WindowedRate
-from psp_ros.experiments.provenance import match_code_digest
+from psp_ros.experiments.provenance import config_digest, match_code_digest
 from psp_ros.experiments.spec import ExperimentSpec, Method
 from psp_ros.learning import load_learner_config
 from psp_ros.plans import load_pool
@@ -70,15 +69,13 @@ def fingerprint(spec: ExperimentSpec, method: Method) -> str:
     for this method, the plan pool's content, the simulator and planning files, and
     for a learning team (psp) the learner settings and the feature definition. Random
     choice and individual skills use neither, so changing them replays only the psp
-    runs. The code that plays the match counts too (``match_code_digest``: edits to
-    docstrings and comments do not), so a changed team is replayed, not reused."""
+    runs. The code that plays the match counts too (``match_code_digest``), so a changed
+    team is replayed, not reused; docstrings and config comments do not count."""
     learns = method.team == "psp"
     pool = None if method.pool is None else load_pool(config_dir() / method.pool).identity
     names = ("sim.yaml", "learning.yaml", "planning.yaml") if learns \
         else ("sim.yaml", "planning.yaml")
-    # By content, not bytes: rewording a comment in a config file replays nothing.
-    files = {name: hashlib.sha256(json.dumps(load_yaml(config_dir() / name), sort_keys=True)
-                                  .encode()).hexdigest()[:16] for name in names}
+    files = {name: config_digest(config_dir() / name) for name in names}
     parts = {"method": asdict(method), "opponent": spec.opponent, "cycles": spec.cycles,
              "window": spec.window_cycles, "pool": pool, "config": files,
              "code": match_code_digest()}

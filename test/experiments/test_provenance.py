@@ -27,8 +27,6 @@ class Team:
 
 
 def _digest(tmp_path: Path, text: str, name: str = "team.py") -> str:
-    for old in tmp_path.glob("*.py"):
-        old.unlink()
     path = tmp_path / name
     path.write_text(text)
     return provenance.source_digest(tmp_path, [path])

@@ -25,7 +25,7 @@ from psp_ros.teams.opponents import OppA, OppB
 from psp_ros.teams.planning import PlanningTeam, load_planning_config
 
 POOL = load_pool("config/plans/pool45")
-OPPONENTS = {"opp_a": OppA.style, "opp_b": OppB.style}
+OPPONENT_SHAPES = (OppA.style, OppB.style)  # formations of the hand-built starts
 SET_PIECES = [(PlayMode.KICK_IN_LEFT, (10.0, 34.0)), (PlayMode.KICK_IN_LEFT, (-20.0, -34.0)),
               (PlayMode.CORNER_KICK_LEFT, (51.5, 33.0)), (PlayMode.CORNER_KICK_LEFT, (51.5, -33.0)),
               (PlayMode.GOAL_KICK_LEFT, (-47.0, 9.16)), (PlayMode.KICK_OFF_LEFT, (0.0, 0.0))]
@@ -33,11 +33,11 @@ TRIES = 10  # start states tried per plan; at least one run must advance a stage
 
 
 @pytest.fixture(scope="module")
-def starts() -> dict[str, list[tuple[str, WorldState]]]:
+def starts() -> dict[str, list[WorldState]]:
     """Situations from real matches in which each plan was active (found by a
     random-plans team playing both opponents)."""
     cfg = load_sim_config()
-    found: dict[str, list[tuple[str, WorldState]]] = defaultdict(list)
+    found: dict[str, list[WorldState]] = defaultdict(list)
     for away, seed in (("opp_a", 1), ("opp_b", 2), ("opp_a", 3), ("opp_b", 4), ("opp_a", 5),
                        ("opp_b", 6)):
         planning = replace(load_planning_config(), pool="plans/pool45", chooser="random")
@@ -51,29 +51,29 @@ def starts() -> dict[str, list[tuple[str, WorldState]]]:
             for i, _ in team.executor.active(state):
                 name = team.pool.plans[i].name
                 if len(found[name]) < TRIES:
-                    found[name].append((away, state.copy()))
+                    found[name].append(state.copy())
     # Plans that real matches rarely set up (corners, overlaps, wide possession) get
     # hand-built starts too: both teams in formation around the ball, which our nearest
     # player has, over a grid of the pitch, and our set pieces at their spots.
     compiled = [compile_plan(p, cfg.pitch) for p in POOL]
-    synthetic = [(away, midfield_state((x, y), style)) for away, style in OPPONENTS.items()
+    synthetic = [midfield_state((x, y), style) for style in OPPONENT_SHAPES
                  for x in range(-30, 45, 8) for y in range(-28, 29, 7)]
     # ... and the same with our carrier under pressure: their nearest player 3 m from
     # the ball, on its goal side (plans that switch play away from a press need it).
-    for away, state in list(synthetic):
+    for state in list(synthetic):
         pressed = state.copy()
         nearest = N_PER_TEAM + int(np.argmin(np.linalg.norm(
             pressed.pos[N_PER_TEAM:] - pressed.ball_pos, axis=1)))
         pressed.pos[nearest] = pressed.ball_pos + np.array([3.0, 0.0])
-        synthetic.append((away, pressed))
+        synthetic.append(pressed)
     for mode, ball in SET_PIECES:
         base = midfield_state((0.0, 0.0), OppA.style)
-        synthetic.append(("opp_a", build_state(dict(enumerate(map(tuple, base.pos))), ball,
-                                               N_PER_TEAM + 5, mode)))
-    for away, state in synthetic:
+        synthetic.append(build_state(dict(enumerate(map(tuple, base.pos))), ball,
+                                     N_PER_TEAM + 5, mode))
+    for state in synthetic:
         for plan in compiled:
             if len(found[plan.name]) < TRIES and plan.activate(state) is not None:
-                found[plan.name].append((away, state))
+                found[plan.name].append(state)
     return found
 
 
@@ -92,11 +92,11 @@ def _run_plan(name: str, start: WorldState, seed: int
     ref.cycle = ref.mode_cycle = start.cycle
     state, binding, stages = ref.state(), {}, 0
     for _ in range(800):
-        left, right = team.act(state), Commands.idle()
+        left = team.act(state)
         cmd = Commands.idle(N_PLAYERS)
-        for arr, a, b in ((cmd.kind, left.kind, right.kind), (cmd.power, left.power, right.power),
-                          (cmd.direction, left.direction, right.direction)):
-            arr[:N_PER_TEAM], arr[N_PER_TEAM:] = a, b
+        for arr, ours in ((cmd.kind, left.kind), (cmd.power, left.power),
+                          (cmd.direction, left.direction)):
+            arr[:N_PER_TEAM] = ours  # theirs stay idle
         if team.run is not None:
             binding = dict(team.run.binding)
             stages = max(stages, team.run.stages_done)
@@ -113,7 +113,7 @@ def test_plan_maps_its_roles_and_advances(starts, name):
     assert starts[name], f"{name} was never active (six matches, hand-built starts)"
     plan = POOL.plans[POOL.index(name)]
     advanced = False
-    for k, (_, start) in enumerate(starts[name]):
+    for k, start in enumerate(starts[name]):
         binding, stages, end = _run_plan(name, start, seed=k)
         assert set(binding) == set(plan.role_names), f"{name}: roles not mapped"
         assert len(set(binding.values())) == len(binding)  # one player per role
