@@ -21,7 +21,7 @@ update_every: 3000
 # fixed-theta landscape but is still climbing after 20 h. 90000 was faster on one seed
 # and noisier on others: 20-hour averages 1.17-1.40 goals per 100 s on four seeds,
 # 1.23-1.40 at 30000 (both from the fig6 policies of the opp_a before this one);
-# 300000 jumps across the cap's ball between updates (README, Fig. 7).
+# 300000 jumps across the cap's ball between updates (README, Fig. 7, has the commands).
 # Measured (6 simulated hours, seeds 1-2, against an OppA with an empty centre): theta
 # moved to the centre, (-6.4, -6.1, +5.4) and (-7.4, -6.5, +5.5), and the goal rate rose
 # from 3.6-3.8 to 3.8-3.9 goals per 100 s; fixed theta there: 0 gives 3.5, centre 3.9.
