@@ -127,6 +127,7 @@ class PSPLearner:
         self._policy = BoltzmannPolicy(config.n_features, config.temperature)
         self._estimator = GPOMDP(config)
         self._per_decision = config.time_index == "decision"
+        self._decay_always = config.trace_decay == "step"
         self._decisions = 0
         self._pending: list[float] | None = None
         self._pending_reward = 0.0
@@ -165,7 +166,11 @@ class PSPLearner:
             if self._pending is not None:
                 self._pending_reward += r
             return
-        self._estimator.step(self._pending or [0.0] * self.config.n_features, r)
+        pending = self._pending
+        if pending is None:
+            self._estimator.step([0.0] * self.config.n_features, r, self._decay_always)
+        else:
+            self._estimator.step(pending, r)
         self._pending = None
 
     def end_episode(self) -> None:

@@ -15,6 +15,7 @@ from typing import Any
 from psp_ros.config import from_mapping, load_yaml, require
 
 TIME_INDICES = ("decision", "cycle")
+TRACE_DECAYS = ("step", "decision")
 
 
 @dataclass(frozen=True)
@@ -24,9 +25,10 @@ class LearnerConfig:
     ``time_index="decision"``: ``t`` counts decision points (every ``decide()`` call,
     forced choices included) and ``R(U_t)`` is the reward accumulated from decision
     ``t`` up to decision ``t+1``. ``time_index="cycle"``: ``t`` counts simulation
-    cycles, ``R(U_t)`` is the reward of cycle ``t``, and cycles without a decision
-    still decay the trace (score zero). ``gamma`` and ``update_every`` are in units
-    of ``t``.
+    cycles, ``R(U_t)`` is the reward of cycle ``t``, and a cycle without a decision
+    is a step with score zero, which decays the trace unless ``trace_decay`` is
+    "decision". ``update_every`` and ``baseline_steps`` are in units of ``t``; ``gamma``
+    discounts per step, or per decision with ``trace_decay="decision"``.
     """
 
     # Discount gamma of the eligibility trace z_{t+1} = gamma z_t + score_t, in [0, 1);
@@ -41,6 +43,16 @@ class LearnerConfig:
     update_every: int = 3000
     # What t counts: "cycle" (simulation cycles) or "decision" (decision points).
     time_index: str = "cycle"
+    # When z is discounted by gamma: "step" (every step of t) or "decision" (only at
+    # steps where a plan was chosen, forced choices included; with time_index "cycle"
+    # the trace then holds through a plan's run instead of fading within ~2 s).
+    trace_decay: str = "step"
+    # Reward baseline: subtract b, the running mean of R(U_t), from R(U_t). 0 = none;
+    # N > 0 = b is the exact mean of the first N rewards, then an exponential average
+    # with rate 1/N. With time_index "cycle" and trace_decay "decision" this is the
+    # average-reward correction R - rho tau of a semi-Markov decision process: a plan
+    # is credited with the goals that follow it minus the goal rate times its run.
+    baseline_steps: int = 0
     # Boltzmann temperature T: mu(phi) ∝ exp(theta·f(phi) / T), > 0.
     temperature: float = 1.0
     # Initial theta, one weight per feature; zeros = uniform choice among active
@@ -71,6 +83,11 @@ class LearnerConfig:
             self.time_index in TIME_INDICES,
             f"time_index must be one of {', '.join(TIME_INDICES)}, got {self.time_index!r}",
         )
+        require(
+            self.trace_decay in TRACE_DECAYS,
+            f"trace_decay must be one of {', '.join(TRACE_DECAYS)}, got {self.trace_decay!r}",
+        )
+        require(self.baseline_steps >= 0, f"baseline_steps must be >= 0, got {self.baseline_steps}")
         require(self.temperature > 0.0, f"temperature must be > 0, got {self.temperature}")
         require(self.n_features >= 1, f"n_features must be >= 1, got {self.n_features}")
         require(

@@ -11,6 +11,18 @@ so the reward of step t is weighted by a trace that already contains step t's ow
 score (and the older scores, discounted). Delta_t is the running mean of
 R(U_s) z_{s+1} over the steps s < t of the current averaging window.
 
+Two options of LearnerConfig change this. A step may leave z undiscounted
+(``step(..., decay=False)``: the learner does so on cycles without a decision when
+``trace_decay`` is "decision"). With ``baseline_steps`` N > 0, R(U_t) is replaced by
+R(U_t) - b_t, where b_t is the mean of the rewards before step t (exact for the first N,
+then an exponential average with rate 1/N). b_t does not depend on the choice at t.
+When z decays every step, E[z] = 0, so b leaves the estimate's expectation as it was
+(up to b's O(1/N) dependence on earlier rewards). When z decays only at decisions it
+does not: a choice's score stays in z for as long as its plan (and the next few) run,
+so each choice is charged b per cycle of that time, and the estimate becomes the
+average-reward, semi-Markov one, where a decision earns the reward that followed it
+minus the reward rate times the time it took.
+
 Every K steps (counted by ``steps``) theta <- theta + alpha Delta, optionally rescaled
 onto |theta| <= max_theta_norm; with ``reset_delta_after_update`` the window restarts
 (Delta = 0, t = 0), so with K = 1 each update is alpha R(U_t) z_{t+1} (OLPOMDP).
@@ -45,6 +57,10 @@ class EstimatorState:
     t: int
     # Steps taken in total (drives the every-K update schedule).
     steps: int
+    # Reward baseline b: running mean of R(U_t) (0 when the config has no baseline).
+    baseline: float = 0.0
+    # Rewards averaged into b so far (b is their exact mean until baseline_steps).
+    baseline_n: int = 0
 
     def __post_init__(self) -> None:
         d = len(self.theta)
@@ -61,11 +77,21 @@ class EstimatorState:
         require(
             0 <= self.t <= self.steps, f"need 0 <= t <= steps, got t={self.t}, steps={self.steps}"
         )
+        require(math.isfinite(self.baseline), "baseline must be finite")
+        require(self.baseline_n >= 0, f"baseline_n must be >= 0, got {self.baseline_n}")
 
     def pack(self) -> bytes:
-        """Little-endian float64 bytes of theta, z, delta, then t and steps as uint64."""
+        """Little-endian float64 bytes of theta, z, delta, then t and steps as uint64.
+
+        The baseline (b, n) follows only when it has been used (n > 0), so a state
+        without one keeps the digest it had before baselines existed and checkpoints
+        saved then still load.
+        """
         d = len(self.theta)
-        return struct.pack(f"<{3 * d}d2Q", *self.theta, *self.z, *self.delta, self.t, self.steps)
+        out = struct.pack(f"<{3 * d}d2Q", *self.theta, *self.z, *self.delta, self.t, self.steps)
+        if self.baseline_n or self.baseline:
+            out += struct.pack("<dQ", self.baseline, self.baseline_n)
+        return out
 
 
 def digest(*parts: bytes) -> str:
@@ -97,17 +123,31 @@ class GPOMDP:
         self._delta = list(state.delta)
         self._t = state.t
         self._steps = state.steps
+        self._baseline_steps = config.baseline_steps
+        self._b = state.baseline
+        self._b_n = state.baseline_n
 
-    def step(self, score: Sequence[float], reward: float) -> bool:
-        """Fold in step t (its choice's score, the reward that followed); True if theta moved."""
+    def step(self, score: Sequence[float], reward: float, decay: bool = True) -> bool:
+        """Fold in step t (its choice's score, the reward that followed); True if theta moved.
+
+        ``decay=False`` adds the score to z without discounting it first (the trace
+        decays only at decisions, see LearnerConfig.trace_decay).
+        """
         if len(score) != len(self._z):
             raise ValueError(f"score must have {len(self._z)} values, got {len(score)}")
         if not math.isfinite(reward):
             raise ValueError(f"reward must be finite, got {reward}")
-        gamma = self._gamma
+        gamma = self._gamma if decay else 1.0
         z = [gamma * zi + si for zi, si in zip(self._z, score, strict=True)]
         n = self._t + 1
-        self._delta = [di + (reward * zi - di) / n for di, zi in zip(self._delta, z, strict=True)]
+        r = reward
+        if self._baseline_steps:
+            # b is the mean of the rewards *before* this one, so it is independent of
+            # this step's choice and (r - b) z stays an unbiased estimate.
+            r = reward - self._b
+            self._b_n += 1
+            self._b += (reward - self._b) / min(self._b_n, self._baseline_steps)
+        self._delta = [di + (r * zi - di) / n for di, zi in zip(self._delta, z, strict=True)]
         self._z = z
         self._t = n
         self._steps += 1
@@ -128,6 +168,10 @@ class GPOMDP:
         if self.config.reset_delta_after_update:
             self._delta = [0.0] * len(theta)
             self._t = 0
+
+    @property
+    def baseline(self) -> float:
+        return self._b
 
     def reset_trace(self) -> None:
         """z = 0: later rewards no longer credit earlier choices (episode boundary)."""
@@ -160,7 +204,8 @@ class GPOMDP:
 
     def snapshot(self) -> EstimatorState:
         return EstimatorState(
-            tuple(self._theta), tuple(self._z), tuple(self._delta), self._t, self._steps
+            tuple(self._theta), tuple(self._z), tuple(self._delta), self._t, self._steps,
+            self._b, self._b_n,
         )
 
     def state_digest(self) -> str:

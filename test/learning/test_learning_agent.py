@@ -95,6 +95,31 @@ def test_cycle_mode_steps_every_cycle_by_hand() -> None:
     assert (learner.estimator.steps, learner.decisions) == (3, 3)
 
 
+def test_cycle_mode_with_decision_decay_holds_the_trace_through_a_plan() -> None:
+    # gamma = .5, trace_decay "decision", baseline over 1000 steps (its exact mean).
+    # Cycle 0: decide (c0), reward 0:  z1 = .5*0 + s0 = s0;  b before = 0, r - b = 0
+    # Cycles 1, 2 (no decision), rewards 0, 3: z stays s0; b before = 0, then 0:
+    #   r - b = 0, then 3; b after cycle 2 = 3/3 = 1
+    # Cycle 3: decide (c1), reward 0:  z4 = .5 s0 + s1; r - b = -1
+    # Delta = (0 + 0 + 3 s0 - z4) / 4 = (2.5 s0 - s1) / 4
+    config = LearnerConfig(gamma=0.5, update_every=1000, trace_decay="decision",
+                           baseline_steps=1000)
+    learner = PSPLearner(config, 9)
+    s0 = _score(learner.decide(TWO_PLANS))
+    for r in (0.0, 0.0, 3.0):
+        learner.reward(r)
+        np.testing.assert_array_equal(learner.estimator.z, s0)
+    assert learner.estimator.baseline == 1.0
+    s1 = _score(learner.decide(TWO_PLANS))
+    learner.reward(0.0)
+    np.testing.assert_array_equal(learner.estimator.z, 0.5 * s0 + s1)
+    np.testing.assert_allclose(learner.estimator.delta, (2.5 * s0 - s1) / 4, rtol=1e-15)
+    assert learner.estimator.baseline == 0.75
+    # The trace still restarts at an episode boundary (a goal).
+    learner.end_episode()
+    np.testing.assert_array_equal(learner.estimator.z, [0.0, 0.0, 0.0])
+
+
 def test_forced_choice_advances_the_stream_and_is_a_trace_step() -> None:
     # gamma = .5. Decision 0 (two plans, c0), R0 = 1; decision 1 forced, R1 = 1;
     # decision 2 closes the forced step:

@@ -169,3 +169,38 @@ def test_config_override_keeps_theta(tmp_path: Path) -> None:
     loaded = load_checkpoint(path, pool=POOL45, feature_definition=FEATURES, config=new)
     assert loaded.learner.config.step_size == 0.1
     assert loaded.learner.theta.tobytes() == learner.theta.tobytes()
+
+
+def test_baseline_round_trips_and_restarts_with_the_estimator(tmp_path: Path) -> None:
+    config = LearnerConfig(update_every=50, trace_decay="decision", baseline_steps=100)
+    learner = PSPLearner(config, seed=5)
+    rng = np.random.default_rng(2)
+    for cycle in range(400):
+        if cycle % 7 == 0:
+            learner.decide(rng.uniform(-1.0, 1.0, (3, 3)))
+        learner.reward(float(cycle % 37 == 0))
+    assert learner.estimator.baseline > 0.0
+    path = tmp_path / "p.yaml"
+    save_checkpoint(path, learner, pool=POOL30, feature_definition=FEATURES)
+    assert load_checkpoint(path, pool=POOL30, feature_definition=FEATURES).learner.snapshot() \
+        == learner.snapshot()
+    # A new opponent pays another goal rate: reset_estimator starts b afresh.
+    fresh = load_checkpoint(path, pool=POOL30, feature_definition=FEATURES, reset_estimator=True)
+    state = fresh.learner.snapshot().estimator
+    assert (state.baseline, state.baseline_n) == (0.0, 0)
+
+
+def test_a_file_from_before_baselines_still_loads(tmp_path: Path) -> None:
+    # Checkpoints written before trace_decay, baseline_steps and the baseline state
+    # existed have none of those keys; their digest still verifies.
+    learner = _trained(DecisionConfig(update_every=10, step_size=1.0))
+    path = tmp_path / "old.yaml"
+    save_checkpoint(path, learner, pool=POOL30, feature_definition=FEATURES)
+    data = yaml.safe_load(path.read_text())
+    for key in ("trace_decay", "baseline_steps"):
+        del data["config"][key]
+    for key in ("baseline", "baseline_n"):
+        del data["state"]["estimator"][key]
+    path.write_text(yaml.safe_dump(data, sort_keys=False))
+    loaded = load_checkpoint(path, pool=POOL30, feature_definition=FEATURES)
+    assert loaded.learner.snapshot() == learner.snapshot()

@@ -153,3 +153,48 @@ def test_state_validation() -> None:
         EstimatorState((0.0,) * 3, (0.0,) * 3, (0.0,) * 3, 2, 1)
     with pytest.raises(ValueError, match="n_features is 3"):
         GPOMDP(LearnerConfig(), EstimatorState((0.0,) * 2, (0.0,) * 2, (0.0,) * 2, 0, 0))
+
+
+def test_step_without_decay_keeps_the_trace() -> None:
+    # gamma = .5. Step 0 decays: z1 = .5*0 + (1, 0, 0). Step 1 without decay:
+    # z2 = z1 + (0, 1, 0) = (1, 1, 0). Step 2 decays again: z3 = .5*z2 + 0 = (.5, .5, 0).
+    est = GPOMDP(LearnerConfig(gamma=0.5, update_every=100))
+    est.step([1.0, 0.0, 0.0], 0.0)
+    est.step([0.0, 1.0, 0.0], 0.0, decay=False)
+    np.testing.assert_array_equal(est.z, [1.0, 1.0, 0.0])
+    est.step([0.0, 0.0, 0.0], 0.0)
+    np.testing.assert_array_equal(est.z, [0.5, 0.5, 0.0])
+
+
+def test_baseline_is_the_mean_of_earlier_rewards_then_exponential() -> None:
+    # baseline_steps = 2, gamma = 0 (z = the step's score), K large (no update).
+    # Rewards 1, 3, 0, 4 with scores (1,0,0), (0,1,0), (0,0,1), (1,1,0):
+    #   step 0: b = 0 before, r - b = 1;  b <- 0 + (1 - 0)/1 = 1
+    #   step 1: r - b = 3 - 1 = 2;         b <- 1 + (3 - 1)/2 = 2
+    #   step 2: r - b = 0 - 2 = -2;        b <- 2 + (0 - 2)/2 = 1   (rate 1/2 from now on)
+    #   step 3: r - b = 4 - 1 = 3;         b <- 1 + (4 - 1)/2 = 2.5
+    # Delta = mean of (r - b) z = ((1,0,0) + (0,2,0) + (0,0,-2) + (3,3,0)) / 4 = (1, 1.25, -.5)
+    est = GPOMDP(LearnerConfig(gamma=0.0, update_every=100, baseline_steps=2))
+    scores = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0], [1.0, 1.0, 0.0]]
+    baselines = []
+    for score, reward in zip(scores, [1.0, 3.0, 0.0, 4.0], strict=True):
+        est.step(score, reward)
+        baselines.append(est.baseline)
+    assert baselines == [1.0, 2.0, 1.0, 2.5]
+    np.testing.assert_array_equal(est.delta, [1.0, 1.25, -0.5])
+    state = est.snapshot()
+    assert (state.baseline, state.baseline_n) == (2.5, 4)
+    # The baseline survives a snapshot and enters the digest.
+    again = GPOMDP(est.config, state)
+    assert again.state_digest() == est.state_digest()
+    assert again.baseline == 2.5
+    assert dataclasses.replace(state, baseline=2.0).pack() != state.pack()
+
+
+def test_a_state_without_baseline_packs_as_before_baselines_existed() -> None:
+    # Checkpoints saved before the baseline fields existed keep their digest.
+    state = EstimatorState((1.0, 2.0, 3.0), (0.5,) * 3, (0.25,) * 3, 2, 7)
+    assert len(state.pack()) == 9 * 8 + 2 * 8
+    with_b = dataclasses.replace(state, baseline=0.1, baseline_n=3)
+    assert with_b.pack()[: 11 * 8] == state.pack()
+    assert len(with_b.pack()) == 13 * 8
