@@ -8,24 +8,35 @@
 # was measured to prefer plans that score per decision but take longer (theta moved
 # while the goal rate fell), so it is kept for comparison only.
 time_index: cycle
-# Discount of the eligibility trace z, in [0, 1); the paper uses 0.95. Per cycle, a
-# goal credits the choices of the last few seconds (0.95^50 = 0.08 after 5 s).
+# Discount of the eligibility trace z, in [0, 1); the paper uses 0.95. With
+# trace_decay "decision" it applies per decision: a goal credits the choices since the
+# kick-off (the trace restarts after every goal), the last ones most.
 gamma: 0.95
+# When z decays: "decision" (only at cycles with a decision) or "step" (every cycle).
+# With "step", 0.95 per cycle, a goal scored 8 s after a plan was chosen credits that
+# choice at 0.95^80 = 0.02, so nearly all the credit went to the last choice before the
+# shot; against opp_b fig7 then climbed from 0.74 to only 1.32 in 20 h.
+trace_decay: decision
+# Reward baseline: each cycle's reward minus b, the running mean reward per cycle
+# (exact mean over the first N cycles, then exponential with rate 1/N; 0 = none).
+# With trace_decay "decision" this charges each choice the goal rate for the time it
+# takes: the average-reward (semi-Markov) gradient, goals per second, not per plan.
+# 20000 cycles = 33 simulated minutes, 40-75 goals.
+baseline_steps: 20000
 # K: steps of t between theta updates (0 or 1 = online, after every step): 3000 cycles
 # = 5 simulated minutes, about 12-25 goals.
 update_every: 3000
 # alpha in theta <- theta + alpha * Delta (> 0). Delta is a mean over K cycles in which
-# a goal comes every 200-700 cycles, so it is small: each goal moves theta by about
-# (alpha / K) * z, with z ~ 0.1-0.5. Scale alpha with K to keep alpha / K (here 10).
-# Against opp_b (under half of opp_a's goals) this is slow: in fig7 theta climbs the
-# fixed-theta landscape but is still climbing after 20 h. 90000 was faster on one seed
-# and noisier on others: 20-hour averages 1.17-1.40 goals per 100 s on four seeds,
-# 1.23-1.40 at 30000 (both from the fig6 policies of the opp_a before this one);
-# 300000 jumps across the cap's ball between updates (README, Fig. 7, has the commands).
-# Measured (6 simulated hours, seeds 1-2, against an OppA with an empty centre): theta
-# moved to the centre, (-6.4, -6.1, +5.4) and (-7.4, -6.5, +5.5), and the goal rate rose
-# from 3.6-3.8 to 3.8-3.9 goals per 100 s; fixed theta there: 0 gives 3.5, centre 3.9.
-step_size: 30000.0
+# a goal comes every 200-700 cycles, so each goal moves theta by about (alpha / K) z;
+# scale alpha with K. Measured with the trace and baseline above (20 simulated h,
+# fig5 from theta 0 on 3 seeds, fig7 from the fig6 policies of the previous estimator
+# on 5; mean goals per 100 s over the last 5 h):
+#   alpha  30000: fig5 2 seeds averaged 3.17-3.20 over 20 h (one went to the right
+#                 wing); fig7 1.73 +- 0.10
+#   alpha  10000: fig5 3.66 +- 0.31; fig7 1.78 +- 0.10
+#   alpha   3000: fig5 3.69 +- 0.12; fig7 seeds commit to one wing, 20-hour averages
+#                 1.55-1.84
+step_size: 10000.0
 # Boltzmann temperature T: mu(phi) ∝ exp(theta · f(phi) / T), > 0.
 temperature: 1.0
 # Initial weights (left sideline, right sideline, opponent goal); zeros = uniform

@@ -37,7 +37,7 @@ class LearnerConfig:
     # alpha in theta <- theta + alpha Delta, > 0. With t in cycles Delta is a mean over
     # K cycles in which a goal comes every 200-700 cycles: each goal moves theta by
     # about (alpha / K) z. Keep alpha / K when changing K (config/learning.yaml).
-    step_size: float = 30000.0
+    step_size: float = 10000.0
     # K: estimator steps (units of t) between two theta updates; 0 and 1 both mean
     # "update after every step" (online).
     update_every: int = 3000
@@ -46,13 +46,13 @@ class LearnerConfig:
     # When z is discounted by gamma: "step" (every step of t) or "decision" (only at
     # steps where a plan was chosen, forced choices included; with time_index "cycle"
     # the trace then holds through a plan's run instead of fading within ~2 s).
-    trace_decay: str = "step"
+    trace_decay: str = "decision"
     # Reward baseline: subtract b, the running mean of R(U_t), from R(U_t). 0 = none;
     # N > 0 = b is the exact mean of the first N rewards, then an exponential average
     # with rate 1/N. With time_index "cycle" and trace_decay "decision" this is the
     # average-reward correction R - rho tau of a semi-Markov decision process: a plan
     # is credited with the goals that follow it minus the goal rate times its run.
-    baseline_steps: int = 0
+    baseline_steps: int = 20000
     # Boltzmann temperature T: mu(phi) ∝ exp(theta·f(phi) / T), > 0.
     temperature: float = 1.0
     # Initial theta, one weight per feature; zeros = uniform choice among active

@@ -19,7 +19,7 @@ from psp_ros.learning.policy import BoltzmannPolicy
 # The estimator tests count t in decisions, with the learner settings of that mode
 # (config/learning.yaml now counts cycles).
 DecisionConfig = partial(LearnerConfig, time_index="decision", step_size=50.0,
-                         update_every=100)
+                         update_every=100, baseline_steps=0)
 
 REPO = Path(__file__).resolve().parents[2]
 TWO_PLANS = [[1.0, 0.0, 0.0], [0.0, 0.0, 0.0]]
@@ -81,7 +81,8 @@ def test_cycle_mode_steps_every_cycle_by_hand() -> None:
     # Cycle 1: reward 2 (no decision):              z2 = .5 s0,     Delta2 = (2 z2)/2 = .5 s0
     # Cycle 2: two decisions (c1, c2), reward 1:    z3 = .25 s0 + s1 + s2,
     #                                               Delta3 = Delta2 + (z3 - Delta2)/3
-    learner = PSPLearner(LearnerConfig(gamma=0.5, update_every=1000, time_index="cycle"), 9)
+    learner = PSPLearner(LearnerConfig(gamma=0.5, update_every=1000, time_index="cycle",
+                                       trace_decay="step", baseline_steps=0), 9)
     s0 = _score(learner.decide(TWO_PLANS))
     learner.reward(0.0)
     learner.reward(2.0)

@@ -20,7 +20,7 @@ from psp_ros.learning.gpomdp import EstimatorState
 # The estimator tests count t in decisions, with the learner settings of that mode
 # (config/learning.yaml now counts cycles).
 DecisionConfig = partial(LearnerConfig, time_index="decision", step_size=50.0,
-                         update_every=100)
+                         update_every=100, baseline_steps=0)
 
 FEATURES = "psp-features/v1"
 POOL30 = PoolIdentity("pool30", "sha256:30aa")

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import dataclasses
+from functools import partial
 
 import numpy as np
 import pytest
@@ -10,6 +11,10 @@ import pytest
 from psp_ros.learning.config import LearnerConfig
 from psp_ros.learning.gpomdp import GPOMDP, EstimatorState
 from psp_ros.learning.policy import BoltzmannPolicy
+
+# Eq. (5) as printed: z decays every step and R(U_t) has no baseline (the shipped
+# config adds both; their own tests are below).
+Eq5Config = partial(LearnerConfig, trace_decay="step", baseline_steps=0)
 
 
 def test_three_steps_by_hand() -> None:
@@ -25,7 +30,7 @@ def test_three_steps_by_hand() -> None:
     #   Delta3 = Delta2 + (2*z3 - Delta2)/3 = (-.25 + .75/3, .75/3, .25 - .25/3)
     #          = (0, .25, 1/6)
     # Third step -> update: theta = 0 + 0.5*Delta3 = (0, .125, 1/12); Delta, t restart.
-    config = LearnerConfig(gamma=0.5, step_size=0.5, update_every=3)
+    config = Eq5Config(gamma=0.5, step_size=0.5, update_every=3)
     policy = BoltzmannPolicy()
     est = GPOMDP(config)
     steps = [
@@ -55,7 +60,7 @@ def test_online_update_is_alpha_reward_trace() -> None:
     # gamma = .5, alpha = .25. s0 = (1, 0, 0), R0 = 2: z1 = (1, 0, 0), theta = (.5, 0, 0).
     # s1 = (0, -1, 0), R1 = 1: z2 = (.5, -1, 0), theta = (.5 + .125, -.25, 0).
     for k in (0, 1):
-        est = GPOMDP(LearnerConfig(gamma=0.5, step_size=0.25, update_every=k))
+        est = GPOMDP(Eq5Config(gamma=0.5, step_size=0.25, update_every=k))
         assert est.step([1.0, 0.0, 0.0], 2.0)
         np.testing.assert_array_equal(est.theta, [0.5, 0.0, 0.0])
         assert est.step([0.0, -1.0, 0.0], 1.0)
@@ -67,7 +72,7 @@ def test_without_reset_delta_keeps_averaging() -> None:
     # gamma = 0, alpha = 1, K = 1, no reset. R z = (2, 0, 0) then (0, 4, 0):
     # Delta1 = (2, 0, 0), theta = (2, 0, 0); Delta2 = Delta1 + ((0,4,0) - Delta1)/2
     # = (1, 2, 0), theta = (3, 2, 0).
-    config = LearnerConfig(gamma=0.0, step_size=1.0, update_every=1, reset_delta_after_update=False)
+    config = Eq5Config(gamma=0.0, step_size=1.0, update_every=1, reset_delta_after_update=False)
     est = GPOMDP(config)
     est.step([1.0, 0.0, 0.0], 2.0)
     est.step([0.0, 2.0, 0.0], 2.0)
@@ -78,7 +83,7 @@ def test_without_reset_delta_keeps_averaging() -> None:
 
 def test_max_theta_norm_rescales_onto_the_ball() -> None:
     # theta = alpha * R z = (3, 4, 0), norm 5 > cap 2.5 -> (1.5, 2, 0).
-    config = LearnerConfig(gamma=0.0, step_size=1.0, update_every=1, max_theta_norm=2.5)
+    config = Eq5Config(gamma=0.0, step_size=1.0, update_every=1, max_theta_norm=2.5)
     est = GPOMDP(config)
     est.step([3.0, 4.0, 0.0], 1.0)
     np.testing.assert_allclose(est.theta, [1.5, 2.0, 0.0], rtol=1e-15)
@@ -87,7 +92,7 @@ def test_max_theta_norm_rescales_onto_the_ball() -> None:
 
 
 def test_reset_trace_and_step_validation() -> None:
-    est = GPOMDP(LearnerConfig(update_every=100))
+    est = GPOMDP(Eq5Config(update_every=100))
     est.step([1.0, 2.0, 3.0], 1.0)
     est.reset_trace()
     np.testing.assert_array_equal(est.z, [0.0, 0.0, 0.0])
@@ -100,7 +105,7 @@ def test_reset_trace_and_step_validation() -> None:
 
 
 def test_digest_is_exact_and_restorable() -> None:
-    config = LearnerConfig(update_every=2)
+    config = Eq5Config(update_every=2)
     est = GPOMDP(config)
     for i in range(5):
         est.step([0.1 * i, -0.2, 0.3], float(i % 2))
@@ -139,7 +144,7 @@ def test_delta_estimates_the_true_gradient(gamma: float, tolerance: float) -> No
     rng = np.random.default_rng(7)
     choices = np.searchsorted(np.cumsum(mu), rng.random(n), side="right").tolist()
     rewards = (rng.random(n) < p[choices]).astype(float).tolist()
-    est = GPOMDP(LearnerConfig(gamma=gamma, update_every=n + 1, theta_init=tuple(theta)))
+    est = GPOMDP(Eq5Config(gamma=gamma, update_every=n + 1, theta_init=tuple(theta)))
     for choice, reward in zip(choices, rewards, strict=True):
         est.step(scores[choice], reward)
     np.testing.assert_array_equal(est.theta, theta)
@@ -158,7 +163,7 @@ def test_state_validation() -> None:
 def test_step_without_decay_keeps_the_trace() -> None:
     # gamma = .5. Step 0 decays: z1 = .5*0 + (1, 0, 0). Step 1 without decay:
     # z2 = z1 + (0, 1, 0) = (1, 1, 0). Step 2 decays again: z3 = .5*z2 + 0 = (.5, .5, 0).
-    est = GPOMDP(LearnerConfig(gamma=0.5, update_every=100))
+    est = GPOMDP(Eq5Config(gamma=0.5, update_every=100))
     est.step([1.0, 0.0, 0.0], 0.0)
     est.step([0.0, 1.0, 0.0], 0.0, decay=False)
     np.testing.assert_array_equal(est.z, [1.0, 1.0, 0.0])
