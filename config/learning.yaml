@@ -34,8 +34,8 @@ update_every: 3000
 #   alpha  30000: fig5 2 seeds averaged 3.17-3.20 over 20 h (one went to the right
 #                 wing); fig7 1.73 +- 0.10
 #   alpha  10000: fig5 3.66 +- 0.31; fig7 1.78 +- 0.10
-#   alpha   3000: fig5 3.69 +- 0.12; fig7 seeds commit to one wing, 20-hour averages
-#                 1.55-1.84
+#   alpha   3000: fig5 3.69 +- 0.12; fig7 1.78 +- 0.11, each seed settling on one
+#                 wing, and the right wing pays less (20-hour averages 1.55-1.84)
 step_size: 10000.0
 # Boltzmann temperature T: mu(phi) ∝ exp(theta · f(phi) / T), > 0.
 temperature: 1.0

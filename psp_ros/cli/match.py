@@ -41,7 +41,8 @@ def register(sub: argparse._SubParsersAction) -> None:
     g.add_argument("--policy-in", type=Path, metavar="YAML",
                    help="continue from a saved (legacy) policy, e.g. one learned on pool30")
     g.add_argument("--reset-trace", action="store_true",
-                   help="with --policy-in: keep theta, restart z and Delta")
+                   help="with --policy-in: keep theta, restart z, Delta and the "
+                        "reward baseline (a new opponent)")
     g.add_argument("--policy-out", type=Path, metavar="YAML",
                    help="save the learned policy at the end")
     g.add_argument("--theta", type=weights, metavar="W1,W2,W3",

@@ -33,7 +33,8 @@ class Method:
     pool: str | None = None
     # Start from a saved policy (psp only).
     policy_from: PolicySource | None = None
-    # With policy_from: keep theta but restart the trace z and the estimate Delta.
+    # With policy_from: keep theta but restart the trace z, the estimate Delta and the
+    # reward baseline.
     reset_trace: bool = False
 
     def __post_init__(self) -> None:

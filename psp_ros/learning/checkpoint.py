@@ -108,10 +108,11 @@ def load_checkpoint(
 
     Any pool is accepted (theta is per feature); a different feature definition is a
     ConfigError. ``reset_estimator`` keeps theta, the seed and the counters ``steps``
-    and ``decisions`` but clears z, Delta, t and the open step: use it when the new
-    run's rewards should not be credited to the old run's choices (e.g. a new pool or
-    opponent). ``config`` replaces the saved hyperparameters (its theta_init is
-    ignored: theta comes from the file).
+    and ``decisions`` but clears z, Delta, t, the reward baseline and the open step:
+    use it when the new run's rewards should not be credited to the old run's choices,
+    nor measured against the old run's goal rate (e.g. a new pool or opponent).
+    ``config`` replaces the saved hyperparameters (its theta_init is ignored: theta
+    comes from the file).
     """
     where = str(path)
     data = load_yaml(path)

@@ -50,8 +50,8 @@ PARAMS = (
               "config/learning.yaml"),
     ParamSpec("policy_in", "", "legacy policy YAML a psp team starts from; empty: a fresh "
               "policy (theta 0)"),
-    ParamSpec("reset_trace", False, "with policy_in: keep theta, restart the trace and the "
-              "gradient estimate"),
+    ParamSpec("reset_trace", False, "with policy_in: keep theta, restart the trace, the "
+              "gradient estimate and the reward baseline"),
     ParamSpec("final_status_dir", "", "folder for final_status_player_N.json and, for a "
               "learning team, policy_player_N.yaml at TIME_OVER; empty: none"),
     ParamSpec("exit_on_time_over", True, "end the node when the referee reports TIME_OVER"),
