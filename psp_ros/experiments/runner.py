@@ -227,6 +227,7 @@ def run_experiment(spec: ExperimentSpec, out: Path, jobs: int | None = None,
     process, for a progress bar and log lines.
     """
     out.mkdir(parents=True, exist_ok=True)
+    expected = {m.name: fingerprint(spec, m) for m in spec.methods}
     results = load_finished(spec, out)
     todo = [(m, s) for m in spec.methods for s in spec.seeds
             if run_key(m.name, s) not in results]
@@ -256,7 +257,27 @@ def run_experiment(spec: ExperimentSpec, out: Path, jobs: int | None = None,
                 if on_result is not None:
                     on_result(result)
         _drain(queue, on_progress, total)
+    refuse_mixed_settings(spec, results, expected)
     return results
+
+
+def refuse_mixed_settings(spec: ExperimentSpec, results: dict[str, RunResult],
+                          expected: dict[str, str]) -> None:
+    """ConfigError if some runs were played under other settings than ``expected``.
+
+    Each run reads config/ and the code when it starts, so editing config/learning.yaml
+    (or the code) while an experiment runs makes its later runs differ from its earlier
+    ones. Every run is already saved with the fingerprint it was played under, so
+    nothing is lost: running the experiment again replays only the runs made under the
+    settings that are no longer current.
+    """
+    changed = sorted(key for key, r in results.items() if r.fingerprint != expected[r.method])
+    if changed:
+        raise ConfigError(
+            f"{spec.name}: config/ or the code changed while the experiment ran, so "
+            f"{', '.join(changed)} played under other settings than the runs before; no "
+            f"curves were written. Every run is saved with the settings it used: run "
+            f"'psp-ros experiment' again to replay the others under the current ones.")
 
 
 def _drain(queue: Any, on_progress: Callable[[int, int], None] | None, total: int) -> None:

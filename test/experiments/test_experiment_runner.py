@@ -146,3 +146,21 @@ def test_a_learning_run_is_stale_under_other_features_or_learner_settings(monkey
     tuned = replace(spec, learning={"step_size": 1.0})
     assert runner.fingerprint(tuned, psp) != runner.fingerprint(spec, psp)
     assert runner.fingerprint(tuned, rnd) == runner.fingerprint(spec, rnd)
+
+
+def test_runs_played_under_changed_settings_are_refused_not_mixed():
+    # A run reads config/ when it starts: one started after learning.yaml was edited
+    # carries another fingerprint than the experiment computed at its start.
+    from psp_ros.experiments.runner import RunResult, refuse_mixed_settings
+
+    spec = ExperimentSpec("f", "t", "opp_a", (Method("psp", "psp", "plans/pool30"),),
+                          seeds=(1, 2))
+
+    def run(seed: int, fp: str) -> RunResult:
+        return RunResult("psp", seed, 10, 5, [1.0, 2.0], [0, 0], [0.0] * 3, 4, 1.0, fp)
+
+    same = {"psp_seed1": run(1, "old"), "psp_seed2": run(2, "old")}
+    refuse_mixed_settings(spec, same, {"psp": "old"})
+    mixed = {"psp_seed1": run(1, "old"), "psp_seed2": run(2, "new")}
+    with pytest.raises(ConfigError, match=r"changed while the experiment ran.*psp_seed2.*again"):
+        refuse_mixed_settings(spec, mixed, {"psp": "old"})
