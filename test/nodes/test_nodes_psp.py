@@ -23,8 +23,8 @@ from psp_ros.sim.config import load_sim_config
 
 CYCLES = 3000
 SEED = 1
-# config/learning.yaml updates theta every 100 decisions; a 3000-cycle match has ~45,
-# so theta would never move. Every 10 decisions it moves 4 times: a real check.
+# config/learning.yaml updates theta every 3000 cycles, once in a 3000-cycle match and
+# at its last cycle; every 300 cycles it moves 10 times during the match: a real check.
 LEARNING = {"update_every": 300, "step_size": 3000.0}
 
 
