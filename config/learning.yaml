@@ -29,9 +29,9 @@ update_every: 3000
 # alpha in theta <- theta + alpha * Delta (> 0). Delta is a mean over K cycles in which
 # a goal comes every 200-700 cycles, so each goal moves theta by about (alpha / K) z;
 # scale alpha with K. Measured with the trace and baseline above (20 simulated h,
-# fig5 from theta 0 on 3 seeds, fig7 from the fig6 policies of the previous estimator
-# on 5; mean goals per 100 s over the last 5 h):
-#   alpha  30000: fig5 2 seeds averaged 3.17-3.20 over 20 h (one went to the right
+# fig5 from theta 0 on 3 seeds, fig7 on 5 from the fig6 policies of commit 3472321,
+# learned with the per-cycle trace; mean goals per 100 s over the last 5 h):
+#   alpha  30000: fig5 2 seeds averaged 3.17-3.20 over 20 h (one went to the left
 #                 wing); fig7 1.73 +- 0.10
 #   alpha  10000: fig5 3.66 +- 0.31; fig7 1.78 +- 0.10
 #   alpha   3000: fig5 3.69 +- 0.12; fig7 1.78 +- 0.11, each seed settling on one
@@ -48,7 +48,9 @@ n_features: 3
 # has none). 10 keeps the policy stochastic enough to adapt to a new opponent: with
 # null, the policy fig6 learns against opp_a (|theta| about 24) stayed at 0.3 goals per
 # 100 s against opp_b in fig7 for 20 h, its gradient vanishing since it never tried a
-# wing plan; with 10 it rises all through fig7, from 0.74 to 1.32. Against opp_a a fixed
+# wing plan; with 10 it rose all through fig7 (0.74 to 1.32, with the per-cycle trace
+# of then), and with the present trace it passes planning without learning within an
+# hour (1.22 to 1.87, README). Against opp_a a fixed
 # theta of norm 11 (-8, -8, 0) scores within 2 % of one of norm 23 (-16, -16, 0):
 # 3.60-3.74 and 3.67-3.81 (psp-ros match --theta, README).
 max_theta_norm: 10.0

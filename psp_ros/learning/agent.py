@@ -110,7 +110,9 @@ class PSPLearner:
     ``time_index="cycle"``: once per simulation cycle, ``decide`` (only if the planner
       chooses in that cycle) then exactly one ``reward(r)`` (r = that cycle's reward,
       0 if none). Each ``reward`` is one step; two decisions in one cycle add their
-      scores (the log-probability of the joint choice is the sum).
+      scores (the log-probability of the joint choice is the sum). With
+      ``trace_decay="decision"`` a cycle without a decision leaves z as it is, so a
+      choice keeps its full weight in z while its plan runs.
 
     A forced choice (exactly one active plan) returns 0 and its score is exactly 0, but
     it is still a decision: the decision index advances (so all agents keep using the
