@@ -30,7 +30,8 @@ update_every: 3000
 # a goal comes every 200-700 cycles, so each goal moves theta by about (alpha / K) z;
 # scale alpha with K. Measured with the trace and baseline above (20 simulated h,
 # fig5 from theta 0 on 3 seeds, fig7 on 5 from the fig6 policies of commit 3472321,
-# learned with the per-cycle trace; mean goals per 100 s over the last 5 h):
+# learned with the per-cycle trace; mean goals per 100 s over the last 5 h; the
+# README, Fig. 7, has how to rerun these trials):
 #   alpha  30000: fig5 2 seeds averaged 3.17-3.20 over 20 h (one went to the left
 #                 wing); fig7 1.73 +- 0.10
 #   alpha  10000: fig5 3.66 +- 0.31; fig7 1.78 +- 0.10

@@ -83,7 +83,7 @@ class EstimatorState:
     def pack(self) -> bytes:
         """Little-endian float64 bytes of theta, z, delta, then t and steps as uint64.
 
-        The baseline (b, n) follows only when it has been used (n > 0), so a state
+        The baseline (b, n) follows only when either is nonzero, so a state
         without one keeps the digest it had before baselines existed and checkpoints
         saved then still load.
         """
@@ -142,8 +142,8 @@ class GPOMDP:
         n = self._t + 1
         r = reward
         if self._baseline_steps:
-            # b is the mean of the rewards *before* this one, so it is independent of
-            # this step's choice and (r - b) z stays an unbiased estimate.
+            # b is the mean of the rewards *before* this one, so it does not depend on
+            # this step's choice (what that does to the expectation: module docstring).
             r = reward - self._b
             self._b_n += 1
             self._b += (reward - self._b) / min(self._b_n, self._baseline_steps)
