@@ -80,6 +80,15 @@ class OppB(DefensiveTeam):
     (press_cycles 4). So an attack through the middle runs into the block and loses the
     ball, while one down a wing gets behind the line, where only the keeper is.
 
+    Its centre channel is as wide as the block (``centre_half_width`` 14: 9 m plus the
+    0.15 x ball_y shift, 5 m with the ball on a touchline). With the default 10 m the
+    block's wide players stood 10-14 m out yet pressed like wingers, so a team in the
+    inside channels was let be: there the choice of plan hardly mattered, and over
+    3-h matches the best fixed theta scored only 1.3 times the uniform choice (1.9 vs
+    1.47 goals per 100 s), too little for the choice to be worth learning much. With
+    the channel as wide as the block, the wing attacks score 1.4 times the uniform
+    choice (README, "Teams").
+
     An earlier shape held no line, so as the ball came near its formation (shifted
     0.3 x ball_x) dropped onto the goal line and stood across the whole goal mouth, and
     it pressed the centre less (15 cycles, power 66). Against it the wing attacks ended
@@ -92,6 +101,7 @@ class OppB(DefensiveTeam):
             (-30.0, 9.0), (-32.0, 0.0), (-30.0, -9.0), (-22.0, 4.0),
             (-6.0, 6.0), (-6.0, -6.0),
         ),
-        shift_x=0.3, shift_y=0.15, press_cycles=4, press_cycles_centre=30, press_own_half=False,
-        move_power=60.0, chase_power=90.0, deepest=-40.0,
+        shift_x=0.3, shift_y=0.15, press_cycles=4, centre_half_width=14.0,
+        press_cycles_centre=30, press_own_half=False, move_power=60.0, chase_power=90.0,
+        deepest=-40.0,
     )

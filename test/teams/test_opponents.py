@@ -1,0 +1,63 @@
+"""Where the opponents press: what makes OppA a defence of the sides and OppB one of the
+centre (README, "Teams"). Checked on hand-built states, both teams in formation around
+our ball carrier, by whether the opponent sends its player first at the ball."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from plans.plan_states import midfield_state
+
+from psp_ros.sim.config import load_sim_config
+from psp_ros.skills import TeamView
+from psp_ros.teams.non_planning import SkillTeam
+from psp_ros.teams.opponents import OppA, OppB
+
+
+def chaser(team: SkillTeam, ball: tuple[float, float]) -> tuple[int, int, bool]:
+    """(their player first at our carrier's ball, his reach in cycles, whether he is sent
+    for it) with both teams in formation around the ball, in the opponent's frame."""
+    cfg = load_sim_config()
+    view = TeamView.build(midfield_state(ball, team.style).mirrored(), cfg)
+    orders = team.individual_orders(view)
+    field = np.arange(1, 11)
+    i = view.fastest(field)
+    sent = bool(orders.moving[i]) and np.allclose(orders.targets[i], view.intercept_point(i))
+    return i, int(view.reach_cycles[i]), sent
+
+
+@pytest.mark.parametrize("y", [12.0, -12.0])
+def test_opp_b_presses_across_the_width_of_its_block(y: float) -> None:
+    # Our carrier 12 m off the axis, in front of their block: inside the block's width
+    # (9 m plus its shift with the ball), so it is "the centre" and they go for him
+    # although it would take more cycles than their wing press allows.
+    team = OppB(load_sim_config(), np.random.default_rng(0))
+    _, reach, sent = chaser(team, (15.0, y))
+    assert team.style.press_cycles < reach <= team.style.press_cycles_centre
+    assert sent
+
+
+@pytest.mark.parametrize("y", [24.0, -24.0])
+def test_opp_b_lets_the_wings_be(y: float) -> None:
+    team = OppB(load_sim_config(), np.random.default_rng(0))
+    _, reach, sent = chaser(team, (15.0, y))
+    assert reach > team.style.press_cycles
+    assert not sent
+
+
+@pytest.mark.parametrize("y", [24.0, -24.0])
+def test_opp_a_presses_the_wings(y: float) -> None:
+    team = OppA(load_sim_config(), np.random.default_rng(0))
+    _, reach, sent = chaser(team, (15.0, y))
+    assert reach <= team.style.press_cycles
+    assert sent
+
+
+@pytest.mark.parametrize("y", [5.0, -5.0])
+def test_opp_a_is_slack_in_the_centre(y: float) -> None:
+    # Their nearest player would get there well within their wing press range, but the
+    # ball is in the centre channel, where they step out only briefly.
+    team = OppA(load_sim_config(), np.random.default_rng(0))
+    _, reach, sent = chaser(team, (15.0, y))
+    assert team.style.press_cycles_centre < reach <= team.style.press_cycles
+    assert not sent
