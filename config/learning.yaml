@@ -30,8 +30,9 @@ update_every: 3000
 # a goal comes every 200-700 cycles, so each goal moves theta by about (alpha / K) z;
 # scale alpha with K. Measured with the trace and baseline above (20 simulated h,
 # fig5 from theta 0 on 3 seeds, fig7 on 5 from the fig6 policies of commit 3472321,
-# learned with the per-cycle trace; mean goals per 100 s over the last 5 h; the
-# README, Fig. 7, has how to rerun these trials):
+# learned with the per-cycle trace, against the opp_b of that commit, which pressed
+# only |y| < 10; mean goals per 100 s over the last 5 h; the README, Fig. 7, has how
+# to rerun these trials):
 #   alpha  30000: fig5 2 seeds averaged 3.17-3.20 over 20 h (one went to the left
 #                 wing); fig7 1.73 +- 0.10
 #   alpha  10000: fig5 3.66 +- 0.31; fig7 1.78 +- 0.10
@@ -51,7 +52,7 @@ n_features: 3
 # 100 s against opp_b in fig7 for 20 h, its gradient vanishing since it never tried a
 # wing plan; with 10 it rose all through fig7 (0.74 to 1.32, with the per-cycle trace
 # of then), and with the present trace it passes planning without learning within an
-# hour (1.22 to 1.87, README). Against opp_a a fixed
+# hour (0.96 to 1.50 against the present opp_b, README). Against opp_a a fixed
 # theta of norm 11 (-8, -8, 0) scores within 2 % of one of norm 23 (-16, -16, 0):
 # 3.60-3.74 and 3.67-3.81 (psp-ros match --theta, README).
 max_theta_norm: 10.0
