@@ -190,11 +190,18 @@ def _save_checkpoint(path: Path, payload: dict[str, Any]) -> None:
     _atomic_write(path, pickle.dumps(payload, protocol=pickle.HIGHEST_PROTOCOL))
 
 
-def load_finished(spec: ExperimentSpec, out: Path) -> dict[str, RunResult]:
-    """The runs of ``spec`` already finished in ``out`` (with a matching fingerprint)."""
+def fingerprints(spec: ExperimentSpec) -> dict[str, str]:
+    """Each method's fingerprint under the code and config/ as they are now."""
+    return {m.name: fingerprint(spec, m) for m in spec.methods}
+
+
+def load_finished(spec: ExperimentSpec, out: Path,
+                  expected: dict[str, str]) -> dict[str, RunResult]:
+    """The runs of ``spec`` already finished in ``out`` whose fingerprint is ``expected``'s
+    for their method (``fingerprints(spec)``)."""
     found = {}
     for m in spec.methods:
-        fp = fingerprint(spec, m)
+        fp = expected[m.name]
         for seed in spec.seeds:
             path = out / "runs" / f"{run_key(m.name, seed)}.json"
             if path.exists():
@@ -227,8 +234,8 @@ def run_experiment(spec: ExperimentSpec, out: Path, jobs: int | None = None,
     process, for a progress bar and log lines.
     """
     out.mkdir(parents=True, exist_ok=True)
-    expected = {m.name: fingerprint(spec, m) for m in spec.methods}
-    results = load_finished(spec, out)
+    expected = fingerprints(spec)
+    results = load_finished(spec, out, expected)
     todo = [(m, s) for m in spec.methods for s in spec.seeds
             if run_key(m.name, s) not in results]
     total = len(spec.methods) * len(spec.seeds) * spec.cycles
