@@ -29,6 +29,7 @@ from psp_ros.experiments.metrics import rates_from_goals
 from psp_ros.experiments.runner import (
     RunResult,
     fingerprint,
+    fingerprints,
     load_finished,
     policy_path,
     run_key,
@@ -130,7 +131,7 @@ def run_experiment_distributed(
     on_start(method, seed, index, count) announces a run; on_result(result) reports it.
     """
     out.mkdir(parents=True, exist_ok=True)
-    results = load_finished(spec, out)
+    results = load_finished(spec, out, fingerprints(spec))
     todo = [(m, s) for m in spec.methods for s in spec.seeds
             if run_key(m.name, s) not in results]
     for m, s in todo:  # a missing legacy policy is an error now, not after hours
