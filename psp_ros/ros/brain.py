@@ -1,10 +1,12 @@
 """The brain a player node runs: a pluggable object between the world state and one command.
 
 A player node only translates messages; what it does with a world state is a
-``PlayerBrain``. ``TeamBrain`` wraps any ``Team`` (the non-planning team today, the
-PSP planning team later): the node's own copy of the team acts on the whole state,
-with the same seeded stream the headless ``Match`` gives the home team, and the node
-keeps only its own row, so 11 player processes reproduce the headless match exactly.
+``PlayerBrain``. ``TeamBrain`` wraps any ``Team`` (the non-planning team, the PSP
+planning team, ...): the node's own copy of the team, with the same seeded stream the
+headless ``Match`` gives the home team, reads the whole state and gives this player's
+command (``Team.act_for``: the row ``act`` would give it, computing only what that
+row needs, while the team's decisions and learning run in full), so 11 player
+processes reproduce the headless match exactly.
 A team that has a ``status()`` method (the PSP team: decision index, plan, theta
 digest) gets it published as PlanStatus; others publish none.
 """
@@ -43,7 +45,7 @@ class PlayerBrain(Protocol):
 
 
 class TeamBrain:
-    """One player's view of a team brain: the team acts, this player keeps its row."""
+    """One player's view of a team brain: the team decides, this player gives its row."""
 
     def __init__(self, team: Team, unum: int) -> None:
         if not 1 <= unum <= 11:
@@ -55,9 +57,7 @@ class TeamBrain:
         self._chooser = getattr(team, "chooser", None)  # a planning team's: it learns
 
     def act(self, state: WorldState) -> tuple[int, float, float]:
-        cmd = self.team.act(state)
-        i = self._i
-        return int(cmd.kind[i]), float(cmd.power[i]), float(cmd.direction[i])
+        return self.team.act_for(state, self._i)
 
     def status(self) -> dict[str, Any] | None:
         return self._status() if self._status is not None else None

@@ -77,3 +77,19 @@ def turn_or_dash(idx: np.ndarray, targets: np.ndarray, power: np.ndarray,
             out_direction[i] = min(max(ang * gain, -max_moment), max_moment)
         else:
             kind[i], out_power[i], out_direction[i] = DASH, min(power[k], 25.0 + 60.0 * dist), 0.0
+
+
+@njit(cache=True)
+def shift_formation(base: np.ndarray, shift: np.ndarray, ball_pos: np.ndarray,
+                    lo: np.ndarray, hi: np.ndarray, keeper: int, out: np.ndarray) -> None:
+    """out = base + shift * ball_pos (the keeper's row: base), clipped to [lo, hi] per axis.
+
+    A team's formation targets every cycle; five numpy operations on an (11, 2) array
+    cost ~7 us, the loop well under one. The same IEEE operations in the same order as
+    the numpy expression (numba fuses no multiply-add without fastmath), so the
+    targets are bit for bit those of ``np.minimum(np.maximum(base + shift * ball, lo), hi)``.
+    """
+    for i in range(base.shape[0]):
+        for k in range(2):
+            v = base[i, k] if i == keeper else base[i, k] + shift[k] * ball_pos[k]
+            out[i, k] = min(max(v, lo[k]), hi[k])

@@ -38,3 +38,11 @@ class Orders:
         go_to(view, idx, self.targets[idx], self.cmd, power=self.power[idx],
               tolerance=self.tolerance[idx])
         return self.cmd
+
+    def finish_one(self, view: TeamView, i: int) -> tuple[int, float, float]:
+        """Player i's command as ``finish`` would write it, without the other go-tos."""
+        cmd = self.cmd
+        if self.moving[i]:
+            go_to(view, np.array([i]), self.targets[i:i + 1], cmd,
+                  power=self.power[i:i + 1], tolerance=self.tolerance[i:i + 1])
+        return int(cmd.kind[i]), float(cmd.power[i]), float(cmd.direction[i])

@@ -35,6 +35,18 @@ class Team(abc.ABC):
     def act(self, obs: WorldState) -> Commands:
         """Commands for the 11 players in the state ``obs`` (own frame)."""
 
+    def act_for(self, obs: WorldState, i: int) -> tuple[int, float, float]:
+        """Player i's (0..10) ``(kind, power, direction)``: row i of ``act(obs)``, exactly.
+
+        A player node needs only its own row. A team may compute less for it, as long
+        as the row is bit for bit ``act``'s and the team's state (its stream, plan
+        progress, learner) moves on exactly as ``act`` moves it, so that eleven copies
+        that each call ``act_for`` for their own player stay the headless team
+        (test/teams/test_act_for.py). This default computes every row.
+        """
+        cmd = self.act(obs)
+        return int(cmd.kind[i]), float(cmd.power[i]), float(cmd.direction[i])
+
 
 TeamFactory = Callable[[SimConfig, np.random.Generator], Team]
 TEAMS: dict[str, TeamFactory] = {}

@@ -2,14 +2,15 @@
 
 from __future__ import annotations
 
-import functools
 from dataclasses import dataclass
+from typing import ClassVar
 
 import numpy as np
 
 from psp_ros.sim.geometry import Pitch
 from psp_ros.sim.state import N_PER_TEAM, Commands, PlayMode, WorldState
 from psp_ros.skills import Orders, TeamView, dribble, goalkeeper, pass_to, shoot
+from psp_ros.skills.kernels import shift_formation
 from psp_ros.teams.base import Team, register
 
 GOALIE = 0
@@ -62,18 +63,30 @@ ATTACKING = Style(
 
 
 def formation_targets(view: TeamView, style: Style) -> np.ndarray:
-    """(11, 2) positions of the formation shifted with the ball."""
+    """(11, 2) positions of the formation shifted with the ball, within the pitch."""
     base, shift, lo, hi = _formation_arrays(style, view.cfg.pitch)
-    t = base + shift * view.state.ball_pos
-    t[GOALIE] = base[GOALIE]
-    return np.minimum(np.maximum(t, lo), hi)
+    out = np.empty((N_PER_TEAM, 2))
+    shift_formation(base, shift, view.state.ball_pos, lo, hi, GOALIE, out)
+    return out
 
 
-@functools.lru_cache(maxsize=16)
+_FORMATIONS: dict[tuple[int, int], tuple[Style, Pitch, tuple[np.ndarray, ...]]] = {}
+
+
 def _formation_arrays(style: Style, pitch: Pitch) -> tuple[np.ndarray, ...]:
-    return (np.array(style.formation), np.array([style.shift_x, style.shift_y]),
-            np.array([-pitch.half_length + 1.0, -pitch.half_width + 1.0]),
-            np.array([pitch.half_length - 2.0, pitch.half_width - 1.0]))
+    # Memoised by identity: hashing a Style (a tuple of 11 tuples) every cycle costs
+    # more than the look-up saves. The entry holds both objects, so their ids stay theirs.
+    entry = _FORMATIONS.get((id(style), id(pitch)))
+    if entry is not None and entry[0] is style and entry[1] is pitch:
+        return entry[2]
+    if len(_FORMATIONS) >= 64:
+        _FORMATIONS.clear()
+    arrays = (np.array(style.formation, dtype=np.float64),
+              np.array([style.shift_x, style.shift_y]),
+              np.array([-pitch.half_length + 1.0, -pitch.half_width + 1.0]),
+              np.array([pitch.half_length - 2.0, pitch.half_width - 1.0]))
+    _FORMATIONS[id(style), id(pitch)] = (style, pitch, arrays)
+    return arrays
 
 
 def open_lane(view: TeamView, start: np.ndarray, end: np.ndarray, width: float) -> bool:
@@ -93,17 +106,28 @@ class SkillTeam(Team):
     """Shared machinery of skill-based teams: chase, handle the ball, hold the shape."""
 
     style: Style = ATTACKING
+    #: Whether ``handle_ball`` and ``clear_target`` are pure (no stream draws, no state),
+    #: so that a copy asked for another player's row may skip them (``act_for``).
+    #: A team whose ball handling draws from its stream sets this False.
+    pure_ball_handling: ClassVar[bool] = True
 
     def act(self, obs: WorldState) -> Commands:
         view = TeamView.build(obs, self.cfg)
         return self.individual_orders(view).finish(view)
 
-    def individual_orders(self, view: TeamView, directed: np.ndarray | None = None) -> Orders:
+    def act_for(self, obs: WorldState, i: int) -> tuple[int, float, float]:
+        view = TeamView.build(obs, self.cfg)
+        return self.individual_orders(view, only=i).finish_one(view, i)
+
+    def individual_orders(self, view: TeamView, directed: np.ndarray | None = None,
+                          only: int | None = None) -> Orders:
         """Orders from individual skills for every player not ``directed`` by a plan.
 
         The nearest free player with the ball in reach handles it; otherwise the free
         field player first at the ball goes for it (if within press range); the others
-        hold the formation, and the keeper keeps goal.
+        hold the formation, and the keeper keeps goal. With ``only`` (a player index),
+        only that player's orders need be right: the ball handler's and the keeper's
+        skills then run only for that player (unless ``pure_ball_handling`` is False).
         """
         st = self.style
         obs = view.state
@@ -117,7 +141,8 @@ class SkillTeam(Team):
             handlers = free[view.kickable[free]]
             if handlers.size:
                 i = int(handlers[0])
-                self.handle_ball(view, i, orders.cmd)
+                if only is None or only == i or not self.pure_ball_handling:
+                    self.handle_ball(view, i, orders.cmd)
                 orders.written(i)
             else:
                 i = view.fastest(free)
@@ -128,7 +153,8 @@ class SkillTeam(Team):
                 if view.reach_cycles[i] <= press or (
                         st.press_own_half and obs.ball_pos[0] < 0.0):
                     orders.go(i, view.intercept_point(i), st.chase_power)
-        if directed is None or not directed[GOALIE]:
+        keeper_wanted = only is None or only == GOALIE or not self.pure_ball_handling
+        if keeper_wanted and (directed is None or not directed[GOALIE]):
             keeper = goalkeeper(view, GOALIE, orders.cmd, clear_to=self.clear_target(view))
             if keeper is None:
                 orders.written(GOALIE)

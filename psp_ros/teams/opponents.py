@@ -20,6 +20,8 @@ from psp_ros.teams.non_planning import SkillTeam, Style
 class DefensiveTeam(SkillTeam):
     """A team that holds a defensive shape, presses only near its shape, and clears long."""
 
+    pure_ball_handling = False  # clear_target settles ties with a draw from the stream
+
     def handle_ball(self, view: TeamView, i: int, cmd: Commands) -> None:
         kick_to(view, i, self.clear_target(view), 1.0, cmd)
 

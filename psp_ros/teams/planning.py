@@ -36,7 +36,7 @@ from psp_ros.plans.executor import PlanEnd, PlanExecutor, PlanRun
 from psp_ros.plans.features import FEATURE_DEFINITION
 from psp_ros.sim.config import SimConfig
 from psp_ros.sim.state import N_PER_TEAM, Commands, PlayMode, WorldState
-from psp_ros.skills import TeamView
+from psp_ros.skills import Orders, TeamView
 from psp_ros.teams.base import register
 from psp_ros.teams.non_planning import OUR_SET_PIECES, SkillTeam
 
@@ -254,13 +254,26 @@ class PlanningTeam(SkillTeam):
     # --- acting -----------------------------------------------------------------------
     def act(self, obs: WorldState, shared: WorldState | None = None) -> Commands:
         """Commands for the 11 players; ``shared`` (default ``obs``) drives the decisions."""
+        view, orders = self._orders(obs, shared, None)
+        return orders.finish(view)
+
+    def act_for(self, obs: WorldState, i: int, shared: WorldState | None = None
+                ) -> tuple[int, float, float]:
+        view, orders = self._orders(obs, shared, i)
+        return orders.finish_one(view, i)
+
+    def _orders(self, obs: WorldState, shared: WorldState | None, only: int | None
+                ) -> tuple[TeamView, Orders]:
+        # Learning, decisions and plan progress are the whole team's, whoever asks: every
+        # copy moves on alike. The plan's stage orders all run too (a pass marks its role
+        # as gone); only the individual skills skip what ``only`` does not need.
         self.observe(obs if shared is None else shared)
         view = TeamView.build(obs, self.cfg)
         directed = None if self.run is None else self.run.players()
-        orders = self.individual_orders(view, directed)
+        orders = self.individual_orders(view, directed, only)
         if self.run is not None:
             self.executor.command(self.run, view, orders)
-        return orders.finish(view)
+        return view, orders
 
     def status(self) -> dict[str, Any]:
         """The digest a player publishes on PlanStatus (monitoring only: nothing learns
