@@ -6,6 +6,12 @@ Three figures, each a real launched match (referee + players + opponent):
     nodes composed in one process. The rate is the referee's own, from the first step
     after kick-off to TIME_OVER (start-up excluded). The last line is one JSON object;
     its ``transport`` says what carried the data (``transport_in_use``).
+
+On a shared machine one run says little: the rate of the same graph moves by a third
+from one minute to the next. ``--repeat N`` runs the three graphs N times, interleaved
+(a, b, c, a, b, c, ...), so that every round sees the same conditions; the JSON then
+gives each graph's median (and its best and every run), and b/a as the median of the
+rounds' own ratios.
 """
 
 from __future__ import annotations
@@ -14,6 +20,7 @@ import argparse
 import io
 import json
 import os
+import statistics
 import tempfile
 from pathlib import Path
 from typing import Any
@@ -25,6 +32,9 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     """Options of ``psp-ros bench distributed`` (registered by psp_ros.cli.bench)."""
     p.add_argument("--cycles", type=int, default=2000,
                    help="cycles per measurement (default 2000)")
+    p.add_argument("--repeat", type=int, default=1,
+                   help="rounds of the three graphs, interleaved (default 1); the figures "
+                        "are then the medians")
     p.add_argument("--seed", type=seed, default=1)
     p.add_argument("--home", default="non-planning", help="team of the player nodes")
     p.add_argument("--away", default="opp_a", help="team of the opponent node")
@@ -62,6 +72,8 @@ def measure(name: str, run_dir: Path, **cfg: Any) -> dict[str, Any]:
 def run(args: argparse.Namespace) -> int:
     if args.cycles < 100:
         raise ValueError("--cycles must be >= 100")
+    if args.repeat < 1:
+        raise ValueError("--repeat must be >= 1")
     common = {"seed": args.seed, "max_cycles": args.cycles, "lockstep_timeout": 5.0}
     cases = {
         "transport_ceiling": {**common, "home": "idle", "away": "idle",
@@ -71,21 +83,35 @@ def run(args: argparse.Namespace) -> int:
         "players_in_one_process": {**common, "home": args.home, "away": args.away,
                                    "players_per_process": 11},
     }
+    runs: dict[str, list[float]] = {k: [] for k in cases}
+    misses: dict[str, int] = dict.fromkeys(cases, 0)
     with tempfile.TemporaryDirectory(prefix="psp_bench_") as tmp:
         root = args.run_dir or Path(tmp)
-        rates: dict[str, float] = {}
-        misses: dict[str, int] = {}
-        for label, cfg in cases.items():
-            s = measure(label, root, **cfg)
-            rates[label] = float(s["cycles_per_second"])
-            misses[label] = int(s["misses"]["total"])
-            print(f"{label:24s} {rates[label]:8.1f} cycles/s  ({s['cycles']} cycles, "
-                  f"{s['wall_seconds']} s, misses {misses[label]})", flush=True)
-    a, b, c = (rates[k] for k in cases)
-    print(json.dumps({"bench": "distributed", "cycles": args.cycles,
-                      "a_transport_ceiling_cycles_per_s": a,
-                      "b_full_13_processes_cycles_per_s": b,
-                      "c_players_in_one_process_cycles_per_s": c,
-                      "b_over_a": round(b / a, 3) if a else None, "misses": misses,
-                      "transport": transport_in_use()}))
+        for round_ in range(args.repeat):
+            for label, cfg in cases.items():
+                name = label if args.repeat == 1 else f"{label}_{round_ + 1}"
+                s = measure(name, root, **cfg)
+                runs[label].append(float(s["cycles_per_second"]))
+                misses[label] += int(s["misses"]["total"])
+                where = "" if args.repeat == 1 else f"round {round_ + 1}/{args.repeat}  "
+                print(f"{where}{label:24s} {runs[label][-1]:8.1f} cycles/s  ({s['cycles']} "
+                      f"cycles, {s['wall_seconds']} s, misses {s['misses']['total']})",
+                      flush=True)
+    a, b, c = (statistics.median(runs[k]) for k in cases)
+    ratios = [rb / ra for ra, rb in zip(runs["transport_ceiling"], runs["full_13_processes"],
+                                        strict=True) if ra]
+    result: dict[str, Any] = {
+        "bench": "distributed", "cycles": args.cycles, "repeat": args.repeat,
+        "a_transport_ceiling_cycles_per_s": round(a, 1),
+        "b_full_13_processes_cycles_per_s": round(b, 1),
+        "c_players_in_one_process_cycles_per_s": round(c, 1),
+        "b_over_a": round(statistics.median(ratios), 3) if ratios else None,
+        "misses": misses, "transport": transport_in_use(),
+    }
+    if args.repeat > 1:
+        print(f"medians of {args.repeat} rounds: a {a:.1f}, b {b:.1f}, c {c:.1f} cycles/s; "
+              f"b/a {result['b_over_a']}", flush=True)
+        result["best"] = {k: max(v) for k, v in runs.items()}
+        result["runs"] = runs
+    print(json.dumps(result))
     return 0
