@@ -34,7 +34,7 @@ class Orders:
         self.moving[i] = False
 
     def finish(self, view: TeamView) -> Commands:
-        idx = np.flatnonzero(self.moving)
+        idx = self.moving.nonzero()[0]
         go_to(view, idx, self.targets[idx], self.cmd, power=self.power[idx],
               tolerance=self.tolerance[idx])
         return self.cmd

@@ -32,10 +32,10 @@ class DefensiveTeam(SkillTeam):
         # a draw from the team's own stream: an index rule sent every kick-off, and so
         # the play after each of our goals, down the same wing.
         fwd = s.pos[8:N_PER_TEAM]
-        level = np.flatnonzero(fwd[:, 0] >= fwd[:, 0].max() - 1.0)
+        level = (fwd[:, 0] >= fwd[:, 0].max() - 1.0).nonzero()[0]
         if level.size > 1:
-            theirs = s.pos[N_PER_TEAM:]
-            room = np.array([np.min(np.hypot(*(theirs - fwd[j]).T)) for j in level])
+            d = s.pos[None, N_PER_TEAM:] - fwd[level][:, None]  # (level, 11, 2)
+            room = np.hypot(d[..., 0], d[..., 1]).min(axis=1)  # nearest opponent's distance
             level = level[room >= room.max() - 1e-6]
         j = int(level[0] if level.size == 1 else level[self.rng.integers(level.size)])
         return fwd[j] + np.array([4.0, 0.0])
