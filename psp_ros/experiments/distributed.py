@@ -32,6 +32,7 @@ from psp_ros.experiments.runner import (
     fingerprints,
     load_finished,
     policy_path,
+    refuse_mixed_settings,
     run_key,
     save_result,
     start_policy,
@@ -78,6 +79,7 @@ def run_one_distributed(spec: ExperimentSpec, method: Method, seed: int, out: Pa
     run_dir.mkdir(parents=True)
     cfg = launch_config(spec, method, seed, out.parent, players_per_process, ros_domain_id)
     check_config(cfg)
+    fp = fingerprint(spec, method)  # the settings the nodes read as they start
     start = time.perf_counter()
     log_path = run_dir / "launcher.txt"
     with log_path.open("w") as log:
@@ -115,7 +117,7 @@ def run_one_distributed(spec: ExperimentSpec, method: Method, seed: int, out: Pa
             shutil.copyfile(saved, target)
     result = RunResult(method.name, seed, spec.cycles, spec.window_cycles, rates,
                        list(summary["score"]), theta, decisions,
-                       round(time.perf_counter() - start, 2), fingerprint(spec, method))
+                       round(time.perf_counter() - start, 2), fp)
     save_result(out, result)
     return result
 
@@ -131,7 +133,8 @@ def run_experiment_distributed(
     on_start(method, seed, index, count) announces a run; on_result(result) reports it.
     """
     out.mkdir(parents=True, exist_ok=True)
-    results = load_finished(spec, out, fingerprints(spec))
+    expected = fingerprints(spec)
+    results = load_finished(spec, out, expected)
     todo = [(m, s) for m in spec.methods for s in spec.seeds
             if run_key(m.name, s) not in results]
     for m, s in todo:  # a missing legacy policy is an error now, not after hours
@@ -144,4 +147,5 @@ def run_experiment_distributed(
         results[run_key(m.name, s)] = result
         if on_result is not None:
             on_result(result)
+    refuse_mixed_settings(spec, results, expected)  # as the headless runner does
     return results

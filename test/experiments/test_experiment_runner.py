@@ -164,3 +164,24 @@ def test_runs_played_under_changed_settings_are_refused_not_mixed():
     mixed = {"psp_seed1": run(1, "old"), "psp_seed2": run(2, "new")}
     with pytest.raises(ConfigError, match=r"changed while the experiment ran.*psp_seed2.*again"):
         refuse_mixed_settings(spec, mixed, {"psp": "old"})
+
+
+def test_distributed_runs_under_changed_settings_are_refused_too(tmp_path, monkeypatch):
+    # The distributed runner plays its runs one after another; one started after
+    # config/ changed must not be averaged with the earlier ones either.
+    from psp_ros.experiments import distributed
+    from psp_ros.experiments.runner import RunResult
+
+    spec = ExperimentSpec("f", "t", "opp_a", (Method("random", "random-plans", "plans/pool30"),),
+                          seeds=(1, 2))
+    played: list[int] = []
+
+    def fake_run(spec, method, seed, out, *args, **kwargs):
+        played.append(seed)
+        fp = distributed.fingerprint(spec, method) if seed == 1 else "edited meanwhile"
+        return RunResult(method.name, seed, 10, 5, [1.0, 2.0], [0, 0], None, None, 1.0, fp)
+
+    monkeypatch.setattr(distributed, "run_one_distributed", fake_run)
+    with pytest.raises(ConfigError, match=r"changed while the experiment ran.*random_seed2"):
+        distributed.run_experiment_distributed(spec, tmp_path / "f")
+    assert played == [1, 2]
