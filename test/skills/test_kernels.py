@@ -67,3 +67,22 @@ def test_go_to_matches_numpy(seed):
     assert np.allclose(cmd.power[dash], np.minimum(power, 25 + 60 * dist)[dash])
     turn = want_kind == 2
     assert np.allclose(cmd.direction[turn], np.clip(ang * gain, -np.pi, np.pi)[turn])
+
+
+@pytest.mark.parametrize("seed", range(10))
+def test_formation_kernel_is_the_numpy_expression_bit_for_bit(seed):
+    # The kernel replaced np.minimum(np.maximum(base + shift * ball, lo), hi) with the
+    # keeper's row unshifted; matches replayed from before must stay identical.
+    from psp_ros.skills.kernels import shift_formation
+
+    rng = np.random.default_rng(300 + seed)
+    base = rng.uniform([-52, -34], [52, 34], (11, 2))
+    shift = rng.uniform(0.0, 1.0, 2)
+    ball = rng.uniform([-60, -40], [60, 40], 2)  # beyond the pitch too: the clip bites
+    lo, hi = np.array([-51.5, -33.0]), np.array([50.5, 33.0])
+    want = base + shift * ball
+    want[0] = base[0]
+    want = np.minimum(np.maximum(want, lo), hi)
+    out = np.empty((11, 2))
+    shift_formation(base, shift, ball, lo, hi, 0, out)
+    assert out.tobytes() == want.tobytes()
