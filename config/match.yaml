@@ -17,3 +17,4 @@ policy_in: null          # psp: a legacy policy YAML the players start from; nul
 reset_trace: false       # psp with policy_in: keep theta, restart the trace and the estimate
 plot_window: 30.0        # RUN_DIR/goal_rate.png: simulated seconds per window; 0 = no plot
 respawn: 2               # restart a crashed player/opponent node up to this many times (0: never)
+node_scheduling: batch   # players and opponent under SCHED_BATCH (they do not preempt the referee); normal: SCHED_OTHER

@@ -35,6 +35,9 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--repeat", type=int, default=1,
                    help="rounds of the three graphs, interleaved (default 1); the figures "
                         "are then the medians")
+    p.add_argument("--node-scheduling", choices=("batch", "normal"), default="batch",
+                   help="policy of the player and opponent processes (default batch; "
+                        "docs/ros.md, Speed)")
     p.add_argument("--seed", type=seed, default=1)
     p.add_argument("--home", default="non-planning", help="team of the player nodes")
     p.add_argument("--away", default="opp_a", help="team of the opponent node")
@@ -74,7 +77,8 @@ def run(args: argparse.Namespace) -> int:
         raise ValueError("--cycles must be >= 100")
     if args.repeat < 1:
         raise ValueError("--repeat must be >= 1")
-    common = {"seed": args.seed, "max_cycles": args.cycles, "lockstep_timeout": 5.0}
+    common = {"seed": args.seed, "max_cycles": args.cycles, "lockstep_timeout": 5.0,
+              "node_scheduling": args.node_scheduling}
     cases = {
         "transport_ceiling": {**common, "home": "idle", "away": "idle",
                               "players_per_process": 1},
@@ -107,6 +111,7 @@ def run(args: argparse.Namespace) -> int:
         "c_players_in_one_process_cycles_per_s": round(c, 1),
         "b_over_a": round(statistics.median(ratios), 3) if ratios else None,
         "misses": misses, "transport": transport_in_use(),
+        "node_scheduling": args.node_scheduling,
     }
     if args.repeat > 1:
         print(f"medians of {args.repeat} rounds: a {a:.1f}, b {b:.1f}, c {c:.1f} cycles/s; "

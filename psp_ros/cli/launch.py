@@ -42,6 +42,7 @@ from typing import Any, TextIO
 import yaml
 
 from psp_ros.config import ConfigError, from_mapping, load_yaml, require
+from psp_ros.ros.scheduling import SCHED_ENV
 from psp_ros.ros.transport import use_default_transport
 
 CYCLES_PER_SECOND = 10
@@ -100,6 +101,11 @@ class MatchLaunchConfig:
     # seamlessly in lockstep (the referee waits for it); a PSP player restarts its
     # learner from scratch, which the final agreement check reports.
     respawn: int = 2
+    # Linux scheduling policy of the player and opponent processes: batch (SCHED_BATCH:
+    # a node woken by the referee's world state does not preempt the referee while it
+    # is still sending that state to the others; psp_ros.ros.runtime.apply_scheduling)
+    # or normal. The referee always runs under the normal policy.
+    node_scheduling: str = "batch"
 
     def __post_init__(self) -> None:
         from psp_ros.ros.brain import brain_names
@@ -119,6 +125,8 @@ class MatchLaunchConfig:
                 and all(1 <= u <= 11 for u in self.players),
                 "players must be distinct uniform numbers 1..11")
         require(self.players_per_process in (1, 11), "players_per_process must be 1 or 11")
+        require(self.node_scheduling in ("batch", "normal"),
+                f"node_scheduling must be batch or normal, got {self.node_scheduling!r}")
         require(self.ros_domain_id is None or 0 <= self.ros_domain_id <= 232,
                 "ros_domain_id must be in 0..232")
         require(self.sigint_timeout >= 0 and self.sigterm_timeout >= 0,
@@ -256,15 +264,26 @@ class Launcher:
         log_path = self.run_dir / f"{name}.log"
         cmd = [sys.executable, "-m", module, *(extra or []), "--ros-args", "--params-file",
                str(params_file)]
-        child = Child(name, self._popen(cmd, log_path, "wb"), log_path, cmd)
+        child = Child(name, self._popen(name, cmd, log_path, "wb"), log_path, cmd)
         self.children[name] = child
         self._write_children()
         return child
 
-    def _popen(self, cmd: list[str], log_path: Path, mode: str) -> subprocess.Popen[bytes]:
+    def env_for(self, name: str) -> dict[str, str]:
+        """The environment of node process ``name``: the players and opponents get the
+        match's ``node_scheduling``, the referee the normal policy."""
+        env = dict(self.env)
+        env.pop(SCHED_ENV, None)
+        if name != "referee" and self.cfg.node_scheduling == "batch":
+            env[SCHED_ENV] = "batch"
+        return env
+
+    def _popen(self, name: str, cmd: list[str], log_path: Path, mode: str
+               ) -> subprocess.Popen[bytes]:
         with log_path.open(mode) as log:
-            return subprocess.Popen(cmd, env=self.env, stdin=subprocess.DEVNULL, stdout=log,
-                                    stderr=subprocess.STDOUT, start_new_session=True)
+            return subprocess.Popen(cmd, env=self.env_for(name), stdin=subprocess.DEVNULL,
+                                    stdout=log, stderr=subprocess.STDOUT,
+                                    start_new_session=True)
 
     def respawn(self, child: Child) -> bool:
         """Start a crashed node again (same command, log appended); False if it may not."""
@@ -274,7 +293,7 @@ class Launcher:
                                    reported=True))
         with child.log_path.open("ab") as log:
             log.write(f"\n--- respawned after exit code {child.proc.returncode} ---\n".encode())
-        child.proc = self._popen(child.command, child.log_path, "ab")
+        child.proc = self._popen(child.name, child.command, child.log_path, "ab")
         child.respawns += 1
         child.reported = False
         self._write_children()

@@ -27,6 +27,7 @@ from psp_ros.config import ConfigError
 from psp_ros.ros import qos, topics
 from psp_ros.ros.codec import world_state_from_serialized
 from psp_ros.ros.params import NodeConfigError
+from psp_ros.ros.scheduling import apply_scheduling
 from psp_ros.ros.transport import use_default_transport
 from psp_ros.sim.state import PlayMode, WorldState
 
@@ -202,6 +203,7 @@ def run_nodes(prog: str, build: Callable[[], Sequence[PspNode]],
               args: Sequence[str] | None = None) -> int:
     """Init rclpy, build the nodes, spin until all are done; the process's exit code."""
     die_with_parent()
+    apply_scheduling()
     argv = list(sys.argv if args is None else args)
     use_default_transport()
     try:

@@ -18,6 +18,7 @@ from psp_ros.cli.main import main
     ({"home": "psp", "pool": "no/such/pool"}, "pool: no such plan pool"),
     ({"home": "psp", "learning": {"step_size": -1}}, "step_size"),
     ({"speed": 3}, "speed"),
+    ({"node_scheduling": "fifo"}, "node_scheduling must be batch or normal, got 'fifo'"),
 ])
 def test_bad_launch_config_is_one_clear_line(tmp_path, capsys, values, needle):
     cfg = tmp_path / "match.yaml"
@@ -27,3 +28,16 @@ def test_bad_launch_config_is_one_clear_line(tmp_path, capsys, values, needle):
     assert needle in err, err
     assert "Traceback" not in err and len(err.strip().splitlines()) == 1
     assert not (tmp_path / "run" / "children.json").exists()  # nothing was started
+
+
+@pytest.mark.parametrize("policy", ["batch", "normal"])
+def test_only_the_nodes_the_referee_wakes_get_the_batch_policy(tmp_path, monkeypatch, policy):
+    from psp_ros.cli.launch import Launcher, load_match_config
+    from psp_ros.ros.scheduling import SCHED_ENV
+
+    monkeypatch.setenv(SCHED_ENV, "batch")  # inherited from the shell: not for the referee
+    launcher = Launcher(load_match_config(None, node_scheduling=policy), tmp_path,
+                        status_stream=None)
+    assert SCHED_ENV not in launcher.env_for("referee")
+    for name in ("player_3", "players", "opponent", "opponent_2"):
+        assert launcher.env_for(name).get(SCHED_ENV) == ("batch" if policy == "batch" else None)

@@ -30,12 +30,13 @@ def test_repeated_rounds_give_medians_and_the_rounds_own_ratio(monkeypatch, caps
 
     def fake_measure(name, run_dir, **cfg):
         seen.append((name, cfg["players_per_process"]))
+        assert cfg["node_scheduling"] == "normal"
         return {"cycles_per_second": next(rates), "cycles": cfg["max_cycles"],
                 "wall_seconds": 1.0, "misses": {"total": 1 if name.startswith("full") else 0}}
 
     monkeypatch.setattr(bench, "measure", fake_measure)
     args = argparse.Namespace(cycles=500, repeat=3, seed=1, home="non-planning",
-                              away="opp_a", run_dir=None)
+                              away="opp_a", run_dir=None, node_scheduling="normal")
     assert bench.run(args) == 0
     out = json.loads(capsys.readouterr().out.strip().splitlines()[-1])
     assert [n for n, _ in seen[:4]] == ["transport_ceiling_1", "full_13_processes_1",
@@ -49,12 +50,13 @@ def test_repeated_rounds_give_medians_and_the_rounds_own_ratio(monkeypatch, caps
     assert out["runs"]["transport_ceiling"] == [400.0, 300.0, 450.0]
     assert out["misses"] == {"transport_ceiling": 0, "full_13_processes": 3,
                              "players_in_one_process": 0}
+    assert out["node_scheduling"] == "normal"
 
 
 def test_repeat_must_be_positive() -> None:
     from psp_ros.cli import bench_distributed as bench
 
     args = argparse.Namespace(cycles=500, repeat=0, seed=1, home="non-planning",
-                              away="opp_a", run_dir=None)
+                              away="opp_a", run_dir=None, node_scheduling="batch")
     with pytest.raises(ValueError, match="--repeat must be >= 1"):
         bench.run(args)

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import os
 import signal
 from collections.abc import Callable
 
@@ -25,6 +26,12 @@ def test_killed_launcher_leaves_no_orphan(launch: Callable, sig: signal.Signals,
     wait_for(lambda: referee_log.exists() and "kick-off" in referee_log.read_text(), 90,
              what="kick-off")
     assert all(alive(pid) for pid in children.values())
+    # The nodes the referee wakes run under SCHED_BATCH, every thread of them (the
+    # match file's default node_scheduling); the referee under the normal policy.
+    for name, pid in children.items():
+        want = os.SCHED_OTHER if name == "referee" else os.SCHED_BATCH
+        threads = [int(t) for t in os.listdir(f"/proc/{pid}/task")]
+        assert {os.sched_getscheduler(t) for t in threads} == {want}, name
 
     launcher.proc.send_signal(sig)
 
