@@ -13,7 +13,10 @@ from psp_ros.experiments.match import Match
 from psp_ros.ros.summary import COMPARED_KEYS, headless_summary
 from psp_ros.sim.config import load_sim_config
 
-CYCLES = 12000  # long enough to outlast the second launcher's start-up (the first must be running)
+# The first match must still run when the second launcher looks (up to ~35 s after the
+# first started). 12,000 cycles did at 300 cycles/s; with 11 players in one process
+# the match now runs at 450-650, and it had ended. 30,000: 46 s even at 650.
+CYCLES = 30000
 
 
 @pytest.mark.ros
@@ -29,7 +32,9 @@ def test_a_second_match_in_the_same_domain_is_refused(launch: Callable) -> None:
     assert first.proc.poll() is None, "the first match ended before the second started"
 
     second, _ = launch("second", max_cycles=CYCLES, players_per_process=11)
-    assert second.wait(timeout=90) == 1, second.output()[-3000:]
+    code = second.wait(timeout=90)
+    assert first.proc.poll() is None, "the first match ended before the second looked"
+    assert code == 1, second.output()[-3000:]
     out = second.output()
     assert "another psp_ros match is running in ROS_DOMAIN_ID" in out
     assert "Traceback" not in out
