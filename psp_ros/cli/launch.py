@@ -103,7 +103,7 @@ class MatchLaunchConfig:
     respawn: int = 2
     # Linux scheduling policy of the player and opponent processes: batch (SCHED_BATCH:
     # a node woken by the referee's world state does not preempt the referee while it
-    # is still sending that state to the others; psp_ros.ros.runtime.apply_scheduling)
+    # is still sending that state to the others; psp_ros.ros.scheduling)
     # or normal. The referee always runs under the normal policy.
     node_scheduling: str = "batch"
 
