@@ -8,7 +8,9 @@ its own brain (its own team copy and learner), as separate processes do. They sh
 one executor and, unless ``--no-fan-out``, one world-state subscription: a
 ``StateFanOut`` on the first node receives and decodes each world state once and
 hands it to every node (11 subscriptions of the same bytes cost the process, and the
-referee, far more than the brains do; see docs/ros.md).
+referee, far more than the brains do; see docs/ros.md). Unless ``--no-send-together``,
+the nodes' commands leave together once all have answered the cycle (each on its own
+node's topic; see ``StateFanOut``).
 """
 
 from __future__ import annotations
@@ -47,18 +49,24 @@ def main(args: list[str] | None = None) -> int:
     parser.add_argument("--unums", type=parse_unums, default=list(range(1, 12)))
     parser.add_argument("--fan-out", action=argparse.BooleanOptionalAction, default=True,
                         help="one world-state subscription for all the nodes (default)")
+    parser.add_argument("--send-together", action=argparse.BooleanOptionalAction,
+                        default=True, help="with --fan-out, publish the nodes' commands "
+                        "once all have answered the cycle (default)")
     try:
         opts = parser.parse_args(remove_ros_args(argv)[1:])
     except SystemExit as exc:
         return EXIT_CONFIG if exc.code else 0
-    return run_nodes("players", lambda: build_players(opts.unums, opts.fan_out), argv)
+    return run_nodes("players", lambda: build_players(opts.unums, opts.fan_out,
+                                                      opts.send_together), argv)
 
 
-def build_players(unums: list[int], fan_out: bool = True) -> list[PlayerNode]:
-    """One PlayerNode per uniform number; with ``fan_out``, fed by one StateFanOut."""
+def build_players(unums: list[int], fan_out: bool = True,
+                  send_together: bool = True) -> list[PlayerNode]:
+    """One PlayerNode per uniform number; with ``fan_out``, fed by one StateFanOut
+    (which, with ``send_together``, publishes their commands once all have answered)."""
     nodes = [PlayerNode(unum=u, subscribe=not fan_out) for u in unums]
     if fan_out:
-        StateFanOut(nodes[0], nodes)
+        StateFanOut(nodes[0], nodes, send_together=send_together)
     return nodes
 
 

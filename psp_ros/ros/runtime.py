@@ -100,9 +100,11 @@ class LockstepResponder(PspNode):
         self.bad_states += 1
         self.get_logger().warning(f"bad world state dropped: {exc}")
 
-    def on_world_state(self, state: WorldState) -> None:
-        """Handle one decoded world state by the lockstep rule above.
+    def respond(self, state: WorldState) -> object | None:
+        """Apply the lockstep rule above to one decoded world state; the answer to send.
 
+        Returns the message (or serialized bytes) to publish on this node's answer
+        topic, or None when the state asks for no answer (an older cycle, TIME_OVER).
         ``state`` may be shared with the other nodes of a ``StateFanOut``: it is read,
         never changed (team brains treat their observation as read-only, as the
         headless ``Match`` relies on too).
@@ -110,16 +112,26 @@ class LockstepResponder(PspNode):
         cycle = state.cycle
         if cycle <= self.last_cycle:
             if cycle == self.last_cycle and self._answer_msg is not None:
-                self._answer_pub.publish(self._answer_msg)  # a republished cycle
-            return
+                return self._answer_msg  # a republished cycle
+            return None
         self.last_cycle = cycle
         if state.play_mode is PlayMode.TIME_OVER:
             self.on_time_over(cycle)
             if self._exit_on_time_over:
                 self.finish()
-            return
+            return None
         self._answer_msg = self.answer(state)
-        self._answer_pub.publish(self._answer_msg)
+        return self._answer_msg
+
+    def send(self, answer: object) -> None:
+        """Publish an answer of ``respond`` on this node's answer topic."""
+        self._answer_pub.publish(answer)
+
+    def on_world_state(self, state: WorldState) -> None:
+        """Respond to one decoded world state and send the answer, if any, at once."""
+        answer = self.respond(state)
+        if answer is not None:
+            self.send(answer)
 
 
 class StateFanOut:
@@ -133,12 +145,21 @@ class StateFanOut:
     its own brain exactly as if it had subscribed itself. Each node stays its own
     rclpy Node with its own publishers, parameters and brain; only the reception of
     the world state, which is the same bytes for all, is shared.
+
+    With ``send_together`` (the default) each node still publishes its own answer on
+    its own topic, but only once every node of the process has answered the cycle,
+    one after another. Sent as each is computed, every command wakes the referee in
+    the middle of the process's work, and on 2 cores those wake-ups preempt the nodes
+    still computing; the referee cannot step before the last command anyway. Measured
+    in docs/ros.md (Speed): about 15 % more lockstep cycles a second for 11 nodes.
     """
 
-    def __init__(self, host: PspNode, responders: Sequence[LockstepResponder]) -> None:
+    def __init__(self, host: PspNode, responders: Sequence[LockstepResponder],
+                 send_together: bool = True) -> None:
         if not responders:
             raise ValueError("a fan-out needs at least one responder")
         self.responders = tuple(responders)
+        self.send_together = send_together
         self.subscription = host.create_subscription(
             WorldStateMsg, topics.WORLD_STATE, self._on_state, qos.WORLD_STATE_QOS, raw=True)
 
@@ -149,8 +170,19 @@ class StateFanOut:
             for r in self.responders:
                 r.drop_bad_state(exc)
             return
-        for r in self.responders:
-            r.on_world_state(state)
+        if not self.send_together:
+            for r in self.responders:
+                r.on_world_state(state)
+            return
+        answers: list[tuple[LockstepResponder, object]] = []
+        try:
+            for r in self.responders:
+                answer = r.respond(state)
+                if answer is not None:
+                    answers.append((r, answer))
+        finally:  # a node that fails must not hold back the answers of the others
+            for r, answer in answers:
+                r.send(answer)
 
 
 def make_executor(context=None):

@@ -4,7 +4,8 @@ In process, no referee: the world states of a headless match are serialized as t
 referee sends them and handed to (a) 11 nodes behind one ``StateFanOut`` and (b) 11
 nodes each decoding on its own, as separate processes do. Every node must publish
 the same commands in both, and every node keeps its own brain (for psp: its own
-learner object, nothing that learns is shared).
+learner object, nothing that learns is shared). The commands leave once every node
+has answered the cycle (``send_together``), or each as soon as computed.
 """
 
 from __future__ import annotations
@@ -27,14 +28,18 @@ SEED = 2
 
 
 class Recorder:
-    """Stands in for a node's command publisher: keeps what would have been sent."""
+    """Stands in for a node's command publisher: keeps what would have been sent (and,
+    given a shared ``events`` list, when: ``("send", unum)``)."""
 
-    def __init__(self) -> None:
+    def __init__(self, events: list[tuple[str, int]] | None = None) -> None:
         self.sent: list[tuple[int, int, int, float, float]] = []
+        self.events = events
 
     def publish(self, data: bytes) -> None:  # a serialized PlayerCommand
         cycle, _, unum, kind, power, direction = player_command_from_serialized(data)
         self.sent.append((cycle, unum, kind, power, direction))
+        if self.events is not None:
+            self.events.append(("send", unum))
 
 
 @pytest.fixture
@@ -105,5 +110,63 @@ def test_fan_out_subscribes_once_and_counts_bad_states(context: rclpy.Context) -
     fan._on_state(b"\x00\x01\x00\x00" + bytes(20))  # too short for its layout
     assert [n.bad_states for n in nodes] == [1] * 11
     assert all(n._answer_pub.sent == [] for n in nodes)
+    for n in nodes:
+        n.destroy_node()
+
+
+def logged_players(ctx: rclpy.Context, events: list[tuple[str, int]],
+                   fail_unum: int | None = None) -> list[PlayerNode]:
+    """Idle players whose answers and sends are logged in ``events``, in order; the
+    brain of ``fail_unum`` raises."""
+    nodes = players(ctx, "idle")
+    for node in nodes:
+        node._answer_pub = Recorder(events)
+        answer = node.answer
+
+        def logged(state, unum=node.unum, answer=answer):
+            events.append(("answer", unum))
+            if unum == fail_unum:
+                raise RuntimeError("a brain failed")
+            return answer(state)
+        node.answer = logged
+    return nodes
+
+
+@pytest.mark.ros
+def test_fan_out_sends_the_commands_once_every_node_has_answered(
+        context: rclpy.Context) -> None:
+    data = world_states(2)
+    events: list[tuple[str, int]] = []
+    nodes = logged_players(context, events)
+    fan = StateFanOut(nodes[0], nodes)
+    fan._on_state(data[1])
+    unums = range(1, 12)
+    assert events == [("answer", u) for u in unums] + [("send", u) for u in unums]
+
+    events.clear()  # the referee republishes a cycle: the same answers, no brain asked
+    fan._on_state(data[1])
+    assert events == [("send", u) for u in unums]
+    assert all(n._answer_pub.sent[0] == n._answer_pub.sent[1] for n in nodes)
+    for n in nodes:
+        n.destroy_node()
+
+    events.clear()  # apart: each node sends as soon as it has answered
+    nodes = logged_players(context, events)
+    StateFanOut(nodes[0], nodes, send_together=False)._on_state(data[1])
+    assert events == [e for u in unums for e in (("answer", u), ("send", u))]
+    for n in nodes:
+        n.destroy_node()
+
+
+@pytest.mark.ros
+def test_a_failing_node_does_not_hold_back_the_answers_before_it(
+        context: rclpy.Context) -> None:
+    data = world_states(1)
+    events: list[tuple[str, int]] = []
+    nodes = logged_players(context, events, fail_unum=5)
+    fan = StateFanOut(nodes[0], nodes)
+    with pytest.raises(RuntimeError, match="a brain failed"):
+        fan._on_state(data[1])
+    assert events == [("answer", u) for u in range(1, 6)] + [("send", u) for u in range(1, 5)]
     for n in nodes:
         n.destroy_node()
