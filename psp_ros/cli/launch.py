@@ -417,10 +417,19 @@ class Launcher:
         from psp_ros.ros.status import Agreement, read_final_statuses
 
         finals = read_final_statuses(self.run_dir, self.cfg.players)
-        if finals:
-            return Agreement(tuple(self.cfg.players), finals)
         board = self._board
-        if board is not None and board.latest is not None:
+        live = board is not None and board.latest is not None
+        if finals:
+            cycles = sorted({int(r.get("cycle", -1)) for r in finals.values()})
+            if len(cycles) > 1 and live:
+                # Stopped mid-match: a player's learner state moves every cycle, so
+                # players that stopped a cycle apart differ; compare what each
+                # published at the last decision they all reached.
+                self.say(f"stopped before the end, the players at cycles {cycles[0]}-"
+                         f"{cycles[-1]}: checking the last decision all of them reported")
+                return board.agreement()
+            return Agreement(tuple(self.cfg.players), finals)
+        if live:
             return board.agreement()
         return None
 
@@ -824,4 +833,26 @@ def check_config(cfg: MatchLaunchConfig) -> None:
         raise ConfigError(f"learning: no such file {cfg.learning!r}")
     if cfg.policy_in and not Path(cfg.policy_in).is_file():
         raise ConfigError(f"policy_in: no such file {cfg.policy_in!r}")
-    cfg.learner_settings()
+    settings = cfg.learner_settings()
+    from psp_ros.ros.brain import PLANNING_TEAMS
+
+    if cfg.home in PLANNING_TEAMS:
+        check_home_team(cfg, settings)
+
+
+def check_home_team(cfg: MatchLaunchConfig, settings: dict[str, Any] | None) -> None:
+    """Build the planning home team once, as every player node will: a plan pool that
+    does not parse, or a saved policy that does not fit it, is one error now, not 11
+    player processes failing (and being respawned) while the referee waits for them."""
+    from psp_ros.experiments.match import build_team
+    from psp_ros.learning import load_learner_config
+    from psp_ros.ros.brain import HOME_STREAM, team_stream
+    from psp_ros.sim.config import load_sim_config
+
+    try:
+        build_team(cfg.home, load_sim_config(cfg.sim_config),
+                   team_stream(cfg.seed, HOME_STREAM), pool=cfg.pool or None,
+                   policy=cfg.policy_in or None, reset_trace=cfg.reset_trace,
+                   learning=load_learner_config(settings) if settings else None)
+    except ValueError as exc:  # PlanError, ConfigError: file, line and what is wrong
+        raise ConfigError(f"home team {cfg.home!r}: {exc}") from None

@@ -21,6 +21,7 @@ from psp_ros_msgs.msg import WorldState as WorldStateMsg
 from rclpy.exceptions import ParameterException
 from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 from rclpy.node import Node
+from rclpy.signals import SignalHandlerOptions
 from rclpy.task import Future
 
 from psp_ros.config import ConfigError
@@ -231,6 +232,19 @@ def die_with_parent() -> None:
         os._exit(EXIT_INTERRUPTED)
 
 
+def stop_on_signals(nodes: Sequence[PspNode]) -> None:
+    """On SIGINT or SIGTERM (Ctrl-C, the launcher stopping, the launcher's death), end
+    every node as if it had finished: the callback that is running completes, the spin
+    returns within a slice, and ``run_nodes`` shuts the nodes down in order.
+    """
+    def finish_all(signum: int, frame: object) -> None:
+        for node in nodes:
+            node.finish(EXIT_OK)
+
+    for sig in (signal.SIGINT, signal.SIGTERM):
+        signal.signal(sig, finish_all)
+
+
 def run_nodes(prog: str, build: Callable[[], Sequence[PspNode]],
               args: Sequence[str] | None = None) -> int:
     """Init rclpy, build the nodes, spin until all are done; the process's exit code."""
@@ -239,7 +253,11 @@ def run_nodes(prog: str, build: Callable[[], Sequence[PspNode]],
     argv = list(sys.argv if args is None else args)
     use_default_transport()
     try:
-        rclpy.init(args=argv)
+        # Our own SIGINT/SIGTERM handling (below): rclpy's raises KeyboardInterrupt in
+        # whatever callback is running, which rclpy then logs as a FATAL error with a
+        # stack, and shuts the context down under the nodes before they have written
+        # their summaries.
+        rclpy.init(args=argv, signal_handler_options=SignalHandlerOptions.NO)
     except Exception as exc:  # rclpy raises RCLError (bad --ros-args, unreadable params file)
         print(f"{prog}: error: {_one_line(exc)}", file=sys.stderr)
         return EXIT_CONFIG
@@ -255,6 +273,7 @@ def run_nodes(prog: str, build: Callable[[], Sequence[PspNode]],
         executor = make_executor()
         for node in nodes:
             executor.add_node(node)
+        stop_on_signals(nodes)
         for node in nodes:
             spin_until(executor, node.done)
         code = max((n.exit_code for n in nodes), default=EXIT_OK)

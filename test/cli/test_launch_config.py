@@ -41,3 +41,16 @@ def test_only_the_nodes_the_referee_wakes_get_the_batch_policy(tmp_path, monkeyp
     assert SCHED_ENV not in launcher.env_for("referee")
     for name in ("player_3", "players", "opponent", "opponent_2"):
         assert launcher.env_for(name).get(SCHED_ENV) == ("batch" if policy == "batch" else None)
+
+
+def test_a_plan_pool_that_does_not_parse_is_refused_before_any_node_starts(tmp_path, capsys):
+    pool = tmp_path / "pool"
+    pool.mkdir()
+    (pool / "broken.plan").write_text("(define (plan broken)\n  (:roles a b\n")
+    cfg = tmp_path / "match.yaml"
+    cfg.write_text(yaml.safe_dump({"home": "psp", "pool": str(pool)}))
+    assert main(["launch", str(cfg), "--run-dir", str(tmp_path / "run"), "--quiet"]) == 2
+    err = capsys.readouterr().err
+    assert f"home team 'psp': {pool / 'broken.plan'}:3:1: expected ')'" in err, err
+    assert "Traceback" not in err and len(err.strip().splitlines()) == 1
+    assert not (tmp_path / "run" / "children.json").exists()
