@@ -346,7 +346,7 @@ class Launcher:
         from psp_ros.ros.brain import brain_names
 
         if team not in brain_names():
-            return f"error: unknown team {team!r}; valid: {', '.join(brain_names())}"
+            return f"error: {unknown_team_text(team)}"
         old = [n for n in self.children if n.startswith("opponent")]
         for name in old:
             child = self.children.pop(name)
@@ -773,6 +773,18 @@ def run_launch(args: argparse.Namespace) -> int:
     return code
 
 
+def unknown_team_text(name: str) -> str:
+    """``unknown team 'x'; valid: ...`` with a close match first, if there is one."""
+    import difflib
+
+    from psp_ros.ros.brain import brain_names
+
+    names = brain_names()
+    close = difflib.get_close_matches(name, names, n=1)
+    hint = f" (did you mean {close[0]!r}?)" if close else ""
+    return f"unknown team {name!r}{hint}; valid: {', '.join(names)}"
+
+
 def run_swap(args: argparse.Namespace) -> int:
     import rclpy
     from rclpy.task import Future
@@ -783,6 +795,10 @@ def run_swap(args: argparse.Namespace) -> int:
 
     if not math.isfinite(args.timeout) or args.timeout <= 0:
         raise ValueError("--timeout must be > 0")
+    from psp_ros.ros.brain import brain_names
+
+    if args.name not in brain_names():  # the launcher checks too; say it without waiting
+        raise ValueError(unknown_team_text(args.name))
     use_default_transport()
     context = rclpy.Context()
     rclpy.init(context=context)
@@ -815,6 +831,9 @@ def run_swap(args: argparse.Namespace) -> int:
                   f"{args.timeout} s", file=sys.stderr)
             return 1
         result = answer.result()
+        if result.startswith("error: "):
+            print(f"psp-ros swap-opponent: {result}", file=sys.stderr)
+            return 2
         print(result)
         return 0 if result.startswith("ok") else 1
     finally:

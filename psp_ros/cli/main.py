@@ -23,9 +23,26 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+_ROS_COMMANDS = ("launch", "swap-opponent", "topic", "node", "team")
+
+
+def uses_ros(args: argparse.Namespace) -> bool:
+    """Whether the command joins a ROS graph (and so reads ROS_DOMAIN_ID)."""
+    return (args.command in _ROS_COMMANDS
+            or getattr(args, "which", None) == "distributed"
+            or getattr(args, "mode", None) == "distributed")
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = build_parser()
     args = parser.parse_args(argv)
+    if uses_ros(args):
+        from psp_ros.ros.transport import domain_id_problem
+
+        problem = domain_id_problem()
+        if problem:
+            print(f"psp-ros {args.command}: error: {problem}", file=sys.stderr)
+            return 2
     try:
         return int(args.func(args) or 0)
     except (ConfigError, ValueError, FileNotFoundError) as exc:

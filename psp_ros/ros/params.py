@@ -5,7 +5,10 @@ each is declared with a ``ParameterDescriptor`` (description, IntegerRange or
 FloatingPointRange, the allowed choices of a string in ``additional_constraints``),
 so rclpy itself refuses an out-of-range value from ``-p`` or ``--params-file``, and
 ``declare_all`` turns every refusal into one ``NodeConfigError`` line that the node's
-``main`` prints before exiting with code 2.
+``main`` prints before exiting with code 2. A whole number given for a decimal
+parameter (``-p lockstep_timeout:=5``) is taken as that number, and a parameter the
+node does not have (a misspelt name) is refused with the list of those it has: rclpy
+would ignore it and the node would run with the default.
 """
 
 from __future__ import annotations
@@ -21,6 +24,7 @@ from rclpy.exceptions import (
     ParameterException,
 )
 from rclpy.node import Node
+from rclpy.parameter import Parameter
 
 SEED_MAX = 2**32 - 1
 
@@ -75,7 +79,13 @@ class ParamSpec:
 def declare_all(node: Node, specs: Sequence[ParamSpec]) -> dict[str, Any]:
     """Declare ``specs`` on ``node`` and return their values; NodeConfigError if one is bad."""
     values: dict[str, Any] = {}
+    overrides = node._parameter_overrides  # rclpy keeps no public view of these
     for spec in specs:
+        given = overrides.get(spec.name)
+        if (isinstance(spec.default, float) and given is not None
+                and given.type_ is Parameter.Type.INTEGER):
+            overrides[spec.name] = Parameter(spec.name, Parameter.Type.DOUBLE,
+                                             float(given.value))
         try:
             param = node.declare_parameter(spec.name, spec.default, spec.descriptor())
         except InvalidParameterTypeException:
@@ -95,6 +105,12 @@ def declare_all(node: Node, specs: Sequence[ParamSpec]) -> dict[str, Any]:
             value = list(value)
         spec.validate(value)
         values[spec.name] = value
+    unknown = sorted(name for name in overrides
+                     if name not in node._parameters and not name.startswith("qos_overrides."))
+    if unknown:
+        raise NodeConfigError(
+            f"unknown parameter{'s' if len(unknown) > 1 else ''} {', '.join(unknown)} for "
+            f"node {node.get_name()}; its parameters: {', '.join(s.name for s in specs)}")
     return values
 
 

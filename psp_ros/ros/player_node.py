@@ -26,13 +26,12 @@ from pathlib import Path
 from typing import Any
 
 from psp_ros_msgs.msg import PlanStatus, PlayerCommand
-from rclpy.utilities import remove_ros_args
 
 from psp_ros.ros import qos, topics
 from psp_ros.ros.brain import PlayerBrain, brain_names, make_player_brain
 from psp_ros.ros.codec import player_command_to_serialized
 from psp_ros.ros.params import SEED_MAX, NodeConfigError, ParamSpec, declare_all
-from psp_ros.ros.runtime import EXIT_CONFIG, LockstepResponder, run_nodes
+from psp_ros.ros.runtime import EXIT_CONFIG, LockstepResponder, run_nodes, strip_ros_args
 from psp_ros.ros.status import final_status_record, write_final_status
 from psp_ros.sim.config import load_sim_config
 from psp_ros.sim.state import Side, WorldState
@@ -180,7 +179,10 @@ def main(args: list[str] | None = None) -> int:
     parser.add_argument("--unum", type=int, default=None,
                         help="uniform number 1..11 (else: the unum parameter)")
     try:
-        opts = parser.parse_args(remove_ros_args(argv)[1:])
+        plain = strip_ros_args("player", argv)
+        if plain is None:
+            return EXIT_CONFIG
+        opts = parser.parse_args(plain[1:])
     except SystemExit as exc:
         return EXIT_CONFIG if exc.code else 0
     if opts.unum is not None and not 1 <= opts.unum <= 11:

@@ -18,10 +18,8 @@ from __future__ import annotations
 import argparse
 import sys
 
-from rclpy.utilities import remove_ros_args
-
 from psp_ros.ros.player_node import PlayerNode
-from psp_ros.ros.runtime import EXIT_CONFIG, StateFanOut, run_nodes
+from psp_ros.ros.runtime import EXIT_CONFIG, StateFanOut, run_nodes, strip_ros_args
 
 
 def parse_unums(text: str) -> list[int]:
@@ -53,7 +51,10 @@ def main(args: list[str] | None = None) -> int:
                         default=True, help="with --fan-out, publish the nodes' commands "
                         "once all have answered the cycle (default)")
     try:
-        opts = parser.parse_args(remove_ros_args(argv)[1:])
+        plain = strip_ros_args("players", argv)
+        if plain is None:
+            return EXIT_CONFIG
+        opts = parser.parse_args(plain[1:])
     except SystemExit as exc:
         return EXIT_CONFIG if exc.code else 0
     return run_nodes("players", lambda: build_players(opts.unums, opts.fan_out,

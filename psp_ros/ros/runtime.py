@@ -23,13 +23,14 @@ from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 from rclpy.node import Node
 from rclpy.signals import SignalHandlerOptions
 from rclpy.task import Future
+from rclpy.utilities import remove_ros_args
 
 from psp_ros.config import ConfigError
 from psp_ros.ros import qos, topics
 from psp_ros.ros.codec import world_state_from_serialized
 from psp_ros.ros.params import NodeConfigError
 from psp_ros.ros.scheduling import apply_scheduling
-from psp_ros.ros.transport import use_default_transport
+from psp_ros.ros.transport import domain_id_problem, use_default_transport
 from psp_ros.sim.state import PlayMode, WorldState
 
 EXIT_OK = 0
@@ -232,6 +233,16 @@ def die_with_parent() -> None:
         os._exit(EXIT_INTERRUPTED)
 
 
+def strip_ros_args(prog: str, argv: Sequence[str]) -> list[str] | None:
+    """``argv`` without its ROS arguments, or None after printing one line when rcl
+    cannot parse them (a bad ``--ros-args``, a params file that does not open)."""
+    try:
+        return remove_ros_args(list(argv))
+    except Exception as exc:  # rclpy raises RCLInvalidROSArgsError
+        print(f"{prog}: error: {_one_line(exc)}", file=sys.stderr)
+        return None
+
+
 def stop_on_signals(nodes: Sequence[PspNode]) -> None:
     """On SIGINT or SIGTERM (Ctrl-C, the launcher stopping, the launcher's death), end
     every node as if it had finished: the callback that is running completes, the spin
@@ -252,6 +263,10 @@ def run_nodes(prog: str, build: Callable[[], Sequence[PspNode]],
     apply_scheduling()
     argv = list(sys.argv if args is None else args)
     use_default_transport()
+    problem = domain_id_problem()
+    if problem:
+        print(f"{prog}: error: {problem}", file=sys.stderr)
+        return EXIT_CONFIG
     try:
         # Our own SIGINT/SIGTERM handling (below): rclpy's raises KeyboardInterrupt in
         # whatever callback is running, which rclpy then logs as a FATAL error with a

@@ -33,6 +33,13 @@ def run(env: dict[str, str], module: str, *args: str) -> subprocess.CompletedPro
     ("psp_ros.ros.referee_node", ["-p", "left_unums:=[1,1]"], "must be distinct"),
     ("psp_ros.ros.referee_node", ["--params-file", "/no/such/params.yaml"],
      "Couldn't parse params file"),
+    ("psp_ros.ros.player_node", ["--params-file", "/no/such/params.yaml"],
+     "Couldn't parse params file"),
+    ("psp_ros.ros.players_node", ["--params-file", "/no/such/params.yaml"],
+     "Couldn't parse params file"),
+    # a whole number for a decimal is accepted (the error is the misspelt name's)
+    ("psp_ros.ros.referee_node", ["-p", "lockstep_timeout:=5", "-p", "lockstep_timout:=5"],
+     "unknown parameter lockstep_timout for node referee; its parameters: seed,"),
 ])
 def test_bad_parameters_are_refused(ros_env: dict[str, str], module: str, args: list[str],
                                     words: str) -> None:
@@ -72,3 +79,15 @@ def test_referee_alone_counts_every_miss(ros_env: dict[str, str], tmp_path: Path
     assert summary["misses"]["right"] == 15
     assert summary["misses"]["total"] == 12 * 15
     assert "kick-off without player_1" in result.stderr
+
+
+@pytest.mark.ros
+@pytest.mark.parametrize("value", ["abc", "233"])
+def test_a_bad_ros_domain_id_is_one_line(ros_env: dict[str, str], value: str) -> None:
+    env = {**ros_env, "ROS_DOMAIN_ID": value}
+    result = subprocess.run(python_module("psp_ros.ros.referee_node"), env=env,
+                            capture_output=True, text=True, timeout=60)
+    assert result.returncode == 2, result.stderr
+    assert result.stderr.strip() == (f"referee: error: ROS_DOMAIN_ID={value!r} is not a "
+                                     "domain: use an integer in 0..232 (e.g. export "
+                                     "ROS_DOMAIN_ID=42), or unset it for 0")
