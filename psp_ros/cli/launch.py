@@ -661,7 +661,8 @@ def format_summary(s: dict[str, Any]) -> str:
         f"{s.get('mode')}); goals per 100 s {rate[0]:.2f} - {rate[1]:.2f}",
         f"goals: {', '.join(f'{c} {side}' for c, side in s.get('goals', [])) or 'none'}",
         f"misses: {misses.get('total', 0)} in {misses.get('cycles', 0)} cycles; dropped "
-        f"messages: {', '.join(f'{k} {v}' for k, v in dropped.items()) or 'none'}",
+        f"messages: {', '.join(f'{k} {v}' for k, v in dropped.items()) or 'none'}; "
+        f"answers to republished cycles: {s.get('repeats', 0)}",
         "commands: " + ", ".join(f"{k} {v}" for k, v in s.get("command_stats", {}).items()),
         f"speed: {s.get('cycles_per_second', 0)} cycles/s over {s.get('wall_seconds', 0)} s",
     ]

@@ -10,8 +10,10 @@ kick-off the referee republishes cycle 0 until every controlled node has answere
 once (or ``startup_timeout`` passes), so nodes that start late miss nothing.
 During the match, a cycle still open after ``_REPUBLISH_S`` is published again, so a
 node that was restarted (or lost a message) answers it within ``lockstep_timeout``
-and the match is the same as if nothing had happened; answering nodes repeat their
-answer, and the repeats are dropped and counted as duplicates.
+and the match is the same as if nothing had happened; the nodes that had answered
+repeat their answer. Those repeats (of a republished cycle, before or after it
+closed) are expected and counted apart, as ``repeats``; ``dropped`` counts only what
+should not have been sent.
 Real-time mode: one step every ``cycle_period`` seconds on a wall-clock timer.
 
 Commands are checked here only for where they come from (side, uniform number,
@@ -26,6 +28,7 @@ import dataclasses
 import json
 import sys
 import time
+from collections import deque
 from functools import partial
 from pathlib import Path
 from typing import Any
@@ -54,6 +57,7 @@ LOCKSTEP, REALTIME = "lockstep", "realtime"
 _SIDE_LEFT, _SIDE_RIGHT = int(Side.LEFT), int(Side.RIGHT)
 _TICK_S = 0.25  # before kick-off: republish cycle 0 this often
 _REPUBLISH_S = 0.5  # in the match: an open lockstep cycle older than this is published again
+_REPUBLISHED_KEPT = 16  # the last republished cycles: late repeats of older ones are drops
 _DROP_KEYS = ("wrong_side", "unknown_unum", "not_controlled", "stale_cycle", "future_cycle",
               "duplicate", "malformed")
 _MALFORMED_LOG_S = 5.0  # a stream of undecodable commands is logged once per this period
@@ -121,6 +125,8 @@ class RefereeNode(PspNode):
         self.misses_right = 0
         self.missed_cycles = 0
         self.dropped = dict.fromkeys(_DROP_KEYS, 0)
+        self.repeats = 0  # answers to a republished cycle: the protocol, not a fault
+        self._republished: deque[int] = deque(maxlen=_REPUBLISHED_KEPT)
         self._started_at: float | None = None
         self._started_cycle = 0
         self._ended_at: float | None = None
@@ -210,10 +216,16 @@ class RefereeNode(PspNode):
                         f"{self.p['startup_timeout']} s")
                 self._kick_off()
             else:
-                self._publish_state(self._state)
+                self._republish()
         elif self.lockstep and self._waiting and now - self._opened_at >= _REPUBLISH_S:
-            self._publish_state(self._state)
+            self._republish()
             self._opened_at = now
+
+    def _republish(self) -> None:
+        cycle = self._state.cycle
+        if not self._republished or self._republished[-1] != cycle:
+            self._republished.append(cycle)
+        self._publish_state(self._state)
 
     def _kick_off(self) -> None:
         self._startup = False
@@ -227,6 +239,9 @@ class RefereeNode(PspNode):
     # --- receiving ------------------------------------------------------------------------
     def _accept(self, cycle: int) -> bool:
         if not self._waiting or cycle != self._state.cycle:
+            if cycle in self._republished and cycle <= self._state.cycle:
+                self.repeats += 1  # a late repeat of a republished cycle
+                return False
             key = "stale_cycle" if cycle < self._state.cycle or not self._waiting \
                 else "future_cycle"
             self.dropped[key] += 1
@@ -257,7 +272,7 @@ class RefereeNode(PspNode):
         if not self._accept(cycle):
             return
         if self._held[i]:
-            self.dropped["duplicate"] += 1
+            self._duplicate()
             return
         cmd = self._cmd
         cmd.kind[i] = kind if kind < 128 else -1  # > 127: unknown, rejected
@@ -281,7 +296,7 @@ class RefereeNode(PspNode):
         if not self._accept(cycle):
             return
         if self._held_right:
-            self.dropped["duplicate"] += 1
+            self._duplicate()
             return
         cmd = self._cmd
         for i, (_, _, _, kind, power, direction) in enumerate(commands, start=N_PER_TEAM):
@@ -290,6 +305,12 @@ class RefereeNode(PspNode):
             cmd.direction[i] = direction
         self._held_right = True
         self._got_one()
+
+    def _duplicate(self) -> None:
+        if self._republished and self._republished[-1] == self._state.cycle:
+            self.repeats += 1  # the node answers the republished cycle again
+        else:
+            self.dropped["duplicate"] += 1
 
     def _got_one(self) -> None:
         self._missing -= 1
@@ -321,6 +342,7 @@ class RefereeNode(PspNode):
                 "right": self.misses_right,
             },
             "dropped": dict(self.dropped),
+            "repeats": self.repeats,
         }
 
     def _rate(self) -> tuple[float, float]:
@@ -358,6 +380,7 @@ class RefereeNode(PspNode):
         }
         values.update({f"misses_player_{u}": m for u, m in c["misses"]["left"].items()})
         values.update({f"dropped_{k}": v for k, v in c["dropped"].items()})
+        values["repeats"] = c["repeats"]
         values.update({f"commands_{k}": v
                        for k, v in self.referee.stats.commands.as_dict().items()})
         status.values = [KeyValue(key=k, value=str(v)) for k, v in values.items()]
