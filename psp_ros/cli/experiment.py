@@ -44,8 +44,27 @@ def register(sub: argparse._SubParsersAction) -> None:
     r.set_defaults(func=report)
 
 
+SHORT_RUN_WINDOWS = 4  # windows of a run that --hours made shorter than the spec's window
+
+
+def fitted_window(spec_window: float, hours: float | None,
+                  window: float | None) -> tuple[float | None, str | None]:
+    """The window to use, and a note, when ``--hours`` alone makes a run shorter than the
+    spec's averaging window: a quarter of the run, so the curve still has 4 points."""
+    if hours is None or window is not None or spec_window <= hours * 60:
+        return window, None
+    fitted = hours * 60 / SHORT_RUN_WINDOWS
+    return fitted, (f"runs of {hours * 60:g} simulated min are shorter than the spec's "
+                    f"{spec_window:g}-min window: averaging over {fitted:g} min "
+                    f"(--window-minutes to choose)")
+
+
 def run(args: argparse.Namespace) -> int:
-    spec = load_spec(args.spec).scaled(args.hours, args.seeds, args.window_minutes)
+    base = load_spec(args.spec)
+    window, note = fitted_window(base.window_minutes, args.hours, args.window_minutes)
+    spec = base.scaled(args.hours, args.seeds, window)
+    if note:
+        print(f"note: {note}", file=sys.stderr)
     out = args.out or Path("results") / spec.name
     runs = len(spec.methods) * len(spec.seeds)
     print(f"{spec.name}: {len(spec.methods)} methods x {len(spec.seeds)} seeds, "
@@ -85,12 +104,16 @@ def run(args: argparse.Namespace) -> int:
     reused = len(results) - len(fresh)
     print(f"{spec.name} finished in {time.perf_counter() - start:.0f} s"
           + (f" ({reused} runs finished earlier were reused)" if reused else ""))
+    one_seed = len(spec.seeds) == 1
     for name, m in summary["methods"].items():
         theta = ("  theta [" + ", ".join(f"{w:+.2f}" for w in m["theta"]) + "]"
                  if "theta" in m else "")
-        print(f"  {name:14s} start {m['start']:5.2f}  end {m['end']:5.2f} +- "
-              f"{m['end_ci95']:.2f}  last {m['final_hours']:g} h {m['final']:5.2f} +- "
-              f"{m['final_ci95']:.2f}{theta}")
+        end_ci = "" if one_seed else f" +- {m['end_ci95']:.2f}"
+        final_ci = "" if one_seed else f" +- {m['final_ci95']:.2f}"
+        print(f"  {name:14s} start {m['start']:5.2f}  end {m['end']:5.2f}{end_ci}  "
+              f"last {m['final_hours']:g} h {m['final']:5.2f}{final_ci}{theta}")
+    if one_seed:
+        print("  (one seed: no confidence interval; the specs have 5)")
     print(f"wrote {out}/curves.csv, curves_mean.csv, summary.json, {spec.name}.png")
     return 0
 

@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from psp_ros.cli.main import main
-from psp_ros.config import ConfigError
+from psp_ros.config import ConfigError, config_dir
 from psp_ros.experiments.metrics import WindowedRate, rates_from_goals
 from psp_ros.experiments.runner import run_experiment, run_one
 from psp_ros.experiments.spec import ExperimentSpec, Method, load_spec
@@ -185,3 +185,32 @@ def test_distributed_runs_under_changed_settings_are_refused_too(tmp_path, monke
     with pytest.raises(ConfigError, match=r"changed while the experiment ran.*random_seed2"):
         distributed.run_experiment_distributed(spec, tmp_path / "f")
     assert played == [1, 2]
+
+
+@pytest.mark.parametrize(("spec_window", "hours", "window", "expected"), [
+    (15.0, None, None, None),   # nothing overridden
+    (15.0, 1.0, None, None),    # 60 min runs hold the 15-min window
+    (15.0, 0.25, None, None),   # exactly one window
+    (15.0, 0.1, None, 1.5),     # 6 min runs: a quarter of the run
+    (15.0, 0.1, 2.0, 2.0),      # the user chose
+])
+def test_a_run_shortened_below_the_window_gets_a_quarter_of_it(spec_window, hours, window,
+                                                              expected):
+    from psp_ros.cli.experiment import fitted_window
+
+    got, note = fitted_window(spec_window, hours, window)
+    assert got == (pytest.approx(expected) if expected is not None else None)
+    assert (note is not None) == (window is None and expected is not None)
+    if note:
+        assert "--window-minutes" in note and "15-min window" in note
+
+
+def test_hours_alone_shortens_a_spec_below_its_window(tmp_path, capsys):
+    spec = config_dir() / "experiments" / "fig4.yaml"
+    assert main(["experiment", str(spec), "--hours", "0.01", "--seeds", "1", "--jobs", "1",
+                 "--out", str(tmp_path), "--quiet"]) == 0
+    out, err = capsys.readouterr()
+    assert "note: runs of 0.6 simulated min are shorter than the spec's 15-min window: " \
+           "averaging over 0.15 min" in err
+    assert "+-" not in out and "(one seed: no confidence interval" in out
+    assert (tmp_path / "curves.csv").is_file()
