@@ -15,10 +15,16 @@ max_cycles: 3600         # TIME_OVER after 6 simulated minutes
 players_per_process: 1   # 13 processes: referee, player_1..player_11, opponent
 lockstep_timeout: 2.0    # generous: a miss would change the match (and is counted)
 startup_timeout: 60.0
-# config/learning.yaml updates theta every 3000 cycles (5 simulated minutes): in a
-# 6-minute match theta would move once. Here it updates every 300 cycles, with alpha
-# scaled by the same factor (alpha / K stays 10), so the demo shows learning (theta
-# moves about 12 times); every other learner setting is the file's.
+# config/learning.yaml updates theta every 3000 cycles (5 simulated minutes) with
+# step size 10000: in a 6-minute match theta would move once. Here it updates every
+# 300 cycles with step size 3000, so theta moves about 12 times, each step 0.3 of the
+# file's (step size per update 3000/300 = 10 against 10000/3000 = 3.3: over the same
+# simulated time it moves about three times as far); every other learner setting is
+# the file's. Six minutes are far too few to learn an opponent: the demo shows 11
+# learners learning in step, not what they learn. At seed 1 theta ends near
+# (+0.5, +8.9, -2.4), toward the right wing, where its first goals came from; the
+# 20-hour runs of the experiments take it toward the centre against opp_a (README,
+# Learning results).
 learning:
   update_every: 300
   step_size: 3000.0

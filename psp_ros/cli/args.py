@@ -1,10 +1,12 @@
-"""argparse types that reject bad values with a message (never a traceback)."""
+"""argparse types that reject bad values with a message (never a traceback), and where
+the paths users give are looked for."""
 
 from __future__ import annotations
 
 import argparse
 import math
 from collections.abc import Callable
+from pathlib import Path
 
 
 def _checked(text: str, parse: Callable[[str], float], kind: str, ok: Callable[[float], bool],
@@ -48,3 +50,16 @@ def weights(text: str) -> tuple[float, ...]:
     if not all(math.isfinite(v) for v in values):
         raise argparse.ArgumentTypeError(f"expected finite numbers, got {text!r}")
     return values
+
+
+def user_path(path: str | Path) -> Path:
+    """A path a user gave: from the working directory if it is there, else under
+    config/ (the config files name their pools that way, e.g. ``plans/pool30``), else
+    as given, for the caller's "no such file" error."""
+    from psp_ros.config import config_dir
+
+    given = Path(path)
+    if given.exists() or given.is_absolute():
+        return given
+    under = config_dir() / given
+    return under if under.exists() else given

@@ -26,6 +26,7 @@ from __future__ import annotations
 import argparse
 import atexit
 import contextlib
+import dataclasses
 import itertools
 import json
 import math
@@ -79,7 +80,8 @@ class MatchLaunchConfig:
     # Whether an opponent node runs (false: the right team stands still).
     opponent: bool = True
     # Planning home teams (psp, random-plans) only. Plan pool: a folder or .plan file
-    # (null: config/planning.yaml's). Relative paths: from the working directory.
+    # (null: config/planning.yaml's). Relative paths: from the working directory, else
+    # from config/ (plans/pool45).
     pool: str | None = None
     # Learner settings: a learner YAML file, or a mapping of keys that override
     # config/learning.yaml (e.g. {update_every: 10}); null: config/learning.yaml.
@@ -162,7 +164,12 @@ def load_match_config(path: str | Path | None, **overrides: Any) -> MatchLaunchC
     """Read a match YAML (None: defaults); ``overrides`` (not None) replace its keys."""
     data = load_yaml(path) if path is not None else {}
     data.update({k: v for k, v in overrides.items() if v is not None})
-    return from_mapping(MatchLaunchConfig, data, str(path or "match"))
+    cfg = from_mapping(MatchLaunchConfig, data, str(path or "match"))
+    if cfg.pool:
+        from psp_ros.cli.args import user_path
+
+        cfg = dataclasses.replace(cfg, pool=str(user_path(cfg.pool)))
+    return cfg
 
 
 # --- child processes --------------------------------------------------------------------
@@ -748,6 +755,8 @@ def register(sub: argparse._SubParsersAction) -> None:
                    help="folder for logs and parameters (default: runs/<timestamp>/)")
     p.add_argument("--seed", type=int, default=None, help="override the match seed")
     p.add_argument("--max-cycles", type=int, default=None, help="override max_cycles")
+    p.add_argument("--home", default=None,
+                   help="override the home team (e.g. psp: the learning team)")
     p.add_argument("--away", default=None, help="override the opponent team")
     p.add_argument("--quiet", action="store_true", help="no live status line")
     p.set_defaults(func=run_launch)
@@ -766,7 +775,8 @@ def run_launch(args: argparse.Namespace) -> int:
 
     path = args.config if args.config is not None else config_dir() / "match.yaml"
     cfg = load_match_config(path, players_per_process=args.players_per_process,
-                            seed=args.seed, max_cycles=args.max_cycles, away=args.away)
+                            seed=args.seed, max_cycles=args.max_cycles, home=args.home,
+                            away=args.away)
     check_config(cfg)
     launcher = Launcher(cfg, args.run_dir or default_run_dir(),
                         status_stream=None if args.quiet else sys.stderr)
@@ -848,7 +858,8 @@ def check_config(cfg: MatchLaunchConfig) -> None:
     if cfg.sim_config and not Path(cfg.sim_config).is_file():
         raise ConfigError(f"sim_config: no such file {cfg.sim_config!r}")
     if cfg.pool and not Path(cfg.pool).exists():
-        raise ConfigError(f"pool: no such plan pool {cfg.pool!r}")
+        raise ConfigError(f"pool: no such plan pool {cfg.pool!r} (neither from the working "
+                          "directory nor under config/)")
     if isinstance(cfg.learning, str) and not Path(cfg.learning).is_file():
         raise ConfigError(f"learning: no such file {cfg.learning!r}")
     if cfg.policy_in and not Path(cfg.policy_in).is_file():

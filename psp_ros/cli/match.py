@@ -9,7 +9,7 @@ from pathlib import Path
 
 from tqdm import tqdm
 
-from psp_ros.cli.args import positive_float, seed, weights
+from psp_ros.cli.args import positive_float, seed, user_path, weights
 from psp_ros.config import config_dir
 from psp_ros.experiments.match import CYCLES_PER_SECOND, Match, MatchResult, build_team
 from psp_ros.experiments.metrics import WindowedRate
@@ -35,8 +35,9 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--config", type=Path, default=None,
                    help="simulator YAML (default: config/sim.yaml)")
     g = p.add_argument_group("planning teams (psp, random-plans)")
-    g.add_argument("--pool", type=Path, help="plan pool directory (default: "
-                   "config/planning.yaml's, plans/pool30)")
+    g.add_argument("--pool", type=Path, help="plan pool folder or .plan file, from the "
+                   "working directory or config/ (default: config/planning.yaml's, "
+                   "plans/pool30)")
     g.add_argument("--learning", type=Path, help="learner YAML (default config/learning.yaml)")
     g.add_argument("--policy-in", type=Path, metavar="YAML",
                    help="continue from a saved (legacy) policy, e.g. one learned on pool30")
@@ -74,8 +75,10 @@ def run(args: argparse.Namespace) -> int:
     cycles = round(args.seconds * CYCLES_PER_SECOND)
     learning = args.learning if args.theta is None else fixed_theta(args, cycles)
 
+    pool = user_path(args.pool) if args.pool is not None else None
+
     def home(rng):
-        return build_team(args.home, cfg, rng, pool=args.pool, policy=args.policy_in,
+        return build_team(args.home, cfg, rng, pool=pool, policy=args.policy_in,
                           reset_trace=args.reset_trace, learning=learning)
 
     match = Match(home, args.away, cfg, args.seed)

@@ -20,8 +20,7 @@ from typing import Any
 import numpy as np
 from tqdm import tqdm
 
-from psp_ros.cli.args import nonneg_float, positive_float, positive_int, seed
-from psp_ros.config import config_dir
+from psp_ros.cli.args import nonneg_float, positive_float, positive_int, seed, user_path
 from psp_ros.experiments import plan_values as pv
 from psp_ros.sim.config import SimConfig, load_sim_config
 from psp_ros.teams import make_team
@@ -58,7 +57,7 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 
 def _pool_path(pool: Path) -> Path:
-    path = pool if pool.is_absolute() or pool.exists() else config_dir() / pool
+    path = user_path(pool)
     if not path.exists():
         raise FileNotFoundError(f"no plan pool {str(pool)!r} (looked in . and config/)")
     return path.resolve()

@@ -107,9 +107,9 @@ def team_status(args: argparse.Namespace) -> int:
         print(f"psp-ros team status: error: no PlanStatus on "
               f"{topics.player_status(1).replace('_1/', '_N/')} within {args.timeout:g} s. "
               f"Check that a match is running (psp-ros launch) with a planning home team "
-              f"(home: psp), in this ROS_DOMAIN_ID ({domain}), with the same "
-              f"ROS_AUTOMATIC_DISCOVERY_RANGE; `psp-ros topic list` shows what is on the "
-              f"graph.", file=sys.stderr)
+              f"(home: psp, or psp-ros launch --home psp), in this ROS_DOMAIN_ID "
+              f"({domain}), with the same ROS_AUTOMATIC_DISCOVERY_RANGE; "
+              f"`psp-ros topic list` shows what is on the graph.", file=sys.stderr)
         return 2
     statuses = board.snapshot()
     agreement = Agreement(board.expected, statuses)

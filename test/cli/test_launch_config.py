@@ -54,3 +54,40 @@ def test_a_plan_pool_that_does_not_parse_is_refused_before_any_node_starts(tmp_p
     assert f"home team 'psp': {pool / 'broken.plan'}:3:1: expected ')'" in err, err
     assert "Traceback" not in err and len(err.strip().splitlines()) == 1
     assert not (tmp_path / "run" / "children.json").exists()
+
+
+def test_a_pool_is_found_from_the_working_directory_or_under_config(tmp_path, monkeypatch):
+    from psp_ros.cli.args import user_path
+    from psp_ros.cli.launch import load_match_config
+    from psp_ros.config import config_dir
+
+    monkeypatch.chdir(tmp_path)
+    assert user_path("plans/pool30") == config_dir() / "plans" / "pool30"
+    (tmp_path / "plans" / "pool30").mkdir(parents=True)  # one of the user's own wins
+    assert user_path("plans/pool30").resolve() == (tmp_path / "plans" / "pool30").resolve()
+    assert user_path("no/such").as_posix() == "no/such"  # as given, for the error
+    cfg = load_match_config(None, home="psp", pool="plans/pool45")
+    assert cfg.pool == str(config_dir() / "plans" / "pool45")
+
+
+def test_launch_home_overrides_the_match_file(tmp_path, monkeypatch):
+    import argparse
+
+    from psp_ros.cli import launch
+
+    seen = {}
+
+    class Stop(Exception):
+        pass
+
+    def fake_check(cfg):
+        seen["home"] = cfg.home
+        raise Stop
+
+    parser = argparse.ArgumentParser()
+    launch.register(parser.add_subparsers(dest="command"))
+    args = parser.parse_args(["launch", "--home", "psp", "--run-dir", str(tmp_path)])
+    monkeypatch.setattr(launch, "check_config", fake_check)
+    with pytest.raises(Stop):
+        launch.run_launch(args)
+    assert seen["home"] == "psp"
