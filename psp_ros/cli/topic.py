@@ -25,6 +25,7 @@ DEFAULT_SPIN_TIME = 1.0
 _SETTLE_QUIET_S = 1.0
 _SETTLE_STEP_S = 0.25
 _SETTLE_LIMIT_S = 5.0
+_ANNOUNCE_WAIT_S = 1.0  # echo/hz: a wait for a topic longer than this is announced
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -125,8 +126,22 @@ class Graph:
     def topic_types(self) -> dict[str, list[str]]:
         return dict(self.node.get_topic_names_and_types())
 
-    def wait_for_topic(self, topic: str, timeout: float | None) -> list[str] | None:
-        """The topic's types once it is on the graph, or None after ``timeout`` s."""
+    def wait_for_topic(self, topic: str, timeout: float | None,
+                       verb: str = "") -> list[str] | None:
+        """The topic's types once it is on the graph, or None after ``timeout`` s.
+
+        With ``verb`` (``echo``, ``hz``), a wait longer than a second is announced on
+        stderr once, so a misspelt name does not look like a silent hang.
+        """
+        if verb and (timeout is None or timeout > _ANNOUNCE_WAIT_S):
+            types = self.wait_for_topic(topic, _ANNOUNCE_WAIT_S)
+            if types:
+                return types
+            until = "" if timeout is None else f" for up to {timeout:g} s"
+            print(f"psp-ros topic {verb}: waiting{until} for {topic} to appear on the graph "
+                  f"(psp-ros topic list shows what is there; Ctrl-C to stop)",
+                  file=sys.stderr, flush=True)
+            timeout = None if timeout is None else timeout - _ANNOUNCE_WAIT_S
         from rclpy.task import Future
 
         found: Future = Future()
@@ -189,8 +204,10 @@ def topic_list(args: argparse.Namespace) -> int:
 
 def _qos_text(qos: Any) -> str:
     text = f"reliability {qos.reliability.name.lower()}, durability {qos.durability.name.lower()}"
-    if qos.history.name.lower() != "unknown":  # endpoints on the graph do not tell it
+    if qos.history.name.lower() != "unknown":
         text += f", history {qos.history.name.lower()} depth {qos.depth}"
+    else:  # DDS discovery does not carry them (ros2 topic info -v says UNKNOWN too)
+        text += ", history and depth not announced (docs/ros.md, Topics)"
     return text
 
 
@@ -246,7 +263,7 @@ def topic_echo(args: argparse.Namespace) -> int:
     with graph(args.spin_time) as g:
         type_name = args.type
         if type_name is None:
-            types = g.wait_for_topic(topic, args.timeout)
+            types = g.wait_for_topic(topic, args.timeout, verb="echo")
             if not types:
                 print(f"psp-ros topic echo: topic {topic} not found"
                       + (f" within {args.timeout} s" if args.timeout is not None else ""),
@@ -297,7 +314,7 @@ def topic_hz(args: argparse.Namespace) -> int:
 
     topic = _resolve(args.topic)
     with graph(args.spin_time) as g:
-        types = g.wait_for_topic(topic, args.timeout)
+        types = g.wait_for_topic(topic, args.timeout, verb="hz")
         if not types:
             print(f"psp-ros topic hz: topic {topic} not found", file=sys.stderr)
             return 1

@@ -82,3 +82,8 @@ def test_inspector_sees_the_live_match(launch: Callable, ros_env: dict[str, str]
 
     missing = cli(ros_env, "topic", "echo", "/psp/no_such_topic", "--timeout", "1")
     assert missing.returncode == 1 and "not found" in missing.stderr
+    # A longer wait is announced at once, so a misspelt name is not a silent hang.
+    missing = cli(ros_env, "topic", "echo", "/psp/no_such_topic", "--timeout", "2.5")
+    assert missing.returncode == 1 and missing.stderr.splitlines()[0] == (
+        "psp-ros topic echo: waiting for up to 2.5 s for /psp/no_such_topic to appear on "
+        "the graph (psp-ros topic list shows what is there; Ctrl-C to stop)")
