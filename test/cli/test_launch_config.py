@@ -1,4 +1,8 @@
-"""Bad launch configs are refused before any node starts: exit 2, one line naming the key."""
+"""The launcher without processes: bad launch configs are refused before any node starts
+(exit 2, one line naming the key), where pools are found, the nodes' scheduling, and how
+the final agreement of the learners is judged."""
+
+import io
 
 import pytest
 import yaml
@@ -91,3 +95,43 @@ def test_launch_home_overrides_the_match_file(tmp_path, monkeypatch):
     with pytest.raises(Stop):
         launch.run_launch(args)
     assert seen["home"] == "psp"
+
+
+def _status(unum, decision, digest, cycle=100):
+    return {"unum": unum, "decision_index": decision, "plan_id": 3, "plan_name": "centre",
+            "stage": 1, "theta": [0.5, -0.25, 0.0], "digest": digest, "cycle": cycle}
+
+
+def test_an_interrupted_match_is_judged_at_the_last_decision_all_reported(tmp_path):
+    """Ctrl-C stops the players a cycle apart; their final digests differ because the
+    learner moves every cycle. What they published at a common decision must agree."""
+    from psp_ros.cli.launch import Launcher, load_match_config
+    from psp_ros.ros.status import (
+        StatusBoard,
+        final_status_record,
+        write_final_status,
+    )
+
+    out = io.StringIO()
+    launcher = Launcher(load_match_config(None, home="psp"), tmp_path, out=out,
+                        status_stream=None)
+    board = StatusBoard(range(1, 12))
+    for u in range(1, 12):
+        board.add(_status(u, 7, "aaaa"))
+        if u != 4:  # player 4 was stopped before its 8th decision
+            board.add(_status(u, 8, "bbbb"))
+        cycle = 1208 if u % 2 else 1207
+        write_final_status(tmp_path, final_status_record(u, cycle, False,
+                                                         _status(u, 8, f"final{cycle}")))
+    launcher._board = board
+    agreement = launcher.final_agreement()
+    assert agreement.agree and agreement.decision_index == 7 and agreement.digest == "aaaa"
+    assert "the players at cycles 1207-1208" in out.getvalue()
+
+    # Finals of one cycle (TIME_OVER, or every player stopped at once) are compared as
+    # they are: a digest that differs there is a real disagreement.
+    for u in range(1, 12):
+        write_final_status(tmp_path, final_status_record(
+            u, 1300, True, _status(u, 9, "odd" if u == 5 else "cccc")))
+    agreement = launcher.final_agreement()
+    assert not agreement.agree and agreement.differ == (5,)
