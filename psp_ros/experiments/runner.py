@@ -3,9 +3,10 @@
 Layout of an experiment's output folder (results/<name>/ by default):
 
     runs/<method>_seed<k>.json    one finished run: its windowed rates, score, theta
-    checkpoints/<method>_seed<k>.pkl   the whole match (world, teams, learner) of an
-                                  unfinished run, written at every window: a killed
-                                  experiment continues from there, bit for bit
+    checkpoints/<method>_seed<k>.json  how far an unfinished run got (written at every
+                                  window) and a digest of its match there: a killed
+                                  experiment replays the run to that cycle, checks the
+                                  digest, and goes on, bit for bit (see run_one)
     policies/<method>_seed<k>.yaml     the legacy policy a psp run learned
     curves.csv, curves_mean.csv, summary.json, <name>.png   (see psp_ros.experiments.stats)
 
@@ -15,10 +16,10 @@ progress bar over all runs' cycles with an ETA.
 
 from __future__ import annotations
 
+import hashlib
 import json
 import multiprocessing as mp
 import os
-import pickle
 import queue as queue_module
 import time
 from collections.abc import Callable
@@ -26,6 +27,8 @@ from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
 from dataclasses import asdict, dataclass
 from pathlib import Path
 from typing import Any
+
+import numpy as np
 
 from psp_ros.config import ConfigError, config_dir, load_yaml
 from psp_ros.experiments.match import Match, build_team
@@ -124,32 +127,33 @@ def _make_match(spec: ExperimentSpec, method: Method, seed: int, results_root: P
 
 def run_one(spec: ExperimentSpec, method: Method, seed: int, out: Path,
             progress: Callable[[str, int], None] | None = None) -> RunResult:
-    """Play one run to the end (continuing from its checkpoint if there is one)."""
+    """Play one run to the end, continuing after its checkpoint if there is one.
+
+    A run continues by replaying its cycles from the start, not from a saved match: a
+    pickled match is not the same match. pymunk keeps contact impulses from one step
+    to the next and does not save them, so a restored world moves differently as soon
+    as two bodies touch (a non-planning run restored at cycle 1800 scored 17 goals
+    where the run itself scored 15). The replay is the run itself (the match is
+    deterministic), and the checkpoint's digest of the match at that cycle checks it.
+    """
     key = run_key(method.name, seed)
     fp = fingerprint(spec, method)
-    ckpt = out / "checkpoints" / f"{key}.pkl"
+    ckpt = out / "checkpoints" / f"{key}.json"
     start = time.perf_counter()
-    state = None
-    if ckpt.exists():
-        with ckpt.open("rb") as f:
-            saved = pickle.load(f)
-        if saved.get("fingerprint") == fp:
-            state = saved
-    if state is None:
-        match = _make_match(spec, method, seed, out.parent)
-        window = WindowedRate(spec.window_cycles)
-        done = 0
-    else:
-        match, window, done = state["match"], state["window"], state["done"]
-    if progress is not None and done:
-        progress(key, done)
-    reported = done
+    resume_at, expected = _read_checkpoint(ckpt, fp)
+    match = _make_match(spec, method, seed, out.parent)
+    window = WindowedRate(spec.window_cycles)
+    done = reported = 0
     while done < spec.cycles:
         state_now = match.step()
         done += 1
-        if window.update(state_now.score[0]) is not None and done < spec.cycles:
-            _save_checkpoint(ckpt, {"fingerprint": fp, "match": match, "window": window,
-                                    "done": done})
+        closed = window.update(state_now.score[0]) is not None
+        if done == resume_at and match_digest(match) != expected:
+            raise RuntimeError(f"{key}: the replay differs from the run checkpointed at "
+                               f"cycle {done} ({ckpt}); delete it to start the run again")
+        if closed and resume_at < done < spec.cycles:
+            _atomic_write(ckpt, json.dumps({"fingerprint": fp, "done": done,
+                                            "digest": match_digest(match)}).encode())
         if progress is not None and done - reported >= PROGRESS_EVERY:
             progress(key, done - reported)
             reported = done
@@ -169,7 +173,35 @@ def run_one(spec: ExperimentSpec, method: Method, seed: int, out: Path,
                        round(time.perf_counter() - start, 2), fp)
     save_result(out, result)
     ckpt.unlink(missing_ok=True)
+    ckpt.with_suffix(".pkl").unlink(missing_ok=True)  # an earlier version's checkpoint
     return result
+
+
+def match_digest(match: Match) -> str:
+    """SHA-256 of a match's exact state: cycle, play mode, score, every float of the
+    world, the three random streams and the home team's learner (a checkpoint's check)."""
+    h = hashlib.sha256()
+    st = match.state
+    h.update(repr((st.cycle, int(st.play_mode), tuple(st.score), st.ball_owner)).encode())
+    for a in (st.pos, st.vel, st.heading, st.ball_pos, st.ball_vel):
+        h.update(np.ascontiguousarray(a, dtype=np.float64).tobytes())
+    for rng in (match.referee.physics.rng, getattr(match.home, "rng", None),
+                getattr(match.away, "rng", None)):
+        h.update(repr(rng.bit_generator.state if rng is not None else None).encode())
+    if isinstance(match.home, PlanningTeam):
+        h.update(match.home.chooser.state_digest().encode())
+    return h.hexdigest()
+
+
+def _read_checkpoint(path: Path, fp: str) -> tuple[int, str]:
+    """``(cycle, digest)`` of a usable checkpoint at ``path``, else ``(0, "")``."""
+    try:
+        saved = json.loads(path.read_text())
+        if saved.get("fingerprint") == fp:
+            return int(saved["done"]), str(saved["digest"])
+    except (OSError, ValueError, KeyError, TypeError):
+        pass
+    return 0, ""
 
 
 def save_result(out: Path, result: RunResult) -> Path:
@@ -184,10 +216,6 @@ def _atomic_write(path: Path, data: bytes) -> None:
     tmp = path.with_name(f".{path.name}.tmp{os.getpid()}")
     tmp.write_bytes(data)
     os.replace(tmp, path)
-
-
-def _save_checkpoint(path: Path, payload: dict[str, Any]) -> None:
-    _atomic_write(path, pickle.dumps(payload, protocol=pickle.HIGHEST_PROTOCOL))
 
 
 def fingerprints(spec: ExperimentSpec) -> dict[str, str]:

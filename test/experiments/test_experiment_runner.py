@@ -11,7 +11,7 @@ import pytest
 from psp_ros.cli.main import main
 from psp_ros.config import ConfigError, config_dir
 from psp_ros.experiments.metrics import WindowedRate, rates_from_goals
-from psp_ros.experiments.runner import run_experiment, run_one
+from psp_ros.experiments.runner import fingerprints, run_experiment, run_one
 from psp_ros.experiments.spec import ExperimentSpec, Method, load_spec
 from psp_ros.experiments.stats import mean_ci, write_outputs
 
@@ -46,27 +46,51 @@ def test_mean_ci_against_hand_computation():
     assert mean_ci(np.array([5.0]))[1] == 0.0
 
 
-def test_a_killed_run_resumes_bit_for_bit(tmp_path):
-    spec = _tiny("fig5")
-    psp = spec.methods[0]
-    assert psp.team == "psp"
-    whole = run_one(spec, psp, 1, tmp_path / "a" / spec.name)
+@pytest.mark.parametrize(("name", "team", "window_minutes", "checkpointed"), [
+    ("fig5", "psp", 1.0, 1200),  # killed at the end: the last checkpoint is window 2's
+    # Killed at cycle 3000, after window 1 (1800): a pickled match restored at 1800
+    # (pymunk drops its contact impulses) scores differently from the run itself.
+    ("fig4", "non-planning", 3.0, 1800),
+])
+def test_a_killed_run_resumes_bit_for_bit(tmp_path, name, team, window_minutes,
+                                          checkpointed):
+    spec = load_spec(name).scaled(hours=window_minutes * 3 / 60, seeds=1,
+                                  window_minutes=window_minutes)
+    method = next(m for m in spec.methods if m.team == team)
+    whole = run_one(spec, method, 1, tmp_path / "a" / spec.name)
 
     class Killed(Exception):
         pass
 
+    seen = [0]
+
     def kill_after_first_window(key, n):
-        if n >= spec.window_cycles:
+        seen[0] += n
+        if seen[0] >= spec.window_cycles:
             raise Killed
 
     out = tmp_path / "b" / spec.name
     with pytest.raises(Killed):
-        run_one(spec, psp, 1, out, progress=kill_after_first_window)
-    assert (out / "checkpoints" / "psp_seed1.pkl").exists()
-    resumed = run_one(spec, psp, 1, out)
+        run_one(spec, method, 1, out, progress=kill_after_first_window)
+    ckpt = out / "checkpoints" / f"{method.name}_seed1.json"
+    assert json.loads(ckpt.read_text())["done"] == checkpointed
+    resumed = run_one(spec, method, 1, out)
     assert resumed.rates == whole.rates and resumed.score == whole.score
     assert resumed.theta == whole.theta and resumed.decisions == whole.decisions
-    assert not (out / "checkpoints" / "psp_seed1.pkl").exists()
+    assert not ckpt.exists()
+
+
+def test_a_checkpoint_the_replay_does_not_reach_is_refused(tmp_path):
+    spec = _tiny("fig4")
+    method = spec.methods[0]
+    out = tmp_path / spec.name
+    ckpt = out / "checkpoints" / f"{method.name}_seed1.json"
+    ckpt.parent.mkdir(parents=True)
+    ckpt.write_text(json.dumps({"fingerprint": fingerprints(spec)[method.name],
+                                "done": spec.window_cycles, "digest": "0" * 64}))
+    with pytest.raises(RuntimeError, match=r"the replay differs from the run checkpointed "
+                                           r"at cycle 600 .*delete it"):
+        run_one(spec, method, 1, out)
 
 
 def test_missing_legacy_policy_says_what_to_run(tmp_path):
