@@ -31,7 +31,7 @@ from psp_ros.experiments.runner import (
     fingerprint,
     fingerprints,
     load_finished,
-    policy_path,
+    own_policy_path,
     refuse_mixed_settings,
     run_key,
     save_result,
@@ -112,7 +112,7 @@ def run_one_distributed(spec: ExperimentSpec, method: Method, seed: int, out: Pa
             saved = player_policy_path(run_dir, first)
             if not saved.exists():
                 raise DistributedRunError(f"{key}: player {first} left no policy ({saved})")
-            target = policy_path(out.parent, spec.name, method.name, seed)
+            target = own_policy_path(out, method.name, seed)
             target.parent.mkdir(parents=True, exist_ok=True)
             shutil.copyfile(saved, target)
     result = RunResult(method.name, seed, spec.cycles, spec.window_cycles, rates,

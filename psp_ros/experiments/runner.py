@@ -88,7 +88,16 @@ def fingerprint(spec: ExperimentSpec, method: Method) -> str:
 
 
 def policy_path(results_root: Path, experiment: str, method: str, seed: int) -> Path:
+    """Where a later spec finds the policy ``experiment``'s run learned: under the results
+    root, in the experiment's own folder (``ROOT/fig5/policies/psp_seed1.yaml``)."""
     return results_root / experiment / "policies" / f"{run_key(method, seed)}.yaml"
+
+
+def own_policy_path(out: Path, method: str, seed: int) -> Path:
+    """Where a run writes its learned policy: in its own output folder, whatever its
+    name (``--out``), never in another folder; ``policy_path`` finds it when ``out`` is
+    ``ROOT/<spec name>``."""
+    return out / "policies" / f"{run_key(method, seed)}.yaml"
 
 
 def start_policy(method: Method, seed: int, results_root: Path) -> Path | None:
@@ -165,7 +174,7 @@ def run_one(spec: ExperimentSpec, method: Method, seed: int, out: Path,
         decisions = team.chooser.decisions
         if method.team == "psp":
             theta = [float(w) for w in team.chooser.theta]
-            path = policy_path(out.parent, spec.name, method.name, seed)
+            path = own_policy_path(out, method.name, seed)
             path.parent.mkdir(parents=True, exist_ok=True)
             team.save_policy(path)
     result = RunResult(method.name, seed, spec.cycles, spec.window_cycles, window.rates,

@@ -238,3 +238,16 @@ def test_hours_alone_shortens_a_spec_below_its_window(tmp_path, capsys):
            "averaging over 0.15 min" in err
     assert "+-" not in out and "(one seed: no confidence interval" in out
     assert (tmp_path / "curves.csv").is_file()
+
+
+def test_a_run_writes_its_policy_in_its_own_folder_only(tmp_path):
+    """--out NAME other than the spec's: the policies stay in it, and another folder
+    named like the spec (an earlier fig5 under the same root) is left alone."""
+    spec = _tiny("fig5")
+    psp = next(m for m in spec.methods if m.team == "psp")
+    other = tmp_path / "fig5" / "policies" / "psp_seed1.yaml"
+    other.parent.mkdir(parents=True)
+    other.write_text("an earlier run's policy\n")
+    run_one(spec, psp, 1, tmp_path / "my_try")
+    assert (tmp_path / "my_try" / "policies" / "psp_seed1.yaml").exists()
+    assert other.read_text() == "an earlier run's policy\n"
