@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import os
 import sys
 from dataclasses import replace
 from pathlib import Path
@@ -65,12 +66,34 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.set_defaults(func=run)
 
 
+PICTURE_SUFFIXES = (".png", ".svg", ".pdf", ".jpg", ".jpeg")
+ANIMATION_SUFFIXES = (".gif", ".apng", ".png")  # Pillow's writer
+
+
+def check_outputs(args: argparse.Namespace) -> None:
+    """Refuse an output the match could not write before playing it, not after (a long
+    learning match would lose its policy to a typo in a folder name)."""
+    for option, path, suffixes in (("--policy-out", args.policy_out, (".yaml", ".yml")),
+                                   ("--render", args.render, PICTURE_SUFFIXES),
+                                   ("--replay", args.replay, ANIMATION_SUFFIXES)):
+        if path is None:
+            continue
+        if path.suffix.lower() not in suffixes:
+            raise ValueError(f"{option} {path}: expected a {' / '.join(suffixes)} file")
+        folder = path.parent if str(path.parent) else Path(".")
+        if not folder.is_dir():
+            raise ValueError(f"{option} {path}: no folder {str(folder)!r} (create it first)")
+        if not os.access(folder, os.W_OK):
+            raise ValueError(f"{option} {path}: folder {str(folder)!r} is not writable")
+
+
 def run(args: argparse.Namespace) -> int:
     for name in (args.home, args.away):
         if name not in team_names():
             raise ValueError(f"unknown team {name!r}; valid teams: {', '.join(team_names())}")
     if args.policy_out and args.home != "psp":
         raise ValueError("--policy-out needs --home psp (only psp learns a policy)")
+    check_outputs(args)
     cfg = load_sim_config(args.config)
     cycles = round(args.seconds * CYCLES_PER_SECOND)
     learning = args.learning if args.theta is None else fixed_theta(args, cycles)

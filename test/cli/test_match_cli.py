@@ -92,3 +92,21 @@ def test_theta_that_is_not_numbers_is_rejected_by_argparse(capsys):
         main(["match", "--home", "psp", "--theta", "1,inf,2"])
     assert exc.value.code == 2
     assert "expected finite numbers" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize(("option", "path", "needle"), [
+    ("--policy-out", "{tmp}/no/such/theta.yaml", "no folder '{tmp}/no/such' (create it first)"),
+    ("--policy-out", "{tmp}/theta.txt", "expected a .yaml / .yml file"),
+    ("--render", "{tmp}/end.txt", "expected a .png / .svg / .pdf / .jpg / .jpeg file"),
+    ("--render", "{tmp}/missing/end.png", "no folder '{tmp}/missing' (create it first)"),
+    ("--replay", "{tmp}/r.mp4", "expected a .gif / .apng / .png file"),
+])
+def test_an_output_that_cannot_be_written_is_refused_before_the_match(
+        capsys, tmp_path, option, path, needle):
+    path = path.format(tmp=tmp_path)
+    # 10 simulated hours: refused at once or this test would take minutes.
+    assert main(["match", "--home", "psp", "--seconds", "36000", "--quiet",
+                 option, path]) == 2
+    err = capsys.readouterr().err
+    assert err.strip() == f"psp-ros match: error: {option} {path}: " \
+                          f"{needle.format(tmp=tmp_path)}"
