@@ -98,7 +98,14 @@ def run(args: argparse.Namespace) -> int:
             spec, out, args.players_per_process, on_start=on_start, on_result=on_result,
             status_stream=None if args.quiet else sys.stderr)
     else:
-        results = run_experiment(spec, out, args.jobs, on_progress, on_result)
+        try:
+            results = run_experiment(spec, out, args.jobs, on_progress, on_result)
+        except KeyboardInterrupt:
+            bar.close()
+            print(f"psp-ros experiment: interrupted; the finished runs and the unfinished "
+                  f"ones' checkpoints are in {out}/: run the same command again to go on",
+                  file=sys.stderr)
+            return 130
         bar.close()
     summary = write_outputs(spec, results, out)
     reused = len(results) - len(fresh)

@@ -16,11 +16,13 @@ progress bar over all runs' cycles with an ETA.
 
 from __future__ import annotations
 
+import contextlib
 import hashlib
 import json
 import multiprocessing as mp
 import os
 import queue as queue_module
+import signal
 import time
 from collections.abc import Callable
 from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
@@ -252,9 +254,17 @@ def load_finished(spec: ExperimentSpec, out: Path,
 _QUEUE: Any = None
 
 
+_PID = "__pid__"  # a worker's first message on the queue: its process id
+
+
 def _init_worker(queue: Any) -> None:
+    """Ctrl-C reaches every process of the terminal's group; the parent alone handles
+    it (it stops the workers), so a worker's current run is not cut short mid-step
+    and no worker goes on to the next queued run."""
     global _QUEUE  # the worker process's one channel back to the parent
     _QUEUE = queue
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    queue.put((_PID, os.getpid()))
 
 
 def _worker(spec: ExperimentSpec, method: Method, seed: int, out: Path) -> RunResult:
@@ -289,18 +299,31 @@ def run_experiment(spec: ExperimentSpec, out: Path, jobs: int | None = None,
     jobs = max(1, min(jobs or os.cpu_count() or 1, len(todo)))
     ctx = mp.get_context("spawn")
     queue = ctx.Queue()
-    with ProcessPoolExecutor(jobs, mp_context=ctx, initializer=_init_worker,
-                             initargs=(queue,)) as pool:
+    workers: set[int] = set()
+    pool = ProcessPoolExecutor(jobs, mp_context=ctx, initializer=_init_worker,
+                               initargs=(queue,))
+    try:
         pending = {pool.submit(_worker, spec, m, s, out) for m, s in todo}
         while pending:
             finished, pending = wait(pending, timeout=0.5, return_when=FIRST_COMPLETED)
-            _drain(queue, on_progress, total)
+            _drain(queue, on_progress, total, workers)
             for fut in finished:
                 result = fut.result()
                 results[run_key(result.method, result.seed)] = result
                 if on_result is not None:
                     on_result(result)
-        _drain(queue, on_progress, total)
+        _drain(queue, on_progress, total, workers)
+    except BaseException:
+        # Ctrl-C (or a failed run): no queued run starts, the running ones stop now.
+        # Each keeps the checkpoint of its last window (written atomically), so running
+        # the experiment again goes on from there.
+        pool.shutdown(wait=False, cancel_futures=True)
+        _drain(queue, None, total, workers)
+        for pid in workers:
+            with contextlib.suppress(ProcessLookupError, PermissionError):
+                os.kill(pid, signal.SIGTERM)
+        raise
+    pool.shutdown(wait=True)
     refuse_mixed_settings(spec, results, expected)
     return results
 
@@ -324,11 +347,14 @@ def refuse_mixed_settings(spec: ExperimentSpec, results: dict[str, RunResult],
             f"'psp-ros experiment' again to replay the others under the current ones.")
 
 
-def _drain(queue: Any, on_progress: Callable[[int, int], None] | None, total: int) -> None:
+def _drain(queue: Any, on_progress: Callable[[int, int], None] | None, total: int,
+           workers: set[int]) -> None:
     while True:
         try:
-            _, n = queue.get_nowait()
+            key, n = queue.get_nowait()
         except (queue_module.Empty, OSError, ValueError):  # empty, or closed at shutdown
             return
-        if on_progress is not None:
+        if key == _PID:
+            workers.add(n)
+        elif on_progress is not None:
             on_progress(n, total)
