@@ -59,12 +59,32 @@ def fitted_window(spec_window: float, hours: float | None,
                     f"(--window-minutes to choose)")
 
 
+def theta_stays_note(spec) -> str | None:
+    """A note when the runs are too short for a psp learner to update theta even once."""
+    if not any(m.team == "psp" for m in spec.methods):
+        return None
+    from psp_ros.config import config_dir, load_yaml
+    from psp_ros.learning import load_learner_config
+
+    learner = load_learner_config({**load_yaml(config_dir() / "learning.yaml"),
+                                   **spec.learning})
+    every = learner.update_every
+    if learner.time_index != "cycle" or spec.cycles >= every:  # decisions: cannot tell
+        return None
+    return (f"runs of {spec.cycles} cycles are shorter than the learner's update_every "
+            f"({every} cycles, config/learning.yaml): psp's theta will not move, and it "
+            f"plays as planning without learning")
+
+
 def run(args: argparse.Namespace) -> int:
     base = load_spec(args.spec)
     window, note = fitted_window(base.window_minutes, args.hours, args.window_minutes)
     spec = base.scaled(args.hours, args.seeds, window)
     if note:
         print(f"note: {note}", file=sys.stderr)
+    still = theta_stays_note(spec)
+    if still:
+        print(f"note: {still}", file=sys.stderr)
     out = args.out or Path("results") / spec.name
     runs = len(spec.methods) * len(spec.seeds)
     print(f"{spec.name}: {len(spec.methods)} methods x {len(spec.seeds)} seeds, "

@@ -251,3 +251,15 @@ def test_a_run_writes_its_policy_in_its_own_folder_only(tmp_path):
     run_one(spec, psp, 1, tmp_path / "my_try")
     assert (tmp_path / "my_try" / "policies" / "psp_seed1.yaml").exists()
     assert other.read_text() == "an earlier run's policy\n"
+
+
+def test_a_note_says_when_runs_are_too_short_for_theta_to_move():
+    from psp_ros.cli.experiment import theta_stays_note
+
+    note = theta_stays_note(load_spec("fig5").scaled(hours=0.05, seeds=1, window_minutes=1))
+    assert note.startswith("runs of 1800 cycles are shorter than the learner's "
+                           "update_every (3000 cycles")
+    assert theta_stays_note(load_spec("fig5").scaled(hours=0.1, seeds=1,
+                                                     window_minutes=1)) is None
+    assert theta_stays_note(load_spec("fig4").scaled(hours=0.05, seeds=1,
+                                                     window_minutes=1)) is None  # no psp
