@@ -10,6 +10,26 @@ from pathlib import Path
 from psp_ros.config import ConfigError
 
 
+def reproduce_command(exp: dict) -> str:
+    """The command that made ``exp`` (a summary.json): the spec, with ``--hours``,
+    ``--seeds`` and ``--window-minutes`` where the run shortened it."""
+    command = f"psp-ros experiment config/experiments/{exp['experiment']}.yaml"
+    try:
+        from psp_ros.experiments.spec import load_spec
+
+        spec = load_spec(exp["experiment"])
+    except (ConfigError, OSError, ValueError):
+        return command
+    if "hours" in exp and float(exp["hours"]) != spec.hours:
+        command += f" --hours {float(exp['hours']):g}"
+    seeds = list(exp.get("seeds", spec.seeds))
+    if seeds != list(spec.seeds):
+        command += f" --seeds {len(seeds)}"
+    if "window_minutes" in exp and float(exp["window_minutes"]) != spec.window_minutes:
+        command += f" --window-minutes {float(exp['window_minutes']):g}"
+    return command
+
+
 def _row(exp: dict, name: str, m: dict) -> str:
     hours = "-" if m["hours_to_90"] is None else f"{m['hours_to_90']:g}"
     theta = "" if "theta" not in m else "[" + ", ".join(f"{w:+.2f}" for w in m["theta"]) + "]"
@@ -18,7 +38,7 @@ def _row(exp: dict, name: str, m: dict) -> str:
              else f"{m['final']:.2f} ± {m['final_ci95']:.2f} ({m['final_hours']:g} h)")
     return (f"| {exp['experiment']} | {name} | {paper} | {m['start']:.2f} | {m['end']:.2f} "
             f"± {m['end_ci95']:.2f} | {final} | {hours} | {theta} | "
-            f"`psp-ros experiment config/experiments/{exp['experiment']}.yaml` |")
+            f"`{reproduce_command(exp)}` |")
 
 
 def results_table(summaries: list[dict]) -> str:

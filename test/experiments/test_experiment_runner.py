@@ -263,3 +263,14 @@ def test_a_note_says_when_runs_are_too_short_for_theta_to_move():
                                                      window_minutes=1)) is None
     assert theta_stays_note(load_spec("fig4").scaled(hours=0.05, seeds=1,
                                                      window_minutes=1)) is None  # no psp
+
+
+def test_the_report_gives_the_command_of_a_shortened_run():
+    from psp_ros.experiments.report import reproduce_command
+
+    full = {"experiment": "fig5", "hours": 20.0, "seeds": [1, 2, 3, 4, 5],
+            "window_minutes": 15.0}
+    assert reproduce_command(full) == "psp-ros experiment config/experiments/fig5.yaml"
+    short = {"experiment": "fig5", "hours": 0.5, "seeds": [1, 2], "window_minutes": 3.0}
+    assert reproduce_command(short) == ("psp-ros experiment config/experiments/fig5.yaml "
+                                        "--hours 0.5 --seeds 2 --window-minutes 3")
