@@ -220,9 +220,10 @@ class SoccerParallelEnv(ParallelEnv[str, np.ndarray, dict[str, Any]]):
             if action is None:
                 cmd.set(i, CommandKind.NONE)
             else:
-                cmd.kind[i] = int(action["kind"])
-                cmd.power[i] = float(np.asarray(action["power"]).item())
-                cmd.direction[i] = float(np.asarray(action["direction"]).item())
+                kind, power, direction = _action_values(agent, action)
+                cmd.kind[i] = kind if -128 <= kind < 128 else -1  # the world rejects both
+                cmd.power[i] = power
+                cmd.direction[i] = direction
         state = self._state = self._referee.step(cmd)
         agents = self.agents
         done = state.cycle >= self.max_cycles or self._referee.finished
@@ -286,3 +287,17 @@ def _put(cmd: Commands, team: Commands, offset: int) -> None:
     cmd.kind[rows] = team.kind
     cmd.power[rows] = team.power
     cmd.direction[rows] = team.direction
+
+
+def _action_values(agent: str, action: Any) -> tuple[int, float, float]:
+    """``(kind, power, direction)`` of one agent's action dict, as sent; ValueError,
+    naming the agent and what is missing, for anything that is not such a dict."""
+    try:
+        return (int(action["kind"]), float(np.asarray(action["power"]).item()),
+                float(np.asarray(action["direction"]).item()))
+    except KeyError as exc:
+        raise ValueError(f"action of {agent}: no {exc.args[0]!r} (an action is a dict with "
+                         f"kind, power and direction)") from None
+    except (TypeError, ValueError, IndexError) as exc:
+        raise ValueError(f"action of {agent}: expected a dict with an integer kind and "
+                         f"one number each for power and direction ({exc})") from None

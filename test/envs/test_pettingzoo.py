@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+import re
 import warnings
 from typing import Any
 
@@ -190,3 +191,26 @@ def test_bad_arguments_are_rejected(cfg: SimConfig) -> None:
     env.reset(seed=0)
     with pytest.raises(ValueError, match="left_5"):
         env.step({"left_5": {"kind": 0, "power": [0.0], "direction": [0.0]}})
+
+
+@pytest.mark.parametrize(("action", "words"), [
+    ({"kind": 1, "direction": [0.0]}, "action of left_9: no 'power' (an action is a dict"),
+    ({"kind": "dash", "power": [1.0], "direction": [0.0]}, "action of left_9: expected a "
+                                                           "dict with an integer kind"),
+    ({"kind": 1, "power": [1.0, 2.0], "direction": [0.0]}, "action of left_9: expected"),
+    ([1, 2, 3], "action of left_9: expected a dict"),
+])
+def test_a_malformed_action_is_a_clear_error(cfg: SimConfig, action: Any, words: str) -> None:
+    env = SoccerParallelEnv(config=cfg)
+    env.reset(seed=4)
+    with pytest.raises(ValueError, match="^" + re.escape(words)):
+        env.step({"left_9": action})
+
+
+def test_an_unknown_kind_goes_to_the_world_which_rejects_and_counts_it(
+        cfg: SimConfig) -> None:
+    env = SoccerParallelEnv(config=cfg)
+    env.reset(seed=4)
+    env.step({"left_9": {"kind": 7, "power": [0.0], "direction": [0.0]},
+              "left_8": {"kind": 300, "power": [0.0], "direction": [0.0]}})
+    assert env._referee.stats.commands.rejected == 2
