@@ -55,11 +55,14 @@ def weights(text: str) -> tuple[float, ...]:
 def user_path(path: str | Path) -> Path:
     """A path a user gave: from the working directory if it is there, else under
     config/ (the config files name their pools that way, e.g. ``plans/pool30``), else
-    as given, for the caller's "no such file" error."""
+    from the folder that holds config/ (README's ``config/plans/pool30``, from any
+    working directory), else as given, for the caller's "no such file" error."""
     from psp_ros.config import config_dir
 
     given = Path(path)
     if given.exists() or given.is_absolute():
         return given
-    under = config_dir() / given
-    return under if under.exists() else given
+    for base in (config_dir(), config_dir().parent):  # plans/pool30, config/plans/pool30
+        if (base / given).exists():
+            return base / given
+    return given

@@ -67,6 +67,7 @@ def test_a_pool_is_found_from_the_working_directory_or_under_config(tmp_path, mo
 
     monkeypatch.chdir(tmp_path)
     assert user_path("plans/pool30") == config_dir() / "plans" / "pool30"
+    assert user_path("config/plans/pool30") == config_dir() / "plans" / "pool30"
     (tmp_path / "plans" / "pool30").mkdir(parents=True)  # one of the user's own wins
     assert user_path("plans/pool30").resolve() == (tmp_path / "plans" / "pool30").resolve()
     assert user_path("no/such").as_posix() == "no/such"  # as given, for the error
