@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import signal
 import sys
 import time
 from pathlib import Path
@@ -121,6 +122,7 @@ def run(args: argparse.Namespace) -> int:
         try:
             results = run_experiment(spec, out, args.jobs, on_progress, on_result)
         except KeyboardInterrupt:
+            signal.signal(signal.SIGINT, signal.SIG_IGN)  # leaving: a second Ctrl-C waits
             bar.close()
             print(f"psp-ros experiment: interrupted; the finished runs and the unfinished "
                   f"ones' checkpoints are in {out}/: run the same command again to go on",

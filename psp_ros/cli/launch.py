@@ -49,6 +49,11 @@ from psp_ros.ros.transport import use_default_transport
 CYCLES_PER_SECOND = 10
 _POLL_S = 0.25
 _ANOTHER_MATCH_WINDOW_S = 15.0  # a launcher looks for another match this long after start
+# Before starting anything, how long a launcher looks for a running match. A new
+# participant usually hears the others within half a second, but if its first
+# announcements go unanswered it hears them at their next periodic announcement, 3 s
+# apart in Fast DDS (measured here: 0.35-2.98 s over eight probes of a running match).
+_DISCOVERY_S = 3.5
 
 
 # --- the match file ---------------------------------------------------------------------
@@ -342,6 +347,37 @@ class Launcher:
         if c.opponent:
             self.start_opponent(c.away)
 
+    def _another_match_before_start(self, context: Any) -> bool:
+        """Is a match already running in our domain? Then say so and start nothing.
+
+        A newcomer's nodes would hear the other match's world states and answer them,
+        racing that match's own players; refusing before any child starts leaves the
+        other match alone. It costs every launch ``_DISCOVERY_S`` when no other match is
+        there. Matches started at the same moment are still caught by the monitor's
+        check in the first ``_ANOTHER_MATCH_WINDOW_S`` seconds (both stop).
+        """
+        import rclpy
+
+        from psp_ros.ros import topics
+
+        node = rclpy.create_node(f"psp_launch_probe_{os.getpid()}", context=context,
+                                 start_parameter_services=False, enable_rosout=False)
+        try:
+            deadline = time.monotonic() + _DISCOVERY_S
+            while time.monotonic() < deadline:
+                names = node.get_node_names_and_namespaces()
+                if any(n == "referee" and ns == topics.NAMESPACE for n, ns in names):
+                    domain = self.env.get("ROS_DOMAIN_ID", "0 (unset)")
+                    self.say(f"error: another psp_ros match is running in ROS_DOMAIN_ID "
+                             f"{domain} (a /psp/referee is on the graph); nothing was "
+                             f"started: stop it, or give this match its own domain "
+                             f"(ros_domain_id in the launch config, or ROS_DOMAIN_ID)")
+                    return True
+                time.sleep(0.05)
+            return False
+        finally:
+            node.destroy_node()
+
     def start_opponent(self, team: str) -> Child:
         self.opponents_started += 1
         name = "opponent" if self.opponents_started == 1 else \
@@ -392,6 +428,8 @@ class Launcher:
                    signal_handler_options=SignalHandlerOptions.NO)
         monitor = None
         try:
+            if self._another_match_before_start(context):
+                return 1, None
             self.start()
             self.say(f"run folder: {self.run_dir}  ({len(self.children)} processes)")
             monitor = _Monitor(self, context)

@@ -313,15 +313,24 @@ def run_experiment(spec: ExperimentSpec, out: Path, jobs: int | None = None,
                 if on_result is not None:
                     on_result(result)
         _drain(queue, on_progress, total, workers)
-    except BaseException:
+    except BaseException as exc:
         # Ctrl-C (or a failed run): no queued run starts, the running ones stop now.
         # Each keeps the checkpoint of its last window (written atomically), so running
-        # the experiment again goes on from there.
-        pool.shutdown(wait=False, cancel_futures=True)
-        _drain(queue, None, total, workers)
-        for pid in workers:
-            with contextlib.suppress(ProcessLookupError, PermissionError):
-                os.kill(pid, signal.SIGTERM)
+        # the experiment again goes on from there. A second Ctrl-C must not cut this
+        # short: the process is on its way out anyway.
+        previous = None
+        if isinstance(exc, KeyboardInterrupt):
+            with contextlib.suppress(ValueError):  # not the main thread: leave it
+                previous = signal.signal(signal.SIGINT, signal.SIG_IGN)
+        try:
+            pool.shutdown(wait=False, cancel_futures=True)
+            _drain(queue, None, total, workers)
+            for pid in workers:
+                with contextlib.suppress(ProcessLookupError, PermissionError):
+                    os.kill(pid, signal.SIGTERM)
+        finally:
+            if previous is not None:
+                signal.signal(signal.SIGINT, previous)
         raise
     pool.shutdown(wait=True)
     refuse_mixed_settings(spec, results, expected)

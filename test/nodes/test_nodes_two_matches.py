@@ -1,4 +1,5 @@
-"""A second match started in the same ROS domain stops with a message; the first goes on."""
+"""A second match started in the same ROS domain is refused, with a message, before it
+starts anything; the first goes on, untouched."""
 
 from __future__ import annotations
 
@@ -37,14 +38,17 @@ def test_a_second_match_in_the_same_domain_is_refused(launch: Callable) -> None:
     assert code == 1, second.output()[-3000:]
     out = second.output()
     assert "another psp_ros match is running in ROS_DOMAIN_ID" in out
+    assert "nothing was started" in out  # refused before any of its nodes could answer
     assert "Traceback" not in out
 
     # The first match never stopped for the newcomer, and its result is unchanged: the
-    # newcomer's commands were stale for it (dropped, counted), its world states old.
+    # newcomer sent it nothing (before session 9 its players answered the first match's
+    # world states for a few seconds, racing its own players).
     assert first.wait(timeout=240) == 0, first.output()[-3000:]
     summary = read_summary(first_dir)
     assert summary["time_over"] is True and summary["cycles"] == CYCLES
     assert summary["misses"]["total"] == 0
+    assert {k: v for k, v in summary["dropped"].items() if v} == {}
     match = Match("non-planning", "opp_a", load_sim_config(), 1)
     match.run(CYCLES)
     assert {k: summary[k] for k in COMPARED_KEYS} == headless_summary(match)
