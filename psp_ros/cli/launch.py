@@ -44,7 +44,7 @@ import yaml
 
 from psp_ros.config import ConfigError, from_mapping, load_yaml, require
 from psp_ros.ros.scheduling import SCHED_ENV
-from psp_ros.ros.transport import use_default_transport
+from psp_ros.ros.transport import DOMAIN_ID_MAX, use_default_transport
 
 CYCLES_PER_SECOND = 10
 _POLL_S = 0.25
@@ -134,8 +134,8 @@ class MatchLaunchConfig:
         require(self.players_per_process in (1, 11), "players_per_process must be 1 or 11")
         require(self.node_scheduling in ("batch", "normal"),
                 f"node_scheduling must be batch or normal, got {self.node_scheduling!r}")
-        require(self.ros_domain_id is None or 0 <= self.ros_domain_id <= 232,
-                "ros_domain_id must be in 0..232")
+        require(self.ros_domain_id is None or 0 <= self.ros_domain_id <= DOMAIN_ID_MAX,
+                f"ros_domain_id must be in 0..{DOMAIN_ID_MAX}")
         require(self.sigint_timeout >= 0 and self.sigterm_timeout >= 0,
                 "stop time-outs must be >= 0")
         require(self.learning is None or isinstance(self.learning, str | dict),
@@ -358,20 +358,14 @@ class Launcher:
         """
         import rclpy
 
-        from psp_ros.ros import topics
-
         node = rclpy.create_node(f"psp_launch_probe_{os.getpid()}", context=context,
                                  start_parameter_services=False, enable_rosout=False)
         try:
             deadline = time.monotonic() + _DISCOVERY_S
             while time.monotonic() < deadline:
-                names = node.get_node_names_and_namespaces()
-                if any(n == "referee" and ns == topics.NAMESPACE for n, ns in names):
-                    domain = self.env.get("ROS_DOMAIN_ID", "0 (unset)")
-                    self.say(f"error: another psp_ros match is running in ROS_DOMAIN_ID "
-                             f"{domain} (a /psp/referee is on the graph); nothing was "
-                             f"started: stop it, or give this match its own domain "
-                             f"(ros_domain_id in the launch config, or ROS_DOMAIN_ID)")
+                if referees_on_graph(node):
+                    self.say(another_match_text(
+                        self.env, "a /psp/referee is on the graph; nothing was started"))
                     return True
                 time.sleep(0.05)
             return False
@@ -642,17 +636,11 @@ class _Monitor:
         our own kick-off instead was not enough: the newcomer's players can answer, and
         its referee kick off, before the other referee has been discovered.)
         """
-        from psp_ros.ros import topics
-
-        names = self.node.get_node_names_and_namespaces()
-        referees = sum(1 for n, ns in names if n == "referee" and ns == topics.NAMESPACE)
+        referees = referees_on_graph(self.node)
         if referees < 2:
             return False
-        domain = self.launcher.env.get("ROS_DOMAIN_ID", "0 (unset)")
-        self.launcher.say(
-            f"error: another psp_ros match is running in ROS_DOMAIN_ID {domain} "
-            f"({referees} /psp/referee nodes on the graph); stop it, or give this match "
-            "its own domain (ros_domain_id in the launch config, or ROS_DOMAIN_ID)")
+        self.launcher.say(another_match_text(self.launcher.env,
+                                             f"{referees} /psp/referee nodes on the graph"))
         return True
 
     def status_line(self) -> str | None:
@@ -822,16 +810,29 @@ def run_launch(args: argparse.Namespace) -> int:
     return code
 
 
-def unknown_team_text(name: str) -> str:
-    """``unknown team 'x'; valid: ...`` with a close match first, if there is one."""
-    import difflib
+def referees_on_graph(node: Any) -> int:
+    """How many ``/psp/referee`` nodes ``node`` sees on the ROS graph (one per match)."""
+    from psp_ros.ros import topics
 
+    return sum(1 for n, ns in node.get_node_names_and_namespaces()
+               if n == "referee" and ns == topics.NAMESPACE)
+
+
+def another_match_text(env: dict[str, str], found: str) -> str:
+    """The launcher's one line when another match holds its ROS domain."""
+    domain = env.get("ROS_DOMAIN_ID", "0 (unset)")
+    return (f"error: another psp_ros match is running in ROS_DOMAIN_ID {domain} ({found}): "
+            f"stop it, or give this match its own domain (ros_domain_id in the launch "
+            f"config, or ROS_DOMAIN_ID)")
+
+
+def unknown_team_text(name: str) -> str:
+    """``unknown team 'x' (did you mean ...?); valid: ...``"""
+    from psp_ros.config import _close  # the project's one "did you mean" helper
     from psp_ros.ros.brain import brain_names
 
     names = brain_names()
-    close = difflib.get_close_matches(name, names, n=1)
-    hint = f" (did you mean {close[0]!r}?)" if close else ""
-    return f"unknown team {name!r}{hint}; valid: {', '.join(names)}"
+    return f"unknown team {name!r}{_close(name, names)}; valid: {', '.join(names)}"
 
 
 def run_swap(args: argparse.Namespace) -> int:

@@ -30,8 +30,6 @@ from dataclasses import asdict, dataclass
 from pathlib import Path
 from typing import Any
 
-import numpy as np
-
 from psp_ros.config import ConfigError, config_dir, load_yaml
 from psp_ros.experiments.match import Match, build_team
 from psp_ros.experiments.metrics import WindowedRate
@@ -40,6 +38,7 @@ from psp_ros.experiments.spec import ExperimentSpec, Method
 from psp_ros.learning import load_learner_config
 from psp_ros.plans import load_pool
 from psp_ros.plans.features import FEATURE_DEFINITION
+from psp_ros.ros.summary import state_digest
 from psp_ros.sim.config import load_sim_config
 from psp_ros.teams.planning import PlanningTeam
 
@@ -92,7 +91,7 @@ def fingerprint(spec: ExperimentSpec, method: Method) -> str:
 def policy_path(results_root: Path, experiment: str, method: str, seed: int) -> Path:
     """Where a later spec finds the policy ``experiment``'s run learned: under the results
     root, in the experiment's own folder (``ROOT/fig5/policies/psp_seed1.yaml``)."""
-    return results_root / experiment / "policies" / f"{run_key(method, seed)}.yaml"
+    return own_policy_path(results_root / experiment, method, seed)
 
 
 def own_policy_path(out: Path, method: str, seed: int) -> Path:
@@ -189,13 +188,10 @@ def run_one(spec: ExperimentSpec, method: Method, seed: int, out: Path,
 
 
 def match_digest(match: Match) -> str:
-    """SHA-256 of a match's exact state: cycle, play mode, score, every float of the
-    world, the three random streams and the home team's learner (a checkpoint's check)."""
+    """SHA-256 of a match's exact state: the world's (``state_digest``) and its play mode,
+    the three random streams and the home team's learner (a checkpoint's check)."""
     h = hashlib.sha256()
-    st = match.state
-    h.update(repr((st.cycle, int(st.play_mode), tuple(st.score), st.ball_owner)).encode())
-    for a in (st.pos, st.vel, st.heading, st.ball_pos, st.ball_vel):
-        h.update(np.ascontiguousarray(a, dtype=np.float64).tobytes())
+    h.update(f"{state_digest(match.state)} {int(match.state.play_mode)}".encode())
     for rng in (match.referee.physics.rng, getattr(match.home, "rng", None),
                 getattr(match.away, "rng", None)):
         h.update(repr(rng.bit_generator.state if rng is not None else None).encode())

@@ -10,8 +10,6 @@ has answered the cycle (``send_together``), or each as soon as computed.
 
 from __future__ import annotations
 
-from collections.abc import Iterator
-
 import pytest
 import rclpy
 from rclpy.parameter import Parameter
@@ -40,16 +38,6 @@ class Recorder:
         self.sent.append((cycle, unum, kind, power, direction))
         if self.events is not None:
             self.events.append(("send", unum))
-
-
-@pytest.fixture
-def context(ros_env: dict[str, str]) -> Iterator[rclpy.Context]:
-    ctx = rclpy.Context()
-    rclpy.init(context=ctx)
-    try:
-        yield ctx
-    finally:
-        rclpy.try_shutdown(context=ctx)
 
 
 def world_states(cycles: int) -> list[bytes]:

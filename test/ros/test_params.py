@@ -3,8 +3,6 @@ node does not have is refused, with the names it has; ROS_DOMAIN_ID is checked."
 
 from __future__ import annotations
 
-from collections.abc import Iterator
-
 import pytest
 import rclpy
 from rclpy.node import Node
@@ -15,16 +13,6 @@ from psp_ros.ros.transport import domain_id_problem
 
 SPECS = [ParamSpec("timeout", 1.5, "seconds", range=(0.1, 60.0)),
          ParamSpec("count", 3, "how many", range=(0, 10))]
-
-
-@pytest.fixture
-def context(ros_env: dict[str, str]) -> Iterator[rclpy.Context]:
-    ctx = rclpy.Context()
-    rclpy.init(context=ctx)
-    try:
-        yield ctx
-    finally:
-        rclpy.try_shutdown(context=ctx)
 
 
 def node_with(ctx: rclpy.Context, **overrides: object) -> Node:
@@ -43,17 +31,13 @@ def test_a_whole_number_is_taken_for_a_decimal_parameter(context: rclpy.Context)
 
 
 @pytest.mark.ros
-def test_a_decimal_is_still_refused_for_an_integer_parameter(context: rclpy.Context) -> None:
-    node = node_with(context, count=2.5)
-    with pytest.raises(NodeConfigError, match=r"count: expected an integer, got 2.5"):
-        declare_all(node, SPECS)
-    node.destroy_node()
-
-
-@pytest.mark.ros
-def test_a_whole_number_out_of_range_is_refused(context: rclpy.Context) -> None:
-    node = node_with(context, timeout=100)
-    with pytest.raises(NodeConfigError, match=r"timeout: 100.0 is out of range"):
+@pytest.mark.parametrize(("overrides", "message"), [
+    ({"count": 2.5}, r"count: expected an integer, got 2.5"),  # still refused
+    ({"timeout": 100}, r"timeout: 100.0 is out of range"),  # taken as 100.0, then checked
+])
+def test_refused_values(context: rclpy.Context, overrides: dict, message: str) -> None:
+    node = node_with(context, **overrides)
+    with pytest.raises(NodeConfigError, match=message):
         declare_all(node, SPECS)
     node.destroy_node()
 

@@ -21,16 +21,13 @@ from psp_ros.sim.state import CommandKind, Side
 
 
 @pytest.fixture
-def referee(ros_env: dict[str, str]) -> Iterator[RefereeNode]:
-    ctx = rclpy.Context()
-    rclpy.init(context=ctx)
-    node = RefereeNode(context=ctx, parameter_overrides=[
+def referee(context: rclpy.Context) -> Iterator[RefereeNode]:
+    node = RefereeNode(context=context, parameter_overrides=[
         Parameter("left_unums", value=[1, 2]), Parameter("expect_opponent", value=False)])
     try:
         yield node
     finally:
         node.destroy_node()
-        rclpy.try_shutdown(context=ctx)
 
 
 def answer(referee: RefereeNode, unum: int, cycle: int) -> None:
