@@ -13,7 +13,7 @@ from tqdm import tqdm
 from psp_ros.cli.args import positive_float, positive_int
 from psp_ros.experiments.report import write_report
 from psp_ros.experiments.runner import RunResult, run_experiment
-from psp_ros.experiments.spec import load_spec
+from psp_ros.experiments.spec import ExperimentSpec, load_spec
 from psp_ros.experiments.stats import write_outputs
 
 
@@ -60,7 +60,7 @@ def fitted_window(spec_window: float, hours: float | None,
                     f"(--window-minutes to choose)")
 
 
-def theta_stays_note(spec) -> str | None:
+def theta_stays_note(spec: ExperimentSpec) -> str | None:
     """A note when the runs are too short for a psp learner to update theta even once."""
     if not any(m.team == "psp" for m in spec.methods):
         return None
