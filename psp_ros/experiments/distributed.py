@@ -79,7 +79,7 @@ def run_one_distributed(spec: ExperimentSpec, method: Method, seed: int, out: Pa
     run_dir.mkdir(parents=True)
     cfg = launch_config(spec, method, seed, out.parent, players_per_process, ros_domain_id)
     check_config(cfg)
-    fp = fingerprint(spec, method)  # the settings the nodes read as they start
+    fp = fingerprint(spec, method, seed, out.parent)  # the settings the nodes read as they start
     start = time.perf_counter()
     log_path = run_dir / "launcher.txt"
     with log_path.open("w") as log:
@@ -133,7 +133,7 @@ def run_experiment_distributed(
     on_start(method, seed, index, count) announces a run; on_result(result) reports it.
     """
     out.mkdir(parents=True, exist_ok=True)
-    expected = fingerprints(spec)
+    expected = fingerprints(spec, out.parent)
     results = load_finished(spec, out, expected)
     todo = [(m, s) for m in spec.methods for s in spec.seeds
             if run_key(m.name, s) not in results]

@@ -68,13 +68,16 @@ def run_key(method: str, seed: int) -> str:
     return f"{method}_seed{seed}"
 
 
-def fingerprint(spec: ExperimentSpec, method: Method) -> str:
+def fingerprint(spec: ExperimentSpec, method: Method, seed: int, results_root: Path) -> str:
     """What must be equal for a stored run or checkpoint to be reused: the spec's part
     for this method, the plan pool's content, the simulator and planning files, and
     for a learning team (psp) the learner settings and the feature definition. Random
     choice and individual skills use neither, so changing them replays only the psp
     runs. The code that plays the match counts too (``match_code_digest``), so a changed
-    team is replayed, not reused; docstrings and config comments do not count."""
+    team is replayed, not reused; docstrings and config comments do not count. A run
+    that starts from a saved policy (``policy_from``) counts that file's bytes too
+    (under ``results_root``; absent while it does not exist), so running the spec that
+    wrote it again replays the runs that started from the old one."""
     learns = method.team == "psp"
     pool = None if method.pool is None else load_pool(config_dir() / method.pool).identity
     names = ("sim.yaml", "learning.yaml", "planning.yaml") if learns \
@@ -85,6 +88,13 @@ def fingerprint(spec: ExperimentSpec, method: Method) -> str:
              "code": match_code_digest()}
     if learns:
         parts.update(learning=spec.learning, features=FEATURE_DEFINITION)
+    if method.policy_from is not None:
+        src = method.policy_from
+        policy = policy_path(results_root, src.experiment, src.method, seed)
+        try:
+            parts["start_policy"] = hashlib.sha256(policy.read_bytes()).hexdigest()
+        except FileNotFoundError:
+            parts["start_policy"] = None
     return json.dumps(parts, sort_keys=True)
 
 
@@ -147,7 +157,7 @@ def run_one(spec: ExperimentSpec, method: Method, seed: int, out: Path,
     deterministic), and the checkpoint's digest of the match at that cycle checks it.
     """
     key = run_key(method.name, seed)
-    fp = fingerprint(spec, method)
+    fp = fingerprint(spec, method, seed, out.parent)
     ckpt = out / "checkpoints" / f"{key}.json"
     start = time.perf_counter()
     resume_at, expected = _read_checkpoint(ckpt, fp)
@@ -225,24 +235,26 @@ def _atomic_write(path: Path, data: bytes) -> None:
     os.replace(tmp, path)
 
 
-def fingerprints(spec: ExperimentSpec) -> dict[str, str]:
-    """Each method's fingerprint under the code and config/ as they are now."""
-    return {m.name: fingerprint(spec, m) for m in spec.methods}
+def fingerprints(spec: ExperimentSpec, results_root: Path) -> dict[str, str]:
+    """Each run's fingerprint (by ``run_key``) under the code, config/ and the start
+    policies in ``results_root`` as they are now."""
+    return {run_key(m.name, s): fingerprint(spec, m, s, results_root)
+            for m in spec.methods for s in spec.seeds}
 
 
 def load_finished(spec: ExperimentSpec, out: Path,
                   expected: dict[str, str]) -> dict[str, RunResult]:
-    """The runs of ``spec`` already finished in ``out`` whose fingerprint is ``expected``'s
-    for their method (``fingerprints(spec)``)."""
+    """The runs of ``spec`` already finished in ``out`` whose fingerprint is the one
+    ``expected`` holds for them (``fingerprints(spec, out.parent)``)."""
     found = {}
     for m in spec.methods:
-        fp = expected[m.name]
         for seed in spec.seeds:
-            path = out / "runs" / f"{run_key(m.name, seed)}.json"
+            key = run_key(m.name, seed)
+            path = out / "runs" / f"{key}.json"
             if path.exists():
                 data = json.loads(path.read_text())
-                if data.get("fingerprint") == fp:
-                    found[run_key(m.name, seed)] = RunResult(**data)
+                if data.get("fingerprint") == expected[key]:
+                    found[key] = RunResult(**data)
     return found
 
 
@@ -277,7 +289,7 @@ def run_experiment(spec: ExperimentSpec, out: Path, jobs: int | None = None,
     process, for a progress bar and log lines.
     """
     out.mkdir(parents=True, exist_ok=True)
-    expected = fingerprints(spec)
+    expected = fingerprints(spec, out.parent)
     results = load_finished(spec, out, expected)
     todo = [(m, s) for m in spec.methods for s in spec.seeds
             if run_key(m.name, s) not in results]
@@ -343,7 +355,7 @@ def refuse_mixed_settings(spec: ExperimentSpec, results: dict[str, RunResult],
     nothing is lost: running the experiment again replays only the runs made under the
     settings that are no longer current.
     """
-    changed = sorted(key for key, r in results.items() if r.fingerprint != expected[r.method])
+    changed = sorted(key for key, r in results.items() if r.fingerprint != expected[key])
     if changed:
         raise ConfigError(
             f"{spec.name}: config/ or the code changed while the experiment ran, so "

@@ -86,8 +86,9 @@ def test_a_checkpoint_the_replay_does_not_reach_is_refused(tmp_path):
     out = tmp_path / spec.name
     ckpt = out / "checkpoints" / f"{method.name}_seed1.json"
     ckpt.parent.mkdir(parents=True)
-    ckpt.write_text(json.dumps({"fingerprint": fingerprints(spec)[method.name],
-                                "done": spec.window_cycles, "digest": "0" * 64}))
+    fp = fingerprints(spec, tmp_path)[f"{method.name}_seed1"]
+    ckpt.write_text(json.dumps({"fingerprint": fp, "done": spec.window_cycles,
+                                "digest": "0" * 64}))
     with pytest.raises(RuntimeError, match=r"the replay differs from the run checkpointed "
                                            r"at cycle 600 .*delete it"):
         run_one(spec, method, 1, out)
@@ -97,6 +98,28 @@ def test_missing_legacy_policy_says_what_to_run(tmp_path):
     spec = _tiny("fig6")
     with pytest.raises(ConfigError, match=r"run 'psp-ros experiment config/experiments/fig5.yaml'"):
         run_experiment(spec, tmp_path / "fig6", jobs=1)
+
+
+def test_a_replaced_start_policy_replays_the_runs_that_started_from_it(tmp_path):
+    """fig6 starts from fig5's policies: when fig5 writes another one for a seed (it
+    was run again), fig6's run of that seed is played again, not reused."""
+    fig5 = replace(_tiny("fig5"), seeds=(1, 2))
+    fig5 = replace(fig5, methods=tuple(m for m in fig5.methods if m.name == "psp"))
+    run_experiment(fig5, tmp_path / "fig5", jobs=2)
+    fig6 = _tiny("fig6")
+    fig6 = replace(fig6, methods=fig6.methods[:1])  # psp-pool30, from fig5/psp
+    first = run_experiment(fig6, tmp_path / "fig6", jobs=1)["psp-pool30_seed1"]
+    run_file = tmp_path / "fig6" / "runs" / "psp-pool30_seed1.json"
+    stamp = run_file.stat().st_mtime_ns
+    assert run_experiment(fig6, tmp_path / "fig6", jobs=1)["psp-pool30_seed1"] == first
+    assert run_file.stat().st_mtime_ns == stamp  # the same policy: reused
+    policies = tmp_path / "fig5" / "policies"
+    (policies / "psp_seed1.yaml").write_bytes((policies / "psp_seed2.yaml").read_bytes())
+    again = run_experiment(fig6, tmp_path / "fig6", jobs=1)["psp-pool30_seed1"]
+    assert run_file.stat().st_mtime_ns != stamp  # played again, from the new policy
+    assert again.fingerprint != first.fingerprint
+    assert json.loads(again.fingerprint)["start_policy"] != json.loads(first.fingerprint)[
+        "start_policy"]
 
 
 def test_all_four_specs_chain_and_write_their_outputs(tmp_path):
@@ -153,23 +176,28 @@ def test_rates_from_goal_cycles_equal_the_windowed_rate(window: int) -> None:
     assert len(rates_from_goals(goals, 149, 50)) == 2  # a partial window is left out
 
 
-def test_a_learning_run_is_stale_under_other_features_or_learner_settings(monkeypatch):
+def test_a_learning_run_is_stale_under_other_features_or_learner_settings(monkeypatch,
+                                                                         tmp_path):
     from psp_ros.experiments import runner
 
     spec = ExperimentSpec("f", "t", "opp_a", (Method("psp", "psp", "plans/pool30"),
                                               Method("rnd", "random-plans", "plans/pool30")))
     psp, rnd = spec.methods
-    before = runner.fingerprint(spec, psp), runner.fingerprint(spec, rnd)
+
+    def fp(spec: ExperimentSpec, method: Method) -> str:
+        return runner.fingerprint(spec, method, 1, tmp_path)
+
+    before = fp(spec, psp), fp(spec, rnd)
     assert json.loads(before[0])["features"] == runner.FEATURE_DEFINITION
     monkeypatch.setattr(runner, "FEATURE_DEFINITION", "psp-features/v99: other")
     # theta means something else now: the psp run must be replayed; random choice
     # ignores the features, so its run stays valid.
-    assert runner.fingerprint(spec, psp) != before[0]
-    assert runner.fingerprint(spec, rnd) == before[1]
+    assert fp(spec, psp) != before[0]
+    assert fp(spec, rnd) == before[1]
     # The same for the learner settings of the spec.
     tuned = replace(spec, learning={"step_size": 1.0})
-    assert runner.fingerprint(tuned, psp) != runner.fingerprint(spec, psp)
-    assert runner.fingerprint(tuned, rnd) == runner.fingerprint(spec, rnd)
+    assert fp(tuned, psp) != fp(spec, psp)
+    assert fp(tuned, rnd) == fp(spec, rnd)
 
 
 def test_runs_played_under_changed_settings_are_refused_not_mixed():
@@ -184,10 +212,11 @@ def test_runs_played_under_changed_settings_are_refused_not_mixed():
         return RunResult("psp", seed, 10, 5, [1.0, 2.0], [0, 0], [0.0] * 3, 4, 1.0, fp)
 
     same = {"psp_seed1": run(1, "old"), "psp_seed2": run(2, "old")}
-    refuse_mixed_settings(spec, same, {"psp": "old"})
+    expected = {"psp_seed1": "old", "psp_seed2": "old"}
+    refuse_mixed_settings(spec, same, expected)
     mixed = {"psp_seed1": run(1, "old"), "psp_seed2": run(2, "new")}
     with pytest.raises(ConfigError, match=r"changed while the experiment ran.*psp_seed2.*again"):
-        refuse_mixed_settings(spec, mixed, {"psp": "old"})
+        refuse_mixed_settings(spec, mixed, expected)
 
 
 def test_distributed_runs_under_changed_settings_are_refused_too(tmp_path, monkeypatch):
@@ -202,7 +231,8 @@ def test_distributed_runs_under_changed_settings_are_refused_too(tmp_path, monke
 
     def fake_run(spec, method, seed, out, *args, **kwargs):
         played.append(seed)
-        fp = distributed.fingerprint(spec, method) if seed == 1 else "edited meanwhile"
+        fp = distributed.fingerprint(spec, method, seed, out.parent) if seed == 1 \
+            else "edited meanwhile"
         return RunResult(method.name, seed, 10, 5, [1.0, 2.0], [0, 0], None, None, 1.0, fp)
 
     monkeypatch.setattr(distributed, "run_one_distributed", fake_run)

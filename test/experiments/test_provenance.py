@@ -59,13 +59,13 @@ def test_the_match_code_includes_the_teams_and_the_simulator() -> None:
     assert len(provenance.match_code_digest()) == 16
 
 
-def test_a_code_change_replays_every_method(monkeypatch) -> None:
+def test_a_code_change_replays_every_method(monkeypatch, tmp_path: Path) -> None:
     spec = ExperimentSpec("f", "t", "opp_a", (Method("psp", "psp", "plans/pool30"),
                                               Method("np", "non-planning")))
-    before = [runner.fingerprint(spec, m) for m in spec.methods]
+    before = [runner.fingerprint(spec, m, 1, tmp_path) for m in spec.methods]
     assert all(json.loads(fp)["code"] == provenance.match_code_digest() for fp in before)
     monkeypatch.setattr(runner, "match_code_digest", lambda: "0123456789abcdef")
-    after = [runner.fingerprint(spec, m) for m in spec.methods]
+    after = [runner.fingerprint(spec, m, 1, tmp_path) for m in spec.methods]
     assert all(a != b for a, b in zip(after, before, strict=True))
 
 
@@ -75,8 +75,8 @@ def test_config_files_count_by_content_not_comments(monkeypatch, tmp_path: Path)
     spec = ExperimentSpec("f", "t", "opp_a", (Method("psp", "psp", "plans/pool30"),))
     (psp,) = spec.methods
     learning = tmp_path / "config" / "learning.yaml"
-    before = runner.fingerprint(spec, psp)
+    before = runner.fingerprint(spec, psp, 1, tmp_path)
     learning.write_text("# a reworded note\n" + learning.read_text())
-    assert runner.fingerprint(spec, psp) == before
+    assert runner.fingerprint(spec, psp, 1, tmp_path) == before
     learning.write_text(learning.read_text().replace("gamma: 0.95", "gamma: 0.9"))
-    assert runner.fingerprint(spec, psp) != before
+    assert runner.fingerprint(spec, psp, 1, tmp_path) != before
