@@ -21,6 +21,7 @@ from __future__ import annotations
 
 import argparse
 import array
+import functools
 import sys
 from pathlib import Path
 from typing import Any
@@ -33,7 +34,7 @@ from psp_ros.ros.codec import player_command_to_serialized
 from psp_ros.ros.params import SEED_MAX, NodeConfigError, ParamSpec, declare_all
 from psp_ros.ros.runtime import EXIT_CONFIG, LockstepResponder, run_nodes, strip_ros_args
 from psp_ros.ros.status import final_status_record, write_final_status
-from psp_ros.sim.config import load_sim_config
+from psp_ros.sim.config import SimConfig, load_sim_config
 from psp_ros.sim.state import Side, WorldState
 
 PARAMS = (
@@ -55,6 +56,17 @@ PARAMS = (
               "learning team, policy_player_N.yaml at TIME_OVER; empty: none"),
     ParamSpec("exit_on_time_over", True, "end the node when the referee reports TIME_OVER"),
 )
+
+
+@functools.lru_cache(maxsize=8)
+def sim_config(path: str) -> SimConfig:
+    """The simulator config at ``path`` (empty: config/sim.yaml), loaded once per process.
+
+    A SimConfig is frozen, so the player nodes of one process share one object; the
+    skills then find the team view they need already built by the node before them
+    (``TeamView.build``), which they would not for eleven equal copies.
+    """
+    return load_sim_config(path or None)
 
 
 class PlayerNode(LockstepResponder):
@@ -84,7 +96,7 @@ class PlayerNode(LockstepResponder):
                                       f"{p['final_status_dir']!r}")
             if p["policy_in"] and not Path(p["policy_in"]).is_file():
                 raise NodeConfigError(f"parameter policy_in: no such file {p['policy_in']!r}")
-            brain = make_player_brain(p["team"], load_sim_config(p["sim_config"] or None),
+            brain = make_player_brain(p["team"], sim_config(p["sim_config"]),
                                       p["seed"], self.unum, p["pool"], p["learning"],
                                       p["policy_in"], p["reset_trace"])
         self.brain = brain

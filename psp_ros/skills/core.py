@@ -46,6 +46,25 @@ class TeamView:
 
     @classmethod
     def build(cls, state: WorldState, cfg: SimConfig) -> TeamView:
+        """The view of ``state`` under ``cfg``; the same object again when asked for the
+        same ``state`` and ``cfg`` objects as the last time in this process.
+
+        Eleven player nodes composed in one process each ask for the view of the one
+        world state they share (``psp_ros.ros.runtime.StateFanOut``): it is computed
+        once, not eleven times. That is exact because a view, like the state it is
+        built from, is read-only: no skill or team writes into either (the plan
+        roll-out changes a ``state.copy()`` of its own, never viewed). The headless
+        match alternates two states (home's and the mirrored one), so it never hits.
+        """
+        last = _last_view[0]
+        if last is not None and last.state is state and last.cfg is cfg:
+            return last
+        view = cls._compute(state, cfg)
+        _last_view[0] = view  # holds the state, so its id cannot be reused meanwhile
+        return view
+
+    @classmethod
+    def _compute(cls, state: WorldState, cfg: SimConfig) -> TeamView:
         p, pitch = cfg.physics, cfg.pitch
         factor, _ = _ball_factors(p.ball_decay)
         path = np.empty((HORIZON + 1, 2))
@@ -85,6 +104,9 @@ class TeamView:
     @property
     def own_goal(self) -> np.ndarray:
         return np.array([-self.cfg.pitch.half_length, 0.0])
+
+
+_last_view: list[TeamView | None] = [None]  # TeamView.build's last answer
 
 
 def go_to(view: TeamView, idx: np.ndarray, targets: np.ndarray, cmd: Commands,

@@ -25,3 +25,12 @@ def test_brains_without_a_learner_have_no_decision_index():
     cfg = load_sim_config()
     assert make_player_brain("non-planning", cfg, 1, 3).decision_index() is None
     assert IdleBrain().decision_index() is None
+
+
+def test_the_player_nodes_of_a_process_share_one_sim_config():
+    # One object, so the composed players' team views are built once a cycle
+    # (TeamView.build), not once per player.
+    from psp_ros.ros.player_node import sim_config
+
+    assert sim_config("") is sim_config("")
+    assert sim_config("") == load_sim_config()

@@ -86,3 +86,28 @@ def test_formation_kernel_is_the_numpy_expression_bit_for_bit(seed):
     out = np.empty((11, 2))
     shift_formation(base, shift, ball, lo, hi, 0, out)
     assert out.tobytes() == want.tobytes()
+
+
+def test_a_view_is_built_once_per_state_and_config_object():
+    """Player nodes composed in one process share the world state and the config: the
+    second node gets the first one's view. Any other state (a copy, the mirrored one,
+    the next cycle) gets its own view, computed afresh."""
+    cfg = load_sim_config()
+    rng = np.random.default_rng(5)
+    a, b = _random_state(rng), _random_state(rng)
+    view = TeamView.build(a, cfg)
+    assert TeamView.build(a, cfg) is view
+    copy = a.copy()
+    again = TeamView.build(copy, cfg)
+    assert again is not view and again.state is copy
+    other = TeamView.build(b, cfg)
+    assert other.state is b
+    fresh = TeamView._compute(b, cfg)
+    for got, want in ((other.ball_path, fresh.ball_path),
+                      (other.reach_cycles, fresh.reach_cycles),
+                      (other.kickable, fresh.kickable)):
+        assert got.tobytes() == want.tobytes()
+    assert TeamView.build(a, cfg) is not view  # no longer the last one: built again
+    # An equal config that is another object shares nothing (so the players process
+    # loads its config once: psp_ros.ros.player_node.sim_config).
+    assert TeamView.build(a, load_sim_config()) is not TeamView.build(a, cfg)
