@@ -6,8 +6,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from psp_ros.sim.state import Commands
+from psp_ros.sim.state import N_PER_TEAM, Commands
 from psp_ros.skills.core import TeamView, go_to
+from psp_ros.skills.kernels import turn_or_dash
 
 
 @dataclass(slots=True)
@@ -43,6 +44,24 @@ class Orders:
         """Player i's command as ``finish`` would write it, without the other go-tos."""
         cmd = self.cmd
         if self.moving[i]:
-            go_to(view, np.array([i]), self.targets[i:i + 1], cmd,
-                  power=self.power[i:i + 1], tolerance=self.tolerance[i:i + 1])
+            # go_to's kernel on row i alone: the rows are contiguous float64 slices of
+            # the orders' arrays already, so go_to's conversions would only copy checks.
+            s, p = view.state, view.cfg.physics
+            turn_or_dash(_ONE[i], self.targets[i:i + 1], self.power[i:i + 1],
+                         self.tolerance[i:i + 1], s.pos, s.vel, s.heading,
+                         p.inertia_moment, p.max_moment, cmd.kind, cmd.power, cmd.direction)
         return int(cmd.kind[i]), float(cmd.power[i]), float(cmd.direction[i])
+
+    @classmethod
+    def start(cls, targets: np.ndarray, power: float, tolerance: float) -> Orders:
+        """Idle commands, and every player moving to ``targets`` (owned: written into)
+        with the same dash power and tolerance."""
+        p = np.empty(N_PER_TEAM)
+        p.fill(power)
+        t = np.empty(N_PER_TEAM)
+        t.fill(tolerance)
+        return cls(Commands.idle(), targets, p, t, _ALL_MOVING.copy())
+
+
+_ONE = tuple(np.array([i], dtype=np.int64) for i in range(N_PER_TEAM))  # read, never written
+_ALL_MOVING = np.ones(N_PER_TEAM, dtype=bool)

@@ -131,9 +131,7 @@ class SkillTeam(Team):
         """
         st = self.style
         obs = view.state
-        orders = Orders(Commands.idle(), formation_targets(view, st),
-                        np.full(N_PER_TEAM, st.move_power), np.full(N_PER_TEAM, 0.6),
-                        np.ones(N_PER_TEAM, dtype=bool))
+        orders = Orders.start(formation_targets(view, st), st.move_power, 0.6)
         free = _FIELD if directed is None else _FIELD[~directed[1:]]
         mode = obs.play_mode
         ours_to_play = mode is PlayMode.PLAY_ON or mode in OUR_SET_PIECES
