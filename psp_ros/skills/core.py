@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import functools
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -43,6 +43,10 @@ class TeamView:
     ball_path: np.ndarray  # (HORIZON + 1, 2)
     reach_cycles: np.ndarray  # (22,) int
     kickable: np.ndarray  # (22,) bool
+    #: Answers derived from the view, kept for the next team copy that asks the same
+    #: (``fastest``, the formation targets): (key object, answer) by name.
+    memo: dict[str, tuple[object, object]] = field(default_factory=dict, repr=False,
+                                                   compare=False)
 
     @classmethod
     def build(cls, state: WorldState, cfg: SimConfig) -> TeamView:
@@ -90,12 +94,18 @@ class TeamView:
         nearer the ball now, not to the lower index: an index rule made every team
         press harder on one wing (its low-numbered side), and plans down the other
         wing look worse than their mirror images."""
+        hit = self.memo.get("fastest")
+        if hit is not None and hit[0] is candidates:  # the same (never written) array
+            return hit[1]
         reach = self.reach_cycles[candidates]
         near = candidates[reach == reach.min()]
         if near.size == 1:
-            return int(near[0])
-        d = self.state.pos[near] - self.state.ball_pos
-        return int(near[np.argmin(d[:, 0] * d[:, 0] + d[:, 1] * d[:, 1])])
+            best = int(near[0])
+        else:
+            d = self.state.pos[near] - self.state.ball_pos
+            best = int(near[np.argmin(d[:, 0] * d[:, 0] + d[:, 1] * d[:, 1])])
+        self.memo["fastest"] = (candidates, best)
+        return best
 
     @property
     def goal(self) -> np.ndarray:

@@ -63,11 +63,16 @@ ATTACKING = Style(
 
 
 def formation_targets(view: TeamView, style: Style) -> np.ndarray:
-    """(11, 2) positions of the formation shifted with the ball, within the pitch."""
+    """(11, 2) positions of the formation shifted with the ball, within the pitch (a new
+    array, the caller's to change; computed once per view and style)."""
+    hit = view.memo.get("formation")
+    if hit is not None and hit[0] is style:
+        return hit[1].copy()
     base, shift, lo, hi = _formation_arrays(style, view.cfg.pitch)
     out = np.empty((N_PER_TEAM, 2))
     shift_formation(base, shift, view.state.ball_pos, lo, hi, GOALIE, out)
-    return out
+    view.memo["formation"] = (style, out)
+    return out.copy()
 
 
 _FORMATIONS: dict[tuple[int, int], tuple[Style, Pitch, tuple[np.ndarray, ...]]] = {}
