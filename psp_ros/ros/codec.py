@@ -14,6 +14,7 @@ checks (``ROS_PYTHON_CHECK_FIELDS=1``).
 
 from __future__ import annotations
 
+import functools
 import struct
 from operator import attrgetter
 from typing import NamedTuple
@@ -205,6 +206,7 @@ class _WorldStateLayout(NamedTuple):
     size: int
 
 
+@functools.lru_cache(maxsize=8)
 def _ws_layout(frame_len: int) -> _WorldStateLayout:
     """The layout for a header.frame_id of ``frame_len`` bytes (with its NUL): everything
     after it is fixed, but for the alignment the frame_id's length shifts."""
@@ -244,9 +246,11 @@ def world_state_from_serialized(data: bytes) -> DomainWorldState:
     players[0] = np.frombuffer(buf, _F8, 5, at.first_floats)
     players[1:] = np.ndarray((N_PLAYERS - 1, 5), _F8, buf, at.rest + 8, (_PLAYER_SIZE, 8))
     (reward,) = _F64.unpack_from(buf, at.reward)
+    if play_mode >= len(_PLAY_MODES):
+        PlayMode(play_mode)  # raises the ValueError that names the value
     return DomainWorldState(
         cycle=cycle,
-        play_mode=PlayMode(play_mode),
+        play_mode=_PLAY_MODES[play_mode],
         score=(score_left, score_right),
         ball_pos=head[1:3].copy(),
         ball_vel=head[3:5].copy(),
@@ -259,6 +263,8 @@ def world_state_from_serialized(data: bytes) -> DomainWorldState:
     )
 
 
+_PLAY_MODES = tuple(PlayMode(v) for v in range(len(PlayMode)))  # value -> member
+assert all(m.value == v for v, m in enumerate(_PLAY_MODES))
 _U32 = struct.Struct("<I")
 _U32_U8 = struct.Struct("<IB")
 _U32_U16_U16 = struct.Struct("<IHH")
@@ -282,6 +288,8 @@ _PC = struct.Struct("<4sIBBBxdd")  # PlayerCommand: cycle, side, unum, kind, pow
 _TC_HEAD = struct.Struct("<4sIB3x")  # TeamCommand: cycle, side; then 11 PlayerCommands
 _TC_CMD = struct.Struct("<IBBBxdd")
 _TC_SIZE = _TC_HEAD.size + N_PER_TEAM * _TC_CMD.size  # with the encapsulation header
+_TC = struct.Struct(_TC_HEAD.format + _TC_CMD.format[1:] * N_PER_TEAM)  # the whole message
+assert _TC.size == _TC_SIZE
 _CLOCK = struct.Struct("<4siI")
 
 
@@ -348,15 +356,12 @@ def team_commands_to_serialized(cycle: int, side: int, commands: Commands) -> by
         raise ValueError(f"a team command holds {N_PER_TEAM} commands, got {len(commands)}")
     cycle = int(cycle)
     side = int(side)
-    buf = bytearray(_TC_SIZE)
-    _TC_HEAD.pack_into(buf, 0, _CDR_HEADER, cycle, side)
-    at = _TC_HEAD.size
+    values: list = [_CDR_HEADER, cycle, side]
     for unum, kind, power, direction in zip(_UNUMS, commands.kind.tolist(),
                                             commands.power.tolist(),
                                             commands.direction.tolist(), strict=True):
-        _TC_CMD.pack_into(buf, at, cycle, side, unum, kind, power, direction)
-        at += _TC_CMD.size
-    return bytes(buf)
+        values += (cycle, side, unum, kind, power, direction)
+    return _TC.pack(*values)
 
 
 def clock_to_serialized(cycle: int) -> bytes:
