@@ -142,6 +142,10 @@ class PlanStats:
     active_sizes: list[int] = field(default_factory=list)
 
 
+#: PlanningTeam._active_plans's last answer: (state, (pool, pitch), active, features).
+_last_active: list[tuple[WorldState, tuple[str, object], list, np.ndarray | None] | None] = [None]
+
+
 class PlanningTeam(SkillTeam):
     """Individual skills + plans from a pool, chosen by a learner or at random."""
 
@@ -231,17 +235,36 @@ class PlanningTeam(SkillTeam):
         return shared.play_mode is PlayMode.PLAY_ON and 0 <= shared.ball_owner < N_PER_TEAM
 
     def _decide(self, shared: WorldState) -> None:
-        active = self.executor.active(shared)
+        active, feats = self._active_plans(shared)
         if not active:
             self.next_decision = shared.cycle + self.planning.retry_cycles
             return
-        feats = np.array([features_of(self.compiled[i], shared, b) for i, b in active])
         k = self.chooser.decide(feats)
         index, binding = active[k]
         self.run = self.executor.start(index, binding, shared)
         self.stats.chosen[self.run.name] += 1
         self.stats.active_sizes.append(len(active))
         self.stats.choices += len(active) > 1
+
+    def _active_plans(self, shared: WorldState
+                      ) -> tuple[list[tuple[int, dict[str, int]]], np.ndarray | None]:
+        """The active plans' (index, binding) and their features (None if none is).
+
+        Both depend only on the state, the pool and the pitch. The eleven player nodes
+        of one process decide on the same state object at the same cycle, each with
+        its own copy of the team: the first computes them, the others read them
+        (``_last_active``; read-only: the chooser reads the features, a started run
+        copies its binding). Each copy's learner still makes its own choice.
+        """
+        key = (self.pool.identity, self.cfg.pitch)
+        last = _last_active[0]
+        if last is not None and last[0] is shared and last[1] == key:
+            return last[2], last[3]
+        active = self.executor.active(shared)
+        feats = np.array([features_of(self.compiled[i], shared, b) for i, b in active]) \
+            if active else None
+        _last_active[0] = (shared, key, active, feats)  # holds the state: its id stays its
+        return active, feats
 
     def _finish(self, end: PlanEnd, cycle: int) -> None:
         assert self.run is not None

@@ -100,3 +100,21 @@ def test_a_team_whose_ball_handling_draws_skips_none_of_it(pure: bool) -> None:
     assert full.rng.bit_generator.state != np.random.default_rng(7).bit_generator.state
     in_step = [c.rng.bit_generator.state == full.rng.bit_generator.state for c in mine]
     assert all(in_step) is not pure
+
+
+def test_copies_deciding_on_one_state_compute_the_active_plans_once() -> None:
+    # The composed player nodes' copies decide on one shared state object: the second
+    # copy reads the first one's active plans and features; another state (a copy of
+    # the same one) gets them computed afresh, and equal.
+    match = Match("psp", "opp_a", CFG, SEED)
+    first, second = copies("psp")[:2]
+    active: list = []
+    while len(active) < 2:  # a state with a choice to make
+        match.step()
+        state = match.state
+        active, feats = first._active_plans(state)
+    again = second._active_plans(state)
+    assert again[0] is active and again[1] is feats
+    fresh = second._active_plans(state.copy())
+    assert fresh[0] is not active
+    assert fresh[0] == active and fresh[1].tobytes() == feats.tobytes()
