@@ -54,6 +54,27 @@ def _frozen(x: float, y: float) -> np.ndarray:
     return a
 
 
+def _all_of(fs: tuple[CondFn, ...]) -> CondFn:
+    """``all(f(c) for f in fs)``, short-circuit, without a generator per evaluation (a
+    plan's screen is evaluated for every plan of the pool at every decision point)."""
+    def all_of(c: EvalContext) -> bool:
+        for f in fs:  # noqa: SIM110 (the generator all() would take is the cost)
+            if not f(c):
+                return False
+        return True
+    return all_of
+
+
+def _any_of(fs: tuple[CondFn, ...]) -> CondFn:
+    """``any(f(c) for f in fs)``, short-circuit, without a generator per evaluation."""
+    def any_of(c: EvalContext) -> bool:
+        for f in fs:  # noqa: SIM110
+            if f(c):
+                return True
+        return False
+    return any_of
+
+
 def _closest_index(pts: np.ndarray, p: np.ndarray) -> int:
     """Row of ``pts`` nearest to ``p`` (lowest row on ties)."""
     d = pts - p
@@ -225,7 +246,7 @@ class _Compiler:
                 if len(fs) == 2:
                     a, b = fs
                     return lambda c: a(c) and b(c)
-                return lambda c: all(f(c) for f in fs)
+                return _all_of(fs)
             case n.Or(items=items):
                 fs = tuple(self.condition(i) for i in items)
                 if len(fs) == 1:
@@ -233,7 +254,7 @@ class _Compiler:
                 if len(fs) == 2:
                     a, b = fs
                     return lambda c: a(c) or b(c)
-                return lambda c: any(f(c) for f in fs)
+                return _any_of(fs)
             case n.Not(item=item):
                 f = self.condition(item)
                 return lambda c: not f(c)
@@ -379,13 +400,18 @@ class CompiledPlan:
                 stage_cycles: int = 0) -> EvalContext:
         return EvalContext(state, self.pitch, binding, stage_cycles)
 
-    def activate(self, state: WorldState) -> dict[str, int] | None:
+    def activate(self, state: WorldState, unbound: EvalContext | None = None
+                 ) -> dict[str, int] | None:
         """The role binding if the plan is active in ``state`` (precondition holds), else None.
 
         The precondition may mention roles, so those conjuncts are evaluated under the
         binding; the others are checked first, so the mapping is skipped when they fail.
+        ``unbound``: a context of ``state`` on this pitch without roles (``no_roles``),
+        which a caller checking a whole pool makes once for all its plans.
         """
-        if not self.screen(EvalContext(state, self.pitch, _NO_ROLES)):
+        if unbound is None:
+            unbound = no_roles(state, self.pitch)
+        if not self.screen(unbound):
             return None
         binding = self.roles.map(state)
         if binding is None:
@@ -393,6 +419,12 @@ class CompiledPlan:
         if self.bound is not None and not self.bound(EvalContext(state, self.pitch, binding)):
             return None
         return binding
+
+
+def no_roles(state: WorldState, pitch: Pitch) -> EvalContext:
+    """The context conditions without roles are evaluated in (read-only: formulas only
+    read their context, so one serves every plan of a pool)."""
+    return EvalContext(state, pitch, _NO_ROLES)
 
 
 def compile_plan(plan: n.Plan, pitch: Pitch) -> CompiledPlan:
@@ -457,4 +489,10 @@ def map_roles(plan: n.Plan, state: WorldState, pitch: Pitch) -> dict[str, int] |
 
 def active_plans(plans: Sequence[CompiledPlan], state: WorldState) -> list[int]:
     """Indices of the plans whose precondition holds in ``state`` (our frame)."""
-    return [i for i, p in enumerate(plans) if p.activate(state) is not None]
+    out, unbound = [], None
+    for i, plan in enumerate(plans):
+        if unbound is None or unbound.pitch is not plan.pitch:
+            unbound = no_roles(state, plan.pitch)
+        if plan.activate(state, unbound) is not None:
+            out.append(i)
+    return out
