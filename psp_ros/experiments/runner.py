@@ -242,6 +242,28 @@ def fingerprints(spec: ExperimentSpec, results_root: Path) -> dict[str, str]:
             for m in spec.methods for s in spec.seeds}
 
 
+def same_settings(stored: str, expected: str) -> bool:
+    """Whether a stored run's fingerprint says it was played under ``expected``.
+
+    A start policy that is no longer there (the folder of the spec that wrote it was
+    removed) says nothing against the runs made from it, so they are kept as long as
+    everything else that decides them is the same; a policy that is there and differs
+    replays them.
+    """
+    if stored == expected:
+        return True
+    try:
+        have, want = json.loads(stored), json.loads(expected)
+    except (TypeError, ValueError):
+        return False
+    if not isinstance(have, dict) or not isinstance(want, dict) \
+            or "start_policy" not in want or want["start_policy"] is not None:
+        return False
+    have.pop("start_policy", None)
+    want.pop("start_policy")
+    return have == want
+
+
 def load_finished(spec: ExperimentSpec, out: Path,
                   expected: dict[str, str]) -> dict[str, RunResult]:
     """The runs of ``spec`` already finished in ``out`` whose fingerprint is the one
@@ -253,7 +275,7 @@ def load_finished(spec: ExperimentSpec, out: Path,
             path = out / "runs" / f"{key}.json"
             if path.exists():
                 data = json.loads(path.read_text())
-                if data.get("fingerprint") == expected[key]:
+                if same_settings(data.get("fingerprint"), expected[key]):
                     found[key] = RunResult(**data)
     return found
 
@@ -355,7 +377,8 @@ def refuse_mixed_settings(spec: ExperimentSpec, results: dict[str, RunResult],
     nothing is lost: running the experiment again replays only the runs made under the
     settings that are no longer current.
     """
-    changed = sorted(key for key, r in results.items() if r.fingerprint != expected[key])
+    changed = sorted(key for key, r in results.items()
+                     if not same_settings(r.fingerprint, expected[key]))
     if changed:
         raise ConfigError(
             f"{spec.name}: config/ or the code changed while the experiment ran, so "

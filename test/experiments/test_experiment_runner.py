@@ -120,6 +120,12 @@ def test_a_replaced_start_policy_replays_the_runs_that_started_from_it(tmp_path)
     assert again.fingerprint != first.fingerprint
     assert json.loads(again.fingerprint)["start_policy"] != json.loads(first.fingerprint)[
         "start_policy"]
+    # fig5's folder removed: nothing says the policy changed, so the run is kept.
+    stamp = run_file.stat().st_mtime_ns
+    for policy in policies.iterdir():
+        policy.unlink()
+    kept = run_experiment(fig6, tmp_path / "fig6", jobs=1)["psp-pool30_seed1"]
+    assert kept == again and run_file.stat().st_mtime_ns == stamp
 
 
 def test_all_four_specs_chain_and_write_their_outputs(tmp_path):

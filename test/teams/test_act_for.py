@@ -118,3 +118,25 @@ def test_copies_deciding_on_one_state_compute_the_active_plans_once() -> None:
     fresh = second._active_plans(state.copy())
     assert fresh[0] is not active
     assert fresh[0] == active and fresh[1].tobytes() == feats.tobytes()
+
+
+def test_teams_with_other_plans_do_not_share_active_plans() -> None:
+    # A pool narrowed with dataclasses.replace keeps the stored identity of the pool it
+    # came from; the shared answer is keyed on the plans themselves.
+    from dataclasses import replace
+
+    from psp_ros.config import config_dir
+    from psp_ros.plans import load_pool
+    from psp_ros.teams.planning import PSPTeam
+
+    pool = load_pool(config_dir() / "plans/pool30")
+    match = Match("psp", "opp_a", CFG, SEED)
+    full = PSPTeam(CFG, derive_streams(SEED, 3)[1], pool=pool)
+    active: list = []
+    while len(active) < 2:
+        match.step()
+        active, _ = full._active_plans(match.state)
+    k = active[0][0]
+    one = PSPTeam(CFG, derive_streams(SEED, 3)[1], pool=replace(pool, plans=(pool.plans[k],)))
+    got, feats = one._active_plans(match.state)
+    assert [i for i, _ in got] == [0] and feats.shape == (1, 3)
