@@ -12,7 +12,7 @@ from tqdm import tqdm
 
 from psp_ros.cli.args import positive_float, positive_int
 from psp_ros.experiments.report import write_report
-from psp_ros.experiments.runner import RunResult, run_experiment
+from psp_ros.experiments.runner import RunResult, run_experiment, spec_learner_config
 from psp_ros.experiments.spec import ExperimentSpec, load_spec
 from psp_ros.experiments.stats import write_outputs
 
@@ -64,11 +64,7 @@ def theta_stays_note(spec: ExperimentSpec) -> str | None:
     """A note when the runs are too short for a psp learner to update theta even once."""
     if not any(m.team == "psp" for m in spec.methods):
         return None
-    from psp_ros.config import config_dir, load_yaml
-    from psp_ros.learning import load_learner_config
-
-    learner = load_learner_config({**load_yaml(config_dir() / "learning.yaml"),
-                                   **spec.learning})
+    learner = spec_learner_config(spec)
     every = learner.update_every
     if learner.time_index != "cycle" or spec.cycles >= every:  # decisions: cannot tell
         return None

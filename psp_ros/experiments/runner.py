@@ -35,7 +35,7 @@ from psp_ros.experiments.match import Match, build_team
 from psp_ros.experiments.metrics import WindowedRate
 from psp_ros.experiments.provenance import config_digest, match_code_digest
 from psp_ros.experiments.spec import ExperimentSpec, Method
-from psp_ros.learning import load_learner_config
+from psp_ros.learning import LearnerConfig, load_learner_config
 from psp_ros.plans import load_pool
 from psp_ros.plans.features import FEATURE_DEFINITION
 from psp_ros.ros.summary import state_digest
@@ -69,15 +69,20 @@ def run_key(method: str, seed: int) -> str:
 
 
 def fingerprint(spec: ExperimentSpec, method: Method, seed: int, results_root: Path) -> str:
+    """The run's fingerprint: its method's settings (``method_settings``) and, for a run
+    that starts from a saved policy (``policy_from``), that file's SHA-256 (under
+    ``results_root``; None while it does not exist), so running the spec that wrote
+    it again replays the runs that started from the old one."""
+    return _with_start_policy(method_settings(spec, method), method, seed, results_root)
+
+
+def method_settings(spec: ExperimentSpec, method: Method) -> dict[str, Any]:
     """What must be equal for a stored run or checkpoint to be reused: the spec's part
     for this method, the plan pool's content, the simulator and planning files, and
     for a learning team (psp) the learner settings and the feature definition. Random
     choice and individual skills use neither, so changing them replays only the psp
     runs. The code that plays the match counts too (``match_code_digest``), so a changed
-    team is replayed, not reused; docstrings and config comments do not count. A run
-    that starts from a saved policy (``policy_from``) counts that file's bytes too
-    (under ``results_root``; absent while it does not exist), so running the spec that
-    wrote it again replays the runs that started from the old one."""
+    team is replayed, not reused; docstrings and config comments do not count."""
     learns = method.team == "psp"
     pool = None if method.pool is None else load_pool(config_dir() / method.pool).identity
     names = ("sim.yaml", "learning.yaml", "planning.yaml") if learns \
@@ -88,6 +93,12 @@ def fingerprint(spec: ExperimentSpec, method: Method, seed: int, results_root: P
              "code": match_code_digest()}
     if learns:
         parts.update(learning=spec.learning, features=FEATURE_DEFINITION)
+    return parts
+
+
+def _with_start_policy(settings: dict[str, Any], method: Method, seed: int,
+                       results_root: Path) -> str:
+    parts = dict(settings)
     if method.policy_from is not None:
         src = method.policy_from
         policy = policy_path(results_root, src.experiment, src.method, seed)
@@ -129,13 +140,16 @@ def start_policy(method: Method, seed: int, results_root: Path) -> Path | None:
     return policy
 
 
+def spec_learner_config(spec: ExperimentSpec) -> LearnerConfig:
+    """The learner a psp method of ``spec`` runs with: config/learning.yaml with the
+    spec's ``learning`` overrides."""
+    return load_learner_config({**load_yaml(config_dir() / "learning.yaml"), **spec.learning})
+
+
 def _make_match(spec: ExperimentSpec, method: Method, seed: int, results_root: Path) -> Match:
     cfg = load_sim_config()
     policy = start_policy(method, seed, results_root)
-    learner = None
-    if method.team == "psp":
-        learner = load_learner_config({**load_yaml(config_dir() / "learning.yaml"),
-                                       **spec.learning})
+    learner = spec_learner_config(spec) if method.team == "psp" else None
     pool = None if method.pool is None else config_dir() / method.pool
 
     def home(rng):
@@ -238,8 +252,12 @@ def _atomic_write(path: Path, data: bytes) -> None:
 def fingerprints(spec: ExperimentSpec, results_root: Path) -> dict[str, str]:
     """Each run's fingerprint (by ``run_key``) under the code, config/ and the start
     policies in ``results_root`` as they are now."""
-    return {run_key(m.name, s): fingerprint(spec, m, s, results_root)
-            for m in spec.methods for s in spec.seeds}
+    out = {}
+    for m in spec.methods:
+        settings = method_settings(spec, m)  # loads the pool and config/ once per method
+        for s in spec.seeds:
+            out[run_key(m.name, s)] = _with_start_policy(settings, m, s, results_root)
+    return out
 
 
 def same_settings(stored: str, expected: str) -> bool:
@@ -256,8 +274,7 @@ def same_settings(stored: str, expected: str) -> bool:
         have, want = json.loads(stored), json.loads(expected)
     except (TypeError, ValueError):
         return False
-    if not isinstance(have, dict) or not isinstance(want, dict) \
-            or "start_policy" not in want or want["start_policy"] is not None:
+    if want.get("start_policy", "") is not None:  # no start policy, or one that is there
         return False
     have.pop("start_policy", None)
     want.pop("start_policy")
@@ -320,12 +337,8 @@ def run_experiment(spec: ExperimentSpec, out: Path, jobs: int | None = None,
         on_progress(len(results) * spec.cycles, total)
     if not todo:
         return results
-    # Policies this spec reads must exist before any worker starts: fail early and clearly.
-    for m, s in todo:
-        if m.policy_from is not None:
-            src = m.policy_from
-            if not policy_path(out.parent, src.experiment, src.method, s).exists():
-                _make_match(spec, m, s, out.parent)  # raises the explanatory ConfigError
+    for m, s in todo:  # a missing legacy policy is an error now, not in a worker
+        start_policy(m, s, out.parent)
     jobs = max(1, min(jobs or os.cpu_count() or 1, len(todo)))
     ctx = mp.get_context("spawn")
     queue = ctx.Queue()

@@ -487,12 +487,20 @@ def map_roles(plan: n.Plan, state: WorldState, pitch: Pitch) -> dict[str, int] |
     return compile_plan(plan, pitch).map_roles(state)
 
 
-def active_plans(plans: Sequence[CompiledPlan], state: WorldState) -> list[int]:
-    """Indices of the plans whose precondition holds in ``state`` (our frame)."""
+def active_bindings(plans: Sequence[CompiledPlan], state: WorldState
+                    ) -> list[tuple[int, dict[str, int]]]:
+    """(index, role binding) of the plans whose precondition holds in ``state`` (our
+    frame); the role-free conditions of all of them read one context per pitch."""
     out, unbound = [], None
     for i, plan in enumerate(plans):
         if unbound is None or unbound.pitch is not plan.pitch:
             unbound = no_roles(state, plan.pitch)
-        if plan.activate(state, unbound) is not None:
-            out.append(i)
+        binding = plan.activate(state, unbound)
+        if binding is not None:
+            out.append((i, binding))
     return out
+
+
+def active_plans(plans: Sequence[CompiledPlan], state: WorldState) -> list[int]:
+    """Indices of the plans whose precondition holds in ``state`` (our frame)."""
+    return [i for i, _ in active_bindings(plans, state)]

@@ -22,7 +22,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from psp_ros.plans.eval import CompiledPlan, ResolvedAction, no_roles
+from psp_ros.plans.eval import CompiledPlan, ResolvedAction, active_bindings
 from psp_ros.plans.nodes import ActionKind
 from psp_ros.sim.config import PhysicsConfig, Pitch
 from psp_ros.sim.state import N_PER_TEAM, PlayMode, WorldState
@@ -95,15 +95,7 @@ class PlanExecutor:
 
     def active(self, state: WorldState) -> list[tuple[int, dict[str, int]]]:
         """(plan index, role binding) of every plan active in ``state`` (our frame)."""
-        out = []
-        unbound = None
-        for i, plan in enumerate(self.plans):
-            if unbound is None or unbound.pitch is not plan.pitch:
-                unbound = no_roles(state, plan.pitch)
-            binding = plan.activate(state, unbound)
-            if binding is not None:
-                out.append((i, binding))
-        return out
+        return active_bindings(self.plans, state)
 
     def start(self, index: int, binding: dict[str, int], state: WorldState) -> PlanRun:
         run = PlanRun(index, self.plans[index], dict(binding), state.cycle,

@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import hashlib
 from collections.abc import Iterator, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 
 from psp_ros.plans.errors import PlanError, PlanPoolError, SourceLoc, raise_collected
@@ -67,13 +67,17 @@ class PlanPool:
 
     ``identity`` hashes the canonical text of the plans in order: it changes when a
     plan's meaning, name or position changes, not with comments or layout, so a
-    checkpoint can tell which pool its statistics were collected with.
+    checkpoint can tell which pool its statistics were collected with. It is derived
+    from ``plans`` (also by ``dataclasses.replace``), never given.
     """
 
     name: str
     plans: tuple[Plan, ...]
     files: tuple[str, ...]
-    identity: str
+    identity: str = field(init=False)
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "identity", pool_identity(self.plans))
 
     def __len__(self) -> int:
         return len(self.plans)
@@ -117,4 +121,4 @@ def load_pool(paths: str | Path | Sequence[str | Path], name: str | None = None)
             name = single.resolve().name if single.is_dir() else single.stem
         else:
             name = "+".join(f.stem for f in files)
-    return PlanPool(name, tuple(plans), tuple(str(f) for f in files), pool_identity(plans))
+    return PlanPool(name, tuple(plans), tuple(str(f) for f in files))

@@ -131,11 +131,17 @@ def go_to(view: TeamView, idx: np.ndarray, targets: np.ndarray, cmd: Commands,
     k = idx.size
     if k == 0:
         return
+    go_to_rows(view, idx, np.ascontiguousarray(targets, dtype=np.float64).reshape(k, 2),
+               _per_player(power, k), _per_player(tolerance, k), cmd)
+
+
+def go_to_rows(view: TeamView, idx: np.ndarray, targets: np.ndarray, power: np.ndarray,
+               tolerance: np.ndarray, cmd: Commands) -> None:
+    """``go_to`` with its arguments already as the kernel takes them: int64 ``idx``
+    (k,), C-contiguous float64 ``targets`` (k, 2), ``power`` and ``tolerance`` (k,)."""
     s, p = view.state, view.cfg.physics
-    turn_or_dash(idx, np.ascontiguousarray(targets, dtype=np.float64).reshape(k, 2),
-                 _per_player(power, k), _per_player(tolerance, k),
-                 s.pos, s.vel, s.heading, p.inertia_moment, p.max_moment,
-                 cmd.kind, cmd.power, cmd.direction)
+    turn_or_dash(idx, targets, power, tolerance, s.pos, s.vel, s.heading, p.inertia_moment,
+                 p.max_moment, cmd.kind, cmd.power, cmd.direction)
 
 
 def _per_player(value: float | np.ndarray, k: int) -> np.ndarray:

@@ -7,8 +7,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from psp_ros.sim.state import N_PER_TEAM, Commands
-from psp_ros.skills.core import TeamView, go_to
-from psp_ros.skills.kernels import turn_or_dash
+from psp_ros.skills.core import TeamView, go_to, go_to_rows
 
 
 @dataclass(slots=True)
@@ -44,12 +43,10 @@ class Orders:
         """Player i's command as ``finish`` would write it, without the other go-tos."""
         cmd = self.cmd
         if self.moving[i]:
-            # go_to's kernel on row i alone: the rows are contiguous float64 slices of
-            # the orders' arrays already, so go_to's conversions would only copy checks.
-            s, p = view.state, view.cfg.physics
-            turn_or_dash(_ONE[i], self.targets[i:i + 1], self.power[i:i + 1],
-                         self.tolerance[i:i + 1], s.pos, s.vel, s.heading,
-                         p.inertia_moment, p.max_moment, cmd.kind, cmd.power, cmd.direction)
+            # Row i alone: its slices of the orders' arrays are already what the kernel
+            # takes, so go_to's conversions would only repeat checks.
+            go_to_rows(view, _ONE[i], self.targets[i:i + 1], self.power[i:i + 1],
+                       self.tolerance[i:i + 1], cmd)
         return int(cmd.kind[i]), float(cmd.power[i]), float(cmd.direction[i])
 
     @classmethod

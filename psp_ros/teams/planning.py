@@ -34,7 +34,6 @@ from psp_ros.learning import (
 from psp_ros.plans import PlanPool, compile_plan, features_of, load_pool
 from psp_ros.plans.executor import PlanEnd, PlanExecutor, PlanRun
 from psp_ros.plans.features import FEATURE_DEFINITION
-from psp_ros.plans.loader import pool_identity
 from psp_ros.sim.config import SimConfig
 from psp_ros.sim.state import N_PER_TEAM, Commands, PlayMode, WorldState
 from psp_ros.skills import Orders, TeamView
@@ -143,7 +142,7 @@ class PlanStats:
     active_sizes: list[int] = field(default_factory=list)
 
 
-#: PlanningTeam._active_plans's last answer: (state, (plans, pitch), active, features).
+#: PlanningTeam._active_plans's last answer: (state, (pool, pitch), active, features).
 _last_active: list[tuple[WorldState, tuple[str, object], list, np.ndarray | None] | None] = [None]
 
 
@@ -159,10 +158,6 @@ class PlanningTeam(SkillTeam):
         self.learner_config = learner or load_learner_config(config_dir() / "learning.yaml")
         self.pool = pool if pool is not None else load_pool(self.planning.pool_path())
         self.compiled = [compile_plan(p, config.pitch) for p in self.pool]
-        # What the active plans and their features depend on, besides the state: the
-        # plans themselves (their text, not the pool's stored identity, which a
-        # dataclasses.replace of the pool keeps) and the pitch (_active_plans).
-        self._plans_key = (pool_identity(self.pool.plans), config.pitch)
         self.executor = self._executor()
         # Every copy of the team draws the same seed from the same (shared-seed) stream.
         self.seed = int(rng.integers(0, 2**62))
@@ -261,7 +256,7 @@ class PlanningTeam(SkillTeam):
         (``_last_active``; read-only: the chooser reads the features, a started run
         copies its binding). Each copy's learner still makes its own choice.
         """
-        key = self._plans_key
+        key = (self.pool.identity, self.cfg.pitch)
         last = _last_active[0]
         if last is not None and last[0] is shared and last[1] == key:
             return last[2], last[3]
