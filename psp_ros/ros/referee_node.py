@@ -50,7 +50,7 @@ from psp_ros.ros.params import SEED_MAX, ParamSpec, declare_all, unums_check
 from psp_ros.ros.runtime import PspNode, run_nodes
 from psp_ros.ros.summary import match_fields
 from psp_ros.sim.config import SimConfig, load_sim_config
-from psp_ros.sim.referee import Referee, derive_streams
+from psp_ros.sim.referee import Referee, derive_streams, load_kernels
 from psp_ros.sim.state import N_PER_TEAM, N_PLAYERS, Commands, Side, WorldState
 
 LOCKSTEP, REALTIME = "lockstep", "realtime"
@@ -107,8 +107,9 @@ class RefereeNode(PspNode):
         super().__init__(topics.REFEREE_NODE, **kwargs)
         p = declare_all(self, PARAMS)
         self.p = p
-        self.referee = Referee(match_config(p["sim_config"], p["max_cycles"]),
-                               derive_streams(p["seed"], 3)[0])
+        config = match_config(p["sim_config"], p["max_cycles"])
+        load_kernels(config)  # before kick-off, not in the first (timed) cycle
+        self.referee = Referee(config, derive_streams(p["seed"], 3)[0])
         self.lockstep = p["mode"] == LOCKSTEP
         self._controlled = np.zeros(N_PER_TEAM, dtype=bool)
         self._controlled[[u - 1 for u in p["left_unums"]]] = True

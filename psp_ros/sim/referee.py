@@ -18,6 +18,7 @@ from psp_ros.sim.physics import CommandStats, Physics
 from psp_ros.sim.state import (
     N_PER_TEAM,
     N_PLAYERS,
+    CommandKind,
     Commands,
     PlayMode,
     Side,
@@ -42,6 +43,21 @@ class MatchStats:
 def derive_streams(seed: int, n: int) -> list[np.random.Generator]:
     """n independent generators from one seed (numpy SeedSequence spawning)."""
     return [np.random.default_rng(s) for s in np.random.SeedSequence(seed).spawn(n)]
+
+
+def load_kernels(config: SimConfig) -> None:
+    """Load (or, after a change to them, compile) the numba kernels of a step now.
+
+    numba prepares a kernel at its first call: about 25 ms each from its cache, about a
+    second to compile, some 180 ms or 1.3 s for a whole step. A node calls this while it
+    starts, so that the first cycle of its match (timed by the lockstep rate, due in
+    100 ms in real time) does not pay for it. It steps a throwaway referee on a stream
+    of its own with every player kicking, which reaches every kernel with the argument
+    types of a real step; nothing of it is kept.
+    """
+    kick = Commands(np.full(N_PLAYERS, CommandKind.KICK, np.int8), np.zeros(N_PLAYERS),
+                    np.zeros(N_PLAYERS))
+    Referee(config, np.random.default_rng(0)).step(kick)
 
 
 class Referee:

@@ -4,6 +4,7 @@ import numpy as np
 
 from psp_ros.experiments.match import Match
 from psp_ros.sim.config import load_sim_config
+from psp_ros.sim.referee import load_kernels
 
 
 def _trajectory(seed: int, cycles: int = 600) -> list[bytes]:
@@ -35,3 +36,10 @@ def test_no_global_rng_is_used():
     np.random.seed(12345)
     np.random.rand(1000)
     assert _trajectory(3, 100) == first
+
+
+def test_load_kernels_leaves_matches_unchanged():
+    """The referee node steps a throwaway referee at start-up (sim.referee.load_kernels)."""
+    first = _trajectory(7, 300)
+    load_kernels(load_sim_config())
+    assert _trajectory(7, 300) == first
