@@ -197,6 +197,18 @@ class Child:
         return self.proc.poll() is None
 
 
+def last_words(log_path: Path, limit: int = 300) -> str:
+    """": <the last line of a node's log>" (what a node that stopped said last), or ""."""
+    try:
+        with log_path.open("rb") as log:
+            log.seek(max(0, log.seek(0, os.SEEK_END) - 4096))
+            lines = log.read().decode(errors="replace").splitlines()
+    except OSError:
+        return ""
+    last = next((line.strip() for line in reversed(lines) if line.strip()), "")
+    return f": {last[:limit]}" if last else ""
+
+
 def signal_group(child: Child, sig: int) -> None:
     with contextlib.suppress(ProcessLookupError, PermissionError):
         os.killpg(child.pid, sig)  # start_new_session: pgid == pid
@@ -298,8 +310,12 @@ class Launcher:
                                     start_new_session=True)
 
     def respawn(self, child: Child) -> bool:
-        """Start a crashed node again (same command, log appended); False if it may not."""
-        if child.respawns >= self.cfg.respawn:
+        """Start a crashed node again (same command, log appended); False if it may not.
+
+        A node that refused its configuration (exit code 2) would refuse it again."""
+        from psp_ros.ros.runtime import EXIT_CONFIG
+
+        if child.respawns >= self.cfg.respawn or child.proc.returncode == EXIT_CONFIG:
             return False
         self._retired.append(Child(child.name, child.proc, child.log_path, child.command,
                                    reported=True))
@@ -601,15 +617,16 @@ class _Monitor:
             if not child.running() and not child.reported and child is not referee:
                 child.reported = True
                 if child.proc.returncode != 0:
-                    launcher.say(f"{child.name} exited with code {child.proc.returncode}; "
-                                 f"see {child.log_path}")
+                    launcher.say(f"{child.name} exited with code {child.proc.returncode}"
+                                 f"{last_words(child.log_path)}; see {child.log_path}")
                     if launcher.respawn(child):
                         launcher.say(f"{child.name} started again ({child.respawns} of "
                                      f"{launcher.cfg.respawn})")
         if referee is not None and not referee.running():
             self.code = referee.proc.returncode
             if self.code != 0:
-                launcher.say(f"referee exited with code {self.code}; see {referee.log_path}")
+                launcher.say(f"referee exited with code {self.code}"
+                             f"{last_words(referee.log_path)}; see {referee.log_path}")
             self.done.set_result(True)
             return
         now = time.monotonic()
@@ -896,6 +913,13 @@ def check_config(cfg: MatchLaunchConfig) -> None:
     """Problems the nodes would only find after start-up: report them before."""
     if cfg.sim_config and not Path(cfg.sim_config).is_file():
         raise ConfigError(f"sim_config: no such file {cfg.sim_config!r}")
+    if cfg.sim_config:  # every node loads it: a bad key or value is one error, now
+        from psp_ros.sim.config import load_sim_config
+
+        try:
+            load_sim_config(cfg.sim_config)
+        except ValueError as exc:  # ConfigError, YAML errors: file, key and what is wrong
+            raise ConfigError(f"sim_config: {exc}") from None
     if cfg.pool and not Path(cfg.pool).exists():
         raise ConfigError(f"pool: no such plan pool {cfg.pool!r} (neither from the working "
                           "directory nor under config/)")

@@ -60,6 +60,40 @@ def test_a_plan_pool_that_does_not_parse_is_refused_before_any_node_starts(tmp_p
     assert not (tmp_path / "run" / "children.json").exists()
 
 
+@pytest.mark.parametrize("home", ["non-planning", "psp"])
+def test_a_sim_config_with_a_bad_key_is_refused_before_any_node_starts(tmp_path, capsys,
+                                                                       home):
+    sim = tmp_path / "sim.yaml"
+    sim.write_text("foo: 1\n")
+    cfg = tmp_path / "match.yaml"
+    cfg.write_text(yaml.safe_dump({"home": home, "sim_config": str(sim)}))
+    assert main(["launch", str(cfg), "--run-dir", str(tmp_path / "run"), "--quiet"]) == 2
+    err = capsys.readouterr().err
+    assert "sim_config:" in err and "unknown key 'foo'" in err, err
+    assert "Traceback" not in err and len(err.strip().splitlines()) == 1
+    assert not (tmp_path / "run" / "children.json").exists()
+
+
+def test_a_node_that_refused_its_config_is_not_started_again(tmp_path):
+    import subprocess
+    import sys
+
+    from psp_ros.cli.launch import Child, Launcher, last_words, load_match_config
+
+    launcher = Launcher(load_match_config(None, respawn=2), tmp_path, status_stream=None)
+    log = tmp_path / "player_3.log"
+    log.write_text("starting\nplayer: error: unum must be in 1..11, got 99\n\n")
+    assert last_words(log) == ": player: error: unum must be in 1..11, got 99"
+    assert last_words(tmp_path / "no_such.log") == ""
+    for code, again in ((2, False), (1, True)):
+        proc = subprocess.Popen([sys.executable, "-c", f"raise SystemExit({code})"])
+        proc.wait()
+        child = Child("player_3", proc, log, [sys.executable, "-c", "pass"])
+        assert launcher.respawn(child) is again
+        if again:
+            child.proc.wait()
+
+
 def test_a_pool_is_found_from_the_working_directory_or_under_config(tmp_path, monkeypatch):
     from psp_ros.cli.args import user_path
     from psp_ros.cli.launch import load_match_config
