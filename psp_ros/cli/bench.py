@@ -12,17 +12,19 @@ from psp_ros.cli import bench_distributed
 from psp_ros.cli.args import positive_float, seed
 from psp_ros.experiments.match import CYCLES_PER_SECOND, Match
 from psp_ros.sim.config import load_sim_config
-from psp_ros.sim.referee import Referee
+from psp_ros.sim.referee import Referee, load_kernels
 from psp_ros.sim.state import N_PLAYERS, Commands
 
 
 def register(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser("bench", help="measure speed (cycles per second)")
     which = p.add_subparsers(dest="which", required=True, metavar="{headless,distributed}")
-    h = which.add_parser("headless", help="a full 11-v-11 non-planning vs OppA match, one core")
+    h = which.add_parser("headless", help="a full 11-v-11 non-planning vs OppA match, one "
+                         "core, against the referee and physics alone")
     h.add_argument("--seconds", type=positive_float, default=600.0,
                    help="simulated seconds per measurement (default 600)")
-    h.add_argument("--seed", type=seed, default=1)
+    h.add_argument("--seed", type=seed, default=1,
+                   help="seed of both measurements' matches (default 1)")
     h.set_defaults(func=headless)
     d = which.add_parser("distributed", help="lockstep cycles/s of the distributed match: "
                          "transport ceiling, 13 processes, players in one process")
@@ -51,6 +53,11 @@ def headless(args: argparse.Namespace) -> int:
     def full(n: int) -> None:
         Match("non-planning", "opp_a", cfg, args.seed).run(n)
 
+    # First calls (numba's kernels, the brains' first paths) out of both timings, so
+    # that a short --seconds does not charge them to whichever runs first.
+    load_kernels(cfg)
+    world_only(100)
+    full(100)
     world = _rate(world_only, cycles)
     match = _rate(full, cycles)
     print(f"world only (referee + physics, 22 dashing players): {world:,.0f} cycles/s")

@@ -87,6 +87,10 @@ def run(args: argparse.Namespace) -> int:
         "players_in_one_process": {**common, "home": args.home, "away": args.away,
                                    "players_per_process": 11},
     }
+    from psp_ros.cli.launch import check_config, load_match_config
+
+    for cfg in cases.values():  # a bad team name is one error now, not after a graph ran
+        check_config(load_match_config(None, **cfg))
     runs: dict[str, list[float]] = {k: [] for k in cases}
     misses: dict[str, int] = dict.fromkeys(cases, 0)
     with tempfile.TemporaryDirectory(prefix="psp_bench_") as tmp:

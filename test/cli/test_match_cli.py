@@ -51,6 +51,18 @@ def test_bench_headless_ends_with_one_json_line(capsys):
     assert figures["match_cycles_per_s"] > 0 and figures["world_cycles_per_s"] > 0
 
 
+def test_bench_distributed_refuses_an_unknown_team_before_any_graph_runs(capsys, monkeypatch):
+    from psp_ros.cli import bench_distributed
+
+    def must_not_run(*args, **kwargs):
+        raise AssertionError("a graph was launched")
+
+    monkeypatch.setattr(bench_distributed, "measure", must_not_run)
+    assert main(["bench", "distributed", "--away", "opp_c"]) == 2
+    err = capsys.readouterr().err
+    assert "unknown team 'opp_c'" in err and "Traceback" not in err, err
+
+
 def test_plan_stats_list_every_started_plan(capsys):
     assert main(["match", "--home", "random-plans", "--seconds", "120", "--seed", "1",
                  "--quiet", "--plan-stats"]) == 0
