@@ -502,6 +502,12 @@ class Launcher:
         theta = agreement.theta()
         self.say(f"theta: {theta_text(theta, 6) if theta is not None else '?'}")
         self.say(agreement.text())
+        policies = sorted(self.run_dir.glob("policy_player_*.yaml"))
+        if policies:
+            when = "" if summary.get("time_over", False) else \
+                ", each at its player's last cycle (stopped before TIME_OVER)"
+            self.say(f"policies: {self.run_dir / 'policy_player_N.yaml'} ({len(policies)} "
+                     f"files{when}); psp-ros match --policy-in or policy_in: reads one")
         return agreement.agree or not summary.get("time_over", False)
 
     def report_plot(self, summary: dict[str, Any]) -> None:

@@ -11,8 +11,8 @@ and its decision index has changed (transient local, so a late subscriber gets t
 last one). With ``final_status_dir`` set, the node writes its learner's final status
 (theta also as ``float.hex``, the learner digest) to
 ``final_status_dir/final_status_player_N.json`` at TIME_OVER, or when it is stopped
-before (then ``time_over`` is false); a learning team also leaves its legacy policy,
-``policy_player_N.yaml``, at TIME_OVER (``psp-ros match --policy-in`` reads it).
+before (then ``time_over`` is false); a learning team also leaves its legacy policy
+then, ``policy_player_N.yaml`` (``psp-ros match --policy-in`` reads it).
 
 ``python -m psp_ros.ros.players_node`` hosts several of these nodes in one process.
 """
@@ -121,12 +121,10 @@ class PlayerNode(LockstepResponder):
 
     def on_time_over(self, cycle: int) -> None:
         self.write_final_status(cycle, time_over=True)
-        folder = self.p["final_status_dir"]
-        if folder:
-            self.brain.save_policy(str(policy_path(folder, self.unum)))
 
     def write_final_status(self, cycle: int, time_over: bool) -> None:
-        """The learner's status at the end, to ``final_status_dir`` (once; if asked)."""
+        """The learner's status at the end, and a learning team's policy, to
+        ``final_status_dir`` (once; if asked)."""
         folder = self.p["final_status_dir"]
         if self._final_written or not folder:
             return
@@ -135,9 +133,11 @@ class PlayerNode(LockstepResponder):
             return
         self._final_written = True
         write_final_status(folder, final_status_record(self.unum, cycle, time_over, status))
+        self.brain.save_policy(str(policy_path(folder, self.unum)))
 
     def on_shutdown(self) -> None:
-        # Stopped before TIME_OVER (Ctrl-C, realtime): still leave the last status.
+        # Stopped before TIME_OVER (Ctrl-C, realtime): still leave the last status, and
+        # the policy learned so far (a long learning run stopped by hand keeps it).
         self.write_final_status(max(self.last_cycle, 0), time_over=False)
 
     def _status_msg(self, cycle: int, status: dict[str, Any]) -> PlanStatus:
@@ -156,7 +156,7 @@ class PlayerNode(LockstepResponder):
 
 
 def policy_path(folder: str | Path, unum: int) -> Path:
-    """Where player ``unum`` leaves its learned policy at TIME_OVER."""
+    """Where player ``unum`` leaves its learned policy (at TIME_OVER, or when stopped)."""
     return Path(folder) / f"policy_player_{unum}.yaml"
 
 

@@ -8,7 +8,9 @@ learner's. While it runs, ``psp-ros team status`` sees the 11 learners agree.
 
 from __future__ import annotations
 
+import signal
 import subprocess
+import time
 from collections.abc import Callable
 
 import pytest
@@ -83,9 +85,33 @@ def test_distributed_psp_equals_headless(launch: Callable, ros_env: dict[str, st
     assert f"11/11 players agree at decision {learner.decisions}: digest " \
            f"{learner.state_digest()[:12]}" in out
     assert "theta: [" in out
+    assert f"policies: {run_dir / 'policy_player_N.yaml'} (11 files)" in out
+    for unum in range(1, 12):  # what --policy-in reads: the learner as it ended
+        saved = load_yaml(run_dir / f"policy_player_{unum}.yaml")
+        assert saved["state_digest"] == learner.state_digest(), unum
     png = run_dir / "goal_rate.png"
     assert f"goal-rate plot: {png}" in out
     assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+@pytest.mark.ros
+def test_a_learning_match_stopped_by_hand_leaves_its_policies(launch: Callable) -> None:
+    launcher, run_dir = launch(home="psp", away="opp_a", seed=SEED, max_cycles=0,
+                               players_per_process=11, learning=LEARNING)
+    referee_log = run_dir / "referee.log"
+    wait_for(lambda: referee_log.exists() and "kick-off" in referee_log.read_text(), 90,
+             what="kick-off")
+    time.sleep(3)  # a few thousand cycles of learning
+    launcher.proc.send_signal(signal.SIGINT)
+    assert launcher.wait(timeout=60) == 128 + signal.SIGINT, launcher.output()[-3000:]
+    finals = read_final_statuses(run_dir)
+    assert sorted(finals) == list(range(1, 12))
+    for unum, final in finals.items():
+        assert final["time_over"] is False
+        saved = load_yaml(run_dir / f"policy_player_{unum}.yaml")
+        assert saved["state_digest"] == final["digest"], unum  # the learner as it stopped
+    assert "(11 files, each at its player's last cycle (stopped before TIME_OVER))" \
+        in launcher.output()
 
 
 @pytest.mark.ros
