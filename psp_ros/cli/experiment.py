@@ -11,10 +11,22 @@ from pathlib import Path
 from tqdm import tqdm
 
 from psp_ros.cli.args import positive_float, positive_int
-from psp_ros.experiments.report import write_report
-from psp_ros.experiments.runner import RunResult, run_experiment, spec_learner_config
-from psp_ros.experiments.spec import ExperimentSpec, load_spec
+from psp_ros.config import ConfigError
+from psp_ros.experiments.report import DEFAULT_PLAYERS_PER_PROCESS, plural, write_report
+from psp_ros.experiments.runner import (
+    RunResult,
+    plan_runs,
+    run_experiment,
+    spec_learner_config,
+)
+from psp_ros.experiments.spec import (
+    SHORT_RUN_WINDOWS,
+    ExperimentSpec,
+    load_spec,
+    spec_path,
+)
 from psp_ros.experiments.stats import write_outputs
+from psp_ros.plans.errors import PlanError
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -33,7 +45,8 @@ def register(sub: argparse._SubParsersAction) -> None:
                    help="headless (default: fast, in parallel) or distributed: each run is "
                         "a lockstep match of referee, player and opponent nodes (the same "
                         "match, far slower: use a short budget)")
-    p.add_argument("--players-per-process", type=int, choices=(1, 11), default=11,
+    p.add_argument("--players-per-process", type=int, choices=(1, 11),
+                   default=DEFAULT_PLAYERS_PER_PROCESS,
                    help="distributed: 11 (default) player nodes in one process, or 1 "
                         "process per player")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
@@ -43,9 +56,6 @@ def register(sub: argparse._SubParsersAction) -> None:
                    help="folder holding one sub-folder per experiment (default results/)")
     r.add_argument("--out", type=Path, help="page to write (default RESULTS/report.md)")
     r.set_defaults(func=report)
-
-
-SHORT_RUN_WINDOWS = 4  # windows of a run that --hours made shorter than the spec's window
 
 
 def fitted_window(spec_window: float, hours: float | None,
@@ -73,19 +83,53 @@ def theta_stays_note(spec: ExperimentSpec) -> str | None:
             f"plays as planning without learning")
 
 
+def window_option_problem(window: float | None, hours: float | None,
+                          spec: ExperimentSpec, spec_file: Path) -> str | None:
+    """What is wrong with ``--window-minutes`` given explicitly: longer than a run (of
+    ``--hours``, else of the spec's hours). None when it fits or is not given."""
+    run_hours = spec.hours if hours is None else hours
+    if window is None or window <= run_hours * 60:
+        return None
+    source = "--hours" if hours is not None else f"{spec_file.name}'s hours"
+    return (f"--window-minutes {window:g} is longer than a run ({source} {run_hours:g} = "
+            f"{run_hours * 60:g} simulated min): use at most {run_hours * 60:g} "
+            f"({run_hours * 60 / SHORT_RUN_WINDOWS:g} gives the curve {SHORT_RUN_WINDOWS} "
+            f"points), or leave it out "
+            + ("to get that" if hours is not None
+               else f"for the spec's {spec.window_minutes:g}"))
+
+
+def invocation(spec_file: Path, args: argparse.Namespace) -> dict:
+    """What summary.json records of the command (``psp-ros report`` gives it back): the
+    spec file, the mode and the options as given (None: not given)."""
+    options = {"hours": args.hours, "seeds": args.seeds, "window_minutes": args.window_minutes}
+    if args.mode == "distributed":
+        options["players_per_process"] = args.players_per_process
+    return {"spec": str(spec_file.resolve()), "mode": args.mode, "options": options}
+
+
 def run(args: argparse.Namespace) -> int:
-    base = load_spec(args.spec)
+    spec_file = spec_path(args.spec)
+    base = load_spec(spec_file)
+    problem = window_option_problem(args.window_minutes, args.hours, base, spec_file)
+    if problem:
+        raise ConfigError(problem)
     window, note = fitted_window(base.window_minutes, args.hours, args.window_minutes)
     spec = base.scaled(args.hours, args.seeds, window)
+    out = args.out or Path("results") / spec.name
+    try:  # the opponent, the pools and the start policies, before anything is printed
+        plan_runs(spec, out)
+    except (ConfigError, PlanError) as exc:  # a plan pool's errors name their files
+        raise ConfigError(f"{spec_file}: {exc}") from None
     if note:
         print(f"note: {note}", file=sys.stderr)
     still = theta_stays_note(spec)
     if still:
         print(f"note: {still}", file=sys.stderr)
-    out = args.out or Path("results") / spec.name
     runs = len(spec.methods) * len(spec.seeds)
-    print(f"{spec.name}: {len(spec.methods)} methods x {len(spec.seeds)} seeds, "
-          f"{spec.hours:g} simulated h each, against {spec.opponent} -> {out}/")
+    print(f"{spec.name}: {plural(len(spec.methods), 'method')} x "
+          f"{plural(len(spec.seeds), 'seed')}, {spec.hours:g} simulated h each, against "
+          f"{spec.opponent} -> {out}/")
     bar = tqdm(total=runs * spec.cycles, unit="cyc", unit_scale=True, file=sys.stderr,
                disable=args.quiet or None, desc=spec.name, smoothing=0.05)
     start = time.perf_counter()
@@ -125,10 +169,11 @@ def run(args: argparse.Namespace) -> int:
                   file=sys.stderr)
             return 130
         bar.close()
-    summary = write_outputs(spec, results, out)
+    summary = write_outputs(spec, results, out, invocation(spec_file, args))
     reused = len(results) - len(fresh)
     print(f"{spec.name} finished in {time.perf_counter() - start:.0f} s"
-          + (f" ({reused} runs finished earlier were reused)" if reused else ""))
+          + (f" ({plural(reused, 'run')} finished earlier "
+             f"{'was' if reused == 1 else 'were'} reused)" if reused else ""))
     one_seed = len(spec.seeds) == 1
     for name, m in summary["methods"].items():
         theta = ("  theta [" + ", ".join(f"{w:+.2f}" for w in m["theta"]) + "]"
@@ -138,7 +183,9 @@ def run(args: argparse.Namespace) -> int:
         print(f"  {name:14s} start {m['start']:5.2f}  end {m['end']:5.2f}{end_ci}  "
               f"last {m['final_hours']:g} h {m['final']:5.2f}{final_ci}{theta}")
     if one_seed:
-        print("  (one seed: no confidence interval; the specs have 5)")
+        print("  (one seed: no confidence interval"
+              + (f"; the spec has {len(base.seeds)}: leave out --seeds to run them all)"
+                 if len(base.seeds) > 1 else ")"))
     print(f"wrote {out}/curves.csv, curves_mean.csv, summary.json, {spec.name}.png")
     return 0
 

@@ -28,6 +28,9 @@ from psp_ros.teams import make_team
 #: Decisions per parallel task: each task replays its seed's match up to its first one.
 CHUNK = 10
 
+#: Decision samples the summary needs at least (``pv.summarise``: two halves).
+MIN_SAMPLES = 2
+
 
 def register(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser(
@@ -68,21 +71,44 @@ def _task(opponent: str, pool: Path, config: SimConfig, seed_: int, cycles: list
     return pv.branch_values(opponent, pool, config, seed_, cycles, horizon)
 
 
+def samples_problem(decisions: int, seeds: list[int]) -> str | None:
+    """Why ``--decisions`` and ``--seeds`` give too few decisions for the summary (None:
+    enough): the held-out gains choose on half of them and score on the other half."""
+    total = decisions * len(seeds)
+    if total >= MIN_SAMPLES:
+        return None
+    return (f"--decisions {decisions} with {_plural(len(seeds), 'seed')} gives "
+            f"{_plural(total, 'decision')}, and the held-out gains need at least "
+            f"{MIN_SAMPLES} (chosen on one half, scored on the other): use --decisions "
+            f"{-(-MIN_SAMPLES // len(seeds))} or more, or more --seeds")
+
+
+def _plural(n: int, word: str) -> str:
+    return f"{n} {word}" if n == 1 else f"{n} {word}s"
+
+
 def run(args: argparse.Namespace) -> int:
+    problem = samples_problem(args.decisions, args.seeds)
+    if problem:
+        raise ValueError(problem)
     cfg = load_sim_config()
     make_team(args.opponent, cfg, np.random.default_rng(0))  # unknown names: listed
     pool = _pool_path(args.pool)
     horizon, warmup = round(args.horizon * 10), round(args.warmup * 10)
     out = args.out or Path("results") / f"plan_values_{args.opponent}"
     print(f"plan-values: {args.opponent}, pool {pool.name}, seeds {args.seeds}, "
-          f"{args.decisions} decisions each, horizon {args.horizon:g} s -> {out}/")
+          f"{_plural(args.decisions, 'decision')} each, horizon {args.horizon:g} s -> {out}/")
     tasks: list[tuple[int, list[int]]] = []
     for s in args.seeds:
         cycles = pv.choice_cycles(args.opponent, pool, cfg, s, args.decisions, warmup)
         if len(cycles) < args.decisions:
-            print(f"  seed {s}: only {len(cycles)} decisions with a choice", file=sys.stderr)
+            print(f"  seed {s}: only {_plural(len(cycles), 'decision')} with a choice",
+                  file=sys.stderr)
         tasks += [(s, cycles[i:i + CHUNK]) for i in range(0, len(cycles), CHUNK)]
     total = sum(len(c) for _, c in tasks)
+    if total < MIN_SAMPLES:  # before the branching, which takes most of the time
+        raise ValueError(f"the matches had only {_plural(total, 'decision')} with a choice "
+                         f"and the summary needs {MIN_SAMPLES}: use more --seeds")
     jobs = max(1, min(args.jobs or os.cpu_count() or 1, len(tasks)))
     results: dict[tuple[int, int], list[pv.DecisionSample]] = {}
     with tqdm(total=total, unit="decision", file=sys.stderr, disable=args.quiet or None,
@@ -115,7 +141,7 @@ def write(out: Path, samples: list[pv.DecisionSample], summary: dict[str, Any]) 
     plot(summary, out / "advantages.png")
 
 
-def plot(summary: dict[str, Any], path: Path, min_n: int = 5) -> None:
+def plot(summary: dict[str, Any], path: Path, min_n: int = pv.MIN_PLAN_SAMPLES) -> None:
     """Each plan's advantage with its 95 % interval, and the held-out theta gain."""
     import matplotlib
 

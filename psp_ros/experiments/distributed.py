@@ -29,9 +29,8 @@ from psp_ros.experiments.metrics import rates_from_goals
 from psp_ros.experiments.runner import (
     RunResult,
     fingerprint,
-    fingerprints,
-    load_finished,
     own_policy_path,
+    plan_runs,
     refuse_mixed_settings,
     run_key,
     save_result,
@@ -132,13 +131,8 @@ def run_experiment_distributed(
 
     on_start(method, seed, index, count) announces a run; on_result(result) reports it.
     """
+    expected, results, todo = plan_runs(spec, out)  # mistakes now, not after hours
     out.mkdir(parents=True, exist_ok=True)
-    expected = fingerprints(spec, out.parent)
-    results = load_finished(spec, out, expected)
-    todo = [(m, s) for m in spec.methods for s in spec.seeds
-            if run_key(m.name, s) not in results]
-    for m, s in todo:  # a missing legacy policy is an error now, not after hours
-        start_policy(m, s, out.parent)
     for i, (m, s) in enumerate(todo, start=1):
         if on_start is not None:
             on_start(m, s, i, len(todo))

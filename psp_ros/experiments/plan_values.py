@@ -48,6 +48,9 @@ from psp_ros.teams.planning import PlanningTeam, RandomChooser
 #: Theta grid for the best fixed theta (per weight; 3 weights -> 125 points).
 THETA_GRID = (-16.0, -8.0, 0.0, 8.0, 16.0)
 
+#: Decisions a plan must have been active at for its advantage to be listed or plotted.
+MIN_PLAN_SAMPLES = 5
+
 
 class ForcingChooser:
     """The random chooser, with one choice that can be forced.
@@ -277,7 +280,12 @@ def format_summary(summary: dict[str, Any], horizon: int, top: int = 8) -> str:
         " can gain more: compare fixed thetas over whole matches)",
         "  plan advantage over the plans active with it (most and least):",
     ]
-    items = [(k, v) for k, v in summary["plans"].items() if v["n"] >= 5]
+    items = [(k, v) for k, v in summary["plans"].items() if v["n"] >= MIN_PLAN_SAMPLES]
+    if not items:
+        most = max((v["n"] for v in summary["plans"].values()), default=0)
+        lines.append(f"    none listed: no plan was active at {MIN_PLAN_SAMPLES} or more "
+                     f"decisions (the most: {most} of {summary['decisions']}); run more "
+                     f"--decisions or --seeds to list them")
     half = max(top, 0) // 2
     shown = items[:half] + items[len(items) - half:] if len(items) > top else items
     for name, v in shown:

@@ -7,47 +7,114 @@ import json
 import os
 from pathlib import Path
 
-from psp_ros.config import ConfigError
+from psp_ros.config import ConfigError, config_dir
+
+# psp-ros experiment --players-per-process when not given (the report leaves it out).
+DEFAULT_PLAYERS_PER_PROCESS = 11
 
 
-def reproduce_command(exp: dict) -> str:
-    """The command that made ``exp`` (a summary.json): the spec, with ``--hours``,
-    ``--seeds`` and ``--window-minutes`` where the run shortened it."""
-    command = f"psp-ros experiment config/experiments/{exp['experiment']}.yaml"
+def plural(n: int, word: str) -> str:
+    """``1 seed``, ``2 seeds``."""
+    return f"{n} {word}" if n == 1 else f"{n} {word}s"
+
+
+def command_line(spec: str, options: dict, mode: str = "headless") -> str:
+    """``psp-ros experiment SPEC`` with the options a run was given (``invocation``'s
+    ``options``: hours, seeds, window_minutes, players_per_process; None: not given)."""
+    parts = ["psp-ros experiment", spec]
+    if options.get("hours") is not None:
+        parts.append(f"--hours {float(options['hours']):g}")
+    if options.get("seeds") is not None:
+        parts.append(f"--seeds {int(options['seeds'])}")
+    if options.get("window_minutes") is not None:
+        parts.append(f"--window-minutes {float(options['window_minutes']):g}")
+    if mode == "distributed":
+        parts.append("--mode distributed")
+        players = options.get("players_per_process")
+        if players is not None and int(players) != DEFAULT_PLAYERS_PER_PROCESS:
+            parts.append(f"--players-per-process {int(players)}")
+    return " ".join(parts)
+
+
+def reproduce_command(exp: dict, folder: Path | None = None) -> str | None:
+    """The command that made ``exp`` (a summary.json, found in ``folder``), or None when
+    the results do not say which spec it ran.
+
+    ``psp-ros experiment`` records its spec file, mode and options in the summary
+    (``invocation``). A summary written before that names only the experiment: its spec
+    is then config/experiments/<name>.yaml if there is one, with ``--hours``, ``--seeds``
+    and ``--window-minutes`` where the run differs from it, and ``--mode distributed``
+    when ``folder/distributed/`` holds a run folder for every run of the summary.
+    """
+    from psp_ros.experiments.spec import load_spec, spec_argument
+
+    invocation = exp.get("invocation")
+    if isinstance(invocation, dict) and isinstance(invocation.get("spec"), str):
+        return command_line(spec_argument(invocation["spec"]),
+                            invocation.get("options") or {},
+                            invocation.get("mode", "headless"))
+    bundled = config_dir() / "experiments" / f"{exp['experiment']}.yaml"
+    if not bundled.is_file():
+        return None
+    options: dict = {}
     try:
-        from psp_ros.experiments.spec import load_spec
-
-        spec = load_spec(exp["experiment"])
+        spec = load_spec(bundled)
     except (ConfigError, OSError, ValueError):
-        return command
-    if "hours" in exp and float(exp["hours"]) != spec.hours:
-        command += f" --hours {float(exp['hours']):g}"
-    seeds = list(exp.get("seeds", spec.seeds))
-    if seeds != list(spec.seeds):
-        command += f" --seeds {len(seeds)}"
-    if "window_minutes" in exp and float(exp["window_minutes"]) != spec.window_minutes:
-        command += f" --window-minutes {float(exp['window_minutes']):g}"
-    return command
+        spec = None
+    if spec is not None:
+        if "hours" in exp and float(exp["hours"]) != spec.hours:
+            options["hours"] = exp["hours"]
+        seeds = list(exp.get("seeds", spec.seeds))
+        if seeds != list(spec.seeds):
+            options["seeds"] = len(seeds)
+        if "window_minutes" in exp and float(exp["window_minutes"]) != spec.window_minutes:
+            options["window_minutes"] = exp["window_minutes"]
+    return command_line(spec_argument(bundled), options,
+                        "distributed" if _ran_distributed(exp, folder) else "headless")
 
 
-def _row(exp: dict, name: str, m: dict) -> str:
+def _ran_distributed(exp: dict, folder: Path | None) -> bool:
+    """Whether ``folder/distributed/`` holds the run folder of every run of ``exp``."""
+    if folder is None or not exp.get("methods") or not exp.get("seeds"):
+        return False
+    runs = folder / "distributed"
+    return all((runs / f"{name}_seed{seed}").is_dir()
+               for name in exp["methods"] for seed in exp["seeds"])
+
+
+def _mean(value: float, ci95: float, seeds: int, more: str = "") -> str:
+    """``3.33 ± 0.41`` (and ``more`` in brackets); one seed has no interval: ``3.33 (1
+    seed)``, as ``psp-ros experiment`` prints it."""
+    if seeds == 1:
+        return f"{value:.2f} ({more + ', ' if more else ''}1 seed)"
+    return f"{value:.2f} ± {ci95:.2f}" + (f" ({more})" if more else "")
+
+
+def _row(exp: dict, name: str, m: dict, folder: Path | None = None) -> str:
     hours = "-" if m["hours_to_90"] is None else f"{m['hours_to_90']:g}"
     theta = "" if "theta" not in m else "[" + ", ".join(f"{w:+.2f}" for w in m["theta"]) + "]"
     paper = exp.get("paper", {}).get(name, "")
+    seeds = int(m.get("seeds", len(exp.get("seeds", []))))
+    end = _mean(m["end"], m["end_ci95"], seeds)
     final = ("-" if "final" not in m  # summaries written before the field existed
-             else f"{m['final']:.2f} ± {m['final_ci95']:.2f} ({m['final_hours']:g} h)")
-    return (f"| {exp['experiment']} | {name} | {paper} | {m['start']:.2f} | {m['end']:.2f} "
-            f"± {m['end_ci95']:.2f} | {final} | {hours} | {theta} | "
-            f"`{reproduce_command(exp)}` |")
+             else _mean(m["final"], m["final_ci95"], seeds, f"{m['final_hours']:g} h"))
+    command = reproduce_command(exp, folder)
+    reproduce = (f"`{command}`" if command is not None else
+                 f"spec not recorded (no config/experiments/{exp['experiment']}.yaml)")
+    return (f"| {exp['experiment']} | {name} | {paper} | {m['start']:.2f} | {end} "
+            f"| {final} | {hours} | {theta} | {reproduce} |")
 
 
-def results_table(summaries: list[dict]) -> str:
+def results_table(summaries: list[dict], folders: list[Path] | None = None) -> str:
+    """The results table: one row per method of each summary (found in ``folders``, in
+    the same order, when given: see ``reproduce_command``)."""
     lines = ["| figure | method | paper | start (first h) | end (last h) ± 95% CI "
              "| last quarter ± 95% CI | h to 90% | theta | reproduce |",
              "|---|---|---|---|---|---|---|---|---|"]
-    for exp in summaries:
+    for i, exp in enumerate(summaries):
+        folder = folders[i] if folders is not None else None
         for name, m in exp["methods"].items():
-            lines.append(_row(exp, name, m))
+            lines.append(_row(exp, name, m, folder))
     return "\n".join(lines)
 
 
@@ -95,12 +162,14 @@ def write_report(results: Path, out: Path | None = None) -> Path:
              "Goals per 100 simulated seconds, mean over seeds with 95% confidence "
              "intervals; windows as in each spec. Generated by `psp-ros report`.", ""]
     if experiments:
-        parts += [results_table([s for _, s in experiments]), ""]
+        parts += [results_table([s for _, s in experiments], [f for f, _ in experiments]),
+                  ""]
     for folder, s in experiments:
         png = folder / f"{s['experiment']}.png"
         rel = os.path.relpath(png, out.parent)
         parts += [f"## {s['title']}", "", f"![{s['experiment']}]({rel})", "",
-                  f"{len(s['seeds'])} seeds x {s['hours']:g} h against {s['opponent']}.", ""]
+                  f"{plural(len(s['seeds']), 'seed')} x {s['hours']:g} h against "
+                  f"{s['opponent']}.", ""]
     if values:
         parts += ["## What the plan choice is worth", "",
                   "Our goals in the horizon after a decision with a choice, from copies of "

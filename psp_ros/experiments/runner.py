@@ -17,6 +17,7 @@ progress bar over all runs' cycles with an ETA.
 from __future__ import annotations
 
 import contextlib
+import difflib
 import hashlib
 import json
 import multiprocessing as mp
@@ -34,12 +35,19 @@ from psp_ros.config import ConfigError, config_dir, load_yaml
 from psp_ros.experiments.match import Match, build_team
 from psp_ros.experiments.metrics import WindowedRate
 from psp_ros.experiments.provenance import config_digest, match_code_digest
-from psp_ros.experiments.spec import ExperimentSpec, Method
+from psp_ros.experiments.spec import (
+    ExperimentSpec,
+    Method,
+    known_specs,
+    load_spec,
+    spec_argument,
+)
 from psp_ros.learning import LearnerConfig, load_learner_config
 from psp_ros.plans import load_pool
 from psp_ros.plans.features import FEATURE_DEFINITION
 from psp_ros.ros.summary import state_digest
 from psp_ros.sim.config import load_sim_config
+from psp_ros.teams import team_names
 from psp_ros.teams.planning import PlanningTeam
 
 PROGRESS_EVERY = 3000  # cycles between progress messages from a worker
@@ -125,19 +133,106 @@ def own_policy_path(out: Path, method: str, seed: int) -> Path:
 def start_policy(method: Method, seed: int, results_root: Path) -> Path | None:
     """The legacy policy ``method`` starts from for ``seed`` (None: a fresh one).
 
-    Raises ConfigError saying which experiment to run first when it is missing.
+    Raises ConfigError when it is missing, saying why: the experiment it names has no
+    spec, or no such method, or one that learns no policy; else which spec to run first.
     """
     if method.policy_from is None:
         return None
     src = method.policy_from
     policy = policy_path(results_root, src.experiment, src.method, seed)
-    if not policy.exists():
+    if policy.exists():
+        return policy
+    head = f"method {method.name} starts from the policy of {src.experiment}/{src.method}"
+    spec_file = source_spec(results_root, src.experiment)
+    methods = _source_methods(results_root, src.experiment, spec_file)
+    where = (spec_argument(spec_file) if spec_file is not None
+             else str(results_root / src.experiment / "summary.json"))
+    if methods is None:
         raise ConfigError(
-            f"method {method.name} starts from the policy of {src.experiment}/{src.method} "
-            f"seed {seed}, but {policy} does not exist: run "
-            f"'psp-ros experiment config/experiments/{src.experiment}.yaml' first "
-            f"(with the same --out root and seeds)")
-    return policy
+            f"{head}, but there is no experiment spec {src.experiment!r} (no "
+            f"config/experiments/{src.experiment}.yaml, and no results in "
+            f"{results_root / src.experiment}/); known specs: {', '.join(known_specs())}: "
+            f"name one of them in policy_from")
+    if src.method not in methods:
+        raise ConfigError(
+            f"{head}, but {src.experiment} ({where}) has no method {src.method!r}; its "
+            f"methods: {', '.join(methods)}: name one of them in policy_from")
+    if methods[src.method] not in (None, "psp"):
+        psp = [name for name, team in methods.items() if team == "psp"]
+        raise ConfigError(
+            f"{head}, but {src.experiment}'s method {src.method} is {methods[src.method]}, "
+            f"which learns no policy; "
+            + (f"its psp methods: {', '.join(psp)}" if psp else "it has no psp method"))
+    run = (f"'psp-ros experiment {spec_argument(spec_file)}'" if spec_file is not None
+           else f"{src.experiment}'s spec with --out {results_root / src.experiment}")
+    raise ConfigError(f"{head} seed {seed}, but {policy} does not exist: run {run} first "
+                      f"(with the same --out root and seeds)")
+
+
+def source_spec(results_root: Path, experiment: str) -> Path | None:
+    """The spec of the experiment a ``policy_from`` names: the one its results folder
+    (``results_root/experiment``) says it ran (summary.json), else
+    config/experiments/<experiment>.yaml; None when neither is there."""
+    invocation = _summary(results_root / experiment).get("invocation")
+    recorded = invocation.get("spec") if isinstance(invocation, dict) else None
+    if isinstance(recorded, str) and Path(recorded).is_file():
+        return Path(recorded)
+    bundled = config_dir() / "experiments" / f"{experiment}.yaml"
+    return bundled if bundled.is_file() else None
+
+
+def _summary(folder: Path) -> dict[str, Any]:
+    try:
+        data = json.loads((folder / "summary.json").read_text())
+    except (OSError, ValueError):
+        return {}
+    return data if isinstance(data, dict) else {}
+
+
+def _source_methods(results_root: Path, experiment: str,
+                    spec_file: Path | None) -> dict[str, str | None] | None:
+    """The methods of a ``policy_from`` experiment and their teams: from its spec, else
+    (team unknown: None) from its results' summary.json; None when neither says."""
+    if spec_file is not None:
+        with contextlib.suppress(ConfigError):
+            return {m.name: m.team for m in load_spec(spec_file).methods}
+    methods = _summary(results_root / experiment).get("methods")
+    return dict.fromkeys(methods) if isinstance(methods, dict) else None
+
+
+def check_opponent(spec: ExperimentSpec) -> None:
+    """ConfigError unless the spec's opponent is a registered team (they are listed)."""
+    names = team_names()
+    if spec.opponent not in names:
+        close = difflib.get_close_matches(spec.opponent, names, n=1)
+        hint = f" (did you mean {close[0]!r}?)" if close else ""
+        raise ConfigError(f"opponent {spec.opponent!r} is not a team{hint}; valid teams: "
+                          f"{', '.join(names)}")
+
+
+def check_pools(spec: ExperimentSpec) -> None:
+    """ConfigError for a method whose plan pool is not there (pools are under config/)."""
+    for m in spec.methods:
+        if m.pool is not None and not (config_dir() / m.pool).exists():
+            raise ConfigError(f"method {m.name}: no plan pool {m.pool!r} "
+                              f"({config_dir() / m.pool} does not exist)")
+
+
+def plan_runs(spec: ExperimentSpec, out: Path
+              ) -> tuple[dict[str, str], dict[str, RunResult], list[tuple[Method, int]]]:
+    """What running ``spec`` into ``out`` does, checked before anything is played: each
+    run's expected fingerprint, the runs already finished there (reused), and the
+    (method, seed) runs left to play. A wrong opponent, a missing pool or a missing
+    start policy of a run to play is a ConfigError now, not in a worker."""
+    check_opponent(spec)
+    check_pools(spec)
+    expected = fingerprints(spec, out.parent)
+    results = load_finished(spec, out, expected)
+    todo = [(m, s) for m in spec.methods for s in spec.seeds
+            if run_key(m.name, s) not in results]
+    for m, s in todo:
+        start_policy(m, s, out.parent)
+    return expected, results, todo
 
 
 def spec_learner_config(spec: ExperimentSpec) -> LearnerConfig:
@@ -327,18 +422,13 @@ def run_experiment(spec: ExperimentSpec, out: Path, jobs: int | None = None,
     on_progress(cycles_just_done, cycles_total) and on_result(result) are called in this
     process, for a progress bar and log lines.
     """
+    expected, results, todo = plan_runs(spec, out)
     out.mkdir(parents=True, exist_ok=True)
-    expected = fingerprints(spec, out.parent)
-    results = load_finished(spec, out, expected)
-    todo = [(m, s) for m in spec.methods for s in spec.seeds
-            if run_key(m.name, s) not in results]
     total = len(spec.methods) * len(spec.seeds) * spec.cycles
     if on_progress is not None:
         on_progress(len(results) * spec.cycles, total)
     if not todo:
         return results
-    for m, s in todo:  # a missing legacy policy is an error now, not in a worker
-        start_policy(m, s, out.parent)
     jobs = max(1, min(jobs or os.cpu_count() or 1, len(todo)))
     ctx = mp.get_context("spawn")
     queue = ctx.Queue()

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import shlex
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
@@ -9,6 +10,11 @@ from typing import Any
 from psp_ros.config import ConfigError, config_dir, from_mapping, load_yaml, require
 
 TEAMS = ("non-planning", "random-plans", "psp")
+
+# Points of the curve of a run that is shorter than its window once it is fitted (the
+# window becomes a quarter of the run): what ``psp-ros experiment --hours`` does, and what
+# the refusal of a spec whose window is longer than its runs suggests.
+SHORT_RUN_WINDOWS = 4
 
 
 @dataclass(frozen=True, slots=True)
@@ -64,7 +70,7 @@ class ExperimentSpec:
     methods: tuple[Method, ...]
     # Simulated hours per run (the paper: 20).
     hours: float = 20.0
-    # Averaging window of the curve in simulated minutes (the paper: 15).
+    # Averaging window of the curve in simulated minutes (the paper: 15); at most a run.
     window_minutes: float = 15.0
     # Seeds; every method runs once per seed.
     seeds: tuple[int, ...] = (1, 2, 3, 4, 5)
@@ -74,15 +80,28 @@ class ExperimentSpec:
     paper: dict[str, str] = field(default_factory=dict)
 
     def __post_init__(self) -> None:
-        require(self.hours > 0, "hours must be > 0")
-        require(self.window_minutes > 0, "window_minutes must be > 0")
-        require(self.window_minutes * 60 <= self.hours * 3600,
-                "window_minutes must not exceed the run length")
-        require(len(self.seeds) >= 1 and len(set(self.seeds)) == len(self.seeds),
-                "seeds must be a non-empty list of distinct integers")
+        require(self.hours > 0, f"hours must be > 0, got {self.hours:g}")
+        require(self.window_minutes > 0,
+                f"window_minutes must be > 0, got {self.window_minutes:g}")
+        run_minutes = self.hours * 60
+        require(self.window_minutes <= run_minutes,
+                f"window_minutes {self.window_minutes:g} is longer than a run (hours "
+                f"{self.hours:g} = {run_minutes:g} simulated min): set window_minutes to at "
+                f"most {run_minutes:g} ({run_minutes / SHORT_RUN_WINDOWS:g} gives the curve "
+                f"{SHORT_RUN_WINDOWS} points) or hours to at least "
+                f"{self.window_minutes / 60:g}")
+        seeds = list(self.seeds)
+        require(len(seeds) >= 1, "seeds must list at least one seed, got []")
+        twice = sorted({s for s in seeds if seeds.count(s) > 1})
+        require(not twice, f"seeds must be distinct, got {seeds} "
+                           f"({', '.join(map(str, twice))} more than once)")
+        require(all(s >= 0 for s in seeds), f"seeds must be >= 0, got {seeds}")
         names = [m.name for m in self.methods]
-        require(len(names) >= 1 and len(set(names)) == len(names),
-                "methods must have distinct names")
+        require(len(names) >= 1, "the spec needs at least one method under 'methods:', "
+                                 "got none")
+        twice = sorted({n for n in names if names.count(n) > 1})
+        require(not twice, f"method names must be distinct, got {', '.join(twice)} "
+                           f"more than once")
 
     @property
     def cycles(self) -> int:
@@ -103,14 +122,48 @@ class ExperimentSpec:
         )
 
 
-def load_spec(path: str | Path) -> ExperimentSpec:
-    """Read a spec; a bare name (fig5) means config/experiments/fig5.yaml."""
+def spec_path(path: str | Path) -> Path:
+    """The file of a spec: ``path`` itself, or for a bare name (fig5)
+    config/experiments/fig5.yaml. A missing one is a ConfigError listing the known specs."""
     p = Path(path)
-    if not p.suffix and not p.exists():
+    if not p.suffix and not p.is_file():
         p = config_dir() / "experiments" / f"{p.name}.yaml"
-    if not p.exists():
-        known = sorted(f.stem for f in (config_dir() / "experiments").glob("*.yaml"))
-        raise ConfigError(f"{path}: no such experiment spec; known specs: {', '.join(known)}")
+    if not p.is_file():
+        raise ConfigError(f"{path}: no such experiment spec; known specs: "
+                          f"{', '.join(known_specs())}")
+    return p
+
+
+def known_specs() -> list[str]:
+    """The names of the specs in config/experiments (fig4, fig5, ...)."""
+    return sorted(f.stem for f in (config_dir() / "experiments").glob("*.yaml"))
+
+
+def spec_argument(path: str | Path) -> str:
+    """How a command line names the spec file ``path``: config/experiments/NAME.yaml for
+    a spec of config/experiments, else the path from the working directory (absolute
+    when it is not under it), quoted for a shell."""
+    p = Path(path).resolve()
+    bundled = (config_dir() / "experiments").resolve()
+    if p.parent == bundled:
+        return f"config/experiments/{p.name}"
+    try:
+        shown = p.relative_to(Path.cwd().resolve())
+    except ValueError:
+        shown = p
+    return shlex.quote(str(shown))
+
+
+def load_spec(path: str | Path) -> ExperimentSpec:
+    """Read a spec; a bare name (fig5) means config/experiments/fig5.yaml. Every mistake
+    in it is a ConfigError that starts with the spec's file."""
+    p = spec_path(path)
     data = load_yaml(p)
     data.setdefault("name", p.stem)
-    return from_mapping(ExperimentSpec, data, str(p))
+    where = str(p)
+    try:
+        return from_mapping(ExperimentSpec, data, where)
+    except ConfigError as exc:
+        if str(exc).startswith(where):  # a wrong key or type: from_mapping names the file
+            raise
+        raise ConfigError(f"{where}: {exc}") from None

@@ -108,9 +108,12 @@ def summarise(spec: ExperimentSpec, cs: list[MethodCurve]) -> dict[str, Any]:
             "seeds": list(spec.seeds), "methods": methods, "paper": spec.paper}
 
 
-def write_outputs(spec: ExperimentSpec, results: dict[str, RunResult], out: Path
-                  ) -> dict[str, Any]:
-    """curves.csv (every seed), curves_mean.csv (mean and CI), summary.json, <name>.png."""
+def write_outputs(spec: ExperimentSpec, results: dict[str, RunResult], out: Path,
+                  invocation: dict[str, Any] | None = None) -> dict[str, Any]:
+    """curves.csv (every seed), curves_mean.csv (mean and CI), summary.json, <name>.png.
+
+    ``invocation``: how the command was run (spec file, mode, options), kept in
+    summary.json for ``psp-ros report``'s reproduce column."""
     cs = curves(spec, results)
     with (out / "curves.csv").open("w", newline="") as f:
         w = csv.writer(f)
@@ -128,6 +131,8 @@ def write_outputs(spec: ExperimentSpec, results: dict[str, RunResult], out: Path
                             f"{c.mean[k] - c.half[k]:.4f}", f"{c.mean[k] + c.half[k]:.4f}",
                             c.rates.shape[0]])
     summary = summarise(spec, cs)
+    if invocation is not None:
+        summary["invocation"] = invocation
     (out / "summary.json").write_text(json.dumps(summary, indent=1) + "\n")
     plot(spec, cs, out / f"{spec.name}.png")
     return summary

@@ -167,7 +167,7 @@ def test_method_validation():
     with pytest.raises(ConfigError, match="non-planning takes no pool"):
         Method("np", "non-planning", "plans/pool30")
     spec = load_spec("fig4")
-    with pytest.raises(ConfigError, match="distinct names"):
+    with pytest.raises(ConfigError, match="method names must be distinct, got non-planning"):
         replace(spec, methods=(spec.methods[0], spec.methods[0]))
 
 

@@ -154,3 +154,28 @@ def test_report_shows_plan_values_beside_the_experiments(tmp_path):
     assert "--opponent opp_b --pool plans/pool45 --seeds 21 22 --decisions 1 --horizon 20`" \
         in page
     assert "](plan_values_opp_b/advantages.png)" in page
+
+
+@pytest.mark.parametrize(("args", "needle"), [
+    (["--decisions", "1", "--seeds", "21"],
+     "--decisions 1 with 1 seed gives 1 decision, and the held-out gains need at least 2 "
+     "(chosen on one half, scored on the other): use --decisions 2 or more, or more --seeds"),
+])
+def test_too_few_decisions_are_refused_before_anything_runs(tmp_path, capsys, args, needle):
+    assert main(["plan-values", *args, "--out", str(tmp_path / "x")]) == 2
+    out, err = capsys.readouterr()
+    assert out == "" and f"psp-ros plan-values: error: {needle}" in err
+    assert "Traceback" not in err and not (tmp_path / "x").exists()
+
+
+def test_no_plan_with_enough_samples_says_how_to_get_them():
+    s1 = _sample([[1, 0, 0], [0, 0, 0]], [1, 0], "ab")
+    s2 = _sample([[0, 1, 0], [0, 0, 0]], [0, 1], "ac")
+    text = pv.format_summary(pv.summarise([s1, s2]), 200)
+    heading = "  plan advantage over the plans active with it (most and least):"
+    assert text.splitlines()[-2] == heading
+    assert text.splitlines()[-1] == (
+        f"    none listed: no plan was active at {pv.MIN_PLAN_SAMPLES} or more decisions "
+        "(the most: 2 of 2); run more --decisions or --seeds to list them")
+    many = pv.format_summary(pv.summarise([s1, s2] * pv.MIN_PLAN_SAMPLES), 200)
+    assert "none listed" not in many and "    a " in many

@@ -1,0 +1,147 @@
+"""Mistakes in an experiment spec or its options: one line that names the file and the
+value, says what to do, and comes before anything is printed or run."""
+
+import json
+
+import pytest
+
+from psp_ros.cli.main import main
+from psp_ros.config import ConfigError
+from psp_ros.experiments.runner import start_policy
+from psp_ros.experiments.spec import ExperimentSpec, Method, load_spec
+
+HEAD = "title: t\nopponent: opp_a\nhours: 0.01\nwindow_minutes: 0.2\nseeds: [1]\n"
+ONE = "methods:\n  - {name: n, team: non-planning}\n"
+
+
+def _experiment(tmp_path, capsys, text: str, *options: str) -> tuple[str, str]:
+    """Run ``psp-ros experiment`` on a spec holding ``text``; expects exit code 2 and
+    no output folder, and returns (the spec's path, stderr)."""
+    spec = tmp_path / "mine.yaml"
+    spec.write_text(text)
+    out = tmp_path / "results" / "mine"
+    assert main(["experiment", str(spec), "--out", str(out), "--jobs", "1", "--quiet",
+                 *options]) == 2
+    std, err = capsys.readouterr()
+    assert std == "", "nothing is printed before the mistake is reported"
+    assert "Traceback" not in err and len(err.strip().splitlines()) == 1
+    assert not out.exists()
+    return str(spec), err
+
+
+@pytest.mark.parametrize(("text", "needle"), [
+    ("title: t\nopponent: opp_a\nmethods: []\n",
+     "the spec needs at least one method under 'methods:', got none"),
+    ("title: t\nopponent: opp_a\nmethods:\n  - {name: n, team: non-planning}\n"
+     "  - {name: n, team: non-planning}\n",
+     "method names must be distinct, got n more than once"),
+    ("title: t\nopponent: opp_a\nhours: 0\n" + ONE, "hours must be > 0, got 0"),
+    ("title: t\nopponent: opp_a\nseeds: [1, 2, 1]\n" + ONE,
+     "seeds must be distinct, got [1, 2, 1] (1 more than once)"),
+    ("title: t\nopponent: opp_a\nseeds: []\n" + ONE, "seeds must list at least one seed"),
+    ("title: t\nopponent: opp_a\nseeds: [-1]\n" + ONE, "seeds must be >= 0, got [-1]"),
+    ("title: t\nopponent: opp_a\nhours: 0.1\nwindow_minutes: 30\n" + ONE,
+     "window_minutes 30 is longer than a run (hours 0.1 = 6 simulated min): set "
+     "window_minutes to at most 6 (1.5 gives the curve 4 points) or hours to at least 0.5"),
+    ("title: t\nopponent: opp_a\nmethods:\n  - {name: x, team: psp}\n",
+     "method x: psp needs a pool"),
+])
+def test_a_wrong_value_names_the_file_and_the_value(tmp_path, capsys, text, needle):
+    spec, err = _experiment(tmp_path, capsys, text)
+    assert f"psp-ros experiment: error: {spec}: {needle}" in err
+
+
+def test_a_wrong_key_still_names_the_file_once(tmp_path):
+    spec = tmp_path / "mine.yaml"
+    spec.write_text("title: t\nopponent: opp_a\nhour: 1\n" + ONE)
+    with pytest.raises(ConfigError, match=r"^[^ ]*mine\.yaml: unknown key 'hour' "
+                                          r"\(did you mean 'hours'\?\)") as info:
+        load_spec(spec)
+    assert str(info.value).count("mine.yaml") == 1
+
+
+@pytest.mark.parametrize(("text", "needle"), [
+    (HEAD.replace("opp_a", "opp_q") + ONE,
+     "opponent 'opp_q' is not a team (did you mean 'opp_b'?); valid teams: non-planning, "
+     "opp_a, opp_b"),
+    (HEAD + "methods:\n  - {name: r, team: random-plans, pool: plans/nopool}\n",
+     "method r: no plan pool 'plans/nopool' ("),
+    (HEAD + "methods:\n  - {name: p, team: psp, pool: plans/pool30, "
+            "policy_from: {experiment: fig5, method: nomethod}}\n",
+     "method p starts from the policy of fig5/nomethod, but fig5 "
+     "(config/experiments/fig5.yaml) has no method 'nomethod'; its methods: psp, "
+     "random-plans, non-planning: name one of them in policy_from"),
+    (HEAD + "methods:\n  - {name: p, team: psp, pool: plans/pool30, "
+            "policy_from: {experiment: fig5, method: random-plans}}\n",
+     "but fig5's method random-plans is random-plans, which learns no policy; its psp "
+     "methods: psp"),
+    (HEAD + "methods:\n  - {name: p, team: psp, pool: plans/pool30, "
+            "policy_from: {experiment: nothere, method: psp}}\n",
+     "method p starts from the policy of nothere/psp, but there is no experiment spec "
+     "'nothere' (no config/experiments/nothere.yaml, and no results in "),
+    (HEAD + "methods:\n  - {name: p, team: psp, pool: plans/pool30, "
+            "policy_from: {experiment: fig5, method: psp}}\n",
+     "psp_seed1.yaml does not exist: run 'psp-ros experiment "
+     "config/experiments/fig5.yaml' first"),
+])
+def test_a_spec_that_cannot_run_is_refused_before_the_header(tmp_path, capsys, text,
+                                                            needle):
+    spec, err = _experiment(tmp_path, capsys, text)
+    assert f"psp-ros experiment: error: {spec}: " in err and needle in err
+    if "nothere" in needle:
+        assert "known specs: fig4, fig5, fig6, fig7" in err
+
+
+def test_a_policy_from_another_spec_names_the_spec_its_results_record(tmp_path):
+    """Results of a spec outside config/experiments record it: a later spec starting
+    from them is told to run that spec, and which methods it has."""
+    mine = tmp_path / "specs" / "base.yaml"
+    mine.parent.mkdir()
+    mine.write_text(HEAD + "methods:\n  - {name: learner, team: psp, pool: plans/pool30}\n")
+    (tmp_path / "results" / "base").mkdir(parents=True)
+    (tmp_path / "results" / "base" / "summary.json").write_text(json.dumps(
+        {"experiment": "base", "invocation": {"spec": str(mine), "mode": "headless",
+                                              "options": {}}}))
+    wrong = Method("p", "psp", "plans/pool30", policy_from=_source("base", "psp"))
+    with pytest.raises(ConfigError, match=r"base \(.*specs/base\.yaml\) has no method "
+                                          r"'psp'; its methods: learner"):
+        start_policy(wrong, 1, tmp_path / "results")
+    right = Method("p", "psp", "plans/pool30", policy_from=_source("base", "learner"))
+    with pytest.raises(ConfigError, match=r"learner_seed1\.yaml does not exist: run "
+                                          r"'psp-ros experiment .*specs/base\.yaml' first"):
+        start_policy(right, 1, tmp_path / "results")
+
+
+def _source(experiment: str, method: str):
+    from psp_ros.experiments.spec import PolicySource
+
+    return PolicySource(experiment, method)
+
+
+@pytest.mark.parametrize(("options", "needle"), [
+    (["--hours", "0.1", "--window-minutes", "30"],
+     "--window-minutes 30 is longer than a run (--hours 0.1 = 6 simulated min): use at "
+     "most 6 (1.5 gives the curve 4 points), or leave it out to get that"),
+    (["--window-minutes", "1"],
+     "--window-minutes 1 is longer than a run (mine.yaml's hours 0.01 = 0.6 simulated "
+     "min): use at most 0.6"),
+])
+def test_a_window_option_longer_than_a_run_says_what_fits(tmp_path, capsys, options,
+                                                         needle):
+    _, err = _experiment(tmp_path, capsys, HEAD + ONE, *options)
+    assert f"psp-ros experiment: error: {needle}" in err
+
+
+def test_one_method_and_one_seed_are_singular(tmp_path, capsys):
+    spec = tmp_path / "mine.yaml"
+    spec.write_text(HEAD + ONE)
+    assert main(["experiment", str(spec), "--out", str(tmp_path / "mine"), "--jobs", "1",
+                 "--quiet"]) == 0
+    out = capsys.readouterr().out
+    assert "mine: 1 method x 1 seed, 0.01 simulated h each" in out
+    assert "(one seed: no confidence interval)" in out
+
+
+def test_an_experiment_spec_built_in_code_is_checked_too():
+    with pytest.raises(ConfigError, match="at least one method"):
+        ExperimentSpec("f", "t", "opp_a", ())

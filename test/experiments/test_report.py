@@ -1,0 +1,76 @@
+"""``psp-ros report``: the reproduce column gives back the command that was run, and one
+seed shows no confidence interval."""
+
+import json
+
+from psp_ros.cli.main import main
+from psp_ros.experiments.report import reproduce_command, results_table, write_report
+
+METHOD = {"seeds": 1, "start": 2.0, "start_ci95": 0.0, "end": 3.333, "end_ci95": 0.0,
+          "final": 3.1, "final_ci95": 0.0, "final_hours": 5.0, "rise": 1.3,
+          "fluctuation": 0.5, "hours_to_90": 1.0}
+
+
+def _summary(name: str, seeds: list[int], **extra) -> dict:
+    return {"experiment": name, "title": name, "opponent": "opp_a", "hours": 20.0,
+            "window_minutes": 15.0, "seeds": seeds,
+            "methods": {"psp": {**METHOD, "seeds": len(seeds)}}, "paper": {}, **extra}
+
+
+def test_the_command_of_a_custom_spec_run_distributed_with_overrides(tmp_path):
+    spec = tmp_path / "specs" / "my try.yaml"
+    exp = _summary("my try", [1], invocation={
+        "spec": str(spec), "mode": "distributed",
+        "options": {"hours": 0.1, "seeds": 1, "window_minutes": None,
+                    "players_per_process": 1}})
+    assert reproduce_command(exp) == (
+        f"psp-ros experiment '{spec}' --hours 0.1 --seeds 1 --mode distributed "
+        f"--players-per-process 1")
+
+
+def test_a_spec_under_the_working_directory_is_named_from_it(tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    exp = _summary("mine", [1, 2], invocation={
+        "spec": str(tmp_path / "specs" / "mine.yaml"), "mode": "headless",
+        "options": {"hours": None, "seeds": None, "window_minutes": 2.0}})
+    assert reproduce_command(exp) == "psp-ros experiment specs/mine.yaml --window-minutes 2"
+
+
+def test_old_summaries_still_report(tmp_path):
+    # Written before the command was recorded: a spec of config/experiments ...
+    fig5 = _summary("fig5", [1, 2], hours=0.5)
+    assert reproduce_command(fig5) == ("psp-ros experiment config/experiments/fig5.yaml "
+                                       "--hours 0.5 --seeds 2")
+    # ... run distributed (its folder holds every run's distributed/ folder),
+    for seed in (1, 2):
+        (tmp_path / "fig5" / "distributed" / f"psp_seed{seed}").mkdir(parents=True)
+    assert reproduce_command(fig5, tmp_path / "fig5").endswith("--seeds 2 --mode distributed")
+    # ... and a custom spec, whose path nothing says: no command is invented.
+    custom = _summary("mine", [1])
+    assert reproduce_command(custom) is None
+    table = results_table([custom])
+    assert "spec not recorded (no config/experiments/mine.yaml)" in table
+    assert "config/experiments/mine.yaml`" not in table
+
+
+def test_one_seed_has_no_interval_in_the_table():
+    one = results_table([_summary("fig5", [1])])
+    assert "| 3.33 (1 seed) | 3.10 (5 h, 1 seed) |" in one and "±" not in one.split("\n")[2]
+    two = results_table([_summary("fig5", [1, 2])])
+    assert "| 3.33 ± 0.00 | 3.10 ± 0.00 (5 h) |" in two
+
+
+def test_a_run_records_its_command_for_the_report(tmp_path, capsys):
+    spec = tmp_path / "mine.yaml"
+    spec.write_text("title: t\nopponent: opp_a\nhours: 0.01\nwindow_minutes: 0.2\n"
+                    "seeds: [1, 2]\nmethods:\n  - {name: n, team: non-planning}\n")
+    out = tmp_path / "results" / "mine"
+    assert main(["experiment", str(spec), "--seeds", "1", "--hours", "0.005", "--out",
+                 str(out), "--jobs", "1", "--quiet"]) == 0
+    recorded = json.loads((out / "summary.json").read_text())["invocation"]
+    assert recorded == {"spec": str(spec.resolve()), "mode": "headless",
+                        "options": {"hours": 0.005, "seeds": 1, "window_minutes": None}}
+    page = write_report(tmp_path / "results").read_text()
+    assert f"| `psp-ros experiment {spec.resolve()} --hours 0.005 --seeds 1` |" in page
+    assert "| mine | n |" in page and "(1 seed)" in page
+    assert "1 seed x 0.005 h against opp_a." in page
