@@ -27,7 +27,8 @@ class ConfigError(ValueError):
     """A configuration value or file is wrong; the message says where and what to do."""
 
 
-def _close(name: str, options: list[str]) -> str:
+def did_you_mean(name: str, options: list[str]) -> str:
+    """The hint ``" (did you mean 'x'?)"`` for the option closest to ``name``, or ""."""
     match = difflib.get_close_matches(name, options, n=1)
     return f" (did you mean {match[0]!r}?)" if match else ""
 
@@ -91,7 +92,7 @@ def from_mapping(cls: type[T], data: Mapping[str, Any] | None, where: str = "con
     if unknown:
         key = unknown[0]
         raise ConfigError(
-            f"{where}: unknown key {key!r}{_close(str(key), list(fields))}; "
+            f"{where}: unknown key {key!r}{did_you_mean(str(key), list(fields))}; "
             f"valid keys: {', '.join(fields)}"
         )
     kwargs = {k: _coerce(v, hints[k], f"{where}.{k}") for k, v in data.items()}

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import argparse
 import math
+import os
 from collections.abc import Callable
 from pathlib import Path
 
@@ -66,3 +67,29 @@ def user_path(path: str | Path) -> Path:
         if (base / given).exists():
             return base / given
     return given
+
+
+def output_problem(path: Path, suffixes: tuple[str, ...] = ()) -> str | None:
+    """Why a command could not write ``path`` (its suffix, its folder), or None: checked
+    before the work, not after (a long run would lose its output to a typo)."""
+    if suffixes and path.suffix.lower() not in suffixes:
+        return f"expected a {' / '.join(suffixes)} file"
+    folder = path.parent
+    if not folder.is_dir():
+        return f"no folder {str(folder)!r} (create it first)"
+    if not os.access(folder, os.W_OK):
+        return f"folder {str(folder)!r} is not writable"
+    return None
+
+
+def output_file(*suffixes: str) -> Callable[[str], Path]:
+    """An argparse type for a file the command writes: ``type=output_file(".md")``
+    refuses ``/nonexist/r.md`` at once (``output_problem``), with the command's usage."""
+    def parse(text: str) -> Path:
+        path = Path(text)
+        problem = output_problem(path, tuple(s.lower() for s in suffixes))
+        if problem:
+            raise argparse.ArgumentTypeError(f"{text}: {problem}")
+        return path
+
+    return parse

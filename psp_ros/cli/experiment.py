@@ -10,7 +10,7 @@ from pathlib import Path
 
 from tqdm import tqdm
 
-from psp_ros.cli.args import positive_float, positive_int
+from psp_ros.cli.args import output_file, positive_float, positive_int
 from psp_ros.config import ConfigError
 from psp_ros.experiments.report import DEFAULT_PLAYERS_PER_PROCESS, plural, write_report
 from psp_ros.experiments.runner import (
@@ -22,6 +22,7 @@ from psp_ros.experiments.runner import (
 from psp_ros.experiments.spec import (
     SHORT_RUN_WINDOWS,
     ExperimentSpec,
+    known_specs,
     load_spec,
     spec_path,
 )
@@ -35,7 +36,8 @@ def register(sub: argparse._SubParsersAction) -> None:
         description="Run every method x seed of a spec headless, in parallel, resumable "
                     "(or, with --mode distributed, one ROS 2 lockstep match after another). "
                     "Writes curves.csv, curves_mean.csv, summary.json and a PNG.")
-    p.add_argument("spec", help="spec YAML, or a name in config/experiments (fig4..fig7)")
+    p.add_argument("spec", help="spec YAML, or a name in config/experiments "
+                                f"({', '.join(known_specs())})")
     p.add_argument("--out", type=Path, help="output folder (default results/<name>)")
     p.add_argument("--jobs", type=positive_int, help="parallel runs (default: cores)")
     p.add_argument("--hours", type=positive_float, help="override simulated hours per run")
@@ -54,7 +56,8 @@ def register(sub: argparse._SubParsersAction) -> None:
     r = sub.add_parser("report", help="one Markdown page with every figure and the table")
     r.add_argument("results", type=Path, nargs="?", default=Path("results"),
                    help="folder holding one sub-folder per experiment (default results/)")
-    r.add_argument("--out", type=Path, help="page to write (default RESULTS/report.md)")
+    r.add_argument("--out", type=output_file(".md"),
+                   help="page to write (default RESULTS/report.md)")
     r.set_defaults(func=report)
 
 

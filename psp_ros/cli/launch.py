@@ -851,11 +851,11 @@ def another_match_text(env: dict[str, str], found: str) -> str:
 
 def unknown_team_text(name: str) -> str:
     """``unknown team 'x' (did you mean ...?); valid: ...``"""
-    from psp_ros.config import _close  # the project's one "did you mean" helper
+    from psp_ros.config import did_you_mean
     from psp_ros.ros.brain import brain_names
 
     names = brain_names()
-    return f"unknown team {name!r}{_close(name, names)}; valid: {', '.join(names)}"
+    return f"unknown team {name!r}{did_you_mean(name, names)}; valid: {', '.join(names)}"
 
 
 def run_swap(args: argparse.Namespace) -> int:
@@ -895,8 +895,11 @@ def run_swap(args: argparse.Namespace) -> int:
         node.create_timer(0.05, check)
         deadline = time.monotonic() + args.timeout
         if not spin_until(executor, ready, args.timeout):
+            from psp_ros.cli.topic import graph_advice
+
             print("psp-ros swap-opponent: error: no launcher found on "
-                  f"{topics.SWAP_REQUEST} within {args.timeout} s", file=sys.stderr)
+                  f"{topics.SWAP_REQUEST} within {args.timeout} s. {graph_advice()}",
+                  file=sys.stderr)
             return 2
         pub.publish(String(data=args.name))
         if not spin_until(executor, answer, max(0.1, deadline - time.monotonic())):

@@ -5,15 +5,51 @@ from __future__ import annotations
 import argparse
 import os
 import sys
+from collections.abc import Sequence
+from pathlib import Path
+from typing import Any
 
 from psp_ros.config import ConfigError
+
+
+class CommandParser(argparse.ArgumentParser):
+    """The parser of ``psp-ros`` and of each of its commands and verbs.
+
+    argparse leaves the arguments a subcommand does not know to the top-level parser,
+    whose usage (``psp-ros [-h] COMMAND ...``) says nothing of the subcommand's options:
+    here the subcommand refuses them itself, with its own usage. A subcommand without a
+    description gets its one-line help as one, so its ``--help`` says what it does.
+    """
+
+    def __init__(self, *args: Any, **kwargs: Any) -> None:
+        super().__init__(*args, **kwargs)
+        self.register("action", "parsers", _Subcommands)
+        self.is_subcommand = False
+
+    def parse_known_args(self, args: Sequence[str] | None = None,
+                         namespace: argparse.Namespace | None = None
+                         ) -> tuple[argparse.Namespace, list[str]]:
+        namespace, extras = super().parse_known_args(args, namespace)
+        if extras and self.is_subcommand:
+            self.error(f"unrecognized arguments: {' '.join(extras)}")
+        return namespace, extras
+
+
+class _Subcommands(argparse._SubParsersAction):
+    def add_parser(self, name: str, **kwargs: Any) -> argparse.ArgumentParser:
+        text = kwargs.get("help")
+        if kwargs.get("description") is None and text:
+            kwargs["description"] = text[:1].upper() + text[1:] + "."
+        parser = super().add_parser(name, **kwargs)
+        parser.is_subcommand = True
+        return parser
 
 
 def build_parser() -> argparse.ArgumentParser:
     from psp_ros.cli import bench, experiment, launch, match, plan_values, team, topic
     from psp_ros.plans import cli as plans
 
-    parser = argparse.ArgumentParser(
+    parser = CommandParser(
         prog="psp-ros",
         description="Policy Search Planning on ROS 2: matches, plans, learning, tools.",
     )
@@ -45,7 +81,7 @@ def main(argv: list[str] | None = None) -> int:
             return 2
     try:
         return int(args.func(args) or 0)
-    except (ConfigError, ValueError, FileNotFoundError) as exc:
+    except (ConfigError, ValueError) as exc:
         print(f"psp-ros {args.command}: error: {exc}", file=sys.stderr)
         return 2
     except KeyboardInterrupt:
@@ -55,6 +91,23 @@ def main(argv: list[str] | None = None) -> int:
         # The reader went away (e.g. `psp-ros plans show F | head`): not an error.
         os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
         return 0
+    except OSError as exc:
+        if exc.filename is None and not isinstance(exc, FileNotFoundError):
+            raise
+        print(f"psp-ros {args.command}: error: {os_error_text(exc)}", file=sys.stderr)
+        return 2
+
+
+def os_error_text(exc: OSError) -> str:
+    """A file error without its errno: ``PATH: no folder 'DIR' (...)``, ``PATH: permission
+    denied``; an error the project raised itself keeps its message."""
+    if exc.filename is None:
+        return str(exc)
+    path = Path(os.fsdecode(exc.filename))
+    if isinstance(exc, FileNotFoundError) and not path.parent.is_dir():
+        return f"{path}: no folder {str(path.parent)!r} (check the path, or create the folder)"
+    reason = (exc.strerror or str(exc)).lower()
+    return f"{path}: {reason}"
 
 
 if __name__ == "__main__":

@@ -3,15 +3,15 @@
 from __future__ import annotations
 
 import argparse
-import os
+import math
 import sys
 from dataclasses import replace
 from pathlib import Path
 
 from tqdm import tqdm
 
-from psp_ros.cli.args import positive_float, seed, user_path, weights
-from psp_ros.config import config_dir
+from psp_ros.cli.args import output_problem, positive_float, seed, user_path, weights
+from psp_ros.config import config_dir, did_you_mean
 from psp_ros.experiments.match import CYCLES_PER_SECOND, Match, MatchResult, build_team
 from psp_ros.experiments.metrics import WindowedRate
 from psp_ros.experiments.render import render_gif, render_png
@@ -35,21 +35,25 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--seed", type=seed, default=1, help="match seed (default 1)")
     p.add_argument("--config", type=Path, default=None,
                    help="simulator YAML (default: config/sim.yaml)")
-    g = p.add_argument_group("planning teams (psp, random-plans)")
+    g = p.add_argument_group("planning teams (psp, random-plans; the learning options: psp "
+                             "only)")
     g.add_argument("--pool", type=Path, help="plan pool folder or .plan file, from the "
                    "working directory or config/ (default: config/planning.yaml's, "
                    "plans/pool30)")
-    g.add_argument("--learning", type=Path, help="learner YAML (default config/learning.yaml)")
+    g.add_argument("--learning", type=Path,
+                   help="psp: learner YAML (default config/learning.yaml)")
     g.add_argument("--policy-in", type=Path, metavar="YAML",
-                   help="continue from a saved (legacy) policy, e.g. one learned on pool30")
+                   help="psp: continue from a saved (legacy) policy, e.g. one learned on "
+                        "pool30")
     g.add_argument("--reset-trace", action="store_true",
-                   help="with --policy-in: keep theta, restart z, Delta and the "
+                   help="psp, with --policy-in: keep theta, restart z, Delta and the "
                         "reward baseline (a new opponent)")
     g.add_argument("--policy-out", type=Path, metavar="YAML",
-                   help="save the learned policy at the end")
+                   help="psp: save the learned policy at the end")
     g.add_argument("--theta", type=weights, metavar="W1,W2,W3",
                    help="psp: hold theta fixed at these weights (left sideline, right "
                         "sideline, goal; no learning), to see what one policy scores; "
+                        "not held to max_theta_norm, which caps learned updates; "
                         "write --theta=-16,-16,0 when the first weight is negative")
     g.add_argument("--plan-stats", action="store_true",
                    help="print, per plan, how often it was started and how its runs ended")
@@ -76,23 +80,40 @@ def check_outputs(args: argparse.Namespace) -> None:
     for option, path, suffixes in (("--policy-out", args.policy_out, (".yaml", ".yml")),
                                    ("--render", args.render, PICTURE_SUFFIXES),
                                    ("--replay", args.replay, ANIMATION_SUFFIXES)):
-        if path is None:
-            continue
-        if path.suffix.lower() not in suffixes:
-            raise ValueError(f"{option} {path}: expected a {' / '.join(suffixes)} file")
-        folder = path.parent if str(path.parent) else Path(".")
-        if not folder.is_dir():
-            raise ValueError(f"{option} {path}: no folder {str(folder)!r} (create it first)")
-        if not os.access(folder, os.W_OK):
-            raise ValueError(f"{option} {path}: folder {str(folder)!r} is not writable")
+        problem = None if path is None else output_problem(path, suffixes)
+        if problem:
+            raise ValueError(f"{option} {path}: {problem}")
+
+
+PLANNING_TEAMS = ("psp", "random-plans")
+LEARNING_OPTIONS = (("--learning", "learning"), ("--policy-in", "policy_in"),
+                    ("--reset-trace", "reset_trace"), ("--policy-out", "policy_out"))
+PLANNING_OPTIONS = (("--pool", "pool"), ("--plan-stats", "plan_stats"))
+
+
+def check_teams(args: argparse.Namespace) -> None:
+    """Refuse an unknown team name (with the closest valid one) and an option the home
+    team would ignore: only psp learns, only the planning teams have plans."""
+    names = team_names()
+    for option, name in (("--home", args.home), ("--away", args.away)):
+        if name not in names:
+            raise ValueError(f"{option}: unknown team {name!r}{did_you_mean(name, names)}; "
+                             f"valid teams: {', '.join(names)}")
+    for option, dest in LEARNING_OPTIONS:
+        if getattr(args, dest) and args.home != "psp":
+            raise ValueError(f"{option} needs --home psp (only psp learns; {args.home} "
+                             f"does not)")
+    for option, dest in PLANNING_OPTIONS:
+        if getattr(args, dest) and args.home not in PLANNING_TEAMS:
+            raise ValueError(f"{option} needs a planning home team (--home psp or "
+                             f"random-plans), not {args.home}")
+    if args.reset_trace and args.policy_in is None:
+        raise ValueError("--reset-trace needs --policy-in (it keeps a saved policy's theta "
+                         "and restarts its trace)")
 
 
 def run(args: argparse.Namespace) -> int:
-    for name in (args.home, args.away):
-        if name not in team_names():
-            raise ValueError(f"unknown team {name!r}; valid teams: {', '.join(team_names())}")
-    if args.policy_out and args.home != "psp":
-        raise ValueError("--policy-out needs --home psp (only psp learns a policy)")
+    check_teams(args)
     check_outputs(args)
     cfg = load_sim_config(args.config)
     cycles = round(args.seconds * CYCLES_PER_SECOND)
@@ -148,7 +169,8 @@ def run(args: argparse.Namespace) -> int:
 
 def fixed_theta(args: argparse.Namespace, cycles: int) -> LearnerConfig:
     """The learner settings (``--learning`` or the default) with theta starting at
-    ``--theta`` and never updated: the first update would come after the match."""
+    ``--theta`` and never updated: the first update would come after the match. Any
+    finite theta is taken, of any norm (max_theta_norm caps learned updates only)."""
     if args.home != "psp":
         raise ValueError(f"--theta needs --home psp (only psp has a theta, not {args.home})")
     if args.policy_in or args.policy_out:
@@ -157,6 +179,12 @@ def fixed_theta(args: argparse.Namespace, cycles: int) -> LearnerConfig:
     if len(args.theta) != base.n_features:
         raise ValueError(f"--theta needs {base.n_features} weights (left sideline, right "
                          f"sideline, goal), got {len(args.theta)}")
+    # Not held to max_theta_norm: that caps where learning goes, and comparing fixed
+    # policies beyond it is what --theta is for (README: the fixed-theta table). The
+    # features are in [0, 1.05] (psp_ros/plans/features.py): theta . f / T must stay finite.
+    if not math.isfinite(2.0 * sum(abs(w) for w in args.theta) / base.temperature):
+        raise ValueError(f"--theta {_fmt(args.theta)}: too large, theta . f would overflow "
+                         f"(use weights far below 1e308)")
     return replace(base, theta_init=args.theta, update_every=cycles + 1)
 
 
@@ -175,7 +203,9 @@ def format_plan_stats(team: PlanningTeam) -> str:
 
 
 def _fmt(theta) -> str:
-    return "[" + ", ".join(f"{w:+.3f}" for w in theta) + "]"
+    """``[+1.000, -2.500, +0.000]``; a weight of a million or more in ``+1.000e+06``
+    form (a fixed --theta may be any finite number)."""
+    return "[" + ", ".join(f"{w:+.3f}" if abs(w) < 1e6 else f"{w:+.3e}" for w in theta) + "]"
 
 
 def format_result(r: MatchResult) -> str:

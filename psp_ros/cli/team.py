@@ -12,7 +12,6 @@ status arrived at all.
 from __future__ import annotations
 
 import argparse
-import os
 import sys
 import time
 from typing import Any
@@ -23,8 +22,6 @@ from psp_ros.ros.status import ALL_UNUMS, Agreement, StatusBoard, short, theta_t
 DEFAULT_TIMEOUT = 10.0
 _SETTLE_S = 1.0  # after all have reported: time to let one decision's 11 messages land
 _POLL_S = 0.05
-
-
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -99,17 +96,16 @@ def format_table(statuses: dict[int, dict[str, Any]], agreement: Agreement) -> s
 
 
 def team_status(args: argparse.Namespace) -> int:
+    from psp_ros.cli.topic import graph_advice
     from psp_ros.ros import topics
 
     board = collect(args.timeout)
     if board.latest is None:
-        domain = os.environ.get("ROS_DOMAIN_ID", "0 (unset)")
+        advice = graph_advice("a match is running (psp-ros launch) with a planning home "
+                              "team (home: psp, or psp-ros launch --home psp)")
         print(f"psp-ros team status: error: no PlanStatus on "
               f"{topics.player_status(1).replace('_1/', '_N/')} within {args.timeout:g} s. "
-              f"Check that a match is running (psp-ros launch) with a planning home team "
-              f"(home: psp, or psp-ros launch --home psp), in this ROS_DOMAIN_ID "
-              f"({domain}), with the same ROS_AUTOMATIC_DISCOVERY_RANGE; "
-              f"`psp-ros topic list` shows what is on the graph.", file=sys.stderr)
+              f"{advice}", file=sys.stderr)
         return 2
     statuses = board.snapshot()
     agreement = Agreement(board.expected, statuses)

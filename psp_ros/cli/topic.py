@@ -5,6 +5,9 @@ Each call joins the graph (the environment's ROS_DOMAIN_ID) with a hidden node
 answers. ``echo`` and ``hz`` work for any topic whose message type is installed;
 ``echo`` prints YAML the way ``ros2 topic echo`` does, a ``---`` after each message.
 Every wait is bounded: ``--timeout`` for the first message, ``--duration`` for ``hz``.
+An ``echo`` type that the graph shows the topic without (``topic echo /psp/world_state
+std_msgs/msg/String``) is refused as soon as the topic is seen, exit 2: no message would
+ever arrive.
 """
 
 from __future__ import annotations
@@ -51,7 +54,8 @@ def register(sub: argparse._SubParsersAction) -> None:
     p = verbs.add_parser("echo", help="print messages of a topic as YAML")
     p.add_argument("topic")
     p.add_argument("type", nargs="?", default=None,
-                   help="message type (pkg/msg/Type); default: the type on the graph")
+                   help="message type (pkg/msg/Type); default: the type on the graph "
+                        "(a type the graph shows the topic without is refused)")
     p.add_argument("--once", action="store_true", help="print one message and exit")
     p.add_argument("-n", "--count", type=positive_int, default=None,
                    help="print N messages and exit")
@@ -79,6 +83,17 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("-a", "--all", action="store_true", help="include hidden nodes (_name)")
     common(p)
     p.set_defaults(func=node_list)
+
+
+def graph_advice(needs: str = "a match is running (psp-ros launch)") -> str:
+    """The next step when nothing answered on the graph: where the match should be.
+
+    ``psp-ros team status`` and ``psp-ros swap-opponent`` end their "nothing found"
+    errors with it; ``needs`` says what should be running.
+    """
+    domain = os.environ.get("ROS_DOMAIN_ID", "0 (unset)")
+    return (f"Check that {needs}, in this ROS_DOMAIN_ID ({domain}), with the same "
+            f"ROS_AUTOMATIC_DISCOVERY_RANGE; `psp-ros topic list` shows what is on the graph.")
 
 
 # --- a short-lived graph participant ------------------------------------------------------
@@ -125,6 +140,14 @@ class Graph:
 
     def topic_types(self) -> dict[str, list[str]]:
         return dict(self.node.get_topic_names_and_types())
+
+    def others_types(self, topic: str) -> set[str]:
+        """The types the other participants publish or subscribe ``topic`` with (our own
+        subscription, of the type we asked for, left out)."""
+        me = self.node.get_name()
+        infos = [*self.node.get_publishers_info_by_topic(topic),
+                 *self.node.get_subscriptions_info_by_topic(topic)]
+        return {i.topic_type for i in infos if i.node_name != me}
 
     def wait_for_topic(self, topic: str, timeout: float | None,
                        verb: str = "") -> list[str] | None:
@@ -256,24 +279,42 @@ def _subscriber_qos(g: Graph, topic: str) -> Any:
 def topic_echo(args: argparse.Namespace) -> int:
     from rclpy.task import Future
 
-    from psp_ros.ros.introspect import import_message_type, message_to_yaml
+    from psp_ros.ros.introspect import full_type_name, import_message_type, message_to_yaml
 
     topic = _resolve(args.topic)
     limit = 1 if args.once else args.count
+    wanted = None if args.type is None else full_type_name(args.type)
+    msg_type = None if args.type is None else import_message_type(args.type)
     with graph(args.spin_time) as g:
-        type_name = args.type
-        if type_name is None:
+        if msg_type is None:
             types = g.wait_for_topic(topic, args.timeout, verb="echo")
             if not types:
                 print(f"psp-ros topic echo: topic {topic} not found"
                       + (f" within {args.timeout} s" if args.timeout is not None else ""),
                       file=sys.stderr)
                 return 1
-            type_name = types[0]
-        msg_type = import_message_type(type_name)
+            msg_type = import_message_type(types[0])
         done: Future = Future()
         first: Future = Future()
         printed = [0]
+        wrong: list[str] = []  # the graph's types, when they are not the one asked for
+
+        def check_type() -> None:
+            """A topic seen with other types than the one given never delivers: say so
+            (while it is not on the graph yet, keep waiting)."""
+            types = g.others_types(topic)
+            if wanted is None or wrong or not types or wanted in types:
+                return
+            wrong.extend(sorted(types))
+            for future in (first, done):
+                if not future.done():
+                    future.set_result(False)
+
+        check_type()
+        if wrong:
+            return _wrong_type("echo", topic, wrong, wanted)
+        if wanted is not None:
+            g.node.create_timer(0.1, check_type)
 
         def on_msg(msg: Any) -> None:
             if done.done():
@@ -292,7 +333,15 @@ def topic_echo(args: argparse.Namespace) -> int:
                   file=sys.stderr)
             return 1
         g.spin_until(done, None)
+        if wrong:
+            return _wrong_type("echo", topic, wrong, wanted)
     return 0
+
+
+def _wrong_type(verb: str, topic: str, types: list[str], wanted: str | None) -> int:
+    print(f"psp-ros topic {verb}: error: {topic} has type {', '.join(types)}, not {wanted} "
+          f"(leave the type out to use the graph's)", file=sys.stderr)
+    return 2
 
 
 def hz_report(stamps: collections.deque[float]) -> str | None:

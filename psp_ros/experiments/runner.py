@@ -17,7 +17,6 @@ progress bar over all runs' cycles with an ETA.
 from __future__ import annotations
 
 import contextlib
-import difflib
 import hashlib
 import json
 import multiprocessing as mp
@@ -31,7 +30,7 @@ from dataclasses import asdict, dataclass
 from pathlib import Path
 from typing import Any
 
-from psp_ros.config import ConfigError, config_dir, load_yaml
+from psp_ros.config import ConfigError, config_dir, did_you_mean, load_yaml
 from psp_ros.experiments.match import Match, build_team
 from psp_ros.experiments.metrics import WindowedRate
 from psp_ros.experiments.provenance import config_digest, match_code_digest
@@ -204,9 +203,8 @@ def check_opponent(spec: ExperimentSpec) -> None:
     """ConfigError unless the spec's opponent is a registered team (they are listed)."""
     names = team_names()
     if spec.opponent not in names:
-        close = difflib.get_close_matches(spec.opponent, names, n=1)
-        hint = f" (did you mean {close[0]!r}?)" if close else ""
-        raise ConfigError(f"opponent {spec.opponent!r} is not a team{hint}; valid teams: "
+        raise ConfigError(f"opponent {spec.opponent!r} is not a team"
+                          f"{did_you_mean(spec.opponent, names)}; valid teams: "
                           f"{', '.join(names)}")
 
 

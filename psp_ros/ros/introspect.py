@@ -18,14 +18,20 @@ import numpy as np
 import yaml
 
 
-def import_message_type(type_name: str) -> type:
-    """The message class of ``pkg/msg/Type`` (or ``pkg/Type``); ValueError if unknown."""
+def full_type_name(type_name: str) -> str:
+    """``pkg/msg/Type`` as the graph spells it, for ``pkg/msg/Type`` or ``pkg/Type``;
+    ValueError if it is neither."""
     parts = type_name.strip().split("/")
     if len(parts) == 2:
         parts = [parts[0], "msg", parts[1]]
     if len(parts) != 3 or not all(parts):
         raise ValueError(f"expected a message type like pkg/msg/Type, got {type_name!r}")
-    pkg, kind, name = parts
+    return "/".join(parts)
+
+
+def import_message_type(type_name: str) -> type:
+    """The message class of ``pkg/msg/Type`` (or ``pkg/Type``); ValueError if unknown."""
+    pkg, kind, name = full_type_name(type_name).split("/")
     try:
         module = importlib.import_module(f"{pkg}.{kind}")
         cls = getattr(module, name)

@@ -11,10 +11,12 @@ from __future__ import annotations
 import contextlib
 import ctypes
 import os
+import re
 import signal
 import sys
 import time
 from collections.abc import Callable, Sequence
+from pathlib import Path
 
 import rclpy
 from psp_ros_msgs.msg import WorldState as WorldStateMsg
@@ -234,13 +236,100 @@ def die_with_parent() -> None:
 
 
 def strip_ros_args(prog: str, argv: Sequence[str]) -> list[str] | None:
-    """``argv`` without its ROS arguments, or None after printing one line when rcl
-    cannot parse them (a bad ``--ros-args``, a params file that does not open)."""
+    """``argv`` without its ROS arguments, or None after printing one line when they are
+    wrong: a bad ``--ros-args`` or params file (``ros_args_error_text``), or a ROS
+    argument given before ``--ros-args`` (``misplaced_ros_args``)."""
     try:
-        return remove_ros_args(list(argv))
-    except Exception as exc:  # rclpy raises RCLInvalidROSArgsError
-        print(f"{prog}: error: {_one_line(exc)}", file=sys.stderr)
+        plain = remove_ros_args(list(argv))
+    except Exception as exc:  # rclpy raises RCLInvalidROSArgsError, UnknownROSArgsError
+        print(f"{prog}: error: {ros_args_error_text(exc, prog)}", file=sys.stderr)
         return None
+    misplaced = misplaced_ros_args(plain[1:])
+    if misplaced:
+        print(f"{prog}: error: {misplaced}", file=sys.stderr)
+        return None
+    return plain
+
+
+# ROS arguments a user may write without --ros-args (rcl then leaves them to the
+# program: a node would start without them, or its argparse refuse them with no hint).
+_ROS_FLAGS = ("-p", "--param", "--params-file", "-r", "--remap")
+_ROS_ARGS_HELP = ("ROS arguments are -p NAME:=VALUE, --params-file FILE, -r FROM:=TO and "
+                  "--log-level LEVEL; end them with -- before the program's own options")
+_C_LOCATION = re.compile(r"\s*,?\s*at /\S+\.c:\d+")
+_RCL_PREFIX = re.compile(r"^(Failed to parse ROS arguments|failed to initialize rcl): ")
+_EXAMPLES = {"-p": "-p unum:=7", "--param": "--param unum:=7", "-r": "-r __ns:=/other",
+             "--remap": "--remap __ns:=/other", "--params-file": "--params-file FILE",
+             "--log-level": "--log-level info"}
+# A node's example params file in config/nodes/ and an example of its node name.
+_NODE_FILES = {"player": ("player", "/psp/player_3"), "players": ("player", "/psp/player_3"),
+               "referee": ("referee", "/psp/referee"), "opponent": ("opponent", "/psp/opponent")}
+
+
+def misplaced_ros_args(plain: Sequence[str]) -> str | None:
+    """One line when program arguments (``argv`` without its ROS arguments, and without
+    argv[0]) hold ROS arguments that belong after ``--ros-args``; else None."""
+    found: list[str] = []
+    i = 0
+    while i < len(plain):
+        if plain[i] in _ROS_FLAGS:
+            found += plain[i:i + 2]
+            i += 2
+        else:
+            i += 1
+    if not found:
+        return None
+    given = " ".join(found)
+    return (f"unrecognized arguments: {given} (ROS arguments go after --ros-args: "
+            f"--ros-args {given})")
+
+
+def params_file_text(path: str, detail: str, prog: str = "") -> str:
+    """What is wrong with params file ``path`` (rcl's ``detail``) and what it must be."""
+    stem, node = _NODE_FILES.get(prog, ("player", "/psp/player_3"))
+    example = f"config/nodes/{stem}.yaml"
+    file = Path(path)
+    if not file.exists():
+        return f"params file {path}: no such file (check the path; {example} is an example)"
+    if not file.is_file() or not os.access(file, os.R_OK):
+        return f"params file {path}: not a readable file"
+    detail = detail.strip().rstrip(".")
+    detail = detail[:1].lower() + detail[1:]
+    return (f"params file {path}: {detail}; expected the node name ('/**:' for every node, "
+            f"or e.g. '{node}:'), under it 'ros__parameters:', under that the parameters, "
+            f"as in {example} and the launcher's RUN_DIR/NAME.yaml")
+
+
+# rcl's "Couldn't parse ..." for one flag and its value: (pattern, what was expected).
+_RULE_ERRORS = (
+    (r"Couldn't parse parameter override rule: '(\S+) (.*)'\.",
+     "NAME:=VALUE with a YAML value, e.g. -p unum:=7 or -p left_unums:=[1,2]"),
+    (r"Couldn't parse remap rule: '(\S+) (.*)'\.", "FROM:=TO, e.g. -r __ns:=/other"),
+    (r"Couldn't parse log level: '(\S+) (.*)'\.",
+     "debug, info, warn, error or fatal (or NAME:=LEVEL)"),
+)
+
+
+def ros_args_error_text(exc: BaseException, prog: str = "") -> str:
+    """rcl's error about the ROS arguments as one line saying what to do next: without
+    its C source locations, the params file named with what it must look like."""
+    if type(exc).__name__ == "UnknownROSArgsError":  # str(exc) is the list of them
+        unknown = " ".join(re.findall(r"'([^']*)'", str(exc))) or str(exc)
+        return f"unknown ROS arguments after --ros-args: {unknown} ({_ROS_ARGS_HELP})"
+    text = _RCL_PREFIX.sub("", _C_LOCATION.sub("", " ".join(str(exc).split())))
+    m = re.match(r"Couldn't parse params file: '--params-file (.*)'\. Error: (.*)$", text)
+    if m:
+        return params_file_text(m.group(1), m.group(2), prog)
+    for pattern, expected in _RULE_ERRORS:
+        m = re.match(pattern, text)
+        if m:
+            return f"{m.group(1)} {m.group(2)}: expected {expected}"
+    m = re.match(r"Couldn't parse trailing (?:(\S+) flag|log level flag)", text)
+    if m:
+        flag = m.group(1) or "--log-level"
+        return (f"{flag} needs a value after it: --ros-args "
+                f"{_EXAMPLES.get(flag, flag + ' VALUE')}")
+    return text or type(exc).__name__
 
 
 def stop_on_signals(nodes: Sequence[PspNode]) -> None:
@@ -267,14 +356,16 @@ def run_nodes(prog: str, build: Callable[[], Sequence[PspNode]],
     if problem:
         print(f"{prog}: error: {problem}", file=sys.stderr)
         return EXIT_CONFIG
+    if strip_ros_args(prog, argv) is None:  # before rcl logs its own, C-located, error
+        return EXIT_CONFIG
     try:
         # Our own SIGINT/SIGTERM handling (below): rclpy's raises KeyboardInterrupt in
         # whatever callback is running, which rclpy then logs as a FATAL error with a
         # stack, and shuts the context down under the nodes before they have written
         # their summaries.
         rclpy.init(args=argv, signal_handler_options=SignalHandlerOptions.NO)
-    except Exception as exc:  # rclpy raises RCLError (bad --ros-args, unreadable params file)
-        print(f"{prog}: error: {_one_line(exc)}", file=sys.stderr)
+    except Exception as exc:  # rclpy raises RCLError (checked above: should not happen)
+        print(f"{prog}: error: {ros_args_error_text(exc, prog)}", file=sys.stderr)
         return EXIT_CONFIG
     nodes: list[PspNode] = []
     executor = None

@@ -122,3 +122,57 @@ def test_an_output_that_cannot_be_written_is_refused_before_the_match(
     err = capsys.readouterr().err
     assert err.strip() == f"psp-ros match: error: {option} {path}: " \
                           f"{needle.format(tmp=tmp_path)}"
+
+
+@pytest.mark.parametrize(("extra", "message"), [
+    (["--reset-trace"], "--reset-trace needs --home psp (only psp learns; non-planning does "
+                        "not)"),
+    (["--home", "random-plans", "--reset-trace"],
+     "--reset-trace needs --home psp (only psp learns; random-plans does not)"),
+    (["--home", "random-plans", "--learning", "config/learning.yaml"],
+     "--learning needs --home psp (only psp learns; random-plans does not)"),
+    (["--home", "random-plans", "--policy-in", "p.yaml"],
+     "--policy-in needs --home psp (only psp learns; random-plans does not)"),
+    (["--policy-out", "p.yaml"], "--policy-out needs --home psp (only psp learns; "
+                                 "non-planning does not)"),
+    (["--pool", "plans/pool30"], "--pool needs a planning home team (--home psp or "
+                                 "random-plans), not non-planning"),
+    (["--plan-stats"], "--plan-stats needs a planning home team (--home psp or random-plans), "
+                       "not non-planning"),
+    (["--home", "psp", "--reset-trace"], "--reset-trace needs --policy-in (it keeps a saved "
+                                         "policy's theta and restarts its trace)"),
+])
+def test_an_option_the_home_team_would_ignore_is_refused(capsys, extra, message):
+    # 10 simulated hours: refused at once or this test would take minutes.
+    assert main(["match", "--seconds", "36000", "--quiet", *extra]) == 2
+    assert capsys.readouterr().err.strip() == f"psp-ros match: error: {message}"
+
+
+@pytest.mark.parametrize(("extra", "message"), [
+    (["--home", "nonplanning"], "--home: unknown team 'nonplanning' (did you mean "
+                                "'non-planning'?); valid teams: non-planning, opp_a, opp_b, "
+                                "psp, random-plans"),
+    (["--away", "opp-b"], "--away: unknown team 'opp-b' (did you mean 'opp_b'?); valid "
+                          "teams: non-planning, opp_a, opp_b, psp, random-plans"),
+])
+def test_a_misspelt_team_gets_a_suggestion(capsys, extra, message):
+    assert main(["match", "--seconds", "36000", "--quiet", *extra]) == 2
+    assert capsys.readouterr().err.strip() == f"psp-ros match: error: {message}"
+
+
+def test_a_fixed_theta_above_max_theta_norm_is_played_and_printed_compactly(capsys):
+    # max_theta_norm (config/learning.yaml, 10) caps learned updates; a fixed theta of any
+    # finite norm is played, as the README's fixed-theta table does (norms up to 35).
+    assert main(["match", "--home", "psp", "--seconds", "2", "--quiet",
+                 "--theta=1e300,2,3"]) == 0
+    out = capsys.readouterr().out
+    assert "theta [+1.000e+300, +2.000, +3.000]; endings" in out
+    assert max(len(line) for line in out.splitlines()) < 200
+
+
+def test_a_theta_too_large_for_the_policy_is_refused(capsys):
+    assert main(["match", "--home", "psp", "--seconds", "36000", "--quiet",
+                 "--theta=1e308,1e308,0"]) == 2
+    assert capsys.readouterr().err.strip() == (
+        "psp-ros match: error: --theta [+1.000e+308, +1.000e+308, +0.000]: too large, "
+        "theta . f would overflow (use weights far below 1e308)")

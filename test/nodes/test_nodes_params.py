@@ -32,11 +32,13 @@ def run(env: dict[str, str], module: str, *args: str) -> subprocess.CompletedPro
     ("psp_ros.ros.referee_node", ["-p", "lockstep_timeout:=0.0"], "lockstep_timeout"),
     ("psp_ros.ros.referee_node", ["-p", "left_unums:=[1,1]"], "must be distinct"),
     ("psp_ros.ros.referee_node", ["--params-file", "/no/such/params.yaml"],
-     "Couldn't parse params file"),
+     "params file /no/such/params.yaml: no such file (check the path; "
+     "config/nodes/referee.yaml is an example)"),
     ("psp_ros.ros.player_node", ["--params-file", "/no/such/params.yaml"],
-     "Couldn't parse params file"),
+     "params file /no/such/params.yaml: no such file (check the path; "
+     "config/nodes/player.yaml is an example)"),
     ("psp_ros.ros.players_node", ["--params-file", "/no/such/params.yaml"],
-     "Couldn't parse params file"),
+     "params file /no/such/params.yaml: no such file"),
     # a whole number for a decimal is accepted (the error is the misspelt name's)
     ("psp_ros.ros.referee_node", ["-p", "lockstep_timeout:=5", "-p", "lockstep_timout:=5"],
      "unknown parameter lockstep_timout for node referee; its parameters: seed,"),
@@ -46,7 +48,7 @@ def test_bad_parameters_are_refused(ros_env: dict[str, str], module: str, args: 
     result = run(ros_env, module, "--ros-args", *args)
     assert result.returncode == 2, result.stderr
     assert words in result.stderr
-    assert "Traceback" not in result.stderr
+    assert "Traceback" not in result.stderr and "/project/src" not in result.stderr
     errors = [line for line in result.stderr.splitlines() if ": error: " in line]
     assert len(errors) == 1, result.stderr
 

@@ -1,0 +1,114 @@
+"""Bad ROS arguments and params files of the node processes: one line, the file named,
+no C source locations, what to do next; exit 2 (psp_ros.ros.runtime)."""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+from rclpy.utilities import remove_ros_args
+
+from psp_ros.ros.runtime import misplaced_ros_args, ros_args_error_text
+
+
+def expected(node: str = "/psp/player_3", example: str = "player") -> str:
+    """What the error says a params file must look like, for one node."""
+    return (f"expected the node name ('/**:' for every node, or e.g. '{node}:'), under it "
+            f"'ros__parameters:', under that the parameters, as in config/nodes/{example}.yaml "
+            f"and the launcher's RUN_DIR/NAME.yaml")
+
+
+def rcl_error(*ros_args: str) -> Exception:
+    """The exception rcl gives for ``--ros-args ROS_ARGS``."""
+    with pytest.raises(Exception) as err:  # rclpy's own error classes
+        remove_ros_args(["prog", "--ros-args", *ros_args])
+    return err.value
+
+
+def test_a_params_file_without_ros_parameters(tmp_path: Path) -> None:
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("player:\n  unum: 3\n")
+    text = ros_args_error_text(rcl_error("--params-file", str(bad)), "player")
+    assert text == (f"params file {bad}: cannot have a value before ros__parameters at "
+                    f"line 2; {expected()}")
+
+
+def test_a_params_file_that_is_not_yaml(tmp_path: Path) -> None:
+    bad = tmp_path / "broken.yaml"
+    bad.write_text("a: [\n")
+    text = ros_args_error_text(rcl_error("--params-file", str(bad)), "players")
+    assert text.startswith(f"params file {bad}: ") and text.endswith(expected())
+    assert "/project/src" not in text and ".c:" not in text
+
+
+def test_a_params_file_that_does_not_exist(tmp_path: Path) -> None:
+    missing = tmp_path / "missing.yaml"
+    text = ros_args_error_text(rcl_error("--params-file", str(missing)), "referee")
+    assert text == (f"params file {missing}: no such file (check the path; "
+                    f"config/nodes/referee.yaml is an example)")
+
+
+@pytest.mark.parametrize(("ros_args", "text"), [
+    (["-p", "unum"], "-p unum: expected NAME:=VALUE with a YAML value, e.g. -p unum:=7 or "
+                     "-p left_unums:=[1,2]"),
+    (["-r", "bad"], "-r bad: expected FROM:=TO, e.g. -r __ns:=/other"),
+    (["--log-level", "loud"], "--log-level loud: expected debug, info, warn, error or fatal "
+                              "(or NAME:=LEVEL)"),
+    (["--params-file"], "--params-file needs a value after it: --ros-args --params-file FILE"),
+    (["-p"], "-p needs a value after it: --ros-args -p unum:=7"),
+    (["--unum", "3"], "unknown ROS arguments after --ros-args: --unum 3 (ROS arguments are "
+                      "-p NAME:=VALUE, --params-file FILE, -r FROM:=TO and --log-level LEVEL; "
+                      "end them with -- before the program's own options)"),
+])
+def test_other_bad_ros_arguments(ros_args: list[str], text: str) -> None:
+    assert ros_args_error_text(rcl_error(*ros_args), "player") == text
+
+
+@pytest.mark.parametrize(("plain", "text"), [
+    (["--params-file", "x.yaml"], "unrecognized arguments: --params-file x.yaml (ROS "
+                                  "arguments go after --ros-args: --ros-args --params-file "
+                                  "x.yaml)"),
+    (["--unum", "3", "-p", "seed:=2", "-r", "a:=b"],
+     "unrecognized arguments: -p seed:=2 -r a:=b (ROS arguments go after --ros-args: "
+     "--ros-args -p seed:=2 -r a:=b)"),
+    (["--unum", "3"], None),
+    ([], None),
+])
+def test_ros_arguments_before_ros_args(plain: list[str], text: str | None) -> None:
+    assert misplaced_ros_args(plain) == text
+
+
+def node(env: dict[str, str], module: str, *args: str) -> subprocess.CompletedProcess:
+    return subprocess.run([sys.executable, "-m", module, *args], env=env,
+                          capture_output=True, text=True, timeout=60)
+
+
+@pytest.mark.ros
+@pytest.mark.parametrize("module", ["psp_ros.ros.player_node", "psp_ros.ros.players_node",
+                                    "psp_ros.ros.referee_node", "psp_ros.ros.opponent_node"])
+def test_a_node_refuses_a_params_file_before_ros_args(ros_env: dict[str, str],
+                                                      module: str) -> None:
+    # The referee and the opponent used to start without it, on their defaults.
+    result = node(ros_env, module, "--params-file", "x.yaml")
+    assert result.returncode == 2, result.stdout + result.stderr
+    prog = module.rsplit(".", 1)[1].removesuffix("_node")
+    assert result.stderr.strip() == (
+        f"{prog}: error: unrecognized arguments: --params-file x.yaml (ROS arguments go "
+        f"after --ros-args: --ros-args --params-file x.yaml)")
+
+
+@pytest.mark.ros
+def test_a_node_names_a_bad_params_file_in_one_line(ros_env: dict[str, str],
+                                                    tmp_path: Path) -> None:
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("player:\n  unum: 3\n")
+    for module, prog, name in (("psp_ros.ros.player_node", "player", "/psp/player_3"),
+                               ("psp_ros.ros.referee_node", "referee", "/psp/referee")):
+        result = node(ros_env, module, "--ros-args", "--params-file", str(bad))
+        assert result.returncode == 2, result.stderr
+        # One line: neither rcl's own "[ERROR] [rcl]: ..." log nor its C locations.
+        assert result.stderr.strip().splitlines() == [
+            f"{prog}: error: params file {bad}: cannot have a value before ros__parameters "
+            f"at line 2; {expected(name, prog)}"]
