@@ -35,6 +35,7 @@ import signal
 import subprocess
 import sys
 import time
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 from datetime import datetime
 from pathlib import Path
@@ -261,6 +262,8 @@ class Launcher:
         self.plot_path = self.run_dir / "goal_rate.png"
         self._retired: list[Child] = []
         self._stop_signal: int | None = None
+        # (the referee's last reported cycle when asked, new team) of every swap
+        self.swaps: list[tuple[int | None, str]] = []
 
     # --- processes ------------------------------------------------------------------
     def _params(self, name: str, params: dict[str, Any]) -> Path:
@@ -394,8 +397,11 @@ class Launcher:
             f"opponent_{self.opponents_started}"
         return self.spawn(name, "psp_ros.ros.opponent_node", {**self._common(), "team": team})
 
-    def swap_opponent(self, team: str) -> str:
-        """Stop the running opponent, start ``team`` in its place; a one-line result."""
+    def swap_opponent(self, team: str, at_cycle: int | None = None) -> str:
+        """Stop the running opponent, start ``team`` in its place; a one-line result.
+
+        ``at_cycle``: the match's cycle as last reported when the swap was asked for
+        (the goal-rate plot marks the swap at the opponent's gap that follows it)."""
         from psp_ros.ros.brain import brain_names
 
         if team not in brain_names():
@@ -406,7 +412,9 @@ class Launcher:
             self._retired.append(child)
             stop_children([child], sigint_timeout=3.0, sigterm_timeout=2.0)
         new = self.start_opponent(team)
-        self.say(f"opponent swapped: {team} (pid {new.pid}, log {new.log_path.name})")
+        self.swaps.append((at_cycle, team))
+        when = "" if at_cycle is None else f" near cycle {at_cycle}"
+        self.say(f"opponent swapped{when}: {team} (pid {new.pid}, log {new.log_path.name})")
         return f"ok {team}"
 
     def stop(self) -> None:
@@ -515,7 +523,7 @@ class Launcher:
             return
         try:
             plot_goal_rate(summary, self.plot_path, self.cfg.plot_window,
-                           (self.cfg.home, self.cfg.away))
+                           (self.cfg.home, self.cfg.away), swaps=self.swaps)
         except Exception as exc:  # a plot must never cost the match's result
             self.say(f"goal-rate plot not written: {type(exc).__name__}: {exc}")
             return
@@ -608,7 +616,11 @@ class _Monitor:
                 self._diag = {kv.key: kv.value for kv in status.values}
 
     def _on_swap(self, msg: Any) -> None:
-        result = self.launcher.swap_opponent(msg.data.strip())
+        try:
+            cycle: int | None = int(self._diag["cycle"])
+        except (KeyError, ValueError):
+            cycle = None  # before the referee's first /diagnostics
+        result = self.launcher.swap_opponent(msg.data.strip(), at_cycle=cycle)
         self._swap_result.publish(self._String(data=result))
 
     def _tick(self) -> None:
@@ -753,9 +765,30 @@ def goal_rate_windows(summary: dict[str, Any], window_s: float
     return minutes, rates["left"], rates["right"]
 
 
+def swap_cycles(summary: dict[str, Any], swaps: Sequence[tuple[int | None, str]]
+                ) -> list[tuple[int, str]]:
+    """(cycle, team) of each swap: the first cycle the new opponent answered, i.e. the
+    end of the first gap in the opponent's answers (the referee's ``right_gaps``) at or
+    after the cycle the swap was asked at; that cycle itself when no gap follows it."""
+    gaps = summary.get("misses", {}).get("right_gaps", [])
+    out, used = [], 0
+    for asked, team in swaps:
+        at = next((k for k in range(used, len(gaps)) if gaps[k][1] >= (asked or 0)), None)
+        if at is not None:
+            out.append((int(gaps[at][1]) + 1, team))
+            used = at + 1
+        elif asked is not None:
+            out.append((asked, team))
+    return out
+
+
 def plot_goal_rate(summary: dict[str, Any], path: Path, window_s: float = 30.0,
-                   names: tuple[str, str] = ("left", "right")) -> Path:
-    """Write the goal rate over the match (both teams) as a PNG; matplotlib, Agg."""
+                   names: tuple[str, str] = ("left", "right"),
+                   swaps: Sequence[tuple[int | None, str]] = ()) -> Path:
+    """Write the goal rate over the match (both teams) as a PNG; matplotlib, Agg.
+
+    ``swaps`` (the launcher's: asked-at cycle, new team) are marked where each new
+    opponent took over, and the right side's label names every opponent in turn."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -763,12 +796,19 @@ def plot_goal_rate(summary: dict[str, Any], path: Path, window_s: float = 30.0,
 
     minutes, left, right = goal_rate_windows(summary, window_s)
     score = summary.get("score", [0, 0])
+    marks = swap_cycles(summary, swaps)
+    away = " → ".join([names[1], *(team for _, team in marks)])
     fig, ax = plt.subplots(figsize=(8, 4), dpi=100)
     try:
         for rates, name, side, goals in ((left, names[0], "left", score[0]),
-                                         (right, names[1], "right", score[1])):
+                                         (right, away, "right", score[1])):
             ax.stairs(rates, minutes, linewidth=2,
                       label=f"{name} ({side}): {goals} goal{'' if goals == 1 else 's'}")
+        for cycle, team in marks:
+            x = cycle / CYCLES_PER_SECOND / 60
+            ax.axvline(x, color="grey", linestyle="--", linewidth=1)
+            ax.annotate(f" {team}", (x, 1.0), xycoords=("data", "axes fraction"),
+                        va="top", fontsize=8, color="grey")
         ax.set_xlabel("simulated time (minutes)")
         ax.set_ylabel(f"goals per 100 s (windows of {window_s:g} s)")
         ax.set_title(f"goal rate, seed {summary.get('seed')}, {summary.get('mode')}: "

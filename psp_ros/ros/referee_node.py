@@ -124,6 +124,9 @@ class RefereeNode(PspNode):
         # Counters (never silent): misses per left unum and for the right team, drops.
         self.misses_left = np.zeros(N_PER_TEAM, dtype=np.int64)
         self.misses_right = 0
+        # [first, last] cycles of each run of cycles the opponent missed: a swap (or a
+        # crash) shows as one, which the launcher's goal-rate plot marks.
+        self.right_gaps: list[list[int]] = []
         self.missed_cycles = 0
         self.dropped = dict.fromkeys(_DROP_KEYS, 0)
         self.repeats = 0  # answers to a republished cycle: the protocol, not a fault
@@ -187,7 +190,9 @@ class RefereeNode(PspNode):
         if self._missing:
             self.missed_cycles += 1
             self.misses_left += ~self._held
-            self.misses_right += int(not self._held_right)
+            if not self._held_right:
+                self.misses_right += 1
+                self._note_right_gap(self._state.cycle)
         if self._started_at is None:
             self._started_at = time.perf_counter()
             self._started_cycle = self.referee.cycle
@@ -334,6 +339,13 @@ class RefereeNode(PspNode):
             names.append("opponent")
         return ", ".join(names)
 
+    def _note_right_gap(self, cycle: int) -> None:
+        gaps = self.right_gaps
+        if gaps and gaps[-1][1] == cycle - 1:
+            gaps[-1][1] = cycle
+        else:
+            gaps.append([cycle, cycle])
+
     def counters(self) -> dict[str, Any]:
         return {
             "misses": {
@@ -341,6 +353,7 @@ class RefereeNode(PspNode):
                 "cycles": self.missed_cycles,
                 "left": {str(u): int(m) for u, m in enumerate(self.misses_left, start=1)},
                 "right": self.misses_right,
+                "right_gaps": [list(g) for g in self.right_gaps],
             },
             "dropped": dict(self.dropped),
             "repeats": self.repeats,

@@ -6,7 +6,12 @@ from pathlib import Path
 
 import pytest
 
-from psp_ros.cli.launch import goal_rate_windows, load_match_config, plot_goal_rate
+from psp_ros.cli.launch import (
+    goal_rate_windows,
+    load_match_config,
+    plot_goal_rate,
+    swap_cycles,
+)
 from psp_ros.cli.team import format_table
 from psp_ros.config import ConfigError
 from psp_ros.ros.status import (
@@ -81,6 +86,33 @@ def test_goal_rate_png(tmp_path: Path) -> None:
                "mode": "lockstep"}
     path = plot_goal_rate(summary, tmp_path / "goal_rate.png", 30.0, ("psp", "opp_a"))
     assert path.read_bytes()[:4] == b"\x89PNG"
+
+
+def test_swaps_are_placed_where_the_new_opponent_took_over(tmp_path: Path,
+                                                          monkeypatch: pytest.MonkeyPatch
+                                                          ) -> None:
+    # Asked at the last reported cycles 380 and 900; the opponent missed 402-410 and
+    # 905-907 (the old one gone, the new one starting), and 1500 (a crash, no swap).
+    summary = {"cycles": 2400, "goals": [[100, "left"]], "score": [1, 0], "seed": 1,
+               "mode": "lockstep",
+               "misses": {"right_gaps": [[402, 410], [905, 907], [1500, 1500]]}}
+    swaps = [(380, "opp_b"), (900, "idle")]
+    assert swap_cycles(summary, swaps) == [(411, "opp_b"), (908, "idle")]
+    assert swap_cycles(summary, [(2000, "opp_a")]) == [(2000, "opp_a")]  # no gap after
+    assert swap_cycles({"cycles": 10}, [(None, "opp_b")]) == []  # nothing to place it by
+
+    import matplotlib.pyplot as plt
+
+    shown = []  # the figure, as plot_goal_rate closes it
+    real_close = plt.close
+    monkeypatch.setattr(plt, "close", lambda fig: (shown.append(fig), real_close(fig)))
+    plot_goal_rate(summary, tmp_path / "goal_rate.png", 30.0, ("psp", "opp_a"), swaps)
+    ax = shown[0].axes[0]
+    labels = [t.get_text() for t in ax.get_legend().get_texts()]
+    assert labels == ["psp (left): 1 goal", "opp_a → opp_b → idle (right): 0 goals"]
+    assert [t.get_text() for t in ax.texts] == [" opp_b", " idle"]
+    assert [line.get_xdata()[0] for line in ax.lines] == [pytest.approx(411 / 600),
+                                                          pytest.approx(908 / 600)]
 
 
 def test_match_config_learning_keys() -> None:
