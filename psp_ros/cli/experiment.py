@@ -117,6 +117,11 @@ def run(args: argparse.Namespace) -> int:
     problem = window_option_problem(args.window_minutes, args.hours, base, spec_file)
     if problem:
         raise ConfigError(problem)
+    if args.seeds is not None and args.seeds > len(base.seeds):
+        raise ConfigError(f"--seeds {args.seeds}: {spec_file} lists "
+                          f"{len(base.seeds)} seed{'' if len(base.seeds) == 1 else 's'} "
+                          f"({', '.join(map(str, base.seeds))}); --seeds takes the first N "
+                          f"of them: add seeds to its seeds: list to run more")
     window, note = fitted_window(base.window_minutes, args.hours, args.window_minutes)
     spec = base.scaled(args.hours, args.seeds, window)
     out = args.out or Path("results") / spec.name

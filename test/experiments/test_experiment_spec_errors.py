@@ -132,6 +132,13 @@ def test_a_window_option_longer_than_a_run_says_what_fits(tmp_path, capsys, opti
     assert f"psp-ros experiment: error: {needle}" in err
 
 
+def test_more_seeds_than_the_spec_lists_are_refused(tmp_path, capsys):
+    spec, err = _experiment(tmp_path, capsys, HEAD.replace("[1]", "[1, 2]") + ONE,
+                            "--seeds", "5")
+    assert (f"psp-ros experiment: error: --seeds 5: {spec} lists 2 seeds (1, 2); --seeds "
+            "takes the first N of them: add seeds to its seeds: list to run more") in err
+
+
 def test_one_method_and_one_seed_are_singular(tmp_path, capsys):
     spec = tmp_path / "mine.yaml"
     spec.write_text(HEAD + ONE)
