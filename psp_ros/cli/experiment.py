@@ -56,7 +56,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     r = sub.add_parser("report", help="one Markdown page with every figure and the table")
     r.add_argument("results", type=Path, nargs="?", default=Path("results"),
                    help="folder holding one sub-folder per experiment (default results/)")
-    r.add_argument("--out", type=output_file(".md"),
+    r.add_argument("--out", type=output_file(),
                    help="page to write (default RESULTS/report.md)")
     r.set_defaults(func=report)
 
@@ -105,7 +105,8 @@ def window_option_problem(window: float | None, hours: float | None,
 def invocation(spec_file: Path, args: argparse.Namespace) -> dict:
     """What summary.json records of the command (``psp-ros report`` gives it back): the
     spec file, the mode and the options as given (None: not given)."""
-    options = {"hours": args.hours, "seeds": args.seeds, "window_minutes": args.window_minutes}
+    options = {"hours": args.hours, "seeds": args.seeds, "window_minutes": args.window_minutes,
+               "out": None if args.out is None else str(args.out)}
     if args.mode == "distributed":
         options["players_per_process"] = args.players_per_process
     return {"spec": str(spec_file.resolve()), "mode": args.mode, "options": options}
@@ -126,7 +127,12 @@ def run(args: argparse.Namespace) -> int:
     spec = base.scaled(args.hours, args.seeds, window)
     out = args.out or Path("results") / spec.name
     try:  # the opponent, the pools and the start policies, before anything is printed
-        plan_runs(spec, out)
+        if args.mode == "distributed":
+            from psp_ros.ros.brain import brain_names
+
+            plan_runs(spec, out, brain_names())
+        else:
+            plan_runs(spec, out)
     except (ConfigError, PlanError) as exc:  # a plan pool's errors name their files
         raise ConfigError(f"{spec_file}: {exc}") from None
     if note:

@@ -768,17 +768,22 @@ def goal_rate_windows(summary: dict[str, Any], window_s: float
 def swap_cycles(summary: dict[str, Any], swaps: Sequence[tuple[int | None, str]]
                 ) -> list[tuple[int, str]]:
     """(cycle, team) of each swap: the first cycle the new opponent answered, i.e. the
-    end of the first gap in the opponent's answers (the referee's ``right_gaps``) at or
-    after the cycle the swap was asked at; that cycle itself when no gap follows it."""
+    end of the first gap in the opponent's answers (the referee's ``right_gaps``) that
+    ends at or after the cycle the swap was asked at and begins before the next swap
+    was asked; the asked-at cycle itself (0 if unknown) when no such gap is there (a
+    lockstep wait long enough to cover the new opponent's start leaves none)."""
     gaps = summary.get("misses", {}).get("right_gaps", [])
+    asked = [0 if cycle is None else cycle for cycle, _ in swaps]
     out, used = [], 0
-    for asked, team in swaps:
-        at = next((k for k in range(used, len(gaps)) if gaps[k][1] >= (asked or 0)), None)
-        if at is not None:
-            out.append((int(gaps[at][1]) + 1, team))
-            used = at + 1
-        elif asked is not None:
-            out.append((asked, team))
+    for i, (_, team) in enumerate(swaps):
+        until = asked[i + 1] if i + 1 < len(swaps) else math.inf
+        k = next((k for k in range(used, len(gaps))
+                  if gaps[k][1] >= asked[i] and gaps[k][0] < until), None)
+        if k is None:
+            out.append((asked[i], team))
+        else:
+            out.append((int(gaps[k][1]) + 1, team))
+            used = k + 1
     return out
 
 

@@ -20,7 +20,8 @@ def plural(n: int, word: str) -> str:
 
 def command_line(spec: str, options: dict, mode: str = "headless") -> str:
     """``psp-ros experiment SPEC`` with the options a run was given (``invocation``'s
-    ``options``: hours, seeds, window_minutes, players_per_process; None: not given)."""
+    ``options``: hours, seeds, window_minutes, out, players_per_process; None: not
+    given)."""
     parts = ["psp-ros experiment", spec]
     if options.get("hours") is not None:
         parts.append(f"--hours {float(options['hours']):g}")
@@ -28,6 +29,8 @@ def command_line(spec: str, options: dict, mode: str = "headless") -> str:
         parts.append(f"--seeds {int(options['seeds'])}")
     if options.get("window_minutes") is not None:
         parts.append(f"--window-minutes {float(options['window_minutes']):g}")
+    if options.get("out") is not None:  # a policy_from chain reads its sources beside it
+        parts.append(f"--out {options['out']}")
     if mode == "distributed":
         parts.append("--mode distributed")
         players = options.get("players_per_process")

@@ -256,7 +256,7 @@ def strip_ros_args(prog: str, argv: Sequence[str]) -> list[str] | None:
 _ROS_FLAGS = ("-p", "--param", "--params-file", "-r", "--remap")
 _ROS_ARGS_HELP = ("ROS arguments are -p NAME:=VALUE, --params-file FILE, -r FROM:=TO and "
                   "--log-level LEVEL; end them with -- before the program's own options")
-_C_LOCATION = re.compile(r"\s*,?\s*at /\S+\.c:\d+")
+_C_LOCATION = re.compile(r"\s*,?\s*at /\S+\.c(?:pp)?:\d+")
 _RCL_PREFIX = re.compile(r"^(Failed to parse ROS arguments|failed to initialize rcl): ")
 _EXAMPLES = {"-p": "-p unum:=7", "--param": "--param unum:=7", "-r": "-r __ns:=/other",
              "--remap": "--remap __ns:=/other", "--params-file": "--params-file FILE",

@@ -112,6 +112,26 @@ def test_a_policy_from_another_spec_names_the_spec_its_results_record(tmp_path):
         start_policy(right, 1, tmp_path / "results")
 
 
+def test_a_policy_from_an_unfinished_experiment_says_to_finish_it(tmp_path):
+    (tmp_path / "results" / "quick5" / "checkpoints").mkdir(parents=True)  # begun only
+    method = Method("p", "psp", "plans/pool30", policy_from=_source("quick5", "psp"))
+    with pytest.raises(ConfigError, match=r"quick5 has not finished: no psp_seed1\.yaml "
+                                          r"and no summary\.json in .*results/quick5/: run "
+                                          r"its spec with --out .*results/quick5 first"):
+        start_policy(method, 1, tmp_path / "results")
+
+
+def test_a_distributed_experiment_may_play_idle_a_headless_one_not(tmp_path):
+    from psp_ros.experiments.runner import plan_runs
+    from psp_ros.ros.brain import brain_names
+
+    spec = ExperimentSpec("t", "t", "idle", (Method("n", "non-planning"),), hours=0.01,
+                          window_minutes=0.2, seeds=(1,))
+    plan_runs(spec, tmp_path / "results" / "t", brain_names())
+    with pytest.raises(ConfigError, match="opponent 'idle' is not a team"):
+        plan_runs(spec, tmp_path / "results" / "t")
+
+
 def _source(experiment: str, method: str):
     from psp_ros.experiments.spec import PolicySource
 

@@ -4,7 +4,7 @@ seed shows no confidence interval."""
 import json
 
 from psp_ros.cli.main import main
-from psp_ros.experiments.report import reproduce_command, results_table, write_report
+from psp_ros.experiments.report import reproduce_command, results_table
 
 METHOD = {"seeds": 1, "start": 2.0, "start_ci95": 0.0, "end": 3.333, "end_ci95": 0.0,
           "final": 3.1, "final_ci95": 0.0, "final_hours": 5.0, "rise": 1.3,
@@ -69,8 +69,13 @@ def test_a_run_records_its_command_for_the_report(tmp_path, capsys):
                  str(out), "--jobs", "1", "--quiet"]) == 0
     recorded = json.loads((out / "summary.json").read_text())["invocation"]
     assert recorded == {"spec": str(spec.resolve()), "mode": "headless",
-                        "options": {"hours": 0.005, "seeds": 1, "window_minutes": None}}
-    page = write_report(tmp_path / "results").read_text()
-    assert f"| `psp-ros experiment {spec.resolve()} --hours 0.005 --seeds 1` |" in page
+                        "options": {"hours": 0.005, "seeds": 1, "window_minutes": None,
+                                    "out": str(out)}}
+    page_path = tmp_path / "page.markdown"  # any file name: --out is not held to .md
+    assert main(["report", str(tmp_path / "results"), "--out", str(page_path)]) == 0
+    page = page_path.read_text()
+    # --out is part of it: a policy_from chain finds its sources beside it
+    assert (f"| `psp-ros experiment {spec.resolve()} --hours 0.005 --seeds 1 --out {out}` |"
+            in page)
     assert "| mine | n |" in page and "(1 seed)" in page
     assert "1 seed x 0.005 h against opp_a." in page

@@ -99,7 +99,12 @@ def test_swaps_are_placed_where_the_new_opponent_took_over(tmp_path: Path,
     swaps = [(380, "opp_b"), (900, "idle")]
     assert swap_cycles(summary, swaps) == [(411, "opp_b"), (908, "idle")]
     assert swap_cycles(summary, [(2000, "opp_a")]) == [(2000, "opp_a")]  # no gap after
-    assert swap_cycles({"cycles": 10}, [(None, "opp_b")]) == []  # nothing to place it by
+    # A swap that left no gap does not take the next swap's; an unknown asked-at cycle
+    # (before the referee's first /diagnostics) still names the opponent.
+    assert swap_cycles({"misses": {"right_gaps": [[3010, 3013]]}},
+                       [(1000, "opp_b"), (3000, "opp_a")]) == [(1000, "opp_b"),
+                                                               (3014, "opp_a")]
+    assert swap_cycles({"cycles": 10}, [(None, "opp_b")]) == [(0, "opp_b")]
 
     import matplotlib.pyplot as plt
 

@@ -112,3 +112,12 @@ def test_a_node_names_a_bad_params_file_in_one_line(ros_env: dict[str, str],
         assert result.stderr.strip().splitlines() == [
             f"{prog}: error: params file {bad}: cannot have a value before ros__parameters "
             f"at line 2; {expected(name, prog)}"]
+
+
+def test_a_cpp_source_location_is_left_out_too() -> None:
+    exc = RuntimeError("failed to initialize logging: spdlog logging backend doesn't "
+                       "currently support external configuration, at "
+                       "/project/src/rcl_logging_spdlog.cpp:116")
+    assert ros_args_error_text(exc) == ("failed to initialize logging: spdlog logging "
+                                        "backend doesn't currently support external "
+                                        "configuration")
