@@ -141,14 +141,6 @@ class Graph:
     def topic_types(self) -> dict[str, list[str]]:
         return dict(self.node.get_topic_names_and_types())
 
-    def others_types(self, topic: str) -> set[str]:
-        """The types the other participants publish or subscribe ``topic`` with (our own
-        subscription, of the type we asked for, left out)."""
-        me = self.node.get_name()
-        infos = [*self.node.get_publishers_info_by_topic(topic),
-                 *self.node.get_subscriptions_info_by_topic(topic)]
-        return {i.topic_type for i in infos if i.node_name != me}
-
     def wait_for_topic(self, topic: str, timeout: float | None,
                        verb: str = "") -> list[str] | None:
         """The topic's types once it is on the graph, or None after ``timeout`` s.
@@ -286,35 +278,22 @@ def topic_echo(args: argparse.Namespace) -> int:
     wanted = None if args.type is None else full_type_name(args.type)
     msg_type = None if args.type is None else import_message_type(args.type)
     with graph(args.spin_time) as g:
+        # Wait for the topic even when its type is given: the subscription's QoS follows
+        # the publishers seen (a latched topic needs transient local), and a type the
+        # graph contradicts would never deliver.
+        types = g.wait_for_topic(topic, args.timeout, verb="echo")
+        if not types:
+            print(f"psp-ros topic echo: topic {topic} not found"
+                  + (f" within {args.timeout} s" if args.timeout is not None else ""),
+                  file=sys.stderr)
+            return 1
+        if wanted is not None and wanted not in types:
+            return _wrong_type("echo", topic, sorted(types), wanted)
         if msg_type is None:
-            types = g.wait_for_topic(topic, args.timeout, verb="echo")
-            if not types:
-                print(f"psp-ros topic echo: topic {topic} not found"
-                      + (f" within {args.timeout} s" if args.timeout is not None else ""),
-                      file=sys.stderr)
-                return 1
             msg_type = import_message_type(types[0])
         done: Future = Future()
         first: Future = Future()
         printed = [0]
-        wrong: list[str] = []  # the graph's types, when they are not the one asked for
-
-        def check_type() -> None:
-            """A topic seen with other types than the one given never delivers: say so
-            (while it is not on the graph yet, keep waiting)."""
-            types = g.others_types(topic)
-            if wanted is None or wrong or not types or wanted in types:
-                return
-            wrong.extend(sorted(types))
-            for future in (first, done):
-                if not future.done():
-                    future.set_result(False)
-
-        check_type()
-        if wrong:
-            return _wrong_type("echo", topic, wrong, wanted)
-        if wanted is not None:
-            g.node.create_timer(0.1, check_type)
 
         def on_msg(msg: Any) -> None:
             if done.done():
@@ -333,8 +312,6 @@ def topic_echo(args: argparse.Namespace) -> int:
                   file=sys.stderr)
             return 1
         g.spin_until(done, None)
-        if wrong:
-            return _wrong_type("echo", topic, wrong, wanted)
     return 0
 
 
