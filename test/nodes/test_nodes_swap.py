@@ -42,9 +42,12 @@ def test_swap_opponent_mid_match(launch: Callable, ros_env: dict[str, str]) -> N
     assert summary["misses"]["left"] == {str(u): 0 for u in range(1, 12)}
     # The gap between the two opponents was covered by the lockstep wait (counted).
     assert summary["misses"]["right"] < 60, summary["misses"]
-    gaps = summary["misses"]["right_gaps"]  # what the goal-rate plot marks the swap by
+    # What the goal-rate plot marks the swap by: the runs of cycles the opponent missed,
+    # all after the swap was asked (none when the lockstep wait covered the new
+    # opponent's start).
+    gaps = summary["misses"]["right_gaps"]
     assert sum(last - first + 1 for first, last in gaps) == summary["misses"]["right"]
-    assert any(first > SWAP_AT for first, _ in gaps), gaps
+    assert all(first > SWAP_AT for first, _ in gaps), gaps
     assert "opponent swapped near cycle " in launcher.output()
     assert "opponent opp_b ready" in (run_dir / "opponent_2.log").read_text()
     # On the wire: every cycle in order, none lost. The referee republishes a cycle
