@@ -12,7 +12,7 @@ from psp_ros.cli import bench_distributed
 from psp_ros.cli.args import positive_float, seed
 from psp_ros.experiments.match import CYCLES_PER_SECOND, Match
 from psp_ros.sim.config import load_sim_config
-from psp_ros.sim.referee import Referee, load_kernels
+from psp_ros.sim.referee import Referee
 from psp_ros.sim.state import N_PLAYERS, Commands
 
 
@@ -55,7 +55,6 @@ def headless(args: argparse.Namespace) -> int:
 
     # First calls (numba's kernels, the brains' first paths) out of both timings, so
     # that a short --seconds does not charge them to whichever runs first.
-    load_kernels(cfg)
     world_only(100)
     full(100)
     world = _rate(world_only, cycles)

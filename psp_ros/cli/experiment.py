@@ -11,8 +11,8 @@ from pathlib import Path
 from tqdm import tqdm
 
 from psp_ros.cli.args import output_file, positive_float, positive_int
-from psp_ros.config import ConfigError
-from psp_ros.experiments.report import DEFAULT_PLAYERS_PER_PROCESS, plural, write_report
+from psp_ros.config import ConfigError, plural
+from psp_ros.experiments.report import write_report
 from psp_ros.experiments.runner import (
     RunResult,
     plan_runs,
@@ -20,6 +20,7 @@ from psp_ros.experiments.runner import (
     spec_learner_config,
 )
 from psp_ros.experiments.spec import (
+    DEFAULT_PLAYERS_PER_PROCESS,
     SHORT_RUN_WINDOWS,
     ExperimentSpec,
     known_specs,
@@ -120,19 +121,16 @@ def run(args: argparse.Namespace) -> int:
         raise ConfigError(problem)
     if args.seeds is not None and args.seeds > len(base.seeds):
         raise ConfigError(f"--seeds {args.seeds}: {spec_file} lists "
-                          f"{len(base.seeds)} seed{'' if len(base.seeds) == 1 else 's'} "
+                          f"{plural(len(base.seeds), 'seed')} "
                           f"({', '.join(map(str, base.seeds))}); --seeds takes the first N "
                           f"of them: add seeds to its seeds: list to run more")
     window, note = fitted_window(base.window_minutes, args.hours, args.window_minutes)
     spec = base.scaled(args.hours, args.seeds, window)
     out = args.out or Path("results") / spec.name
     try:  # the opponent, the pools and the start policies, before anything is printed
-        if args.mode == "distributed":
-            from psp_ros.ros.brain import brain_names
+        from psp_ros.ros.brain import brain_names  # the opponent node may also be idle
 
-            plan_runs(spec, out, brain_names())
-        else:
-            plan_runs(spec, out)
+        plan_runs(spec, out, brain_names() if args.mode == "distributed" else None)
     except (ConfigError, PlanError) as exc:  # a plan pool's errors name their files
         raise ConfigError(f"{spec_file}: {exc}") from None
     if note:

@@ -16,6 +16,7 @@ from psp_ros.experiments.match import CYCLES_PER_SECOND, Match, MatchResult, bui
 from psp_ros.experiments.metrics import WindowedRate
 from psp_ros.experiments.render import render_gif, render_png
 from psp_ros.learning import LearnerConfig, load_learner_config
+from psp_ros.ros.brain import PLANNING_TEAMS
 from psp_ros.sim.config import load_sim_config
 from psp_ros.sim.state import Side, WorldState
 from psp_ros.teams import team_names
@@ -85,7 +86,6 @@ def check_outputs(args: argparse.Namespace) -> None:
             raise ValueError(f"{option} {path}: {problem}")
 
 
-PLANNING_TEAMS = ("psp", "random-plans")
 LEARNING_OPTIONS = (("--learning", "learning"), ("--policy-in", "policy_in"),
                     ("--reset-trace", "reset_trace"), ("--policy-out", "policy_out"))
 PLANNING_OPTIONS = (("--pool", "pool"), ("--plan-stats", "plan_stats"))

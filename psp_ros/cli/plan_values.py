@@ -21,6 +21,7 @@ import numpy as np
 from tqdm import tqdm
 
 from psp_ros.cli.args import nonneg_float, positive_float, positive_int, seed, user_path
+from psp_ros.config import plural
 from psp_ros.experiments import plan_values as pv
 from psp_ros.sim.config import SimConfig, load_sim_config
 from psp_ros.teams import make_team
@@ -77,14 +78,10 @@ def samples_problem(decisions: int, seeds: list[int]) -> str | None:
     total = decisions * len(seeds)
     if total >= MIN_SAMPLES:
         return None
-    return (f"--decisions {decisions} with {_plural(len(seeds), 'seed')} gives "
-            f"{_plural(total, 'decision')}, and the held-out gains need at least "
+    return (f"--decisions {decisions} with {plural(len(seeds), 'seed')} gives "
+            f"{plural(total, 'decision')}, and the held-out gains need at least "
             f"{MIN_SAMPLES} (chosen on one half, scored on the other): use --decisions "
             f"{-(-MIN_SAMPLES // len(seeds))} or more, or more --seeds")
-
-
-def _plural(n: int, word: str) -> str:
-    return f"{n} {word}" if n == 1 else f"{n} {word}s"
 
 
 def run(args: argparse.Namespace) -> int:
@@ -97,17 +94,17 @@ def run(args: argparse.Namespace) -> int:
     horizon, warmup = round(args.horizon * 10), round(args.warmup * 10)
     out = args.out or Path("results") / f"plan_values_{args.opponent}"
     print(f"plan-values: {args.opponent}, pool {pool.name}, seeds {args.seeds}, "
-          f"{_plural(args.decisions, 'decision')} each, horizon {args.horizon:g} s -> {out}/")
+          f"{plural(args.decisions, 'decision')} each, horizon {args.horizon:g} s -> {out}/")
     tasks: list[tuple[int, list[int]]] = []
     for s in args.seeds:
         cycles = pv.choice_cycles(args.opponent, pool, cfg, s, args.decisions, warmup)
         if len(cycles) < args.decisions:
-            print(f"  seed {s}: only {_plural(len(cycles), 'decision')} with a choice",
+            print(f"  seed {s}: only {plural(len(cycles), 'decision')} with a choice",
                   file=sys.stderr)
         tasks += [(s, cycles[i:i + CHUNK]) for i in range(0, len(cycles), CHUNK)]
     total = sum(len(c) for _, c in tasks)
     if total < MIN_SAMPLES:  # before the branching, which takes most of the time
-        raise ValueError(f"the matches had only {_plural(total, 'decision')} with a choice "
+        raise ValueError(f"the matches had only {plural(total, 'decision')} with a choice "
                          f"and the summary needs {MIN_SAMPLES}: use more --seeds")
     jobs = max(1, min(args.jobs or os.cpu_count() or 1, len(tasks)))
     results: dict[tuple[int, int], list[pv.DecisionSample]] = {}

@@ -36,7 +36,7 @@ from psp_ros.experiments.runner import (
     save_result,
     start_policy,
 )
-from psp_ros.experiments.spec import ExperimentSpec, Method
+from psp_ros.experiments.spec import DEFAULT_PLAYERS_PER_PROCESS, ExperimentSpec, Method
 
 # A lockstep miss would change the match; the wait only matters if a node stalls.
 LOCKSTEP_TIMEOUT_S = 10.0
@@ -47,7 +47,8 @@ class DistributedRunError(RuntimeError):
 
 
 def launch_config(spec: ExperimentSpec, method: Method, seed: int, results_root: Path,
-                  players_per_process: int = 11, ros_domain_id: int | None = None):
+                  players_per_process: int = DEFAULT_PLAYERS_PER_PROCESS,
+                  ros_domain_id: int | None = None):
     """The launcher's match config for one run of ``spec`` (as the headless run builds it)."""
     from psp_ros.cli.launch import MatchLaunchConfig
 
@@ -65,7 +66,8 @@ def launch_config(spec: ExperimentSpec, method: Method, seed: int, results_root:
 
 
 def run_one_distributed(spec: ExperimentSpec, method: Method, seed: int, out: Path,
-                        players_per_process: int = 11, ros_domain_id: int | None = None,
+                        players_per_process: int = DEFAULT_PLAYERS_PER_PROCESS,
+                        ros_domain_id: int | None = None,
                         status_stream: TextIO | None = sys.stderr) -> RunResult:
     """Play one run as a distributed match; its RunResult (also written to ``runs/``)."""
     from psp_ros.cli.launch import Launcher, check_config
@@ -122,7 +124,7 @@ def run_one_distributed(spec: ExperimentSpec, method: Method, seed: int, out: Pa
 
 
 def run_experiment_distributed(
-        spec: ExperimentSpec, out: Path, players_per_process: int = 11,
+        spec: ExperimentSpec, out: Path, players_per_process: int = DEFAULT_PLAYERS_PER_PROCESS,
         ros_domain_id: int | None = None,
         on_start: Callable[[Method, int, int, int], None] | None = None,
         on_result: Callable[[RunResult], None] | None = None,

@@ -5,17 +5,11 @@ from __future__ import annotations
 
 import json
 import os
+import shlex
 from pathlib import Path
 
-from psp_ros.config import ConfigError, config_dir
-
-# psp-ros experiment --players-per-process when not given (the report leaves it out).
-DEFAULT_PLAYERS_PER_PROCESS = 11
-
-
-def plural(n: int, word: str) -> str:
-    """``1 seed``, ``2 seeds``."""
-    return f"{n} {word}" if n == 1 else f"{n} {word}s"
+from psp_ros.config import ConfigError, config_dir, plural
+from psp_ros.experiments.spec import DEFAULT_PLAYERS_PER_PROCESS, load_spec, spec_argument
 
 
 def command_line(spec: str, options: dict, mode: str = "headless") -> str:
@@ -30,7 +24,7 @@ def command_line(spec: str, options: dict, mode: str = "headless") -> str:
     if options.get("window_minutes") is not None:
         parts.append(f"--window-minutes {float(options['window_minutes']):g}")
     if options.get("out") is not None:  # a policy_from chain reads its sources beside it
-        parts.append(f"--out {options['out']}")
+        parts.append(f"--out {shlex.quote(str(options['out']))}")
     if mode == "distributed":
         parts.append("--mode distributed")
         players = options.get("players_per_process")
@@ -49,8 +43,6 @@ def reproduce_command(exp: dict, folder: Path | None = None) -> str | None:
     and ``--window-minutes`` where the run differs from it, and ``--mode distributed``
     when ``folder/distributed/`` holds a run folder for every run of the summary.
     """
-    from psp_ros.experiments.spec import load_spec, spec_argument
-
     invocation = exp.get("invocation")
     if isinstance(invocation, dict) and isinstance(invocation.get("spec"), str):
         return command_line(spec_argument(invocation["spec"]),
@@ -87,7 +79,7 @@ def _ran_distributed(exp: dict, folder: Path | None) -> bool:
 
 def _mean(value: float, ci95: float, seeds: int, more: str = "") -> str:
     """``3.33 ± 0.41`` (and ``more`` in brackets); one seed has no interval: ``3.33 (1
-    seed)``, as ``psp-ros experiment`` prints it."""
+    seed)``."""
     if seeds == 1:
         return f"{value:.2f} ({more + ', ' if more else ''}1 seed)"
     return f"{value:.2f} ± {ci95:.2f}" + (f" ({more})" if more else "")

@@ -374,8 +374,8 @@ def same_settings(stored: str, expected: str) -> bool:
         have, want = json.loads(stored), json.loads(expected)
     except (TypeError, ValueError):
         return False
-    if want.get("start_policy", "") is not None:  # no start policy, or one that is there
-        return False
+    if "start_policy" not in want or want["start_policy"] is not None:
+        return False  # no start policy, or one that is there: they differ in something else
     have.pop("start_policy", None)
     want.pop("start_policy")
     return have == want

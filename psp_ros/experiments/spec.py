@@ -10,6 +10,9 @@ from typing import Any
 from psp_ros.config import ConfigError, config_dir, from_mapping, load_yaml, require
 
 TEAMS = ("non-planning", "random-plans", "psp")
+# psp-ros experiment --mode distributed: player nodes per process unless told (the
+# report's reproduce column leaves the default out).
+DEFAULT_PLAYERS_PER_PROCESS = 11
 
 # Points of the curve of a run that is shorter than its window once it is fitted (the
 # window becomes a quarter of the run): what ``psp-ros experiment --hours`` does, and what

@@ -10,13 +10,10 @@ from __future__ import annotations
 import argparse
 import sys
 
+from psp_ros.config import plural
 from psp_ros.plans.errors import PlanError
 from psp_ros.plans.loader import load_plan_file, load_pool, plan_files
 from psp_ros.plans.printer import describe_plan
-
-
-def _plural(count: int, word: str) -> str:
-    return f"{count} {word}" if count == 1 else f"{count} {word}s"
 
 
 def check_command(args: argparse.Namespace) -> int:
@@ -36,10 +33,10 @@ def check_command(args: argparse.Namespace) -> int:
     for err in errors:
         print(err)
     if errors:
-        print(f"failed: {_plural(len(errors), 'error')} in {_plural(len(files), 'file')} checked",
+        print(f"failed: {plural(len(errors), 'error')} in {plural(len(files), 'file')} checked",
               file=sys.stderr)
         return 1
-    print(f"ok: {_plural(n_plans, 'plan')} in {_plural(len(files), 'file')}")
+    print(f"ok: {plural(n_plans, 'plan')} in {plural(len(files), 'file')}")
     return 0
 
 

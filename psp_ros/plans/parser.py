@@ -15,6 +15,7 @@ import re
 from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass
 
+from psp_ros.config import plural
 from psp_ros.plans import nodes as n
 from psp_ros.plans.errors import PlanError, SourceLoc, raise_collected, unknown_name
 from psp_ros.plans.sexpr import SAtom, SExpr, SList, Token, TokenKind, read
@@ -49,10 +50,6 @@ class _Form:
 
 def _a(word: str) -> str:
     return f"an {word}" if word[0] in "aeiou" else f"a {word}"
-
-
-def _plural(count: int, word: str) -> str:
-    return f"{count} {word}" if count == 1 else f"{count} {word}s"
 
 
 def _follow(count: int, word: str) -> str:
@@ -183,8 +180,8 @@ class _PlanBuilder:
         low, high = form.arity()
         if len(args) < low or (high is not None and len(args) > high):
             wanted = form.signature or "no arguments"
-            count = (f"at least {_plural(low, 'argument')}" if high is None
-                     else _plural(low, "argument") if low == high
+            count = (f"at least {plural(low, 'argument')}" if high is None
+                     else plural(low, "argument") if low == high
                      else f"{low} to {high} arguments")
             where = x.end if len(args) < low else args[high].loc
             raise PlanError(f"'{head.text}' takes {count} ({wanted}), found {len(args)}", where)

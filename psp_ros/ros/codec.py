@@ -263,7 +263,7 @@ def world_state_from_serialized(data: bytes) -> DomainWorldState:
     )
 
 
-_PLAY_MODES = tuple(PlayMode(v) for v in range(len(PlayMode)))  # value -> member
+_PLAY_MODES = tuple(PlayMode)  # value -> member (declared in value order:)
 assert all(m.value == v for v, m in enumerate(_PLAY_MODES))
 _U32 = struct.Struct("<I")
 _U32_U8 = struct.Struct("<IB")
@@ -287,9 +287,8 @@ assert _WS_HEAD.size == _WS.first  # the struct and the layout agree
 _PC = struct.Struct("<4sIBBBxdd")  # PlayerCommand: cycle, side, unum, kind, power, direction
 _TC_HEAD = struct.Struct("<4sIB3x")  # TeamCommand: cycle, side; then 11 PlayerCommands
 _TC_CMD = struct.Struct("<IBBBxdd")
-_TC_SIZE = _TC_HEAD.size + N_PER_TEAM * _TC_CMD.size  # with the encapsulation header
 _TC = struct.Struct(_TC_HEAD.format + _TC_CMD.format[1:] * N_PER_TEAM)  # the whole message
-assert _TC.size == _TC_SIZE
+_TC_SIZE = _TC.size  # with the encapsulation header
 _CLOCK = struct.Struct("<4siI")
 
 

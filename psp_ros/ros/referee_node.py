@@ -123,7 +123,6 @@ class RefereeNode(PspNode):
         self._deadline_at = 0.0
         # Counters (never silent): misses per left unum and for the right team, drops.
         self.misses_left = np.zeros(N_PER_TEAM, dtype=np.int64)
-        self.misses_right = 0
         # [first, last] cycles of each run of cycles the opponent missed: a swap (or a
         # crash) shows as one, which the launcher's goal-rate plot marks.
         self.right_gaps: list[list[int]] = []
@@ -191,7 +190,6 @@ class RefereeNode(PspNode):
             self.missed_cycles += 1
             self.misses_left += ~self._held
             if not self._held_right:
-                self.misses_right += 1
                 self._note_right_gap(self._state.cycle)
         if self._started_at is None:
             self._started_at = time.perf_counter()
@@ -345,6 +343,11 @@ class RefereeNode(PspNode):
             gaps[-1][1] = cycle
         else:
             gaps.append([cycle, cycle])
+
+    @property
+    def misses_right(self) -> int:
+        """Cycles the opponent missed (the lengths of its gaps)."""
+        return sum(last - first + 1 for first, last in self.right_gaps)
 
     def counters(self) -> dict[str, Any]:
         return {

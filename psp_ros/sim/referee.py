@@ -55,8 +55,8 @@ def load_kernels(config: SimConfig) -> None:
     of its own with every player kicking, which reaches every kernel with the argument
     types of a real step; nothing of it is kept.
     """
-    kick = Commands(np.full(N_PLAYERS, CommandKind.KICK, np.int8), np.zeros(N_PLAYERS),
-                    np.zeros(N_PLAYERS))
+    kick = Commands.idle(N_PLAYERS)
+    kick.kind[:] = CommandKind.KICK
     Referee(config, np.random.default_rng(0)).step(kick)
 
 

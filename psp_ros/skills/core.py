@@ -95,7 +95,9 @@ class TeamView:
         press harder on one wing (its low-numbered side), and plans down the other
         wing look worse than their mirror images."""
         hit = self.memo.get("fastest")
-        if hit is not None and hit[0] is candidates:  # the same (never written) array
+        # The same candidates (never written): the shared _FIELD, or, during a plan run,
+        # each copy's own array of the same free players.
+        if hit is not None and (hit[0] is candidates or np.array_equal(hit[0], candidates)):
             return hit[1]
         reach = self.reach_cycles[candidates]
         near = candidates[reach == reach.min()]

@@ -121,8 +121,8 @@ def test_copies_deciding_on_one_state_compute_the_active_plans_once() -> None:
 
 
 def test_teams_with_other_plans_do_not_share_active_plans() -> None:
-    # A pool narrowed with dataclasses.replace keeps the stored identity of the pool it
-    # came from; the shared answer is keyed on the plans themselves.
+    # A pool narrowed with dataclasses.replace re-derives its identity from its plans
+    # (PlanPool.__post_init__), so the shared answer is keyed on the plans themselves.
     from dataclasses import replace
 
     from psp_ros.config import config_dir
