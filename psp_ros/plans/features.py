@@ -48,6 +48,13 @@ FEATURE_NAMES = ("toward_left_sideline", "toward_right_sideline", "toward_oppone
 FEATURE_DEFINITION = "psp-features/v3: ball-path reach left, right, goalward"
 
 
+def _clamped(p: np.ndarray, hx: float, hy: float) -> tuple[float, float]:
+    """``p`` clamped to [-hx, hx] x [-hy, hy]: the values ``np.clip`` gives (NaN stays
+    NaN), a tenth of its cost on a 2-vector (a decision rolls out every active plan)."""
+    x, y = p.tolist()
+    return min(max(x, -hx), hx), min(max(y, -hy), hy)
+
+
 def ball_path(plan: CompiledPlan, state: WorldState,
               binding: Mapping[str, int] | None = None) -> np.ndarray:
     """The roll-out: (k + 1, 2) ball positions, from the ball now through the targets of
@@ -58,23 +65,23 @@ def ball_path(plan: CompiledPlan, state: WorldState,
     if binding is None:
         return np.zeros((0, 2))
     pitch = plan.pitch
-    high = np.array([pitch.half_length, pitch.half_width])
+    hx, hy = pitch.half_length, pitch.half_width
     projected = state.copy()
     ctx = EvalContext(projected, pitch, binding)
-    path = [np.clip(projected.ball_pos, -high, high)]
+    path = [_clamped(projected.ball_pos, hx, hy)]
     for stage in plan.stages:
         actions = stage.resolve(ctx)
         ball = next((a for a in actions if a.kind.moves_ball), None)
-        ball_to = None if ball is None else np.clip(ball.target, -high, high)
+        ball_to = None if ball is None else _clamped(ball.target, hx, hy)
         for act in actions:  # everyone arrives at the end of the stage
             if act.kind in (ActionKind.MOVE, ActionKind.DRIBBLE):
-                projected.pos[act.player] = np.clip(act.target, -high, high)
+                projected.pos[act.player] = _clamped(act.target, hx, hy)
             elif act.kind is ActionKind.INTERCEPT and ball_to is not None:
                 projected.pos[act.player] = ball_to
         if ball_to is not None:
             projected.ball_pos[:] = ball_to
             if ball.kind is not ActionKind.SHOOT:
-                path.append(ball_to.copy())
+                path.append(ball_to)
     return np.array(path)
 
 
