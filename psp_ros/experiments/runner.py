@@ -167,10 +167,14 @@ def start_policy(method: Method, seed: int, results_root: Path) -> Path | None:
             f"{head}, but {src.experiment}'s method {src.method} is {methods[src.method]}, "
             f"which learns no policy; "
             + (f"its psp methods: {', '.join(psp)}" if psp else "it has no psp method"))
-    run = (f"'psp-ros experiment {spec_argument(spec_file)}'" if spec_file is not None
-           else f"{src.experiment}'s spec with --out {results_root / src.experiment}")
-    raise ConfigError(f"{head} seed {seed}, but {policy} does not exist: run {run} first "
-                      f"(with the same --out root and seeds)")
+    if spec_file is None:
+        raise ConfigError(
+            f"{head} seed {seed}, but {policy} does not exist: run {src.experiment}'s "
+            f"spec with --out {results_root / src.experiment} first (with the same seeds)")
+    # The command goes last and unquoted: spec_argument quotes a path for the shell.
+    raise ConfigError(f"{head} seed {seed}, but {policy} does not exist; run first, with "
+                      f"the same --out root and seeds: psp-ros experiment "
+                      f"{spec_argument(spec_file)}")
 
 
 def source_spec(results_root: Path, experiment: str) -> Path | None:

@@ -96,7 +96,8 @@ def test_a_checkpoint_the_replay_does_not_reach_is_refused(tmp_path):
 
 def test_missing_legacy_policy_says_what_to_run(tmp_path):
     spec = _tiny("fig6")
-    with pytest.raises(ConfigError, match=r"run 'psp-ros experiment config/experiments/fig5.yaml'"):
+    with pytest.raises(ConfigError, match=r"run first, .*: psp-ros experiment "
+                                          r"config/experiments/fig5.yaml$"):
         run_experiment(spec, tmp_path / "fig6", jobs=1)
 
 

@@ -2,6 +2,7 @@
 value, says what to do, and comes before anything is printed or run."""
 
 import json
+import shlex
 
 import pytest
 
@@ -81,8 +82,8 @@ def test_a_wrong_key_still_names_the_file_once(tmp_path):
      "'nothere' (no config/experiments/nothere.yaml, and no results in "),
     (HEAD + "methods:\n  - {name: p, team: psp, pool: plans/pool30, "
             "policy_from: {experiment: fig5, method: psp}}\n",
-     "psp_seed1.yaml does not exist: run 'psp-ros experiment "
-     "config/experiments/fig5.yaml' first"),
+     "psp_seed1.yaml does not exist; run first, with the same --out root and seeds: "
+     "psp-ros experiment config/experiments/fig5.yaml\n"),
 ])
 def test_a_spec_that_cannot_run_is_refused_before_the_header(tmp_path, capsys, text,
                                                             needle):
@@ -95,7 +96,7 @@ def test_a_spec_that_cannot_run_is_refused_before_the_header(tmp_path, capsys, t
 def test_a_policy_from_another_spec_names_the_spec_its_results_record(tmp_path):
     """Results of a spec outside config/experiments record it: a later spec starting
     from them is told to run that spec, and which methods it has."""
-    mine = tmp_path / "specs" / "base.yaml"
+    mine = tmp_path / "my specs" / "base.yaml"  # a space: the command quotes it once
     mine.parent.mkdir()
     mine.write_text(HEAD + "methods:\n  - {name: learner, team: psp, pool: plans/pool30}\n")
     (tmp_path / "results" / "base").mkdir(parents=True)
@@ -103,13 +104,15 @@ def test_a_policy_from_another_spec_names_the_spec_its_results_record(tmp_path):
         {"experiment": "base", "invocation": {"spec": str(mine), "mode": "headless",
                                               "options": {}}}))
     wrong = Method("p", "psp", "plans/pool30", policy_from=_source("base", "psp"))
-    with pytest.raises(ConfigError, match=r"base \(.*specs/base\.yaml\) has no method "
-                                          r"'psp'; its methods: learner"):
+    with pytest.raises(ConfigError, match=r"base \('.*my specs/base\.yaml'\) has no "
+                                          r"method 'psp'; its methods: learner"):
         start_policy(wrong, 1, tmp_path / "results")
     right = Method("p", "psp", "plans/pool30", policy_from=_source("base", "learner"))
-    with pytest.raises(ConfigError, match=r"learner_seed1\.yaml does not exist: run "
-                                          r"'psp-ros experiment .*specs/base\.yaml' first"):
+    with pytest.raises(ConfigError) as missing:
         start_policy(right, 1, tmp_path / "results")
+    head, command = str(missing.value).split("seeds: ")
+    assert "learner_seed1.yaml does not exist; run first" in head
+    assert shlex.split(command) == ["psp-ros", "experiment", str(mine)]
 
 
 def test_a_policy_from_an_unfinished_experiment_says_to_finish_it(tmp_path):
