@@ -45,7 +45,8 @@ def register(sub: argparse._SubParsersAction) -> None:
                    help="psp: learner YAML (default config/learning.yaml)")
     g.add_argument("--policy-in", type=Path, metavar="YAML",
                    help="psp: continue from a saved (legacy) policy, e.g. one learned on "
-                        "pool30")
+                        "pool30: its theta and learner state, with this run's --learning "
+                        "and --seed")
     g.add_argument("--reset-trace", action="store_true",
                    help="psp, with --policy-in: keep theta, restart z, Delta and the "
                         "reward baseline (a new opponent)")

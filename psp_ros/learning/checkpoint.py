@@ -103,6 +103,7 @@ def load_checkpoint(
     feature_definition: str,
     reset_estimator: bool = False,
     config: LearnerConfig | None = None,
+    seed: int | None = None,
 ) -> Checkpoint:
     """Load a checkpoint for a run on ``pool`` whose features follow ``feature_definition``.
 
@@ -112,7 +113,9 @@ def load_checkpoint(
     use it when the new run's rewards should not be credited to the old run's choices,
     nor measured against the old run's goal rate (e.g. a new pool or opponent).
     ``config`` replaces the saved hyperparameters (its theta_init is ignored: theta
-    comes from the file).
+    comes from the file). ``seed`` replaces the saved seed of the plan-choice draws: a
+    new run from a legacy policy draws its own, so runs from one policy with different
+    seeds choose independently (None: the saved stream continues).
     """
     where = str(path)
     data = load_yaml(path)
@@ -137,6 +140,8 @@ def load_checkpoint(
             f"{where}: z, Delta and t were accumulated with time_index="
             f"{record.config.time_index!r}, not {cfg.time_index!r}; pass reset_estimator=True"
         )
+    if seed is not None:
+        state = dataclasses.replace(state, seed=seed)
     if reset_estimator:
         zeros = (0.0,) * d
         estimator = EstimatorState(state.estimator.theta, zeros, zeros, 0, state.estimator.steps)

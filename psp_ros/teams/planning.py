@@ -167,12 +167,13 @@ class PlanningTeam(SkillTeam):
             if self.planning.chooser != "learn":
                 raise ValueError("a saved policy needs a learning team (psp), not random plans")
             # The legacy policy: theta and the learner state continue from the file, in
-            # this pool (theta weights features, so it transfers between pools).
+            # this pool (theta weights features, so it transfers between pools), with
+            # this run's learner settings (config/learning.yaml unless given) and this
+            # run's seed for the plan-choice draws.
             self.chooser = load_checkpoint(
                 policy, pool=self.pool_identity, feature_definition=FEATURE_DEFINITION,
-                reset_estimator=reset_trace, config=learner,
+                reset_estimator=reset_trace, config=self.learner_config, seed=self.seed,
             ).learner
-            self.learner_config = self.chooser.config
         elif self.planning.chooser == "learn":
             self.chooser = PSPLearner(self.learner_config, self.seed)
         else:

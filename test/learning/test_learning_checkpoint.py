@@ -204,3 +204,20 @@ def test_a_file_from_before_baselines_still_loads(tmp_path: Path) -> None:
     path.write_text(yaml.safe_dump(data, sort_keys=False))
     loaded = load_checkpoint(path, pool=POOL30, feature_definition=FEATURES)
     assert loaded.learner.snapshot() == learner.snapshot()
+
+
+def test_a_new_seed_replaces_the_saved_draws_and_keeps_the_rest(tmp_path: Path) -> None:
+    learner = _trained(DecisionConfig(update_every=10, step_size=1.0))
+    path = tmp_path / "p.yaml"
+    save_checkpoint(path, learner, pool=POOL30, feature_definition=FEATURES)
+    kept = load_checkpoint(path, pool=POOL30, feature_definition=FEATURES).learner
+    moved = load_checkpoint(path, pool=POOL30, feature_definition=FEATURES, seed=77).learner
+    assert kept.snapshot().seed == learner.snapshot().seed != 77
+    assert moved.snapshot() == dataclasses.replace(learner.snapshot(), seed=77)
+    # The next choice draws u(77, k) instead of u(saved seed, k), at the same k.
+    rows = np.array([[0.0, 0.0, 0.0], [0.1, 0.0, 0.0], [0.0, 0.1, 0.0], [0.0, 0.0, 0.1]])
+    picks = {(a.decide(rows), b.decide(rows)) for a, b in (
+        (load_checkpoint(path, pool=POOL30, feature_definition=FEATURES).learner,
+         load_checkpoint(path, pool=POOL30, feature_definition=FEATURES, seed=s).learner)
+        for s in range(40))}
+    assert len({b for _, b in picks}) > 1 and len({a for a, _ in picks}) == 1
