@@ -17,7 +17,6 @@ from psp_ros.experiments.runner import (
     RunResult,
     plan_runs,
     run_experiment,
-    spec_learner_config,
 )
 from psp_ros.experiments.spec import (
     DEFAULT_PLAYERS_PER_PROCESS,
@@ -78,7 +77,7 @@ def theta_stays_note(spec: ExperimentSpec) -> str | None:
     """A note when the runs are too short for a psp learner to update theta even once."""
     if not any(m.team == "psp" for m in spec.methods):
         return None
-    learner = spec_learner_config(spec)
+    learner = spec.learner_config()
     every = learner.update_every
     if learner.time_index != "cycle" or spec.cycles >= every:  # decisions: cannot tell
         return None

@@ -30,7 +30,7 @@ from dataclasses import asdict, dataclass
 from pathlib import Path
 from typing import Any
 
-from psp_ros.config import ConfigError, config_dir, did_you_mean, load_yaml
+from psp_ros.config import ConfigError, config_dir, did_you_mean
 from psp_ros.experiments.match import Match, build_team
 from psp_ros.experiments.metrics import WindowedRate
 from psp_ros.experiments.provenance import config_digest, match_code_digest
@@ -41,7 +41,6 @@ from psp_ros.experiments.spec import (
     load_spec,
     spec_argument,
 )
-from psp_ros.learning import LearnerConfig, load_learner_config
 from psp_ros.plans import load_pool
 from psp_ros.plans.features import FEATURE_DEFINITION
 from psp_ros.ros.summary import state_digest
@@ -244,16 +243,10 @@ def plan_runs(spec: ExperimentSpec, out: Path, opponents: Sequence[str] | None =
     return expected, results, todo
 
 
-def spec_learner_config(spec: ExperimentSpec) -> LearnerConfig:
-    """The learner a psp method of ``spec`` runs with: config/learning.yaml with the
-    spec's ``learning`` overrides."""
-    return load_learner_config({**load_yaml(config_dir() / "learning.yaml"), **spec.learning})
-
-
 def _make_match(spec: ExperimentSpec, method: Method, seed: int, results_root: Path) -> Match:
     cfg = load_sim_config()
     policy = start_policy(method, seed, results_root)
-    learner = spec_learner_config(spec) if method.team == "psp" else None
+    learner = spec.learner_config() if method.team == "psp" else None
     pool = None if method.pool is None else config_dir() / method.pool
 
     def home(rng):

@@ -3,11 +3,13 @@
 from __future__ import annotations
 
 import shlex
+from collections.abc import Mapping
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
 from psp_ros.config import ConfigError, config_dir, from_mapping, load_yaml, require
+from psp_ros.learning import LearnerConfig
 
 TEAMS = ("non-planning", "random-plans", "psp")
 # psp-ros experiment --mode distributed: player nodes per process unless told (the
@@ -57,6 +59,9 @@ class Method:
             require(self.pool is not None, f"method {self.name}: {self.team} needs a pool")
         require(self.policy_from is None or self.team == "psp",
                 f"method {self.name}: only psp starts from a saved policy")
+        require(not self.reset_trace or self.policy_from is not None,
+                f"method {self.name}: reset_trace needs a policy_from (it restarts the "
+                f"trace of the policy the method starts from)")
 
 
 @dataclass(frozen=True, slots=True)
@@ -105,6 +110,22 @@ class ExperimentSpec:
         twice = sorted({n for n in names if names.count(n) > 1})
         require(not twice, f"method names must be distinct, got {', '.join(twice)} "
                            f"more than once")
+        require(isinstance(self.learning, Mapping),
+                f"learning: expected keys of config/learning.yaml to override (e.g. "
+                f"learning: {{step_size: 5000.0}}), got {type(self.learning).__name__} "
+                f"{self.learning!r}")
+        try:  # checked now, whether or not a psp method reads it, not in a worker
+            self.learner_config()
+        except ConfigError as exc:
+            text = str(exc)
+            raise ConfigError(text if text.startswith("learning") else f"learning: {text}"
+                              ) from None
+
+    def learner_config(self) -> LearnerConfig:
+        """The learner a psp method runs with: config/learning.yaml with the spec's
+        ``learning`` overrides."""
+        merged = {**load_yaml(config_dir() / "learning.yaml"), **self.learning}
+        return from_mapping(LearnerConfig, merged, "learning")
 
     @property
     def cycles(self) -> int:

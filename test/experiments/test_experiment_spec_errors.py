@@ -37,6 +37,16 @@ def _experiment(tmp_path, capsys, text: str, *options: str) -> tuple[str, str]:
      "  - {name: n, team: non-planning}\n",
      "method names must be distinct, got n more than once"),
     ("title: t\nopponent: opp_a\nhours: 0\n" + ONE, "hours must be > 0, got 0"),
+    # The learner overrides are checked with the spec, even when no psp method reads them.
+    (HEAD + ONE + "learning: [step_size, 3000]\n",
+     "learning: expected keys of config/learning.yaml to override (e.g. learning: "
+     "{step_size: 5000.0}), got list ['step_size', 3000]"),
+    (HEAD + ONE + "learning: {step_sise: 3000.0}\n",
+     "learning: unknown key 'step_sise' (did you mean 'step_size'?)"),
+    (HEAD + ONE + "learning: {gamma: 1.5}\n", "learning: gamma must be in [0, 1), got 1.5"),
+    (HEAD + "methods:\n  - {name: p, team: psp, pool: plans/pool30, reset_trace: true}\n",
+     "method p: reset_trace needs a policy_from (it restarts the trace of the policy"),
+
     ("title: t\nopponent: opp_a\nseeds: [1, 2, 1]\n" + ONE,
      "seeds must be distinct, got [1, 2, 1] (1 more than once)"),
     ("title: t\nopponent: opp_a\nseeds: []\n" + ONE, "seeds must list at least one seed"),
