@@ -41,6 +41,7 @@ from psp_ros.experiments.spec import (
     load_spec,
     spec_argument,
 )
+from psp_ros.learning import check_checkpoint
 from psp_ros.plans import load_pool
 from psp_ros.plans.features import FEATURE_DEFINITION
 from psp_ros.ros.summary import state_digest
@@ -238,8 +239,15 @@ def plan_runs(spec: ExperimentSpec, out: Path, opponents: Sequence[str] | None =
     results = load_finished(spec, out, expected)
     todo = [(m, s) for m in spec.methods for s in spec.seeds
             if run_key(m.name, s) not in results]
+    learner = spec.learner_config()
     for m, s in todo:
-        start_policy(m, s, out.parent)
+        policy = start_policy(m, s, out.parent)
+        if policy is not None:
+            try:
+                check_checkpoint(policy, feature_definition=FEATURE_DEFINITION,
+                                 reset_estimator=m.reset_trace, config=learner)
+            except ConfigError as exc:
+                raise ConfigError(f"method {m.name}, seed {s}: {exc}") from None
     return expected, results, todo
 
 

@@ -8,6 +8,7 @@ from psp_ros.learning.agent import LearnerState, PSPLearner, decision_uniform
 from psp_ros.learning.checkpoint import (
     Checkpoint,
     PoolIdentity,
+    check_checkpoint,
     load_checkpoint,
     save_checkpoint,
 )
@@ -24,6 +25,7 @@ __all__ = [
     "LearnerState",
     "PSPLearner",
     "PoolIdentity",
+    "check_checkpoint",
     "decision_uniform",
     "load_checkpoint",
     "load_learner_config",

@@ -117,6 +117,26 @@ def load_checkpoint(
     new run from a legacy policy draws its own, so runs from one policy with different
     seeds choose independently (None: the saved stream continues).
     """
+    record, learner = _read(path, feature_definition, reset_estimator, config, seed)
+    return Checkpoint(
+        learner=learner,
+        pool=record.pool,
+        feature_definition=record.feature_definition,
+        transferred=record.pool != pool,
+    )
+
+
+def check_checkpoint(path: str | Path, *, feature_definition: str,
+                     reset_estimator: bool = False, config: LearnerConfig | None = None
+                     ) -> None:
+    """The ConfigError ``load_checkpoint`` would raise, if any: for a runner to check its
+    start policies before it plays anything."""
+    _read(path, feature_definition, reset_estimator, config, None)
+
+
+def _read(path: str | Path, feature_definition: str, reset_estimator: bool,
+          config: LearnerConfig | None, seed: int | None
+          ) -> tuple[CheckpointFile, PSPLearner]:
     where = str(path)
     data = load_yaml(path)
     if data.get("format") != FORMAT:
@@ -137,8 +157,10 @@ def load_checkpoint(
         raise ConfigError(f"{where}: checkpoint has {d} weights but n_features is {cfg.n_features}")
     if cfg.time_index != record.config.time_index and not reset_estimator:
         raise ConfigError(
-            f"{where}: z, Delta and t were accumulated with time_index="
-            f"{record.config.time_index!r}, not {cfg.time_index!r}; pass reset_estimator=True"
+            f"{where}: its trace z, Delta and t were accumulated with time_index="
+            f"{record.config.time_index!r}, and this run's is {cfg.time_index!r}: restart "
+            f"them (--reset-trace for match and launch, reset_trace: true for an "
+            f"experiment's method) or learn with time_index {record.config.time_index!r}"
         )
     if seed is not None:
         state = dataclasses.replace(state, seed=seed)
@@ -148,9 +170,4 @@ def load_checkpoint(
         state = dataclasses.replace(
             state, estimator=estimator, pending_score=None, pending_reward=0.0
         )
-    return Checkpoint(
-        learner=PSPLearner.restore(cfg, state),
-        pool=record.pool,
-        feature_definition=record.feature_definition,
-        transferred=record.pool != pool,
-    )
+    return record, PSPLearner.restore(cfg, state)

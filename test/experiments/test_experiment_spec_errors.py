@@ -185,3 +185,25 @@ def test_one_method_and_one_seed_are_singular(tmp_path, capsys):
 def test_an_experiment_spec_built_in_code_is_checked_too():
     with pytest.raises(ConfigError, match="at least one method"):
         ExperimentSpec("f", "t", "opp_a", ())
+
+
+def test_a_start_policy_the_spec_s_learner_cannot_continue_is_refused_up_front(
+        tmp_path, capsys):
+    """A policy whose trace was kept per cycle, continued by a learner that keeps it per
+    decision, needs reset_trace: said before the header, with what to change."""
+    from psp_ros.config import config_dir
+    from psp_ros.learning import PoolIdentity, PSPLearner, load_learner_config, save_checkpoint
+    from psp_ros.plans.features import FEATURE_DEFINITION
+
+    policy = tmp_path / "results" / "fig5" / "policies" / "psp_seed1.yaml"
+    policy.parent.mkdir(parents=True)
+    learner = PSPLearner(load_learner_config(config_dir() / "learning.yaml"), seed=1)
+    assert learner.config.time_index == "cycle"
+    save_checkpoint(policy, learner, pool=PoolIdentity("pool30", "0" * 64),
+                    feature_definition=FEATURE_DEFINITION)
+    method = "  - {name: p, team: psp, pool: plans/pool30, " \
+             "policy_from: {experiment: fig5, method: psp}"
+    _, err = _experiment(tmp_path, capsys, HEAD + "learning: {time_index: decision}\n"
+                         "methods:\n" + method + "}\n")
+    assert f"method p, seed 1: {policy}: its trace z, Delta and t were accumulated with " \
+           f"time_index='cycle', and this run's is 'decision': restart them" in err

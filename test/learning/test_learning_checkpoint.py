@@ -136,7 +136,8 @@ def test_refusals(tmp_path: Path) -> None:
             config=DecisionConfig(n_features=2, theta_init=(0.0, 0.0)),
         )
     cycle = LearnerConfig(time_index="cycle")
-    with pytest.raises(ConfigError, match="reset_estimator=True"):
+    with pytest.raises(ConfigError, match=r"time_index='decision', and this run's is 'cycle': "
+                                          r"restart them \(--reset-trace for match"):
         load_checkpoint(path, pool=POOL30, feature_definition=FEATURES, config=cycle)
     loaded = load_checkpoint(
         path, pool=POOL30, feature_definition=FEATURES, config=cycle, reset_estimator=True
