@@ -21,18 +21,19 @@ trace_decay: decision
 # (exact mean over the first N cycles, then exponential with rate 1/N; 0 = none).
 # With trace_decay "decision" this charges each choice the goal rate for the time it
 # takes: the average-reward (semi-Markov) gradient, goals per second, not per plan.
-# 20000 cycles = 33 simulated minutes, 40-75 goals.
+# 20000 cycles = 33 simulated minutes: 60-75 goals against opp_a, 20-30 against opp_b
+# (which concede about 3-3.7 and 1-1.5 goals per 100 s to psp, README).
 baseline_steps: 20000
 # K: steps of t between theta updates (0 or 1 = online, after every step): 3000 cycles
-# = 5 simulated minutes, about 12-25 goals.
+# = 5 simulated minutes, about 9-11 goals against opp_a, 3-5 against opp_b.
 update_every: 3000
 # alpha in theta <- theta + alpha * Delta (> 0). Delta is a mean over K cycles in which
-# a goal comes every 200-700 cycles, so each goal moves theta by about (alpha / K) z;
-# scale alpha with K. Measured with the trace and baseline above (20 simulated h,
-# fig5 from theta 0 on 3 seeds, fig7 on 5 from the fig6 policies of commit 3472321,
-# learned with the per-cycle trace, against the opp_b of that commit, which pressed
-# only |y| < 10; mean goals per 100 s over the last 5 h; the README, Fig. 7, has how
-# to rerun these trials):
+# a goal comes every 270-330 cycles (opp_a) or 650-1000 (opp_b), so each goal moves
+# theta by about (alpha / K) z: scale alpha with K. Measured with the trace and
+# baseline above (20 simulated h, fig5 from theta 0 on 3 seeds, fig7 on 5 from the
+# fig6 policies of commit 3472321, learned with the per-cycle trace, against the opp_b
+# of that commit, which pressed only |y| < 10; mean goals per 100 s over the last 5 h;
+# the README, Fig. 7, has how to rerun these trials):
 #   alpha  30000: fig5 2 seeds averaged 3.17-3.20 over 20 h (one went to the left
 #                 wing); fig7 1.73 +- 0.10
 #   alpha  10000: fig5 3.66 +- 0.31; fig7 1.78 +- 0.10

@@ -97,7 +97,7 @@ class PSPLearner:
 
     Call order, identical on every agent:
 
-    ``time_index="decision"`` (default)::
+    ``time_index="decision"``::
 
         decide(f_0) reward(r) reward(r) ... decide(f_1) reward(r) ... [end_episode()]
 
@@ -107,10 +107,14 @@ class PSPLearner:
       decision, follow no choice and are dropped. The reward of the last decision is
       folded in by the next ``decide`` or by ``end_episode``.
 
-    ``time_index="cycle"``: once per simulation cycle, ``decide`` (only if the planner
-      chooses in that cycle) then exactly one ``reward(r)`` (r = that cycle's reward,
-      0 if none). Each ``reward`` is one step; two decisions in one cycle add their
-      scores (the log-probability of the joint choice is the sum). With
+    ``time_index="cycle"`` (the default, config/learning.yaml): exactly one
+      ``reward(r)`` per simulation cycle, r being the reward of the transition that
+      follows the ``decide`` calls made since the previous ``reward`` (0 if none).
+      ``PlanningTeam.observe`` calls, at cycle t, ``reward`` with the reward the
+      referee issued for the step into t (which followed cycle t-1's choices), then
+      ``decide`` if the planner chooses at t. Each ``reward`` is one step; two
+      decisions before one reward add their scores (the log-probability of the joint
+      choice is the sum). With
       ``trace_decay="decision"`` a cycle without a decision leaves z as it is, so a
       choice keeps its full weight in z while its plan runs.
 
