@@ -90,20 +90,22 @@ def _row(exp: dict, name: str, m: dict, folder: Path | None = None) -> str:
     theta = "" if "theta" not in m else "[" + ", ".join(f"{w:+.2f}" for w in m["theta"]) + "]"
     paper = exp.get("paper", {}).get(name, "")
     seeds = int(m.get("seeds", len(exp.get("seeds", []))))
+    start = _mean(m["start"], m["start_ci95"], seeds) if "start_ci95" in m \
+        else f"{m['start']:.2f}"
     end = _mean(m["end"], m["end_ci95"], seeds)
     final = ("-" if "final" not in m  # summaries written before the field existed
              else _mean(m["final"], m["final_ci95"], seeds, f"{m['final_hours']:g} h"))
     command = reproduce_command(exp, folder)
     reproduce = (f"`{command}`" if command is not None else
                  f"spec not recorded (no config/experiments/{exp['experiment']}.yaml)")
-    return (f"| {exp['experiment']} | {name} | {paper} | {m['start']:.2f} | {end} "
+    return (f"| {exp['experiment']} | {name} | {paper} | {start} | {end} "
             f"| {final} | {hours} | {theta} | {reproduce} |")
 
 
 def results_table(summaries: list[dict], folders: list[Path] | None = None) -> str:
     """The results table: one row per method of each summary (found in ``folders``, in
     the same order, when given: see ``reproduce_command``)."""
-    lines = ["| figure | method | paper | start (first h) | end (last h) ± 95% CI "
+    lines = ["| figure | method | paper | start (first h) ± 95% CI | end (last h) ± 95% CI "
              "| last quarter ± 95% CI | h to 90% | theta | reproduce |",
              "|---|---|---|---|---|---|---|---|---|"]
     for i, exp in enumerate(summaries):

@@ -9,7 +9,8 @@ quarter of the run (5 of 20 hours: an hour holds about a twentieth of a run's go
 reported beside ``end``, not instead of it), the ``rise`` between start and end, the
 ``fluctuation`` (standard deviation of the window rates within a run, averaged over
 seeds), and ``hours_to_90`` as the first time the hour-smoothed mean curve reaches 90 %
-of ``end``.
+of ``end``. A run shorter than 2 hours takes its first and last half for ``start`` and
+``end`` (``span_hours`` says how long they are), so that they never share a window.
 """
 
 from __future__ import annotations
@@ -81,7 +82,7 @@ def summarise(spec: ExperimentSpec, cs: list[MethodCurve]) -> dict[str, Any]:
     per_hour = max(1, round(36000 / spec.window_cycles))
     methods = {}
     for c in cs:
-        k = min(per_hour, c.rates.shape[1])
+        k = min(per_hour, max(1, c.rates.shape[1] // 2))  # start and end share no window
         start_mean, start_half = mean_ci(c.rates[:, :k].mean(axis=1))
         end_mean, end_half = mean_ci(c.rates[:, -k:].mean(axis=1))
         q = max(1, c.rates.shape[1] // 4)
@@ -94,6 +95,7 @@ def summarise(spec: ExperimentSpec, cs: list[MethodCurve]) -> dict[str, Any]:
             "end": round(float(end_mean), 3), "end_ci95": round(float(end_half), 3),
             "final": round(float(final_mean), 3), "final_ci95": round(float(final_half), 3),
             "final_hours": round(float(q * spec.window_cycles / 36000), 2),
+            "span_hours": round(float(k * spec.window_cycles / 36000), 2),
             "rise": round(float(end_mean - start_mean), 3),
             "fluctuation": round(float(c.rates.std(axis=1).mean()), 3),
             "hours_to_90": None if reach.size == 0 else round(float(c.hours[reach[0] + k - 1]), 2),

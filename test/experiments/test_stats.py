@@ -42,3 +42,33 @@ def test_last_quarter_is_longer_than_the_last_hour_in_a_long_run() -> None:
     assert m["end"] == 4.0 and m["final"] == 3.0 and m["final_hours"] == 2.0
     # Per seed the last quarter is 3, 3, 3: no spread, so no interval.
     assert m["final_ci95"] == 0.0
+
+
+def test_a_run_shorter_than_two_hours_splits_start_and_end_in_halves() -> None:
+    # 1 simulated hour in 15-minute windows: an hour would be every window for both
+    # start and end (rise 0 by construction). Halves: 2 windows each.
+    spec = ExperimentSpec("x", "t", "opp_a", (Method("m", "non-planning"),), hours=1,
+                          window_minutes=15, seeds=(1, 2))
+    rates = [[1.0, 3.0, 4.0, 6.0], [3.0, 3.0, 4.0, 4.0]]
+    hours = (np.arange(4) + 1) * 0.25
+    mean, half = mean_ci(np.array(rates))
+    m = summarise(spec, [MethodCurve("m", hours, np.array(rates), mean, half, None)]
+                  )["methods"]["m"]
+    # start: seeds (1+3)/2 = 2 and 3 -> 2.5; end: 5 and 4 -> 4.5; each over 0.5 h.
+    assert (m["start"], m["end"], m["rise"], m["span_hours"]) == (2.5, 4.5, 2.0, 0.5)
+    # start CI: 12.706 * sd(2, 3) 0.70711 / sqrt 2 = 6.353.
+    assert m["start_ci95"] == pytest.approx(6.353, abs=1e-3)
+    # The 2-window smoothed mean curve: 2.5, 3.5, 4.5; 90 % of 4.5 is 4.05: reached by
+    # the windows ending at 1.0 h.
+    assert m["hours_to_90"] == 1.0
+
+
+def test_a_run_of_two_hours_or_more_keeps_the_first_and_last_hour() -> None:
+    spec = ExperimentSpec("x", "t", "opp_a", (Method("m", "non-planning"),), hours=2,
+                          window_minutes=30, seeds=(1,))
+    rates = [[1.0, 2.0, 3.0, 5.0]]
+    hours = (np.arange(4) + 1) * 0.5
+    mean, half = mean_ci(np.array(rates))
+    m = summarise(spec, [MethodCurve("m", hours, np.array(rates), mean, half, None)]
+                  )["methods"]["m"]
+    assert (m["start"], m["end"], m["span_hours"]) == (1.5, 4.0, 1.0)
