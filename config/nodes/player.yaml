@@ -7,4 +7,9 @@
     team: non-planning       # a registered team (see `psp-ros match --help`) or idle
     seed: 1                  # the match seed: the home team's stream is derived from it
     sim_config: ""           # simulator YAML; "" = config/sim.yaml
+    pool: ""                 # planning teams: plan pool (folder or .plan); "" = config/planning.yaml's
+    learning: ""             # planning teams: learner YAML; "" = config/learning.yaml
+    policy_in: ""            # psp: legacy policy YAML to start from; "" = theta 0
+    reset_trace: false       # psp, with policy_in: keep theta, restart the trace and Delta
+    final_status_dir: ""     # existing folder for final_status_player_N.json (and the policy)
     exit_on_time_over: true  # end the node when the referee reports TIME_OVER

@@ -8,7 +8,8 @@ so rclpy itself refuses an out-of-range value from ``-p`` or ``--params-file``, 
 ``main`` prints before exiting with code 2. A whole number given for a decimal
 parameter (``-p lockstep_timeout:=5``) is taken as that number, and a parameter the
 node does not have (a misspelt name) is refused with the list of those it has: rclpy
-would ignore it and the node would run with the default.
+would ignore it and the node would run with the default. Every parameter is read-only
+once declared: the nodes read them at start-up only.
 """
 
 from __future__ import annotations
@@ -45,7 +46,9 @@ class ParamSpec:
     check: Callable[[Any], str | None] | None = None  # returns an error message or None
 
     def descriptor(self) -> ParameterDescriptor:
-        d = ParameterDescriptor(description=self.description)
+        # read_only: a node reads its parameters once, at start-up; a set at run time
+        # (ros2 param set) would be acknowledged and change nothing, so rclpy refuses it.
+        d = ParameterDescriptor(description=self.description, read_only=True)
         if self.range is not None:
             lo, hi = self.range
             if isinstance(self.default, bool):

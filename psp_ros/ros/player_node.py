@@ -161,7 +161,8 @@ def policy_path(folder: str | Path, unum: int) -> Path:
 
 
 def unum_from_parameters() -> int | None:
-    """The ``unum`` the process's ROS arguments give (``-p``, ``--params-file``), if an int.
+    """The ``unum`` the process's ROS arguments give (``-p``, ``--params-file``), if an int,
+    or its default when they give none.
 
     A node's name cannot change once it exists, so a short-lived probe node reads the
     parameter overrides first: the player node is then named ``player_N``, as it is
@@ -176,7 +177,9 @@ def unum_from_parameters() -> int | None:
         given = probe._parameter_overrides.get("unum")
     finally:
         probe.destroy_node()
-    value = None if given is None else given.value
+    if given is None:  # not given: the parameter's default, which names the node too
+        return next(spec.default for spec in PARAMS if spec.name == "unum")
+    value = given.value
     return value if isinstance(value, int) and not isinstance(value, bool) else None
 
 

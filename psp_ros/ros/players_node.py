@@ -19,7 +19,13 @@ import argparse
 import sys
 
 from psp_ros.ros.player_node import PlayerNode
-from psp_ros.ros.runtime import EXIT_CONFIG, StateFanOut, run_nodes, strip_ros_args
+from psp_ros.ros.runtime import (
+    EXIT_CONFIG,
+    StateFanOut,
+    node_name_remap,
+    run_nodes,
+    strip_ros_args,
+)
 
 
 def parse_unums(text: str) -> list[int]:
@@ -57,6 +63,12 @@ def main(args: list[str] | None = None) -> int:
         opts = parser.parse_args(plain[1:])
     except SystemExit as exc:
         return EXIT_CONFIG if exc.code else 0
+    rename = node_name_remap(argv)
+    if rename is not None and len(opts.unums) > 1:
+        print(f"players: error: -r {rename} would give all {len(opts.unums)} player nodes "
+              f"the same name; rename one with -r player_N:__node:=NAME, or run the "
+              f"renamed player alone (psp-ros-player)", file=sys.stderr)
+        return EXIT_CONFIG
     return run_nodes("players", lambda: build_players(opts.unums, opts.fan_out,
                                                       opts.send_together), argv)
 

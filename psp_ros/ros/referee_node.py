@@ -150,10 +150,10 @@ class RefereeNode(PspNode):
                                      raw=True)
         self.create_subscription(TeamCommand, topics.RIGHT_COMMAND, self._on_team_command,
                                  qos.COMMAND_QOS, raw=True)
-        self.create_timer(p["diagnostics_period"], self._publish_diagnostics)
+        self.create_wall_timer(p["diagnostics_period"], self._publish_diagnostics)
         self._startup_deadline = time.monotonic() + p["startup_timeout"]
-        self.create_timer(_TICK_S, self._on_tick)
-        self._step_timer = self.create_timer(
+        self.create_wall_timer(_TICK_S, self._on_tick)
+        self._step_timer = self.create_wall_timer(
             p["lockstep_timeout"] if self.lockstep else p["cycle_period"], self._on_step_timer)
         self._step_timer.cancel()
         self._startup = True
@@ -410,7 +410,7 @@ class RefereeNode(PspNode):
         self.write_summary()
         self.get_logger().info("time over: match ended")
         self._publish_diagnostics()
-        self.create_timer(max(self.p["linger"], 0.001), lambda: self.finish())
+        self.create_wall_timer(max(self.p["linger"], 0.001), lambda: self.finish())
 
     def write_summary(self) -> None:
         """Print the summary as one JSON line (and to ``summary_path``); once."""

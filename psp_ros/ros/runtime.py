@@ -20,11 +20,13 @@ from pathlib import Path
 
 import rclpy
 from psp_ros_msgs.msg import WorldState as WorldStateMsg
+from rclpy.clock import Clock, ClockType
 from rclpy.exceptions import ParameterException
 from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 from rclpy.node import Node
 from rclpy.signals import SignalHandlerOptions
 from rclpy.task import Future
+from rclpy.timer import Timer
 from rclpy.utilities import remove_ros_args
 
 from psp_ros.config import ConfigError
@@ -52,6 +54,14 @@ class PspNode(Node):
         super().__init__(name, **kwargs)
         self.done: Future = Future()
         self.exit_code = EXIT_OK
+        self._wall_clock = Clock(clock_type=ClockType.STEADY_TIME)
+
+    def create_wall_timer(self, period_s: float, callback: Callable[[], object]) -> Timer:
+        """A timer on the steady clock, as rclcpp's ``create_wall_timer``: it fires
+        whatever ``use_sim_time`` says. The referee's timers need it: with sim time its
+        node clock would follow /clock, which only the referee publishes, and only once
+        those timers have run."""
+        return self.create_timer(period_s, callback, clock=self._wall_clock)
 
     def on_shutdown(self) -> None:
         """Called once before the node is destroyed (end of spin, signal, or error)."""
@@ -249,6 +259,23 @@ def strip_ros_args(prog: str, argv: Sequence[str]) -> list[str] | None:
         print(f"{prog}: error: {misplaced}", file=sys.stderr)
         return None
     return plain
+
+
+def node_name_remap(argv: Sequence[str]) -> str | None:
+    """The remap rule in ``argv``'s ROS arguments that renames every node of the process
+    (``-r __node:=NAME``, ``__name``), if any; one that names its node
+    (``player_3:__node:=NAME``) renames that node only and is not returned."""
+    inside, previous = False, ""
+    for token in argv:
+        if token == "--ros-args":
+            inside = True
+        elif token == "--":
+            inside = False
+        elif inside and previous in ("-r", "--remap") \
+                and token.startswith(("__node:=", "__name:=")):
+            return token
+        previous = token
+    return None
 
 
 # ROS arguments a user may write without --ros-args (rcl then leaves them to the

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import json
 import subprocess
+import sys
 from pathlib import Path
 
 import pytest
@@ -39,6 +40,8 @@ def run(env: dict[str, str], module: str, *args: str) -> subprocess.CompletedPro
      "config/nodes/player.yaml is an example)"),
     ("psp_ros.ros.players_node", ["--params-file", "/no/such/params.yaml"],
      "params file /no/such/params.yaml: no such file"),
+    ("psp_ros.ros.players_node", ["-r", "__node:=foo"],
+     "-r __node:=foo would give all 11 player nodes the same name"),
     # a whole number for a decimal is accepted (the error is the misspelt name's)
     ("psp_ros.ros.referee_node", ["-p", "lockstep_timeout:=5", "-p", "lockstep_timout:=5"],
      "unknown parameter lockstep_timout for node referee; its parameters: seed,"),
@@ -93,3 +96,44 @@ def test_a_bad_ros_domain_id_is_one_line(ros_env: dict[str, str], value: str) ->
     assert result.stderr.strip() == (f"referee: error: ROS_DOMAIN_ID={value!r} is not a "
                                      "domain: use an integer in 0..232 (e.g. export "
                                      "ROS_DOMAIN_ID=42), or unset it for 0")
+
+
+@pytest.mark.ros
+@pytest.mark.parametrize("mode", ["lockstep", "realtime"])
+def test_the_referee_keeps_time_with_use_sim_time_on(ros_env: dict[str, str], tmp_path: Path,
+                                                     mode: str) -> None:
+    """use_sim_time is routine on every node of a launch file; the referee, which is the
+    clock, must not wait for a /clock only it publishes (its timers are wall timers)."""
+    summary_path = tmp_path / "summary.json"
+    result = run(ros_env, "psp_ros.ros.referee_node", "--ros-args",
+                 "--params-file", str(NODES / "referee.yaml"), "-p", "use_sim_time:=true",
+                 "-p", f"mode:={mode}", "-p", "cycle_period:=0.01",
+                 "-p", "max_cycles:=15", "-p", "startup_timeout:=0.3",
+                 "-p", "lockstep_timeout:=0.02", "-p", "linger:=0.0",
+                 "-p", f"summary_path:={summary_path}")
+    assert result.returncode == 0, result.stderr
+    summary = json.loads(summary_path.read_text())
+    assert summary["time_over"] is True and summary["cycles"] == 15
+
+
+PARAM_PEER = str(Path(__file__).with_name("param_peer.py"))
+
+
+@pytest.mark.ros
+@pytest.mark.parametrize(("node", "module", "name", "value", "kept"), [
+    ("/psp/referee", "psp_ros.ros.referee_node", "max_cycles", "5", 0),
+    ("/psp/player_1", "psp_ros.ros.player_node", "team", "opp_b", "non-planning"),
+])
+def test_a_parameter_set_at_run_time_is_refused_not_ignored(
+        ros_env: dict[str, str], spawn, node: str, module: str, name: str, value: str,
+        kept: object) -> None:
+    """The nodes read their parameters at start-up; a ``ros2 param set`` later would be
+    acknowledged and change nothing, so it is refused (read-only descriptors)."""
+    spawn("node", python_module(module, "--ros-args", "-p", "startup_timeout:=60.0")
+          if "referee" in module else python_module(module))
+    result = subprocess.run([sys.executable, PARAM_PEER, node, name, value], env=ros_env,
+                            capture_output=True, text=True, timeout=60)
+    assert result.returncode == 0, result.stderr
+    answer = json.loads(result.stdout)
+    assert answer["successful"] is False and "read-only" in answer["reason"]
+    assert answer["value"] == kept

@@ -10,7 +10,7 @@ from pathlib import Path
 import pytest
 from rclpy.utilities import remove_ros_args
 
-from psp_ros.ros.runtime import misplaced_ros_args, ros_args_error_text
+from psp_ros.ros.runtime import misplaced_ros_args, node_name_remap, ros_args_error_text
 
 
 def expected(node: str = "/psp/player_3", example: str = "player") -> str:
@@ -121,3 +121,15 @@ def test_a_cpp_source_location_is_left_out_too() -> None:
     assert ros_args_error_text(exc) == ("failed to initialize logging: spdlog logging "
                                         "backend doesn't currently support external "
                                         "configuration")
+
+
+@pytest.mark.parametrize(("argv", "rule"), [
+    (["p", "--ros-args", "-r", "__node:=foo"], "__node:=foo"),
+    (["p", "--ros-args", "-p", "seed:=2", "--remap", "__name:=bar", "--"], "__name:=bar"),
+    (["p", "--ros-args", "-r", "player_3:__node:=foo"], None),  # renames one node only
+    (["p", "--ros-args", "-r", "/psp/world_state:=/ws"], None),
+    (["p", "-r", "__node:=foo"], None),  # not a ROS argument (misplaced_ros_args says so)
+    (["p", "--ros-args", "-r", "__ns:=/x", "--", "-r", "__node:=foo"], None),
+])
+def test_the_remap_that_renames_every_node_of_a_process(argv: list[str], rule) -> None:
+    assert node_name_remap(argv) == rule
