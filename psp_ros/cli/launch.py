@@ -382,9 +382,9 @@ class Launcher:
         try:
             deadline = time.monotonic() + _DISCOVERY_S
             while time.monotonic() < deadline:
-                if referees_on_graph(node):
+                if world_state_publishers(node):
                     self.say(another_match_text(
-                        self.env, "a /psp/referee is on the graph; nothing was started"))
+                        self.env, "a node publishes /psp/world_state; nothing was started"))
                     return True
                 time.sleep(0.05)
             return False
@@ -603,6 +603,7 @@ class _Monitor:
         self._status_every = 0.5 if (launcher.status_stream is not None
                                      and launcher.status_stream.isatty()) else 5.0
         self._last_status = 0.0
+        self._warned_publishers = False
         self.node.create_timer(_POLL_S, self._tick)
 
     def _on_status(self, msg: Any) -> None:
@@ -655,14 +656,33 @@ class _Monitor:
                 self.code = 1
                 self.done.set_result(True)
                 return
+        self._warn_other_publishers()
         if now - self._last_status >= self._status_every:
             self._last_status = now
             line = self.status_line()
             if line:
                 launcher.show_status(line)
 
+    def _warn_other_publishers(self) -> None:
+        """Once, when the referee reports that another node publishes the world state
+        (after our first seconds a match goes on, but the players follow whichever
+        cycle is newest)."""
+        try:
+            publishers = int(self._diag.get("world_state_publishers", "1"))
+        except ValueError:
+            return
+        if publishers > 1 and not self._warned_publishers:
+            self._warned_publishers = True
+            self.launcher.say(
+                f"warning: {publishers} publishers of /psp/world_state: another referee or "
+                f"a bag replay is in ROS_DOMAIN_ID "
+                f"{self.launcher.env.get('ROS_DOMAIN_ID', '0 (unset)')}; the players "
+                f"answer the newest cycle they hear, so this match may stall: stop it, "
+                f"or replay into another domain")
+
     def _another_match(self) -> bool:
-        """In our first seconds: is a second referee on the graph (another match here)?
+        """In our first seconds: does a second node publish the world state (another
+        match here)?
 
         Two matches in one ROS domain hear each other's topics, and the one starting
         stalls; it stops with a message instead. Only a launcher in its first
@@ -671,11 +691,11 @@ class _Monitor:
         our own kick-off instead was not enough: the newcomer's players can answer, and
         its referee kick off, before the other referee has been discovered.)
         """
-        referees = referees_on_graph(self.node)
-        if referees < 2:
+        publishers = world_state_publishers(self.node)
+        if publishers < 2:
             return False
-        self.launcher.say(another_match_text(self.launcher.env,
-                                             f"{referees} /psp/referee nodes on the graph"))
+        self.launcher.say(another_match_text(
+            self.launcher.env, f"{publishers} publishers of /psp/world_state"))
         return True
 
     def status_line(self) -> str | None:
@@ -878,20 +898,21 @@ def run_launch(args: argparse.Namespace) -> int:
     return code
 
 
-def referees_on_graph(node: Any) -> int:
-    """How many ``/psp/referee`` nodes ``node`` sees on the ROS graph (one per match)."""
+def world_state_publishers(node: Any) -> int:
+    """How many publishers of /psp/world_state ``node`` sees (one per match): another
+    match's referee, whatever its node name, or a bag replayed into this domain."""
     from psp_ros.ros import topics
 
-    return sum(1 for n, ns in node.get_node_names_and_namespaces()
-               if n == "referee" and ns == topics.NAMESPACE)
+    return node.count_publishers(topics.WORLD_STATE)
 
 
 def another_match_text(env: dict[str, str], found: str) -> str:
     """The launcher's one line when another match holds its ROS domain."""
     domain = env.get("ROS_DOMAIN_ID", "0 (unset)")
-    return (f"error: another psp_ros match is running in ROS_DOMAIN_ID {domain} ({found}): "
-            f"stop it, or give this match its own domain (ros_domain_id in the launch "
-            f"config, or ROS_DOMAIN_ID)")
+    return (f"error: another psp_ros match, or another publisher of the world state such "
+            f"as a bag replay, is running in ROS_DOMAIN_ID {domain} ({found}): stop it, or "
+            f"give this match its own domain (ros_domain_id in the launch config, or "
+            f"ROS_DOMAIN_ID)")
 
 
 def unknown_team_text(name: str) -> str:

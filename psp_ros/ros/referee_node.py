@@ -157,6 +157,7 @@ class RefereeNode(PspNode):
             p["lockstep_timeout"] if self.lockstep else p["cycle_period"], self._on_step_timer)
         self._step_timer.cancel()
         self._startup = True
+        self._next_publishers_warning = 0.0
         self._open_cycle()
         self.get_logger().info(
             f"{p['mode']} match, seed {p['seed']}, max_cycles {p['max_cycles']}, "
@@ -379,15 +380,33 @@ class RefereeNode(PspNode):
             "cycles_per_second": round(rate, 1),
         }
 
+    def _world_state_publishers(self) -> int:
+        """Publishers of the world state on the graph: 1 (this referee) unless another
+        referee or a bag replay shares the domain, which is logged (every 10 s): the
+        players answer the newest cycle they hear, so the match would stall unexplained."""
+        publishers = self.count_publishers(topics.WORLD_STATE)
+        now = time.monotonic()
+        if publishers > 1 and now >= self._next_publishers_warning:
+            self._next_publishers_warning = now + 10.0
+            self.get_logger().error(
+                f"{publishers - 1} other publisher(s) of {topics.WORLD_STATE}: another "
+                f"referee or a bag replay in this ROS domain; the players answer the "
+                f"newest cycle they hear, so this match may stall: stop it, or replay "
+                f"into another ROS_DOMAIN_ID")
+        return publishers
+
     def _publish_diagnostics(self) -> None:
         c = self.counters()
         _, rate = self._rate()
         score = self.referee.score
+        publishers = self._world_state_publishers()
+        level = DiagnosticStatus.ERROR if publishers > 1 else \
+            DiagnosticStatus.WARN if c["misses"]["total"] else DiagnosticStatus.OK
         status = DiagnosticStatus(
-            level=DiagnosticStatus.WARN if c["misses"]["total"] else DiagnosticStatus.OK,
-            name="psp_ros: referee", hardware_id="psp_ros",
+            level=level, name="psp_ros: referee", hardware_id="psp_ros",
             message=f"cycle {self.referee.cycle}, score {score[0]}-{score[1]}, "
-                    f"misses {c['misses']['total']}",
+                    f"misses {c['misses']['total']}"
+                    + (f", {publishers} world-state publishers" if publishers > 1 else ""),
         )
         values = {
             "cycle": self.referee.cycle, "score_left": score[0], "score_right": score[1],
@@ -398,6 +417,7 @@ class RefereeNode(PspNode):
         values.update({f"misses_player_{u}": m for u, m in c["misses"]["left"].items()})
         values.update({f"dropped_{k}": v for k, v in c["dropped"].items()})
         values["repeats"] = c["repeats"]
+        values["world_state_publishers"] = publishers
         values.update({f"commands_{k}": v
                        for k, v in self.referee.stats.commands.as_dict().items()})
         status.values = [KeyValue(key=k, value=str(v)) for k, v in values.items()]
