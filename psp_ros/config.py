@@ -88,6 +88,12 @@ def _coerce(value: Any, hint: Any, where: str) -> Any:
     return value
 
 
+def key_path(where: str, key: str) -> str:
+    """How a message names ``key`` inside ``where``: ``match.yaml: seed`` for a file,
+    ``physics.kick_power`` (``learning.step_size``) for a key of a key."""
+    return f"{where}: {key}" if where.endswith((".yaml", ".yml")) else f"{where}.{key}"
+
+
 def from_mapping(cls: type[T], data: Mapping[str, Any] | None, where: str = "config") -> T:
     """Build dataclass ``cls`` from ``data``; missing keys keep their defaults."""
     data = dict(data or {})
@@ -100,7 +106,7 @@ def from_mapping(cls: type[T], data: Mapping[str, Any] | None, where: str = "con
             f"{where}: unknown key {key!r}{did_you_mean(str(key), list(fields))}; "
             f"valid keys: {', '.join(fields)}"
         )
-    kwargs = {k: _coerce(v, hints[k], f"{where}.{k}") for k, v in data.items()}
+    kwargs = {k: _coerce(v, hints[k], key_path(where, k)) for k, v in data.items()}
     try:
         return cls(**kwargs)
     except ConfigError:

@@ -15,7 +15,7 @@ from typing import Any
 
 import numpy as np
 
-from psp_ros.config import ConfigError, from_mapping, load_yaml
+from psp_ros.config import ConfigError, from_mapping, key_path, load_yaml
 from psp_ros.sim.config import SimConfig
 from psp_ros.sim.referee import Referee, derive_streams
 from psp_ros.sim.state import (
@@ -97,16 +97,17 @@ def load_scenario(path: str | Path, base_sim: dict[str, Any] | None = None) -> S
     unknown = set(data) - known
     if unknown:
         raise ConfigError(f"{where}: unknown keys {sorted(unknown)}; valid: {sorted(known)}")
-    sim = from_mapping(SimConfig, _merge(base_sim or {}, data.get("sim") or {}), f"{where}.sim")
+    sim = from_mapping(SimConfig, _merge(base_sim or {}, data.get("sim") or {}),
+                       key_path(where, "sim"))
     try:
         mode = PlayMode.parse(str(data.get("play_mode", "play_on")))
     except ValueError as exc:
-        raise ConfigError(f"{where}.play_mode: {exc}") from None
+        raise ConfigError(f"{key_path(where, 'play_mode')}: {exc}") from None
     formation = np.array(sim.kickoff_formation)
     pos = np.vstack([formation, -formation])
     heading = np.r_[np.zeros(N_PER_TEAM), np.full(N_PER_TEAM, np.pi)]
     for k, entry in enumerate(data.get("players") or []):
-        w = f"{where}.players[{k}]"
+        w = key_path(where, f"players[{k}]")
         i = _index(entry, w)
         pos[i] = _vec(entry.get("pos"), f"{w}.pos")
         heading[i] = float(entry.get("heading", heading[i]))
@@ -114,7 +115,7 @@ def load_scenario(path: str | Path, base_sim: dict[str, Any] | None = None) -> S
     owner = data.get("ball_owner")
     commands = []
     for k, entry in enumerate(data.get("commands") or []):
-        w = f"{where}.commands[{k}]"
+        w = key_path(where, f"commands[{k}]")
         try:
             kind = CommandKind.parse(str(entry.get("kind", "none")))
         except ValueError as exc:
@@ -127,9 +128,9 @@ def load_scenario(path: str | Path, base_sim: dict[str, Any] | None = None) -> S
     return Scenario(
         name=str(data.get("name", path.stem)), description=str(data.get("description", "")),
         config=sim, play_mode=mode, pos=pos, heading=heading,
-        ball_pos=_vec(ball.get("pos", [0.0, 0.0]), f"{where}.ball.pos"),
-        ball_vel=_vec(ball.get("vel", [0.0, 0.0]), f"{where}.ball.vel"),
-        ball_owner=-1 if owner is None else _index(owner, f"{where}.ball_owner"),
+        ball_pos=_vec(ball.get("pos", [0.0, 0.0]), key_path(where, "ball.pos")),
+        ball_vel=_vec(ball.get("vel", [0.0, 0.0]), key_path(where, "ball.vel")),
+        ball_owner=-1 if owner is None else _index(owner, key_path(where, "ball_owner")),
         commands=tuple(commands), cycles=int(data.get("cycles", 10)),
         expect=dict(data.get("expect") or {}),
     )

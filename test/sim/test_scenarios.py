@@ -37,5 +37,5 @@ def test_expectations_can_fail(tmp_path):
 def test_bad_scenario_file_names_the_key(tmp_path):
     bad = tmp_path / "bad.yaml"
     bad.write_text("play_mode: half_time\ncycles: 3\n")
-    with pytest.raises(ConfigError, match=r"bad.yaml.play_mode: unknown play mode 'half_time'"):
+    with pytest.raises(ConfigError, match=r"bad.yaml: play_mode: unknown play mode 'half_time'"):
         load_scenario(bad)
