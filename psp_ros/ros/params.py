@@ -79,6 +79,21 @@ class ParamSpec:
                 raise NodeConfigError(f"parameter {self.name}: {problem}")
 
 
+def params_help(specs: Sequence[ParamSpec], example: str) -> str:
+    """The parameters of a node for its ``--help``: name, default, range or choices."""
+    lines = [f"ROS parameters (--ros-args -p NAME:=VALUE, or --params-file FILE as in "
+             f"{example}):"]
+    for spec in specs:
+        default = spec.default
+        shown = ("true" if default else "false") if isinstance(default, bool) \
+            else repr(default) if isinstance(default, str) else str(default)
+        limits = f", {spec.range[0]}..{spec.range[1]}" if spec.range is not None else ""
+        if spec.choices is not None:
+            limits += ", one of " + " ".join(spec._choices())
+        lines.append(f"  {spec.name} ({shown}{limits}): {spec.description}")
+    return "\n".join(lines)
+
+
 def declare_all(node: Node, specs: Sequence[ParamSpec]) -> dict[str, Any]:
     """Declare ``specs`` on ``node`` and return their values; NodeConfigError if one is bad."""
     values: dict[str, Any] = {}

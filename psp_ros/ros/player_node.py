@@ -31,7 +31,13 @@ from psp_ros_msgs.msg import PlanStatus, PlayerCommand
 from psp_ros.ros import qos, topics
 from psp_ros.ros.brain import PlayerBrain, brain_names, make_player_brain
 from psp_ros.ros.codec import player_command_to_serialized
-from psp_ros.ros.params import SEED_MAX, NodeConfigError, ParamSpec, declare_all
+from psp_ros.ros.params import (
+    SEED_MAX,
+    NodeConfigError,
+    ParamSpec,
+    declare_all,
+    params_help,
+)
 from psp_ros.ros.runtime import EXIT_CONFIG, LockstepResponder, run_nodes, strip_ros_args
 from psp_ros.ros.status import final_status_record, write_final_status
 from psp_ros.sim.config import SimConfig, load_sim_config
@@ -190,7 +196,9 @@ def main(args: list[str] | None = None) -> int:
     in about 30 launches (a lock-order deadlock between its receive and event threads,
     eProsima/Fast-DDS#6502), so the launcher never relies on the probe."""
     argv = list(sys.argv if args is None else args)
-    parser = argparse.ArgumentParser(prog="player", description=__doc__.splitlines()[0])
+    parser = argparse.ArgumentParser(prog="player", description=__doc__.splitlines()[0],
+                                     epilog=params_help(PARAMS, "config/nodes/player.yaml"),
+                                     formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--unum", type=int, default=None,
                         help="uniform number 1..11 (else: the unum parameter)")
     try:

@@ -18,7 +18,8 @@ from __future__ import annotations
 import argparse
 import sys
 
-from psp_ros.ros.player_node import PlayerNode
+from psp_ros.ros.params import params_help
+from psp_ros.ros.player_node import PARAMS, PlayerNode
 from psp_ros.ros.runtime import (
     EXIT_CONFIG,
     StateFanOut,
@@ -49,7 +50,11 @@ def parse_unums(text: str) -> list[int]:
 
 def main(args: list[str] | None = None) -> int:
     argv = list(sys.argv if args is None else args)
-    parser = argparse.ArgumentParser(prog="players", description=__doc__.splitlines()[0])
+    parser = argparse.ArgumentParser(
+        prog="players", description=__doc__.splitlines()[0],
+        epilog=params_help(PARAMS, "config/nodes/player.yaml") + "\n(for every node; "
+        "--unums sets each one's unum)",
+        formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--unums", type=parse_unums, default=list(range(1, 12)))
     parser.add_argument("--fan-out", action=argparse.BooleanOptionalAction, default=True,
                         help="one world-state subscription for all the nodes (default)")

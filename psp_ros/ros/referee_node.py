@@ -46,8 +46,8 @@ from psp_ros.ros.codec import (
     player_command_from_serialized,
     team_command_from_serialized,
 )
-from psp_ros.ros.params import SEED_MAX, ParamSpec, declare_all, unums_check
-from psp_ros.ros.runtime import PspNode, run_nodes
+from psp_ros.ros.params import SEED_MAX, ParamSpec, declare_all, params_help, unums_check
+from psp_ros.ros.runtime import PspNode, run_plain_node
 from psp_ros.ros.summary import match_fields
 from psp_ros.sim.config import SimConfig, load_sim_config
 from psp_ros.sim.referee import Referee, derive_streams, load_kernels
@@ -450,7 +450,9 @@ class RefereeNode(PspNode):
 
 
 def main(args: list[str] | None = None) -> int:
-    return run_nodes("referee", lambda: [RefereeNode()], args)
+    return run_plain_node("referee", __doc__.splitlines()[0],
+                          params_help(PARAMS, "config/nodes/referee.yaml"),
+                          lambda: [RefereeNode()], args)
 
 
 if __name__ == "__main__":

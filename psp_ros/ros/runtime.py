@@ -8,6 +8,7 @@ process is interrupted, and turns start-up errors into one line and exit code 2.
 
 from __future__ import annotations
 
+import argparse
 import contextlib
 import ctypes
 import os
@@ -243,6 +244,24 @@ def die_with_parent() -> None:
         return
     if os.getppid() != int(parent):
         os._exit(EXIT_INTERRUPTED)
+
+
+def run_plain_node(prog: str, description: str, epilog: str,
+                   build: Callable[[], Sequence[PspNode]], args: list[str] | None) -> int:
+    """``main`` of a node program without options of its own (referee, opponent):
+    ``--help`` prints what it is and its parameters, anything else but ROS arguments
+    is refused, and the nodes of ``build`` run (``run_nodes``)."""
+    argv = list(sys.argv if args is None else args)
+    parser = argparse.ArgumentParser(prog=prog, description=description, epilog=epilog,
+                                     formatter_class=argparse.RawDescriptionHelpFormatter)
+    plain = strip_ros_args(prog, argv)
+    if plain is None:
+        return EXIT_CONFIG
+    try:
+        parser.parse_args(plain[1:])
+    except SystemExit as exc:
+        return EXIT_CONFIG if exc.code else 0
+    return run_nodes(prog, build, argv)
 
 
 def strip_ros_args(prog: str, argv: Sequence[str]) -> list[str] | None:

@@ -137,3 +137,24 @@ def test_a_parameter_set_at_run_time_is_refused_not_ignored(
     answer = json.loads(result.stdout)
     assert answer["successful"] is False and "read-only" in answer["reason"]
     assert answer["value"] == kept
+
+
+@pytest.mark.parametrize(("module", "params"), [
+    ("psp_ros.ros.referee_node", "referee_node"), ("psp_ros.ros.opponent_node", "opponent_node"),
+    ("psp_ros.ros.player_node", "player_node"), ("psp_ros.ros.players_node", "player_node")])
+def test_help_lists_the_parameters_and_starts_nothing(module: str, params: str) -> None:
+    import importlib
+
+    result = subprocess.run(python_module(module, "--help"), capture_output=True, text=True,
+                            timeout=60)
+    assert result.returncode == 0, result.stderr
+    assert "ROS parameters (--ros-args -p NAME:=VALUE" in result.stdout
+    for spec in importlib.import_module(f"psp_ros.ros.{params}").PARAMS:
+        assert f"\n  {spec.name} (" in result.stdout
+    assert "match_summary" not in result.stdout  # the referee used to run a match
+
+
+def test_a_node_refuses_an_argument_it_does_not_have() -> None:
+    result = subprocess.run(python_module("psp_ros.ros.referee_node", "fast"),
+                            capture_output=True, text=True, timeout=60)
+    assert result.returncode == 2 and "unrecognized arguments: fast" in result.stderr
