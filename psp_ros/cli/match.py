@@ -131,6 +131,8 @@ def run(args: argparse.Namespace) -> int:
     keep = round(args.replay_seconds * CYCLES_PER_SECOND) if args.replay else 0
     frames: list[WorldState] = []
     team = match.home if isinstance(match.home, PlanningTeam) else None
+    # This match's decisions: a legacy policy's learner counts those of its earlier runs.
+    decided_before = team.chooser.decisions if team is not None else 0
     bar = tqdm(total=cycles, unit="cyc", disable=args.quiet or None, file=sys.stderr,
                desc=f"{args.home} vs {args.away}", leave=False)
     step = max(1, cycles // 200)
@@ -140,7 +142,8 @@ def run(args: argparse.Namespace) -> int:
         if rate is not None:
             line = f"{(k + 1) / CYCLES_PER_SECOND / 3600:6.2f} h  goals/100 s {rate:5.2f}"
             if team is not None:
-                line += f"  decisions {team.chooser.decisions}  theta {_fmt(team.chooser.theta)}"
+                line += (f"  decisions {team.chooser.decisions - decided_before}  "
+                         f"theta {_fmt(team.chooser.theta)}")
             tqdm.write(line, file=sys.stdout)
         if keep and k >= cycles - keep and k % 2 == 0:
             frames.append(state)

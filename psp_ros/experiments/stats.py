@@ -106,6 +106,8 @@ def summarise(spec: ExperimentSpec, cs: list[MethodCurve]) -> dict[str, Any]:
             entry["theta_ci95"] = [round(float(w), 4) for w in half]
         methods[c.method] = entry
     return {"experiment": spec.name, "title": spec.title, "opponent": spec.opponent,
+            "units": {"rates": "goals per 100 simulated s",
+                      "hours": "simulated hours (a window's: its end)"},
             "hours": spec.hours, "window_minutes": spec.window_minutes,
             "seeds": list(spec.seeds), "methods": methods, "paper": spec.paper}
 

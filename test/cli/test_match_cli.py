@@ -1,6 +1,7 @@
 """The real ``psp-ros`` entry point with tiny budgets (smoke tests that check output)."""
 
 import json
+import re
 
 import pytest
 
@@ -176,3 +177,16 @@ def test_a_theta_too_large_for_the_policy_is_refused(capsys):
     assert capsys.readouterr().err.strip() == (
         "psp-ros match: error: --theta [+1.000e+308, +1.000e+308, +0.000]: too large, "
         "theta . f would overflow (use weights far below 1e308)")
+
+
+def test_the_window_lines_count_this_match_s_decisions_after_a_policy_in(capsys, tmp_path):
+    policy = tmp_path / "p.yaml"
+    assert main(["match", "--home", "psp", "--seconds", "300", "--quiet",
+                 "--policy-out", str(policy)]) == 0
+    capsys.readouterr()
+    assert main(["match", "--home", "psp", "--seconds", "300", "--window", "300",
+                 "--quiet", "--policy-in", str(policy)]) == 0
+    out = capsys.readouterr().out
+    window = re.search(r"decisions (\d+)", out)
+    started = re.search(r"plans: (\d+) started", out)
+    assert window and started and window.group(1) == started.group(1), out
