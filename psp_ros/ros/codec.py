@@ -36,6 +36,13 @@ _player_values = attrgetter("x", "y", "vx", "vy", "heading")
 _command_values = attrgetter("kind", "power", "direction")
 
 
+def sim_time(cycle: int) -> tuple[int, int]:
+    """The simulated time of ``cycle`` as (sec, nanosec), exact: every stamp the nodes
+    write and /clock use it, so a bag's messages share one time line."""
+    seconds, tenths = divmod(int(cycle), CYCLES_PER_SECOND)
+    return seconds, tenths * _NANOSECONDS_PER_CYCLE
+
+
 def world_state_to_msg(state: DomainWorldState, msg: WorldState | None = None) -> WorldState:
     """Fill ``msg`` (or a new WorldState message) from a domain world state.
 
@@ -46,10 +53,8 @@ def world_state_to_msg(state: DomainWorldState, msg: WorldState | None = None) -
     if msg is None:
         msg = WorldState()
     cycle = int(state.cycle)
-    seconds, tenths = divmod(cycle, CYCLES_PER_SECOND)
     stamp = msg.header.stamp
-    stamp.sec = seconds
-    stamp.nanosec = tenths * _NANOSECONDS_PER_CYCLE
+    stamp.sec, stamp.nanosec = sim_time(cycle)
     msg.cycle = cycle
     msg.play_mode = int(state.play_mode)
     msg.mode_cycle = int(state.mode_cycle)
@@ -319,11 +324,11 @@ class WorldStateEncoder:
 
     def encode(self, state: DomainWorldState) -> bytes:
         cycle = int(state.cycle)
-        seconds, tenths = divmod(cycle, CYCLES_PER_SECOND)
+        seconds, nanoseconds = sim_time(cycle)
         (bx, by), (bvx, bvy) = state.ball_pos.tolist(), state.ball_vel.tolist()
         body = self._body
         _WS_HEAD.pack_into(
-            body, 0, seconds, tenths * _NANOSECONDS_PER_CYCLE, 1, cycle,
+            body, 0, seconds, nanoseconds, 1, cycle,
             int(state.play_mode), int(state.mode_cycle), int(state.score[0]),
             int(state.score[1]), float(state.sim_time), bx, by, bvx, bvy,
             int(state.ball_owner))
@@ -365,8 +370,7 @@ def team_commands_to_serialized(cycle: int, side: int, commands: Commands) -> by
 
 def clock_to_serialized(cycle: int) -> bytes:
     """A rosgraph_msgs/Clock holding the simulated time of ``cycle``, serialized."""
-    seconds, tenths = divmod(int(cycle), CYCLES_PER_SECOND)
-    return _CLOCK.pack(_CDR_HEADER, seconds, tenths * _NANOSECONDS_PER_CYCLE)
+    return _CLOCK.pack(_CDR_HEADER, *sim_time(cycle))
 
 
 # --- fast path: serialized commands into raw values (the referee's raw subscriptions) ----

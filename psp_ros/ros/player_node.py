@@ -30,7 +30,7 @@ from psp_ros_msgs.msg import PlanStatus, PlayerCommand
 
 from psp_ros.ros import qos, topics
 from psp_ros.ros.brain import PlayerBrain, brain_names, make_player_brain
-from psp_ros.ros.codec import player_command_to_serialized
+from psp_ros.ros.codec import player_command_to_serialized, sim_time
 from psp_ros.ros.params import (
     SEED_MAX,
     NodeConfigError,
@@ -148,8 +148,7 @@ class PlayerNode(LockstepResponder):
 
     def _status_msg(self, cycle: int, status: dict[str, Any]) -> PlanStatus:
         m = PlanStatus()
-        m.header.stamp.sec, tenths = divmod(cycle, 10)
-        m.header.stamp.nanosec = tenths * 100_000_000
+        m.header.stamp.sec, m.header.stamp.nanosec = sim_time(cycle)
         m.side = int(Side.LEFT)
         m.unum = self.unum
         m.decision_index = int(status.get("decision_index", 0))

@@ -44,6 +44,7 @@ from psp_ros.ros.codec import (
     WorldStateEncoder,
     clock_to_serialized,
     player_command_from_serialized,
+    sim_time,
     team_command_from_serialized,
 )
 from psp_ros.ros.params import SEED_MAX, ParamSpec, declare_all, params_help, unums_check
@@ -422,7 +423,8 @@ class RefereeNode(PspNode):
                        for k, v in self.referee.stats.commands.as_dict().items()})
         status.values = [KeyValue(key=k, value=str(v)) for k, v in values.items()]
         arr = DiagnosticArray(status=[status])
-        arr.header.stamp = self.get_clock().now().to_msg()
+        # Simulated time, as the world state and /clock: one time line in a bag.
+        arr.header.stamp.sec, arr.header.stamp.nanosec = sim_time(self.referee.cycle)
         self._pub_diag.publish(arr)
 
     def _end_match(self) -> None:

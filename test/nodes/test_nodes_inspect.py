@@ -57,6 +57,16 @@ def test_inspector_sees_the_live_match(launch: Callable, ros_env: dict[str, str]
     assert two.returncode == 0, two.stderr
     assert two.stdout.count("---\n") == 2 and "clock:" in two.stdout
 
+    # /diagnostics is stamped with the simulated time of the cycle it reports, as the
+    # world state and /clock are: one time line in a bag.
+    diag = cli(ros_env, "topic", "echo", "/diagnostics", "--once", "--timeout", "30")
+    assert diag.returncode == 0, diag.stderr
+    report = yaml.safe_load(diag.stdout[: -len("---\n")])
+    values = {kv["key"]: kv["value"] for kv in report["status"][0]["values"]}
+    stamp = report["header"]["stamp"]
+    assert stamp["sec"] * 10 + stamp["nanosec"] // 100_000_000 == int(values["cycle"])
+    assert values["world_state_publishers"] == "1"
+
     # Discovery starts from scratch in every call (no daemon) and, on a loaded
     # machine, may not have heard every participant yet: ask again, bounded.
     until_complete(ros_env, ("topic", "list", "-t"), [
