@@ -193,10 +193,10 @@ def run(args: argparse.Namespace) -> int:
                                       for key in ("start_ci95", "end_ci95", "final_ci95"))
         print(f"  {name:14s} start {m['start']:5.2f}{start_ci}  end {m['end']:5.2f}{end_ci}  "
               f"last {m['final_hours']:g} h {m['final']:5.2f}{final_ci}{theta}")
-    spans = {m["span_hours"] for m in summary["methods"].values()}
-    if spans and spans != {1.0}:
+    short = [m for m in summary["methods"].values() if m["short_run"]]
+    if short:
         print(f"  (runs shorter than 2 h: start and end are their first and last "
-              f"{min(spans):g} h, not hours)")
+              f"{short[0]['span_hours']:g} h, not hours)")
     if one_seed:
         print("  (one seed: no confidence interval"
               + (f"; the spec has {len(base.seeds)}: leave out --seeds to run them all)"

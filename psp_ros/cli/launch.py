@@ -154,14 +154,14 @@ class MatchLaunchConfig:
 
     def learner_settings(self) -> dict[str, Any] | None:
         """``learning`` as a full learner mapping (None: the defaults); checked."""
-        from psp_ros.config import config_dir
         from psp_ros.learning import load_learner_config
+        from psp_ros.learning.config import default_learning
 
         if self.learning is None:
             return None
         if isinstance(self.learning, str):
             return load_yaml(self.learning)
-        data = {**load_yaml(config_dir() / "learning.yaml"), **self.learning}
+        data = {**default_learning(), **self.learning}
         load_learner_config(data)  # ConfigError now, not in 11 nodes later
         return data
 

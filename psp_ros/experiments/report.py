@@ -90,9 +90,10 @@ def _row(exp: dict, name: str, m: dict, folder: Path | None = None) -> str:
     theta = "" if "theta" not in m else "[" + ", ".join(f"{w:+.2f}" for w in m["theta"]) + "]"
     paper = exp.get("paper", {}).get(name, "")
     seeds = int(m.get("seeds", len(exp.get("seeds", []))))
-    start = _mean(m["start"], m["start_ci95"], seeds) if "start_ci95" in m \
-        else f"{m['start']:.2f}"
-    end = _mean(m["end"], m["end_ci95"], seeds)
+    span = f"first {m['span_hours']:g} h" if m.get("short_run") else ""
+    start = _mean(m["start"], m["start_ci95"], seeds, span)
+    end = _mean(m["end"], m["end_ci95"], seeds,
+                f"last {m['span_hours']:g} h" if span else "")
     final = ("-" if "final" not in m  # summaries written before the field existed
              else _mean(m["final"], m["final_ci95"], seeds, f"{m['final_hours']:g} h"))
     command = reproduce_command(exp, folder)

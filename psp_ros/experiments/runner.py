@@ -63,6 +63,8 @@ class RunResult:
     rates: list[float]  # goals per 100 s of each window, in order
     score: list[int]  # final (ours, theirs)
     theta: list[float] | None  # final policy weights (psp), else None
+    # The learner's decision count at the end, from theta 0 (psp), else None: a run
+    # from a legacy policy includes the decisions of the runs that learned it.
     decisions: int | None
     wall_seconds: float
     fingerprint: str  # of the spec parts that decide this run's result

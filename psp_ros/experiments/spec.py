@@ -10,6 +10,7 @@ from typing import Any
 
 from psp_ros.config import ConfigError, config_dir, from_mapping, load_yaml, require
 from psp_ros.learning import LearnerConfig
+from psp_ros.learning.config import default_learning
 
 TEAMS = ("non-planning", "random-plans", "psp")
 # psp-ros experiment --mode distributed: player nodes per process unless told (the
@@ -110,21 +111,24 @@ class ExperimentSpec:
         twice = sorted({n for n in names if names.count(n) > 1})
         require(not twice, f"method names must be distinct, got {', '.join(twice)} "
                            f"more than once")
+        if self.learning is None:  # "learning:" left empty: nothing overridden
+            object.__setattr__(self, "learning", {})
         require(isinstance(self.learning, Mapping),
                 f"learning: expected keys of config/learning.yaml to override (e.g. "
                 f"learning: {{step_size: 5000.0}}), got {type(self.learning).__name__} "
                 f"{self.learning!r}")
+        defaults = default_learning()  # its own mistakes name config/learning.yaml
         try:  # checked now, whether or not a psp method reads it, not in a worker
-            self.learner_config()
+            self.learner_config(defaults)
         except ConfigError as exc:
             text = str(exc)
             raise ConfigError(text if text.startswith("learning") else f"learning: {text}"
                               ) from None
 
-    def learner_config(self) -> LearnerConfig:
-        """The learner a psp method runs with: config/learning.yaml with the spec's
-        ``learning`` overrides."""
-        merged = {**load_yaml(config_dir() / "learning.yaml"), **self.learning}
+    def learner_config(self, defaults: Mapping[str, Any] | None = None) -> LearnerConfig:
+        """The learner a psp method runs with: config/learning.yaml (or ``defaults``,
+        already read) with the spec's ``learning`` overrides."""
+        merged = {**(default_learning() if defaults is None else defaults), **self.learning}
         return from_mapping(LearnerConfig, merged, "learning")
 
     @property

@@ -9,8 +9,9 @@ quarter of the run (5 of 20 hours: an hour holds about a twentieth of a run's go
 reported beside ``end``, not instead of it), the ``rise`` between start and end, the
 ``fluctuation`` (standard deviation of the window rates within a run, averaged over
 seeds), and ``hours_to_90`` as the first time the hour-smoothed mean curve reaches 90 %
-of ``end``. A run shorter than 2 hours takes its first and last half for ``start`` and
-``end`` (``span_hours`` says how long they are), so that they never share a window.
+of ``end``. A run of fewer than two hours' windows takes its first and last half for
+``start`` and ``end`` (``short_run``; ``span_hours`` says how long they are), so that
+they share no window unless the run has only one.
 """
 
 from __future__ import annotations
@@ -83,6 +84,7 @@ def summarise(spec: ExperimentSpec, cs: list[MethodCurve]) -> dict[str, Any]:
     methods = {}
     for c in cs:
         k = min(per_hour, max(1, c.rates.shape[1] // 2))  # start and end share no window
+        short = k < per_hour
         start_mean, start_half = mean_ci(c.rates[:, :k].mean(axis=1))
         end_mean, end_half = mean_ci(c.rates[:, -k:].mean(axis=1))
         q = max(1, c.rates.shape[1] // 4)
@@ -95,6 +97,7 @@ def summarise(spec: ExperimentSpec, cs: list[MethodCurve]) -> dict[str, Any]:
             "end": round(float(end_mean), 3), "end_ci95": round(float(end_half), 3),
             "final": round(float(final_mean), 3), "final_ci95": round(float(final_half), 3),
             "final_hours": round(float(q * spec.window_cycles / 36000), 2),
+            "short_run": short,
             "span_hours": round(float(k * spec.window_cycles / 36000), 2),
             "rise": round(float(end_mean - start_mean), 3),
             "fluctuation": round(float(c.rates.std(axis=1).mean()), 3),

@@ -12,7 +12,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from psp_ros.config import from_mapping, load_yaml, require
+from psp_ros.config import config_dir, from_mapping, load_yaml, require
 
 TIME_INDICES = ("decision", "cycle")
 TRACE_DECAYS = ("step", "decision")
@@ -114,3 +114,9 @@ def load_learner_config(source: str | Path | Mapping[str, Any]) -> LearnerConfig
     if isinstance(source, Mapping):
         return from_mapping(LearnerConfig, source, "learning config")
     return from_mapping(LearnerConfig, load_yaml(source), str(source))
+
+
+def default_learning() -> dict[str, Any]:
+    """config/learning.yaml as a mapping, for callers that override some of its keys
+    (an experiment spec's ``learning:``, a launch file's ``learning:`` mapping)."""
+    return load_yaml(config_dir() / "learning.yaml")

@@ -19,7 +19,7 @@ from psp_ros.ros import qos, topics
 from psp_ros.ros.brain import IDLE, brain_names, make_away_team
 from psp_ros.ros.codec import team_commands_to_serialized
 from psp_ros.ros.params import SEED_MAX, ParamSpec, declare_all, params_help
-from psp_ros.ros.runtime import LockstepResponder, run_plain_node
+from psp_ros.ros.runtime import LockstepResponder, node_parser, run_node_program
 from psp_ros.sim.config import load_sim_config
 from psp_ros.sim.state import N_PER_TEAM, Commands, Side, WorldState
 
@@ -54,9 +54,9 @@ class OpponentNode(LockstepResponder):
 
 
 def main(args: list[str] | None = None) -> int:
-    return run_plain_node("opponent", __doc__.splitlines()[0],
-                          params_help(PARAMS, "config/nodes/opponent.yaml"),
-                          lambda: [OpponentNode()], args)
+    parser = node_parser("opponent", __doc__.splitlines()[0],
+                         params_help(PARAMS, "config/nodes/opponent.yaml"))
+    return run_node_program(parser, lambda _: [OpponentNode()], args)
 
 
 if __name__ == "__main__":

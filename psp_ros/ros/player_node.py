@@ -38,7 +38,7 @@ from psp_ros.ros.params import (
     declare_all,
     params_help,
 )
-from psp_ros.ros.runtime import EXIT_CONFIG, LockstepResponder, run_nodes, strip_ros_args
+from psp_ros.ros.runtime import LockstepResponder, node_parser, run_node_program
 from psp_ros.ros.status import final_status_record, write_final_status
 from psp_ros.sim.config import SimConfig, load_sim_config
 from psp_ros.sim.state import Side, WorldState
@@ -194,28 +194,21 @@ def main(args: list[str] | None = None) -> int:
     and destroying probe nodes at the same moment hung Fast DDS 3.2.3's discovery twice
     in about 30 launches (a lock-order deadlock between its receive and event threads,
     eProsima/Fast-DDS#6502), so the launcher never relies on the probe."""
-    argv = list(sys.argv if args is None else args)
-    parser = argparse.ArgumentParser(prog="player", description=__doc__.splitlines()[0],
-                                     epilog=params_help(PARAMS, "config/nodes/player.yaml"),
-                                     formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser = node_parser("player", __doc__.splitlines()[0],
+                         params_help(PARAMS, "config/nodes/player.yaml"))
     parser.add_argument("--unum", type=int, default=None,
                         help="uniform number 1..11 (else: the unum parameter)")
-    try:
-        plain = strip_ros_args("player", argv)
-        if plain is None:
-            return EXIT_CONFIG
-        opts = parser.parse_args(plain[1:])
-    except SystemExit as exc:
-        return EXIT_CONFIG if exc.code else 0
-    if opts.unum is not None and not 1 <= opts.unum <= 11:
-        print(f"player: error: --unum must be in 1..11, got {opts.unum}", file=sys.stderr)
-        return EXIT_CONFIG
 
-    def build() -> list[PlayerNode]:
+    def check(opts: argparse.Namespace, argv: list[str]) -> str | None:
+        if opts.unum is not None and not 1 <= opts.unum <= 11:
+            return f"--unum must be in 1..11, got {opts.unum}"
+        return None
+
+    def build(opts: argparse.Namespace) -> list[PlayerNode]:
         unum = opts.unum if opts.unum is not None else unum_from_parameters()
         return [PlayerNode(unum=unum)]
 
-    return run_nodes("player", build, argv)
+    return run_node_program(parser, build, args, check)
 
 
 if __name__ == "__main__":

@@ -20,13 +20,7 @@ import sys
 
 from psp_ros.ros.params import params_help
 from psp_ros.ros.player_node import PARAMS, PlayerNode
-from psp_ros.ros.runtime import (
-    EXIT_CONFIG,
-    StateFanOut,
-    node_name_remap,
-    run_nodes,
-    strip_ros_args,
-)
+from psp_ros.ros.runtime import StateFanOut, node_name_remap, node_parser, run_node_program
 
 
 def parse_unums(text: str) -> list[int]:
@@ -49,33 +43,27 @@ def parse_unums(text: str) -> list[int]:
 
 
 def main(args: list[str] | None = None) -> int:
-    argv = list(sys.argv if args is None else args)
-    parser = argparse.ArgumentParser(
-        prog="players", description=__doc__.splitlines()[0],
-        epilog=params_help(PARAMS, "config/nodes/player.yaml") + "\n(for every node; "
-        "--unums sets each one's unum)",
-        formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser = node_parser(
+        "players", __doc__.splitlines()[0],
+        params_help(PARAMS, "config/nodes/player.yaml") + "\n(for every node; --unums "
+        "sets each one's unum)")
     parser.add_argument("--unums", type=parse_unums, default=list(range(1, 12)))
     parser.add_argument("--fan-out", action=argparse.BooleanOptionalAction, default=True,
                         help="one world-state subscription for all the nodes (default)")
     parser.add_argument("--send-together", action=argparse.BooleanOptionalAction,
                         default=True, help="with --fan-out, publish the nodes' commands "
                         "once all have answered the cycle (default)")
-    try:
-        plain = strip_ros_args("players", argv)
-        if plain is None:
-            return EXIT_CONFIG
-        opts = parser.parse_args(plain[1:])
-    except SystemExit as exc:
-        return EXIT_CONFIG if exc.code else 0
-    rename = node_name_remap(argv)
-    if rename is not None and len(opts.unums) > 1:
-        print(f"players: error: -r {rename} would give all {len(opts.unums)} player nodes "
-              f"the same name; rename one with -r player_N:__node:=NAME, or run the "
-              f"renamed player alone (psp-ros-player)", file=sys.stderr)
-        return EXIT_CONFIG
-    return run_nodes("players", lambda: build_players(opts.unums, opts.fan_out,
-                                                      opts.send_together), argv)
+
+    def check(opts: argparse.Namespace, argv: list[str]) -> str | None:
+        rename = node_name_remap(argv)
+        if rename is not None and len(opts.unums) > 1:
+            return (f"-r {rename} would give all {len(opts.unums)} player nodes the same "
+                    f"name; rename one with -r player_N:__node:=NAME, or run the renamed "
+                    f"player alone (psp-ros-player)")
+        return None
+
+    return run_node_program(parser, lambda opts: build_players(
+        opts.unums, opts.fan_out, opts.send_together), args, check)
 
 
 def build_players(unums: list[int], fan_out: bool = True,

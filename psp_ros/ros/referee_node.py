@@ -48,7 +48,7 @@ from psp_ros.ros.codec import (
     team_command_from_serialized,
 )
 from psp_ros.ros.params import SEED_MAX, ParamSpec, declare_all, params_help, unums_check
-from psp_ros.ros.runtime import PspNode, run_plain_node
+from psp_ros.ros.runtime import PspNode, node_parser, run_node_program
 from psp_ros.ros.summary import match_fields
 from psp_ros.sim.config import SimConfig, load_sim_config
 from psp_ros.sim.referee import Referee, derive_streams, load_kernels
@@ -452,9 +452,9 @@ class RefereeNode(PspNode):
 
 
 def main(args: list[str] | None = None) -> int:
-    return run_plain_node("referee", __doc__.splitlines()[0],
-                          params_help(PARAMS, "config/nodes/referee.yaml"),
-                          lambda: [RefereeNode()], args)
+    parser = node_parser("referee", __doc__.splitlines()[0],
+                         params_help(PARAMS, "config/nodes/referee.yaml"))
+    return run_node_program(parser, lambda _: [RefereeNode()], args)
 
 
 if __name__ == "__main__":

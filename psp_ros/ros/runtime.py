@@ -246,22 +246,36 @@ def die_with_parent() -> None:
         os._exit(EXIT_INTERRUPTED)
 
 
-def run_plain_node(prog: str, description: str, epilog: str,
-                   build: Callable[[], Sequence[PspNode]], args: list[str] | None) -> int:
-    """``main`` of a node program without options of its own (referee, opponent):
-    ``--help`` prints what it is and its parameters, anything else but ROS arguments
-    is refused, and the nodes of ``build`` run (``run_nodes``)."""
+def node_parser(prog: str, description: str, epilog: str) -> argparse.ArgumentParser:
+    """The argument parser of a node program: its own options go here, ROS arguments
+    after ``--ros-args``; ``epilog`` lists its parameters (``params_help``)."""
+    return argparse.ArgumentParser(prog=prog, description=description, epilog=epilog,
+                                   formatter_class=argparse.RawDescriptionHelpFormatter)
+
+
+def run_node_program(parser: argparse.ArgumentParser,
+                     build: Callable[[argparse.Namespace], Sequence[PspNode]],
+                     args: list[str] | None,
+                     check: Callable[[argparse.Namespace, list[str]], str | None] | None = None
+                     ) -> int:
+    """``main`` of every node program: the ROS arguments are checked and set apart, the
+    rest parsed by ``parser`` (``--help`` prints it and starts nothing; an unknown
+    option is refused), ``check(options, argv)`` may refuse them in one line, then the
+    nodes ``build(options)`` makes run (``run_nodes``)."""
     argv = list(sys.argv if args is None else args)
-    parser = argparse.ArgumentParser(prog=prog, description=description, epilog=epilog,
-                                     formatter_class=argparse.RawDescriptionHelpFormatter)
+    prog = parser.prog
     plain = strip_ros_args(prog, argv)
     if plain is None:
         return EXIT_CONFIG
     try:
-        parser.parse_args(plain[1:])
+        opts = parser.parse_args(plain[1:])
     except SystemExit as exc:
         return EXIT_CONFIG if exc.code else 0
-    return run_nodes(prog, build, argv)
+    problem = check(opts, argv) if check is not None else None
+    if problem:
+        print(f"{prog}: error: {problem}", file=sys.stderr)
+        return EXIT_CONFIG
+    return run_nodes(prog, lambda: build(opts), argv)
 
 
 def strip_ros_args(prog: str, argv: Sequence[str]) -> list[str] | None:

@@ -207,3 +207,12 @@ def test_a_start_policy_the_spec_s_learner_cannot_continue_is_refused_up_front(
                          "methods:\n" + method + "}\n")
     assert f"method p, seed 1: {policy}: its trace z, Delta and t were accumulated with " \
            f"time_index='cycle', and this run's is 'decision': restart them" in err
+
+
+def test_an_empty_learning_key_overrides_nothing(tmp_path):
+    spec = tmp_path / "s.yaml"
+    spec.write_text(HEAD + ONE + "learning:\n")
+    loaded = load_spec(spec)
+    assert loaded.learning == {}
+    assert loaded.learner_config() == ExperimentSpec(
+        "t", "t", "opp_a", loaded.methods, hours=0.01, window_minutes=0.2).learner_config()

@@ -77,5 +77,5 @@ def test_a_run_records_its_command_for_the_report(tmp_path, capsys):
     # --out is part of it: a policy_from chain finds its sources beside it
     assert (f"| `psp-ros experiment {spec.resolve()} --hours 0.005 --seeds 1 --out {out}` |"
             in page)
-    assert "| mine | n |" in page and "(1 seed)" in page
+    assert "| mine | n |" in page and "1 seed)" in page
     assert "1 seed x 0.005 h against opp_a." in page

@@ -56,6 +56,7 @@ def test_a_run_shorter_than_two_hours_splits_start_and_end_in_halves() -> None:
                   )["methods"]["m"]
     # start: seeds (1+3)/2 = 2 and 3 -> 2.5; end: 5 and 4 -> 4.5; each over 0.5 h.
     assert (m["start"], m["end"], m["rise"], m["span_hours"]) == (2.5, 4.5, 2.0, 0.5)
+    assert m["short_run"] is True
     # start CI: 12.706 * sd(2, 3) 0.70711 / sqrt 2 = 6.353.
     assert m["start_ci95"] == pytest.approx(6.353, abs=1e-3)
     # The 2-window smoothed mean curve: 2.5, 3.5, 4.5; 90 % of 4.5 is 4.05: reached by
@@ -71,4 +72,15 @@ def test_a_run_of_two_hours_or_more_keeps_the_first_and_last_hour() -> None:
     mean, half = mean_ci(np.array(rates))
     m = summarise(spec, [MethodCurve("m", hours, np.array(rates), mean, half, None)]
                   )["methods"]["m"]
-    assert (m["start"], m["end"], m["span_hours"]) == (1.5, 4.0, 1.0)
+    assert (m["start"], m["end"], m["span_hours"], m["short_run"]) == (1.5, 4.0, 1.0, False)
+
+
+def test_a_window_that_does_not_divide_an_hour_is_not_a_short_run() -> None:
+    # 25-minute windows: an "hour" is round(60 / 25) = 2 windows, 50 minutes.
+    spec = ExperimentSpec("x", "t", "opp_a", (Method("m", "non-planning"),), hours=20,
+                          window_minutes=25, seeds=(1,))
+    rates = np.ones((1, 48))
+    mean, half = mean_ci(rates)
+    hours = (np.arange(48) + 1) * 25 / 60
+    m = summarise(spec, [MethodCurve("m", hours, rates, mean, half, None)])["methods"]["m"]
+    assert m["short_run"] is False and m["span_hours"] == 0.83

@@ -35,9 +35,15 @@ def main() -> int:
             return 2
         future = client.set_parameters([Parameter(args.name, value=yaml.safe_load(args.value))])
         rclpy.spin_until_future_complete(node, future, timeout_sec=args.timeout)
+        if not future.done():
+            print(f"no answer to set_parameters within {args.timeout} s", file=sys.stderr)
+            return 2
         result = future.result().results[0]
         future = client.get_parameters([args.name])
         rclpy.spin_until_future_complete(node, future, timeout_sec=args.timeout)
+        if not future.done():
+            print(f"no answer to get_parameters within {args.timeout} s", file=sys.stderr)
+            return 2
         value = future.result().values[0]
         print(json.dumps({"successful": result.successful, "reason": result.reason,
                           "value": parameter_value_to_python(value)}))

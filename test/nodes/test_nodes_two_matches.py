@@ -104,6 +104,6 @@ def test_the_launcher_warns_once_when_a_world_state_publisher_joins_its_match(
                   "--linger", "60"])
     wait_for(lambda: "warning: 2 publishers of /psp/world_state" in match.output(), 60,
              what="the launcher's warning")
-    time.sleep(1.0)
+    time.sleep(3.5)  # three more /diagnostics that still report 2 publishers
     assert match.output().count("warning: 2 publishers of /psp/world_state") == 1
     assert match.proc.poll() is None  # a warning: the match is not stopped

@@ -8,6 +8,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+import yaml
 
 from psp_ros.config import config_dir
 from psp_ros.experiments.match import Match, build_team
@@ -42,9 +43,12 @@ def test_given_learning_settings_are_the_ones_it_learns_with(policy) -> None:
 
 
 def test_theta_and_the_decision_count_come_from_the_file(policy) -> None:
-    saved = build_team("psp", CFG, np.random.default_rng(9), policy=policy).chooser.snapshot()
-    again = build_team("psp", CFG, np.random.default_rng(10), policy=policy).chooser.snapshot()
-    assert saved.estimator == again.estimator and saved.decisions == again.decisions > 0
+    state = yaml.safe_load(policy.read_text())["state"]
+    for seed in (9, 10):
+        loaded = build_team("psp", CFG, np.random.default_rng(seed), policy=policy).chooser
+        assert [float.hex(w) for w in loaded.theta] == \
+            [float.hex(float(w)) for w in state["estimator"]["theta"]]
+        assert loaded.decisions == state["decisions"] > 0
 
 
 def test_each_run_s_seed_draws_its_own_plan_choices(policy) -> None:
