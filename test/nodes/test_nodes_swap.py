@@ -9,8 +9,10 @@ import pytest
 from nodes_harness import WorldWatcher, children_of, python_module, read_summary, wait_for
 
 # Long enough that the swap (a CLI start, the old opponent's shutdown, the new one's
-# start: several seconds) always lands well inside the match, at ~250 cycles/s.
-CYCLES = 5000
+# start: several seconds, more on a loaded machine) always lands well inside the match:
+# the 11 players in one process now run at 500-800 cycles/s, so 5,000 cycles lasted
+# 6-10 s and a swap under load once ended after cycle 4,500.
+CYCLES = 12000
 SWAP_AT = 400
 
 
