@@ -161,7 +161,7 @@ class MatchLaunchConfig:
             return None
         if isinstance(self.learning, str):
             return load_yaml(self.learning)
-        data = {**default_learning(), **self.learning}
+        data = default_learning(self.learning)
         load_learner_config(data)  # ConfigError now, not in 11 nodes later
         return data
 
@@ -673,12 +673,13 @@ class _Monitor:
             return
         if publishers > 1 and not self._warned_publishers:
             self._warned_publishers = True
+            from psp_ros.ros import topics
+            from psp_ros.ros.transport import domain_shown
+
             self.launcher.say(
-                f"warning: {publishers} publishers of /psp/world_state: another referee or "
-                f"a bag replay is in ROS_DOMAIN_ID "
-                f"{self.launcher.env.get('ROS_DOMAIN_ID', '0 (unset)')}; the players "
-                f"answer the newest cycle they hear, so this match may stall: stop it, "
-                f"or replay into another domain")
+                f"warning: {publishers} publishers of {topics.WORLD_STATE}: another "
+                f"referee or a bag replay is in ROS_DOMAIN_ID "
+                f"{domain_shown(self.launcher.env)}; {topics.RIVAL_WORLD_STATE}")
 
     def _another_match(self) -> bool:
         """In our first seconds: does a second node publish the world state (another
@@ -908,9 +909,11 @@ def world_state_publishers(node: Any) -> int:
 
 def another_match_text(env: dict[str, str], found: str) -> str:
     """The launcher's one line when another match holds its ROS domain."""
-    domain = env.get("ROS_DOMAIN_ID", "0 (unset)")
+    from psp_ros.ros.transport import domain_shown
+
     return (f"error: another psp_ros match, or another publisher of the world state such "
-            f"as a bag replay, is running in ROS_DOMAIN_ID {domain} ({found}): stop it, or "
+            f"as a bag replay, is running in ROS_DOMAIN_ID {domain_shown(env)} ({found}): "
+            f"stop it, or "
             f"give this match its own domain (ros_domain_id in the launch config, or "
             f"ROS_DOMAIN_ID)")
 

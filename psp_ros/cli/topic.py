@@ -91,8 +91,9 @@ def graph_advice(needs: str = "a match is running (psp-ros launch)") -> str:
     ``psp-ros team status`` and ``psp-ros swap-opponent`` end their "nothing found"
     errors with it; ``needs`` says what should be running.
     """
-    domain = os.environ.get("ROS_DOMAIN_ID", "0 (unset)")
-    return (f"Check that {needs}, in this ROS_DOMAIN_ID ({domain}), with the same "
+    from psp_ros.ros.transport import domain_shown
+
+    return (f"Check that {needs}, in this ROS_DOMAIN_ID ({domain_shown()}), with the same "
             f"ROS_AUTOMATIC_DISCOVERY_RANGE; `psp-ros topic list` shows what is on the graph.")
 
 

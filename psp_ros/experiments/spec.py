@@ -9,7 +9,7 @@ from pathlib import Path
 from typing import Any
 
 from psp_ros.config import ConfigError, config_dir, from_mapping, load_yaml, require
-from psp_ros.learning import LearnerConfig
+from psp_ros.learning import LearnerConfig, load_learner_config
 from psp_ros.learning.config import default_learning
 
 TEAMS = ("non-planning", "random-plans", "psp")
@@ -117,19 +117,18 @@ class ExperimentSpec:
                 f"learning: expected keys of config/learning.yaml to override (e.g. "
                 f"learning: {{step_size: 5000.0}}), got {type(self.learning).__name__} "
                 f"{self.learning!r}")
-        defaults = default_learning()  # its own mistakes name config/learning.yaml
+        default_learning()  # config/learning.yaml's own mistakes name that file
         try:  # checked now, whether or not a psp method reads it, not in a worker
-            self.learner_config(defaults)
+            self.learner_config()
         except ConfigError as exc:
             text = str(exc)
             raise ConfigError(text if text.startswith("learning") else f"learning: {text}"
                               ) from None
 
-    def learner_config(self, defaults: Mapping[str, Any] | None = None) -> LearnerConfig:
-        """The learner a psp method runs with: config/learning.yaml (or ``defaults``,
-        already read) with the spec's ``learning`` overrides."""
-        merged = {**(default_learning() if defaults is None else defaults), **self.learning}
-        return from_mapping(LearnerConfig, merged, "learning")
+    def learner_config(self) -> LearnerConfig:
+        """The learner a psp method runs with: config/learning.yaml with the spec's
+        ``learning`` overrides."""
+        return load_learner_config(default_learning(self.learning), where="learning")
 
     @property
     def cycles(self) -> int:

@@ -109,14 +109,16 @@ class LearnerConfig:
         return max(1, self.update_every)
 
 
-def load_learner_config(source: str | Path | Mapping[str, Any]) -> LearnerConfig:
-    """LearnerConfig from a YAML file path or an already-loaded mapping."""
+def load_learner_config(source: str | Path | Mapping[str, Any],
+                        where: str = "learning config") -> LearnerConfig:
+    """LearnerConfig from a YAML file path or an already-loaded mapping (whose mistakes
+    messages name ``where``)."""
     if isinstance(source, Mapping):
-        return from_mapping(LearnerConfig, source, "learning config")
+        return from_mapping(LearnerConfig, source, where)
     return from_mapping(LearnerConfig, load_yaml(source), str(source))
 
 
-def default_learning() -> dict[str, Any]:
-    """config/learning.yaml as a mapping, for callers that override some of its keys
-    (an experiment spec's ``learning:``, a launch file's ``learning:`` mapping)."""
-    return load_yaml(config_dir() / "learning.yaml")
+def default_learning(overrides: Mapping[str, Any] | None = None) -> dict[str, Any]:
+    """config/learning.yaml as a mapping, with ``overrides`` (an experiment spec's or a
+    launch file's ``learning:`` mapping) in place of its keys."""
+    return {**load_yaml(config_dir() / "learning.yaml"), **(overrides or {})}

@@ -391,9 +391,7 @@ class RefereeNode(PspNode):
             self._next_publishers_warning = now + 10.0
             self.get_logger().error(
                 f"{publishers - 1} other publisher(s) of {topics.WORLD_STATE}: another "
-                f"referee or a bag replay in this ROS domain; the players answer the "
-                f"newest cycle they hear, so this match may stall: stop it, or replay "
-                f"into another ROS_DOMAIN_ID")
+                f"referee or a bag replay in this ROS domain; {topics.RIVAL_WORLD_STATE}")
         return publishers
 
     def _publish_diagnostics(self) -> None:

@@ -407,7 +407,10 @@ def stop_on_signals(nodes: Sequence[PspNode]) -> None:
 
 def run_nodes(prog: str, build: Callable[[], Sequence[PspNode]],
               args: Sequence[str] | None = None) -> int:
-    """Init rclpy, build the nodes, spin until all are done; the process's exit code."""
+    """Init rclpy, build the nodes, spin until all are done; the process's exit code.
+
+    ``args`` has been through ``run_node_program``, which refused bad ROS arguments
+    before rcl could log its own, C-located, error."""
     die_with_parent()
     apply_scheduling()
     argv = list(sys.argv if args is None else args)
@@ -416,15 +419,13 @@ def run_nodes(prog: str, build: Callable[[], Sequence[PspNode]],
     if problem:
         print(f"{prog}: error: {problem}", file=sys.stderr)
         return EXIT_CONFIG
-    if strip_ros_args(prog, argv) is None:  # before rcl logs its own, C-located, error
-        return EXIT_CONFIG
     try:
         # Our own SIGINT/SIGTERM handling (below): rclpy's raises KeyboardInterrupt in
         # whatever callback is running, which rclpy then logs as a FATAL error with a
         # stack, and shuts the context down under the nodes before they have written
         # their summaries.
         rclpy.init(args=argv, signal_handler_options=SignalHandlerOptions.NO)
-    except Exception as exc:  # rclpy raises RCLError (checked above: should not happen)
+    except Exception as exc:  # rclpy raises RCLError (checked before: should not happen)
         print(f"{prog}: error: {ros_args_error_text(exc, prog)}", file=sys.stderr)
         return EXIT_CONFIG
     nodes: list[PspNode] = []

@@ -30,6 +30,11 @@ def use_default_transport(env: MutableMapping[str, str] | None = None) -> str:
     return target.setdefault(TRANSPORTS_ENV, DEFAULT_TRANSPORTS)
 
 
+def domain_shown(env: Mapping[str, str] | None = None) -> str:
+    """``ROS_DOMAIN_ID`` of ``env`` (default: this process's) as messages show it."""
+    return (os.environ if env is None else env).get("ROS_DOMAIN_ID", "0 (unset)")
+
+
 def domain_id_problem(env: Mapping[str, str] | None = None) -> str | None:
     """What is wrong with ``ROS_DOMAIN_ID`` in ``env`` (default: this process's), or None.
 

@@ -120,17 +120,18 @@ PARAM_PEER = str(Path(__file__).with_name("param_peer.py"))
 
 
 @pytest.mark.ros
-@pytest.mark.parametrize(("node", "module", "name", "value", "kept"), [
-    ("/psp/referee", "psp_ros.ros.referee_node", "max_cycles", "5", 0),
-    ("/psp/player_1", "psp_ros.ros.player_node", "team", "opp_b", "non-planning"),
+@pytest.mark.parametrize(("node", "argv", "name", "value", "kept"), [
+    # the referee waits for its players (60 s): it is up while the peer asks
+    ("/psp/referee", ["psp_ros.ros.referee_node", "--ros-args", "-p", "startup_timeout:=60.0"],
+     "max_cycles", "5", 0),
+    ("/psp/player_1", ["psp_ros.ros.player_node"], "team", "opp_b", "non-planning"),
 ])
 def test_a_parameter_set_at_run_time_is_refused_not_ignored(
-        ros_env: dict[str, str], spawn, node: str, module: str, name: str, value: str,
+        ros_env: dict[str, str], spawn, node: str, argv: list[str], name: str, value: str,
         kept: object) -> None:
     """The nodes read their parameters at start-up; a ``ros2 param set`` later would be
     acknowledged and change nothing, so it is refused (read-only descriptors)."""
-    spawn("node", python_module(module, "--ros-args", "-p", "startup_timeout:=60.0")
-          if "referee" in module else python_module(module))
+    spawn("node", python_module(*argv))
     result = subprocess.run([sys.executable, PARAM_PEER, node, name, value], env=ros_env,
                             capture_output=True, text=True, timeout=60)
     assert result.returncode == 0, result.stderr
