@@ -64,6 +64,11 @@ class ScenarioRun:
     reward_total: float
 
 
+#: What ``check_expectations`` compares (config/scenarios/README.md).
+EXPECT_KEYS = frozenset({"modes", "final_mode", "score", "reward_total", "ball_pos",
+                         "ball_tolerance", "ball_vel_x_sign", "min_distance", "own_halves"})
+
+
 def _merge(base: dict[str, Any], over: dict[str, Any]) -> dict[str, Any]:
     out = copy.deepcopy(base)
     for k, v in over.items():
@@ -97,6 +102,14 @@ def load_scenario(path: str | Path, base_sim: dict[str, Any] | None = None) -> S
     unknown = set(data) - known
     if unknown:
         raise ConfigError(f"{where}: unknown keys {sorted(unknown)}; valid: {sorted(known)}")
+    expect = data.get("expect") or {}
+    if not isinstance(expect, dict):
+        raise ConfigError(f"{key_path(where, 'expect')}: expected a mapping of expectations, "
+                          f"found {expect!r}")
+    wrong = set(expect) - EXPECT_KEYS
+    if wrong:  # a misspelt expectation would never be checked: the test could not fail
+        raise ConfigError(f"{key_path(where, 'expect')}: unknown keys {sorted(wrong)}; valid: "
+                          f"{sorted(EXPECT_KEYS)}")
     sim = from_mapping(SimConfig, _merge(base_sim or {}, data.get("sim") or {}),
                        key_path(where, "sim"))
     try:
@@ -132,7 +145,7 @@ def load_scenario(path: str | Path, base_sim: dict[str, Any] | None = None) -> S
         ball_vel=_vec(ball.get("vel", [0.0, 0.0]), key_path(where, "ball.vel")),
         ball_owner=-1 if owner is None else _index(owner, key_path(where, "ball_owner")),
         commands=tuple(commands), cycles=int(data.get("cycles", 10)),
-        expect=dict(data.get("expect") or {}),
+        expect=dict(expect),
     )
 
 
