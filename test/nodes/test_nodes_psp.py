@@ -10,11 +10,10 @@ from __future__ import annotations
 
 import signal
 import subprocess
-import time
 from collections.abc import Callable
 
 import pytest
-from nodes_harness import python_module, read_summary, wait_for
+from nodes_harness import WorldWatcher, python_module, read_summary, wait_for
 
 from psp_ros.config import config_dir, load_yaml
 from psp_ros.experiments.match import Match, build_team
@@ -25,6 +24,7 @@ from psp_ros.sim.config import load_sim_config
 
 CYCLES = 3000
 SEED = 1
+STOP_AFTER = 2000  # cycles before the match stopped by hand is stopped
 # config/learning.yaml updates theta every 3000 cycles, once in a 3000-cycle match and
 # at its last cycle; every 300 cycles it moves 10 times during the match: a real check.
 LEARNING = {"update_every": 300, "step_size": 3000.0}
@@ -35,12 +35,12 @@ def cli(env: dict[str, str], *args: str, timeout: float = 60) -> subprocess.Comp
                           capture_output=True, text=True, timeout=timeout)
 
 
-def headless_match() -> Match:
+def headless_match(cycles: int = CYCLES) -> Match:
     cfg = load_sim_config()
     learner = load_learner_config({**load_yaml(config_dir() / "learning.yaml"), **LEARNING})
     match = Match(lambda rng: build_team("psp", cfg, rng, learning=learner), "opp_a", cfg,
                   SEED)
-    match.run(CYCLES)
+    match.run(cycles)
     return match
 
 
@@ -95,19 +95,27 @@ def test_distributed_psp_equals_headless(launch: Callable, ros_env: dict[str, st
 
 
 @pytest.mark.ros
-def test_a_learning_match_stopped_by_hand_leaves_its_policies(launch: Callable) -> None:
-    launcher, run_dir = launch(home="psp", away="opp_a", seed=SEED, max_cycles=0,
-                               players_per_process=11, learning=LEARNING)
-    referee_log = run_dir / "referee.log"
-    wait_for(lambda: referee_log.exists() and "kick-off" in referee_log.read_text(), 90,
-             what="kick-off")
-    time.sleep(3)  # a few thousand cycles of learning
-    launcher.proc.send_signal(signal.SIGINT)
-    assert launcher.wait(timeout=60) == 128 + signal.SIGINT, launcher.output()[-3000:]
+def test_a_learning_match_stopped_by_hand_leaves_its_policies(
+        launch: Callable, ros_env: dict[str, str]) -> None:
+    watcher = WorldWatcher(int(ros_env["ROS_DOMAIN_ID"]))
+    try:
+        launcher, run_dir = launch(home="psp", away="opp_a", seed=SEED, max_cycles=0,
+                                   players_per_process=11, learning=LEARNING)
+        # 2,000 cycles of learning, however fast the machine
+        wait_for(lambda: watcher.cycles and watcher.cycles[-1] >= STOP_AFTER, 120,
+                 what=f"cycle {STOP_AFTER}")
+        launcher.proc.send_signal(signal.SIGINT)
+        assert launcher.wait(timeout=60) == 128 + signal.SIGINT, launcher.output()[-3000:]
+    finally:
+        watcher.close()
     finals = read_final_statuses(run_dir)
     assert sorted(finals) == list(range(1, 12))
+    # The headless match decides this often by then: the players did learn.
+    decided = headless_match(STOP_AFTER).home.chooser.decisions
+    assert decided > 0
     for unum, final in finals.items():
         assert final["time_over"] is False
+        assert final["cycle"] >= STOP_AFTER and final["decision_index"] >= decided, final
         saved = load_yaml(run_dir / f"policy_player_{unum}.yaml")
         assert saved["state_digest"] == final["digest"], unum  # the learner as it stopped
     assert "(11 files, each at its player's last cycle (stopped before TIME_OVER))" \

@@ -2,25 +2,26 @@
 
 from __future__ import annotations
 
+import signal
 import subprocess
 from collections.abc import Callable
 
 import pytest
 from nodes_harness import WorldWatcher, children_of, python_module, read_summary, wait_for
 
-# Long enough that the swap (a CLI start, the old opponent's shutdown, the new one's
-# start: several seconds, more on a loaded machine) always lands well inside the match:
-# the 11 players in one process now run at 500-800 cycles/s, so 5,000 cycles lasted
-# 6-10 s and a swap under load once ended after cycle 4,500.
-CYCLES = 12000
+# The match has no cycle limit: it is stopped by hand (SIGINT, as Ctrl-C) once it has
+# played AFTER_SWAP cycles past the swap, so the swap lands inside the match at any
+# machine speed (a fixed length was either too short for a loaded machine or, on a
+# fast one, over before the swap).
 SWAP_AT = 400
+AFTER_SWAP = 1500
 
 
 @pytest.mark.ros
 def test_swap_opponent_mid_match(launch: Callable, ros_env: dict[str, str]) -> None:
     watcher = WorldWatcher(int(ros_env["ROS_DOMAIN_ID"]))
     try:
-        launcher, run_dir = launch(max_cycles=CYCLES, players_per_process=11, away="opp_a",
+        launcher, run_dir = launch(max_cycles=0, players_per_process=11, away="opp_a",
                                    lockstep_timeout=2.0)
         wait_for(lambda: watcher.cycles and watcher.cycles[-1] >= SWAP_AT, 90,
                  what=f"cycle {SWAP_AT}")
@@ -31,14 +32,17 @@ def test_swap_opponent_mid_match(launch: Callable, ros_env: dict[str, str]) -> N
         assert swap.returncode == 0, swap.stderr
         assert swap.stdout.strip() == "ok opp_b"
         swapped_by = watcher.cycles[-1]
-        assert swapped_by < CYCLES - 500, f"the swap ended at cycle {swapped_by}: too late"
-        assert launcher.wait(timeout=120) == 0, launcher.output()[-3000:]
+        # The match goes on with the new opponent, then is stopped by hand.
+        wait_for(lambda: watcher.cycles[-1] >= swapped_by + AFTER_SWAP, 120,
+                 what=f"cycle {swapped_by + AFTER_SWAP}, {AFTER_SWAP} after the swap")
+        launcher.proc.send_signal(signal.SIGINT)
+        assert launcher.wait(timeout=60) == 128 + signal.SIGINT, launcher.output()[-3000:]
     finally:
         watcher.close()
 
     summary = read_summary(run_dir)
     children = children_of(run_dir)
-    assert summary["time_over"] is True and summary["cycles"] == CYCLES
+    assert summary["time_over"] is False and summary["cycles"] >= swapped_by + AFTER_SWAP
     # The players ran on through the swap: same process, never a missed cycle.
     assert children["players"] == players_pid
     assert summary["misses"]["left"] == {str(u): 0 for u in range(1, 12)}
@@ -59,5 +63,5 @@ def test_swap_opponent_mid_match(launch: Callable, ros_env: dict[str, str]) -> N
     assert cycles == sorted(set(cycles)), "cycles not strictly increasing"
     repeated = {c for i, c in enumerate(raw) if i > 0 and raw[i - 1] == c}
     assert any(c > SWAP_AT for c in repeated), "the open cycle was not republished in the gap"
-    assert cycles[-1] == CYCLES
-    assert cycles == list(range(cycles[0], CYCLES + 1)), "a cycle was lost"
+    assert cycles[-1] >= swapped_by + AFTER_SWAP
+    assert cycles == list(range(cycles[0], cycles[-1] + 1)), "a cycle was lost"

@@ -3,6 +3,7 @@ starts anything; the first goes on, untouched."""
 
 from __future__ import annotations
 
+import signal
 import sys
 import time
 from collections.abc import Callable
@@ -16,16 +17,15 @@ from psp_ros.experiments.match import Match
 from psp_ros.ros.summary import COMPARED_KEYS, headless_summary
 from psp_ros.sim.config import load_sim_config
 
-# The first match must still run when the second launcher looks (up to ~35 s after the
-# first started). 12,000 cycles did at 300 cycles/s; with 11 players in one process
-# the match now runs at 450-650, and it had ended. 30,000: 46 s even at 650.
-CYCLES = 30000
+# The first match has no cycle limit and is stopped by hand (SIGINT) once the second
+# launcher has given up, so it is running whenever the second looks, at any machine
+# speed (a fixed length had to be retuned three times as the match got faster).
 
 
 @pytest.mark.ros
 def test_a_second_match_in_the_same_domain_is_refused(launch: Callable) -> None:
     started = time.monotonic()
-    first, first_dir = launch("first", max_cycles=CYCLES, players_per_process=11)
+    first, first_dir = launch("first", max_cycles=0, players_per_process=11)
     referee_log = first_dir / "referee.log"
     wait_for(lambda: referee_log.exists() and "kick-off" in referee_log.read_text(), 90,
              what="kick-off of the first match")
@@ -34,7 +34,7 @@ def test_a_second_match_in_the_same_domain_is_refused(launch: Callable) -> None:
     time.sleep(max(0.0, ANOTHER_MATCH_WINDOW_S + 1.0 - (time.monotonic() - started)))
     assert first.proc.poll() is None, "the first match ended before the second started"
 
-    second, _ = launch("second", max_cycles=CYCLES, players_per_process=11)
+    second, _ = launch("second", max_cycles=1000, players_per_process=11)
     code = second.wait(timeout=90)
     assert first.proc.poll() is None, "the first match ended before the second looked"
     assert code == 1, second.output()[-3000:]
@@ -48,13 +48,14 @@ def test_a_second_match_in_the_same_domain_is_refused(launch: Callable) -> None:
     # The first match never stopped for the newcomer, and its result is unchanged: the
     # newcomer sent it nothing (before session 9 its players answered the first match's
     # world states for a few seconds, racing its own players).
-    assert first.wait(timeout=240) == 0, first.output()[-3000:]
+    first.proc.send_signal(signal.SIGINT)
+    assert first.wait(timeout=60) == 128 + signal.SIGINT, first.output()[-3000:]
     summary = read_summary(first_dir)
-    assert summary["time_over"] is True and summary["cycles"] == CYCLES
+    assert summary["time_over"] is False and summary["cycles"] > 0
     assert summary["misses"]["total"] == 0
     assert {k: v for k, v in summary["dropped"].items() if v} == {}
     match = Match("non-planning", "opp_a", load_sim_config(), 1)
-    match.run(CYCLES)
+    match.run(summary["cycles"])
     assert {k: summary[k] for k in COMPARED_KEYS} == headless_summary(match)
 
 
@@ -93,7 +94,7 @@ def test_a_referee_says_when_another_node_publishes_the_world_state(spawn: Calla
 @pytest.mark.ros
 def test_the_launcher_warns_once_when_a_world_state_publisher_joins_its_match(
         launch: Callable, spawn: Callable) -> None:
-    match, run_dir = launch("match", max_cycles=4 * CYCLES, players_per_process=11)
+    match, run_dir = launch("match", max_cycles=0, players_per_process=11)
     referee_log = run_dir / "referee.log"
     wait_for(lambda: referee_log.exists() and "kick-off" in referee_log.read_text(), 90,
              what="kick-off")
