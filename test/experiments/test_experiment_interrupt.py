@@ -3,6 +3,7 @@ checkpoints, and says how to go on (a second Ctrl-C changes nothing)."""
 
 from __future__ import annotations
 
+import json
 import os
 import signal
 import subprocess
@@ -45,15 +46,68 @@ def test_ctrl_c_stops_the_experiment_and_its_workers_at_once(tmp_path, presses):
             os.killpg(proc.pid, signal.SIGINT)
             time.sleep(0.2)
         _, err = proc.communicate(timeout=20)
+        # no worker left running (they may take a moment to go after the parent)
+        deadline = time.monotonic() + 10
+        while group_members(proc.pid) and time.monotonic() < deadline:
+            time.sleep(0.1)
+        left = group_members(proc.pid)
     finally:
-        if proc.poll() is None:
-            os.killpg(proc.pid, signal.SIGKILL)
+        if proc.poll() is None or group_members(proc.pid):
+            os.killpg(proc.pid, signal.SIGKILL)  # the leader, or the workers it left
             proc.wait()
+    assert left == [], f"workers still running after Ctrl-C: {left}"
     assert proc.returncode == 130, err
     assert f"interrupted; the finished runs and the unfinished ones' checkpoints are in " \
            f"{out}/: run the same command again to go on" in err
     assert "Traceback" not in err
-    time.sleep(0.5)
-    assert group_members(proc.pid) == []  # no worker left running
     assert list((out / "checkpoints").glob("*.json"))
     assert not (out / "runs").exists() or not list((out / "runs").glob("*.json"))
+
+
+def run_results(out: Path) -> dict[str, dict]:
+    """The stored runs of an experiment folder, without their wall-clock times."""
+    results = {}
+    for path in sorted((out / "runs").glob("*.json")):
+        data = json.loads(path.read_text())
+        data.pop("wall_seconds")
+        results[path.name] = data
+    return results
+
+
+@pytest.mark.skipif(not sys.platform.startswith("linux"), reason="reads /proc")
+def test_the_same_command_after_ctrl_c_finishes_the_experiment_as_if_never_stopped(
+        tmp_path):
+    # What the interrupt message tells the user to do, through the CLI: interrupted
+    # after its first checkpoint, the command run again ends as an uninterrupted run.
+    def command(out: Path) -> list[str]:
+        return [sys.executable, "-m", "psp_ros.cli.main", "experiment", "fig4", "--hours",
+                "0.25", "--seeds", "1", "--jobs", "1", "--window-minutes", "1", "--out",
+                str(out), "--quiet"]
+
+    stopped = tmp_path / "stopped"
+    proc = subprocess.Popen(command(stopped), start_new_session=True, stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE, text=True)
+    try:
+        deadline = time.monotonic() + 60
+        while not list((stopped / "checkpoints").glob("*.json")):
+            assert proc.poll() is None and time.monotonic() < deadline, proc.stderr.read()
+            time.sleep(0.05)
+        os.killpg(proc.pid, signal.SIGINT)
+        _, err = proc.communicate(timeout=20)
+    finally:
+        if proc.poll() is None or group_members(proc.pid):
+            os.killpg(proc.pid, signal.SIGKILL)
+            proc.wait()
+    assert proc.returncode == 130, err
+    assert list((stopped / "checkpoints").glob("*.json")), "stopped after the run ended"
+
+    again = subprocess.run(command(stopped), capture_output=True, text=True, timeout=300)
+    assert again.returncode == 0, again.stderr
+    whole = subprocess.run(command(tmp_path / "whole"), capture_output=True, text=True,
+                           timeout=300)
+    assert whole.returncode == 0, whole.stderr
+    assert not list((stopped / "checkpoints").glob("*.json"))  # used, then removed
+    resumed = run_results(stopped)
+    assert sorted(resumed) == ["non-planning_seed1.json", "random-plans_seed1.json"]
+    assert resumed == run_results(tmp_path / "whole")
+    assert (stopped / "curves.csv").read_text() == (tmp_path / "whole" / "curves.csv").read_text()
