@@ -44,15 +44,19 @@ def spawn(ros_env: dict[str, str], tmp_path: Path) -> Iterator[Callable[..., Pro
     procs: list[Proc] = []
     run_dirs: list[Path] = []
 
-    def start(name: str, argv: list[str], run_dir: Path | None = None) -> Proc:
+    def start(name: str, argv: list[str], run_dir: Path | list[Path] | None = None) -> Proc:
+        """``run_dir``: where the program's launcher writes children.json (one folder,
+        or one per match it runs), so that teardown also stops any node it left."""
         log_path = tmp_path / f"{name}.log"
         with log_path.open("wb") as log:
             proc = subprocess.Popen(argv, env=ros_env, stdin=subprocess.DEVNULL, stdout=log,
                                     stderr=subprocess.STDOUT, start_new_session=True)
         p = Proc(name, proc, log_path)
         procs.append(p)
-        if run_dir is not None:
+        if isinstance(run_dir, Path):
             run_dirs.append(run_dir)
+        elif run_dir is not None:
+            run_dirs.extend(run_dir)
         return p
 
     yield start

@@ -47,7 +47,9 @@ def test_distributed_experiment_gives_the_headless_curves(spawn: Callable,
         out = distributed / name
         proc = spawn(f"experiment_{name}", python_module(
             "psp_ros.cli.main", "experiment", str(spec_path), "--mode", "distributed",
-            "--out", str(out), "--quiet"), run_dir=out / "distributed" / "psp_seed2")
+            "--out", str(out), "--quiet"),
+            run_dir=[out / "distributed" / f"{m['name']}_seed{seed}"
+                     for m in SPECS[name]["methods"] for seed in SPECS[name]["seeds"]])
         assert proc.wait(timeout=300) == 0, proc.output()[-3000:]
         assert "Traceback" not in proc.output()
 
