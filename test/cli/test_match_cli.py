@@ -6,14 +6,21 @@ import re
 import pytest
 
 from psp_ros.cli.main import main
+from psp_ros.experiments.match import Match
+from psp_ros.sim.config import load_sim_config
 
 
 def test_match_prints_the_score_and_rates(capsys, tmp_path):
     png = tmp_path / "end.png"
     assert main(["match", "--seconds", "30", "--seed", "2", "--quiet", "--render", str(png)]) == 0
     out = capsys.readouterr().out
-    assert "non-planning" in out and "opp_a" in out
-    assert "goals per 100 s:" in out
+    match = Match("non-planning", "opp_a", load_sim_config(), 2)
+    match.run(300)  # 30 s
+    left, right = match.referee.score
+    lines = out.splitlines()
+    assert lines[0] == f"non-planning {left} - {right} opp_a   (30 s simulated, seed 2)"
+    assert lines[1] == (f"goals per 100 s: non-planning {left * 100 / 30:.2f}, "
+                        f"opp_a {right * 100 / 30:.2f}")
     assert png.stat().st_size > 10_000 and png.read_bytes()[:4] == b"\x89PNG"
 
 

@@ -163,7 +163,7 @@ def test_cli_experiment_and_report(tmp_path, capsys):
 
 
 def test_method_validation():
-    with pytest.raises(ConfigError):
+    with pytest.raises(ConfigError, match="method name 'a b': use letters, digits"):
         Method("a b", "psp", "plans/pool30")
     with pytest.raises(ConfigError, match="non-planning takes no pool"):
         Method("np", "non-planning", "plans/pool30")

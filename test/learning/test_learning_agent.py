@@ -73,7 +73,8 @@ def test_decision_mode_reward_attribution_by_hand() -> None:
     np.testing.assert_array_equal(est.delta, 1.5 * _score(c0))
     np.testing.assert_array_equal(est.z, [0.0, 0.0, 0.0])
     assert (est.t, est.steps, learner.decisions) == (2, 2, 2)
-    assert c1 in (0, 1)
+    # the second decision drew u_1 = 0.016 < 1/2 (theta = 0): plan 0
+    assert decision_uniform(3, 1) < 0.5 and c1 == 0
 
 
 def test_cycle_mode_steps_every_cycle_by_hand() -> None:
@@ -126,13 +127,15 @@ def test_forced_choice_advances_the_stream_and_is_a_trace_step() -> None:
     # decision 2 closes the forced step:
     #   z1 = s(c0), Delta1 = s(c0); z2 = .5 s(c0) + 0, Delta2 = Delta1 + (z2 - Delta1)/2
     #   = .75 s(c0). Decision 2 draws u_2: forced decisions advance the index too.
-    learner = PSPLearner(DecisionConfig(gamma=0.5, update_every=1000), seed=11)
+    # Seed 3: u_1 = 0.016 would choose plan 0, u_2 = 0.771 chooses plan 1 (theta = 0:
+    # each plan 1/2), so the choice tells which draw was used.
+    learner = PSPLearner(DecisionConfig(gamma=0.5, update_every=1000), seed=3)
     s0 = _score(learner.decide(TWO_PLANS))
     learner.reward(1.0)
     assert learner.decide([[4.0, -1.0, 2.0]]) == 0
     learner.reward(1.0)
-    choice = learner.decide(TWO_PLANS)
-    assert choice == BoltzmannPolicy().sample([0.0] * 3, TWO_PLANS, decision_uniform(11, 2))
+    assert decision_uniform(3, 1) < 0.5 < decision_uniform(3, 2)
+    assert learner.decide(TWO_PLANS) == 1
     est = learner.estimator
     np.testing.assert_array_equal(est.z, 0.5 * s0)
     np.testing.assert_array_equal(est.delta, 0.75 * s0)

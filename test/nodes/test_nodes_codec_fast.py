@@ -44,9 +44,9 @@ def test_fast_decode_matches_rclpy(frame_id_length: int) -> None:
 def test_fast_decode_refuses_bad_play_mode_and_short_data() -> None:
     msg = WorldState()
     msg.play_mode = 200
-    with pytest.raises(ValueError):
+    with pytest.raises(ValueError, match="200 is not a valid PlayMode"):
         world_state_from_serialized(serialize_message(msg))
-    with pytest.raises(ValueError):
+    with pytest.raises(ValueError, match=r"serialized WorldState too short \(600 bytes\)"):
         world_state_from_serialized(serialize_message(WorldState())[:600])
 
 

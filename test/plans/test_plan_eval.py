@@ -112,7 +112,10 @@ def test_vectorised_containment_and_distance_match_a_plain_loop(shape) -> None:
     pts = rng.uniform(-40, 40, (500, 2))
     loop = np.array([shape.contains(p) for p in pts])
     assert np.array_equal(shape.contains_many(pts), loop)
-    assert 0 < loop.sum() < len(pts) or isinstance(shape, CircleShape)
+    if isinstance(shape, CircleShape) and shape.radius < 0:
+        assert loop.sum() == 0  # a negative radius holds no point
+    else:  # some points in, some out: the comparison above says something
+        assert 0 < loop.sum() < len(pts)
     distance = shape.distance_many(pts)
     assert np.all(distance[loop] == 0) and np.all(distance[~loop] > 0)
     # Distance outside: no farther than the nearest of many points sampled inside.

@@ -145,7 +145,11 @@ def test_planning_team_decides_and_runs_plans_in_a_match():
     st = team.stats
     assert sum(st.chosen.values()) >= 10
     assert st.stages_done > 0
-    assert set(st.endings) <= {e.value for e in PlanEnd}
+    # Plans end for several of the documented reasons (this match: lost_ball 30,
+    # shot_chance 10, failed 8, restart 1), and every started plan has ended or runs.
+    assert {"lost_ball", "failed", "shot_chance"} <= set(st.endings)
+    ended = sum(st.endings.values())
+    assert ended == sum(st.chosen.values()) - (team.run is not None)
     assert st.choices > 0  # some decisions had more than one active plan
 
 
