@@ -1,6 +1,8 @@
 """Makes test/'s shared helper modules (ros_domains) importable from every sub-folder,
-and gives in-process rclpy tests an initialised context in their own ROS domain."""
+puts every test in a private ROS domain, and gives in-process rclpy tests an
+initialised context there."""
 
+import os
 import sys
 from collections.abc import Iterator
 from pathlib import Path
@@ -9,11 +11,31 @@ import pytest
 
 sys.path.insert(0, str(Path(__file__).parent))
 
+from ros_domains import reserve_domain_id
+
+
+@pytest.fixture(autouse=True)
+def ros_env(monkeypatch: pytest.MonkeyPatch) -> Iterator[dict[str, str]]:
+    """This test's ROS environment, applied to os.environ (so to every child process):
+    a domain id no other test run holds, discovery on this host only.
+
+    Every test gets it, not only those that mean to start nodes: one that would start
+    them only if the product regressed (a launch that should be refused) must not join
+    whatever domain the shell has, perhaps a match someone is running.
+    """
+    with reserve_domain_id() as domain_id:
+        monkeypatch.setenv("ROS_DOMAIN_ID", str(domain_id))
+        monkeypatch.setenv("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
+        monkeypatch.setenv("PYTHONUNBUFFERED", "1")
+        for var in ("ROS_STATIC_PEERS", "ROS_LOCALHOST_ONLY", "PSP_ROS_PARENT_PID"):
+            monkeypatch.delenv(var, raising=False)
+        yield dict(os.environ)
+
 
 @pytest.fixture
 def context(ros_env: dict[str, str]) -> Iterator[object]:
-    """An initialised ``rclpy.Context`` in this test's private domain (``ros_env``, from
-    the sub-folder's conftest), shut down afterwards."""
+    """An initialised ``rclpy.Context`` in this test's private domain (``ros_env``),
+    shut down afterwards."""
     import rclpy
 
     ctx = rclpy.Context()

@@ -13,8 +13,26 @@ from pathlib import Path
 
 # Domain ids 1..101: 0 is the default that interactive sessions use, and above
 # 101 the DDS port ranges of a Linux host start to overlap the ephemeral ports.
-_DOMAIN_IDS = range(1, 102)
+# PSP_ROS_TEST_DOMAINS=FIRST-LAST narrows them (a CI runner's share of the machine, or
+# ids kept clear of a match someone runs by hand: the locks only see test runs).
+DOMAINS_ENV = "PSP_ROS_TEST_DOMAINS"
 _next_offset = itertools.count()
+
+
+def domain_ids(env: dict[str, str] | None = None) -> range:
+    """The ids the tests may take: 1-101, or PSP_ROS_TEST_DOMAINS=FIRST-LAST."""
+    text = (os.environ if env is None else env).get(DOMAINS_ENV, "").strip()
+    if not text:
+        return range(1, 102)
+    first, sep, last = text.partition("-")
+    try:
+        ids = range(int(first), int(last if sep else first) + 1)
+    except ValueError:
+        ids = range(0)
+    if not ids or ids[0] < 0 or ids[-1] > 232:
+        raise RuntimeError(f"{DOMAINS_ENV}={text!r}: expected FIRST-LAST, domain ids "
+                           f"0..232, e.g. 170-179")
+    return ids
 
 
 @contextmanager
@@ -26,10 +44,11 @@ def reserve_domain_id() -> Iterator[int]:
     do not reuse a domain whose killed participants may still be announced; ids
     locked by any other process on the machine are skipped.
     """
+    ids = domain_ids()
     start = os.getpid() * 7 + next(_next_offset)
     lock_dir = Path(tempfile.gettempdir())
-    for k in range(len(_DOMAIN_IDS)):
-        domain_id = _DOMAIN_IDS[(start + k) % len(_DOMAIN_IDS)]
+    for k in range(len(ids)):
+        domain_id = ids[(start + k) % len(ids)]
         lock = open(lock_dir / f"psp_ros_test_domain_{domain_id}.lock", "a")  # noqa: SIM115
         try:
             fcntl.flock(lock, fcntl.LOCK_EX | fcntl.LOCK_NB)
@@ -41,4 +60,4 @@ def reserve_domain_id() -> Iterator[int]:
         finally:
             lock.close()  # releases the flock
         return
-    raise RuntimeError(f"every ROS domain id in {_DOMAIN_IDS} is in use by other test runs")
+    raise RuntimeError(f"every ROS domain id {ids[0]}-{ids[-1]} is in use by other test runs")

@@ -9,7 +9,6 @@ group whether the test passed or not.
 
 from __future__ import annotations
 
-import os
 import subprocess
 from collections.abc import Callable, Iterator
 from pathlib import Path
@@ -24,18 +23,6 @@ from nodes_harness import (
     stop_group,
     write_match,
 )
-from ros_domains import reserve_domain_id
-
-
-@pytest.fixture
-def ros_env(monkeypatch: pytest.MonkeyPatch) -> Iterator[dict[str, str]]:
-    with reserve_domain_id() as domain_id:
-        monkeypatch.setenv("ROS_DOMAIN_ID", str(domain_id))
-        monkeypatch.setenv("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
-        monkeypatch.setenv("PYTHONUNBUFFERED", "1")
-        for var in ("ROS_STATIC_PEERS", "ROS_LOCALHOST_ONLY", "PSP_ROS_PARENT_PID"):
-            monkeypatch.delenv(var, raising=False)
-        yield dict(os.environ)
 
 
 @pytest.fixture

@@ -8,26 +8,13 @@ one machine) never see each other's participants. Child processes started with
 
 from __future__ import annotations
 
-import os
 import subprocess
 import sys
 from collections.abc import Callable, Iterator
 from pathlib import Path
 
 import pytest
-from ros_domains import reserve_domain_id
 from ros_harness import Child, stop
-
-
-@pytest.fixture
-def ros_env(monkeypatch: pytest.MonkeyPatch) -> Iterator[dict[str, str]]:
-    """This test's ROS environment (also applied to os.environ), for child processes."""
-    with reserve_domain_id() as domain_id:
-        monkeypatch.setenv("ROS_DOMAIN_ID", str(domain_id))
-        monkeypatch.setenv("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
-        monkeypatch.delenv("ROS_STATIC_PEERS", raising=False)
-        monkeypatch.delenv("ROS_LOCALHOST_ONLY", raising=False)
-        yield dict(os.environ)
 
 
 @pytest.fixture
