@@ -113,7 +113,10 @@ def test_pool30_policy_drives_pool45(tmp_path: Path) -> None:
     np.testing.assert_array_equal(
         fresh.learner.probabilities(features45), learner.probabilities(features45)
     )
+    # It learns on over the larger pool: theta moves from the legacy one.
     _continue(fresh.learner, plans=9)
+    assert fresh.learner.decisions == learner.decisions + 200
+    assert fresh.learner.snapshot().estimator.theta != learner.snapshot().estimator.theta
 
 
 def test_same_name_other_content_counts_as_transfer(tmp_path: Path) -> None:
