@@ -25,9 +25,13 @@ from typing import Any
 from psp_ros.cli.args import nonneg_float, positive_int
 
 DEFAULT_SPIN_TIME = 1.0
-_SETTLE_QUIET_S = 1.0
+# A list is given once discovery has changed nothing for _SETTLE_QUIET_S. One second
+# was too short beside a running match on 2 cores: about 1 list in 7 lacked a node or a
+# topic whose participant answered late. Past _SETTLE_LIMIT_S the list is given with a
+# warning.
+_SETTLE_QUIET_S = 2.0
 _SETTLE_STEP_S = 0.25
-_SETTLE_LIMIT_S = 5.0
+_SETTLE_LIMIT_S = 8.0
 _ANNOUNCE_WAIT_S = 1.0  # echo/hz: a wait for a topic longer than this is announced
 
 
@@ -112,8 +116,10 @@ class Graph:
 
         spin_until(self.executor, Future(), seconds)
 
-    def settle(self, quiet: float = _SETTLE_QUIET_S, limit: float = _SETTLE_LIMIT_S) -> None:
-        """Spin on while discovery still changes the graph (endpoints, nodes), bounded.
+    def settle(self, quiet: float = _SETTLE_QUIET_S, limit: float = _SETTLE_LIMIT_S,
+               step: float = _SETTLE_STEP_S) -> bool:
+        """Spin on while discovery still changes the graph (endpoints, nodes), for at
+        most ``limit`` s; True once it stayed the same for ``quiet`` s.
 
         Without the ros2 daemon every call starts discovery from scratch, and a graph
         of 14 nodes takes a few seconds to be known in full on a busy machine.
@@ -121,11 +127,14 @@ class Graph:
         deadline = time.monotonic() + limit
         last = self._signature()
         stable_since = time.monotonic()
-        while time.monotonic() < deadline and time.monotonic() - stable_since < quiet:
-            self.spin(_SETTLE_STEP_S)
+        while time.monotonic() - stable_since < quiet:
+            if time.monotonic() >= deadline:
+                return False
+            self.spin(step)
             now = self._signature()
             if now != last:
                 last, stable_since = now, time.monotonic()
+        return True
 
     def _signature(self) -> tuple:
         node = self.node
@@ -195,8 +204,10 @@ def graph(spin_time: float, settle: bool = False) -> Iterator[Graph]:
     g = Graph(node, executor)
     try:
         g.spin(spin_time)
-        if settle:
-            g.settle()
+        if settle and not g.settle():
+            print(f"psp-ros: discovery was still finding nodes or topics after "
+                  f"{_SETTLE_LIMIT_S:g} s: what follows may be incomplete (run the command "
+                  f"again)", file=sys.stderr, flush=True)
         yield g
     finally:
         with contextlib.suppress(Exception):
