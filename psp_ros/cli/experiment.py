@@ -86,6 +86,16 @@ def theta_stays_note(spec: ExperimentSpec) -> str | None:
             f"plays as planning without learning")
 
 
+def tail_note(spec: ExperimentSpec) -> str | None:
+    """A note when the window does not divide a run: its last cycles are in no window."""
+    tail = spec.cycles % spec.window_cycles
+    if not tail:
+        return None
+    return (f"{spec.window_minutes:g}-min windows do not divide runs of {spec.hours * 60:g} "
+            f"simulated min: the last {tail / 600:g} min of each run are in no window "
+            f"(--window-minutes to choose one that divides it)")
+
+
 def window_option_problem(window: float | None, hours: float | None,
                           spec: ExperimentSpec, spec_file: Path) -> str | None:
     """What is wrong with ``--window-minutes`` given explicitly: longer than a run (of
@@ -134,9 +144,9 @@ def run(args: argparse.Namespace) -> int:
         raise ConfigError(f"{spec_file}: {exc}") from None
     if note:
         print(f"note: {note}", file=sys.stderr)
-    still = theta_stays_note(spec)
-    if still:
-        print(f"note: {still}", file=sys.stderr)
+    for extra in (tail_note(spec), theta_stays_note(spec)):
+        if extra:
+            print(f"note: {extra}", file=sys.stderr, flush=True)
     runs = len(spec.methods) * len(spec.seeds)
     print(f"{spec.name}: {plural(len(spec.methods), 'method')} x "
           f"{plural(len(spec.seeds), 'seed')}, {spec.hours:g} simulated h each, against "

@@ -20,6 +20,7 @@ import csv
 import json
 import math
 from dataclasses import dataclass
+from functools import partial
 from pathlib import Path
 from typing import Any
 
@@ -91,11 +92,13 @@ def summarise(spec: ExperimentSpec, cs: list[MethodCurve]) -> dict[str, Any]:
         final_mean, final_half = mean_ci(c.rates[:, -q:].mean(axis=1))
         smooth = np.convolve(c.mean, np.ones(k) / k, mode="valid")
         reach = np.flatnonzero(smooth >= 0.9 * float(end_mean))
+        seeds = int(c.rates.shape[0])
+        ci = partial(_stored_ci, seeds)
         entry: dict[str, Any] = {
-            "seeds": int(c.rates.shape[0]),
-            "start": round(float(start_mean), 3), "start_ci95": round(float(start_half), 3),
-            "end": round(float(end_mean), 3), "end_ci95": round(float(end_half), 3),
-            "final": round(float(final_mean), 3), "final_ci95": round(float(final_half), 3),
+            "seeds": seeds,
+            "start": round(float(start_mean), 3), "start_ci95": ci(start_half),
+            "end": round(float(end_mean), 3), "end_ci95": ci(end_half),
+            "final": round(float(final_mean), 3), "final_ci95": ci(final_half),
             "final_hours": round(float(q * spec.window_cycles / 36000), 2),
             "short_run": short,
             "span_hours": round(float(k * spec.window_cycles / 36000), 2),
@@ -106,13 +109,18 @@ def summarise(spec: ExperimentSpec, cs: list[MethodCurve]) -> dict[str, Any]:
         if c.thetas is not None:
             mean, half = mean_ci(c.thetas)
             entry["theta"] = [round(float(w), 4) for w in mean]
-            entry["theta_ci95"] = [round(float(w), 4) for w in half]
+            entry["theta_ci95"] = [ci(w, 4) for w in half]
         methods[c.method] = entry
     return {"experiment": spec.name, "title": spec.title, "opponent": spec.opponent,
             "units": {"rates": "goals per 100 simulated s",
                       "hours": "simulated hours (a window's: its end)"},
             "hours": spec.hours, "window_minutes": spec.window_minutes,
             "seeds": list(spec.seeds), "methods": methods, "paper": spec.paper}
+
+
+def _stored_ci(seeds: int, half: Any, digits: int = 3) -> float | None:
+    """A CI half-width as summary.json stores it; None for one seed (no interval)."""
+    return None if seeds < 2 else round(float(half), digits)
 
 
 def write_outputs(spec: ExperimentSpec, results: dict[str, RunResult], out: Path,
@@ -133,9 +141,11 @@ def write_outputs(spec: ExperimentSpec, results: dict[str, RunResult], out: Path
         w = csv.writer(f)
         w.writerow(["method", "window", "hours", "mean", "ci95_low", "ci95_high", "seeds"])
         for c in cs:
+            one = c.rates.shape[0] < 2  # one seed: no interval, empty cells (NaN)
             for k, h in enumerate(c.hours):
-                w.writerow([c.method, k, f"{h:.4f}", f"{c.mean[k]:.4f}",
-                            f"{c.mean[k] - c.half[k]:.4f}", f"{c.mean[k] + c.half[k]:.4f}",
+                low, high = ("", "") if one else (f"{c.mean[k] - c.half[k]:.4f}",
+                                                  f"{c.mean[k] + c.half[k]:.4f}")
+                w.writerow([c.method, k, f"{h:.4f}", f"{c.mean[k]:.4f}", low, high,
                             c.rates.shape[0]])
     summary = summarise(spec, cs)
     if invocation is not None:

@@ -142,7 +142,15 @@ def test_all_four_specs_chain_and_write_their_outputs(tmp_path):
         with (out / "curves.csv").open() as f:
             rows = list(csv.DictReader(f))
         assert len(rows) == len(spec.methods) * 3  # 3 windows of one seed
-        assert json.loads((out / "summary.json").read_text())["experiment"] == name
+        # One seed has no interval: empty cells, null in summary.json (not a zero width)
+        with (out / "curves_mean.csv").open() as f:
+            means = list(csv.DictReader(f))
+        assert len(means) == len(spec.methods) * 3
+        assert all(r["ci95_low"] == r["ci95_high"] == "" and r["seeds"] == "1" for r in means)
+        written = json.loads((out / "summary.json").read_text())
+        assert written["experiment"] == name
+        for m in written["methods"].values():
+            assert m["start_ci95"] is m["end_ci95"] is m["final_ci95"] is None
     assert (tmp_path / "fig5" / "policies" / "psp_seed1.yaml").exists()
     # Finished runs are reused, not run again.
     runs = sorted((tmp_path / "fig4" / "runs").glob("*.json"))
@@ -300,6 +308,19 @@ def test_a_note_says_when_runs_are_too_short_for_theta_to_move():
                                                      window_minutes=1)) is None
     assert theta_stays_note(load_spec("fig4").scaled(hours=0.05, seeds=1,
                                                      window_minutes=1)) is None  # no psp
+
+
+def test_a_note_says_when_the_window_leaves_the_end_of_a_run_out():
+    from psp_ros.cli.experiment import tail_note
+
+    # 18 min in 7-min windows: 2 windows, the last 4 min in none (curves.csv ends at
+    # 14 min while the run went on)
+    note = tail_note(load_spec("fig4").scaled(hours=0.3, seeds=1, window_minutes=7))
+    assert note == ("7-min windows do not divide runs of 18 simulated min: the last 4 min "
+                    "of each run are in no window (--window-minutes to choose one that "
+                    "divides it)")
+    assert tail_note(load_spec("fig4").scaled(hours=0.3, seeds=1, window_minutes=6)) is None
+    assert tail_note(load_spec("fig4")) is None  # 20 h in 15-min windows
 
 
 def test_the_report_gives_the_command_of_a_shortened_run():

@@ -6,15 +6,18 @@ import json
 from psp_ros.cli.main import main
 from psp_ros.experiments.report import reproduce_command, results_table
 
-METHOD = {"seeds": 1, "start": 2.0, "start_ci95": 0.0, "end": 3.333, "end_ci95": 0.0,
-          "final": 3.1, "final_ci95": 0.0, "final_hours": 5.0, "rise": 1.3,
+METHOD = {"seeds": 1, "start": 2.0, "start_ci95": None, "end": 3.333, "end_ci95": None,
+          "final": 3.1, "final_ci95": None, "final_hours": 5.0, "rise": 1.3,
           "fluctuation": 0.5, "hours_to_90": 1.0}
+# summary.json's intervals: null for one seed, here no spread for more
+CI = {False: {}, True: {"start_ci95": 0.0, "end_ci95": 0.0, "final_ci95": 0.0}}
 
 
 def _summary(name: str, seeds: list[int], **extra) -> dict:
     return {"experiment": name, "title": name, "opponent": "opp_a", "hours": 20.0,
             "window_minutes": 15.0, "seeds": seeds,
-            "methods": {"psp": {**METHOD, "seeds": len(seeds)}}, "paper": {}, **extra}
+            "methods": {"psp": {**METHOD, "seeds": len(seeds), **CI[len(seeds) > 1]}},
+            "paper": {}, **extra}
 
 
 def test_the_command_of_a_custom_spec_run_distributed_with_overrides(tmp_path):
