@@ -149,7 +149,11 @@ def _read(path: str | Path, feature_definition: str, reset_estimator: bool,
             f"{feature_definition!r}; its theta weights other quantities and cannot be reused"
         )
     if record.state.digest() != record.state_digest:
-        raise ConfigError(f"{where}: state does not match state_digest (edited or corrupted)")
+        raise ConfigError(f"{where}: state does not match state_digest (edited or "
+                          f"corrupted); a saved policy continues a learner exactly, so it "
+                          f"cannot be edited: to play fixed weights use psp-ros match "
+                          f"--theta=W1,W2,W3, to start learning from chosen ones set "
+                          f"theta_init in a learning YAML (--learning)")
     cfg = record.config if config is None else config
     state = record.state
     d = len(state.estimator.theta)

@@ -225,3 +225,16 @@ def test_a_new_seed_replaces_the_saved_draws_and_keeps_the_rest(tmp_path: Path) 
          load_checkpoint(path, pool=POOL30, feature_definition=FEATURES, seed=s).learner)
         for s in range(40))}
     assert len({b for _, b in picks}) > 1 and len({a for a, _ in picks}) == 1
+
+
+def test_an_edited_policy_is_refused_with_what_to_do_instead(tmp_path: Path) -> None:
+    learner = _trained(DecisionConfig(update_every=10, step_size=1.0))
+    path = tmp_path / "policy.yaml"
+    save_checkpoint(path, learner, pool=POOL30, feature_definition=FEATURES)
+    data = yaml.safe_load(path.read_text())
+    data["state"]["estimator"]["theta"][0] += 0.1  # a hand edit of theta
+    path.write_text(yaml.safe_dump(data))
+    with pytest.raises(ConfigError, match=r"policy.yaml: state does not match state_digest "
+                                          r"\(edited or corrupted\).*--theta=W1,W2,W3.*"
+                                          r"theta_init"):
+        load_checkpoint(path, pool=POOL30, feature_definition=FEATURES)
