@@ -19,14 +19,14 @@ from psp_ros.cli.main import build_parser, main
     (["match", "--foo"], "psp-ros match"),
     (["team", "status", "extra"], "psp-ros team status"),
 ])
-def test_unknown_arguments_show_the_subcommands_usage(capsys, argv, prog):
+def test_unknown_arguments_are_refused_by_the_subcommand_in_one_line(capsys, argv, prog):
     with pytest.raises(SystemExit) as exc:
         main(argv)
     assert exc.value.code == 2
     err = capsys.readouterr().err
-    assert err.startswith(f"usage: {prog} [-h]")
-    assert f"{prog}: error: unrecognized arguments: " in err
-    assert "COMMAND ..." not in err
+    assert len(err.splitlines()) == 1, err  # no usage block before the mistake
+    assert err.startswith(f"{prog}: error: unrecognized arguments: ")
+    assert err.endswith(f" ({prog} --help lists the options)\n")
 
 
 def _subcommands(parser, prefix=()):
@@ -59,7 +59,7 @@ def test_report_into_a_missing_folder_is_one_line_without_errno(capsys, tmp_path
         main(["report", str(tmp_path / "results"), "--out", str(out)])
     assert exit_.value.code == 2
     err = capsys.readouterr().err
-    assert err.strip().splitlines()[-1] == (
+    assert err == (
         f"psp-ros report: error: argument --out: {out}: no folder '{tmp_path / 'nonexist'}' "
-        "(create it first)")
+        "(create it first) (psp-ros report --help lists the options)\n")
     assert "Errno" not in err
