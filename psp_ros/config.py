@@ -109,8 +109,10 @@ def from_mapping(cls: type[T], data: Mapping[str, Any] | None, where: str = "con
     kwargs = {k: _coerce(v, hints[k], key_path(where, k)) for k, v in data.items()}
     try:
         return cls(**kwargs)
-    except ConfigError:
-        raise
+    except ConfigError as exc:  # a range check: name the file, unless a nested one did
+        if str(exc).startswith(where):
+            raise
+        raise ConfigError(f"{where}: {exc}") from None
     except (TypeError, ValueError) as exc:
         raise ConfigError(f"{where}: {exc}") from None
 
@@ -121,7 +123,10 @@ def load_yaml(path: str | Path) -> dict[str, Any]:
     try:
         text = path.read_text(encoding="utf-8")
     except OSError as exc:
-        raise ConfigError(f"{path}: cannot read ({exc.strerror})") from None
+        hint = ""
+        if path.suffix != ".yaml" and path.with_name(path.name + ".yaml").is_file():
+            hint = f"; did you mean {path.with_name(path.name + '.yaml')}?"
+        raise ConfigError(f"{path}: cannot read ({exc.strerror}){hint}") from None
     try:
         data = yaml.safe_load(text)
     except yaml.YAMLError as exc:

@@ -123,8 +123,10 @@ class MatchLaunchConfig:
         for key in ("home", "away"):
             require(getattr(self, key) in names,
                     f"{key}: unknown team {getattr(self, key)!r}; valid: {', '.join(names)}")
-        require(self.mode in ("lockstep", "realtime"), "mode must be lockstep or realtime")
-        require(self.max_cycles >= 0, "max_cycles must be >= 0")
+        require(self.mode in ("lockstep", "realtime"),
+                f"mode must be lockstep or realtime, got {self.mode!r}")
+        require(self.max_cycles >= 0, f"max_cycles must be >= 0 (0: no limit), got "
+                                      f"{self.max_cycles}")
         require(0.001 <= self.lockstep_timeout <= 600.0, "lockstep_timeout must be in "
                 "[0.001, 600] s")
         require(0.0 <= self.startup_timeout <= 3600.0, "startup_timeout must be in [0, 3600] s")

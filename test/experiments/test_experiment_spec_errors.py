@@ -45,7 +45,8 @@ def _experiment(tmp_path, capsys, text: str, *options: str) -> tuple[str, str]:
      "learning: unknown key 'step_sise' (did you mean 'step_size'?)"),
     (HEAD + ONE + "learning: {gamma: 1.5}\n", "learning: gamma must be in [0, 1), got 1.5"),
     (HEAD + "methods:\n  - {name: p, team: psp, pool: plans/pool30, reset_trace: true}\n",
-     "method p: reset_trace needs a policy_from (it restarts the trace of the policy"),
+     "methods[0]: method p: reset_trace needs a policy_from (it restarts the trace of "
+     "the policy"),
 
     ("title: t\nopponent: opp_a\nseeds: [1, 2, 1]\n" + ONE,
      "seeds must be distinct, got [1, 2, 1] (1 more than once)"),
@@ -55,7 +56,7 @@ def _experiment(tmp_path, capsys, text: str, *options: str) -> tuple[str, str]:
      "window_minutes 30 is longer than a run (hours 0.1 = 6 simulated min): set "
      "window_minutes to at most 6 (1.5 gives the curve 4 points) or hours to at least 0.5"),
     ("title: t\nopponent: opp_a\nmethods:\n  - {name: x, team: psp}\n",
-     "method x: psp needs a pool"),
+     "methods[0]: method x: psp needs a pool"),
 ])
 def test_a_wrong_value_names_the_file_and_the_value(tmp_path, capsys, text, needle):
     spec, err = _experiment(tmp_path, capsys, text)
