@@ -36,7 +36,11 @@ def load_plan_file(path: str | Path) -> list[Plan]:
         column = len(before[before.rfind(b"\n") + 1:].decode("utf-8", "replace")) + 1
         raise PlanError(f"expected UTF-8 text, found byte 0x{data[exc.start]:02x}",
                         SourceLoc(str(path), line, column)) from None
-    return parse_plans(text, str(path))
+    plans = parse_plans(text, str(path))
+    if not plans:  # nothing but comments: a pool would silently miss what was meant
+        raise PlanError("no plan in this file: expected (define (NAME) ...)",
+                        SourceLoc(str(path), 1, 1))
+    return plans
 
 
 def plan_files(paths: str | Path | Sequence[str | Path]) -> list[Path]:

@@ -101,3 +101,14 @@ def test_bytes_that_are_not_utf8(tmp_path: Path) -> None:
         load_plan_file(path)
     assert (info.value.line, info.value.column) == (2, 9)
     assert info.value.message == "expected UTF-8 text, found byte 0xff"
+
+
+@pytest.mark.parametrize("text", ["", "; only a comment\n\n  ; and another\n"])
+def test_a_file_without_a_plan_is_an_error(tmp_path: Path, text: str) -> None:
+    # as a directory without plan files is: a pool would silently lack what was meant
+    path = tmp_path / "empty.plan"
+    path.write_text(text)
+    with pytest.raises(PlanError) as info:
+        load_pool(path)
+    assert str(info.value) == (f"{path}:1:1: no plan in this file: expected "
+                               f"(define (NAME) ...)")
