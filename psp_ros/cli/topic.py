@@ -44,7 +44,7 @@ def register(sub: argparse._SubParsersAction) -> None:
                        help="seconds of discovery before answering (default 1; list, "
                             "info and node list then wait until the graph is stable)")
 
-    p = verbs.add_parser("list", help="topics and their types")
+    p = verbs.add_parser("list", help="topics of the live graph (-t: with their types)")
     p.add_argument("-t", "--show-types", action="store_true", help="show each topic's type")
     common(p)
     p.set_defaults(func=topic_list)

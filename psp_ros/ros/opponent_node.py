@@ -54,7 +54,7 @@ class OpponentNode(LockstepResponder):
 
 
 def main(args: list[str] | None = None) -> int:
-    parser = node_parser("opponent", __doc__.splitlines()[0],
+    parser = node_parser("psp-ros-opponent", __doc__.splitlines()[0],
                          params_help(PARAMS, "config/nodes/opponent.yaml"))
     return run_node_program(parser, lambda _: [OpponentNode()], args)
 

@@ -194,7 +194,7 @@ def main(args: list[str] | None = None) -> int:
     and destroying probe nodes at the same moment hung Fast DDS 3.2.3's discovery twice
     in about 30 launches (a lock-order deadlock between its receive and event threads,
     eProsima/Fast-DDS#6502), so the launcher never relies on the probe."""
-    parser = node_parser("player", __doc__.splitlines()[0],
+    parser = node_parser("psp-ros-player", __doc__.splitlines()[0],
                          params_help(PARAMS, "config/nodes/player.yaml"))
     parser.add_argument("--unum", type=int, default=None,
                         help="uniform number 1..11 (else: the unum parameter)")

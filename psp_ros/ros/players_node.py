@@ -44,10 +44,12 @@ def parse_unums(text: str) -> list[int]:
 
 def main(args: list[str] | None = None) -> int:
     parser = node_parser(
-        "players", __doc__.splitlines()[0],
+        "psp-ros-players", __doc__.splitlines()[0],
         params_help(PARAMS, "config/nodes/player.yaml") + "\n(for every node; --unums "
         "sets each one's unum)")
-    parser.add_argument("--unums", type=parse_unums, default=list(range(1, 12)))
+    parser.add_argument("--unums", type=parse_unums, default=list(range(1, 12)),
+                        help="the players this process runs, e.g. 1-11 or 2,5,9 "
+                             "(default: all 11)")
     parser.add_argument("--fan-out", action=argparse.BooleanOptionalAction, default=True,
                         help="one world-state subscription for all the nodes (default)")
     parser.add_argument("--send-together", action=argparse.BooleanOptionalAction,

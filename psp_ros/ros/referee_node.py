@@ -450,7 +450,7 @@ class RefereeNode(PspNode):
 
 
 def main(args: list[str] | None = None) -> int:
-    parser = node_parser("referee", __doc__.splitlines()[0],
+    parser = node_parser("psp-ros-referee", __doc__.splitlines()[0],
                          params_help(PARAMS, "config/nodes/referee.yaml"))
     return run_node_program(parser, lambda _: [RefereeNode()], args)
 
