@@ -252,6 +252,7 @@ class Launcher:
     opponents_started: int = 0
 
     def __post_init__(self) -> None:
+        self._made_run_dir = not self.run_dir.exists()
         self.run_dir.mkdir(parents=True, exist_ok=True)
         self.env = dict(os.environ)
         self.env["PSP_ROS_PARENT_PID"] = str(os.getpid())
@@ -449,6 +450,9 @@ class Launcher:
         monitor = None
         try:
             if self._another_match_before_start(context):
+                if self._made_run_dir:  # nothing was started: leave no empty run folder
+                    with contextlib.suppress(OSError):
+                        self.run_dir.rmdir()
                 return 1, None
             self.start()
             self.say(f"run folder: {self.run_dir}  ({len(self.children)} processes)")

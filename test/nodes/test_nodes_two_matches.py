@@ -34,7 +34,7 @@ def test_a_second_match_in_the_same_domain_is_refused(launch: Callable) -> None:
     time.sleep(max(0.0, ANOTHER_MATCH_WINDOW_S + 1.0 - (time.monotonic() - started)))
     assert first.proc.poll() is None, "the first match ended before the second started"
 
-    second, _ = launch("second", max_cycles=1000, players_per_process=11)
+    second, second_dir = launch("second", max_cycles=1000, players_per_process=11)
     code = second.wait(timeout=90)
     assert first.proc.poll() is None, "the first match ended before the second looked"
     assert code == 1, second.output()[-3000:]
@@ -44,6 +44,7 @@ def test_a_second_match_in_the_same_domain_is_refused(launch: Callable) -> None:
     # refused before any of its nodes could answer
     assert "a node publishes /psp/world_state; nothing was started" in out
     assert "Traceback" not in out
+    assert not second_dir.exists()  # and no empty run folder left behind
 
     # The first match never stopped for the newcomer, and its result is unchanged: the
     # newcomer sent it nothing (before session 9 its players answered the first match's
