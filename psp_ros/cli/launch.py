@@ -514,7 +514,13 @@ class Launcher:
         from psp_ros.ros.status import theta_text
 
         theta = agreement.theta()
-        self.say(f"theta: {theta_text(theta, 6) if theta is not None else '?'}")
+        # theta moves every update_every cycles, the live line's at each decision: say
+        # which moment this one is (the end, or the last decision all reported).
+        cycles = {int(r.get("cycle", -1)) for r in agreement.statuses.values()}
+        when = (f"at the end (cycle {cycles.pop()})" if len(cycles) == 1 and
+                all("time_over" in r for r in agreement.statuses.values())
+                else f"at decision {agreement.decision_index}")
+        self.say(f"theta {when}: {theta_text(theta, 6) if theta is not None else '?'}")
         self.say(agreement.text())
         policies = sorted(self.run_dir.glob("policy_player_*.yaml"))
         if policies:

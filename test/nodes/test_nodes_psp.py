@@ -84,7 +84,7 @@ def test_distributed_psp_equals_headless(launch: Callable, ros_env: dict[str, st
     out = launcher.output()
     assert f"11/11 players agree at decision {learner.decisions}: digest " \
            f"{learner.state_digest()[:12]}" in out
-    assert "theta: [" in out
+    assert f"theta at the end (cycle {CYCLES}): [" in out
     assert f"policies: {run_dir / 'policy_player_N.yaml'} (11 files)" in out
     for unum in range(1, 12):  # what --policy-in reads: the learner as it ended
         saved = load_yaml(run_dir / f"policy_player_{unum}.yaml")
