@@ -502,6 +502,11 @@ class Launcher:
             return board.agreement()
         return None
 
+    @property
+    def learns(self) -> bool:
+        """Whether the home players learn (psp): random-plans has a status, no theta."""
+        return self.cfg.home == "psp"
+
     def report_learners(self, summary: dict[str, Any]) -> bool:
         """Print the final theta and whether the learners agree; False if they do not.
 
@@ -513,14 +518,15 @@ class Launcher:
             return True
         from psp_ros.ros.status import theta_text
 
-        theta = agreement.theta()
+        theta = agreement.theta() if self.learns else None
         # theta moves every update_every cycles, the live line's at each decision: say
         # which moment this one is (the end, or the last decision all reported).
         cycles = {int(r.get("cycle", -1)) for r in agreement.statuses.values()}
         when = (f"at the end (cycle {cycles.pop()})" if len(cycles) == 1 and
                 all("time_over" in r for r in agreement.statuses.values())
                 else f"at decision {agreement.decision_index}")
-        self.say(f"theta {when}: {theta_text(theta, 6) if theta is not None else '?'}")
+        if self.learns:
+            self.say(f"theta {when}: {theta_text(theta, 6) if theta is not None else '?'}")
         self.say(agreement.text())
         policies = sorted(self.run_dir.glob("policy_player_*.yaml"))
         if policies:
@@ -730,7 +736,8 @@ class _Monitor:
         if latest is not None:
             from psp_ros.ros.status import theta_text
 
-            parts.append(f"theta {theta_text(latest['theta'], 3)}")
+            if self.launcher.learns:  # random-plans reports decisions, but learns nothing
+                parts.append(f"theta {theta_text(latest['theta'], 3)}")
             parts.append(self.board.agreement().brief())
         parts.append(f"misses {d.get('misses_total', '?')}")
         parts.append(f"{d.get('cycles_per_second', '?')} cycles/s")

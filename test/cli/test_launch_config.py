@@ -170,3 +170,24 @@ def test_an_interrupted_match_is_judged_at_the_last_decision_all_reported(tmp_pa
             u, 1300, True, _status(u, 9, "odd" if u == 5 else "cccc")))
     agreement = launcher.final_agreement()
     assert not agreement.agree and agreement.differ == (5,)
+
+
+@pytest.mark.parametrize(("home", "theta_line"), [
+    ("psp", "theta at the end (cycle 3600): [+0.500000, -0.250000, +0.000000]"),
+    ("random-plans", None),  # it reports its decisions, but has no theta to show
+])
+def test_the_final_report_says_when_theta_is_and_only_for_a_learner(tmp_path, home,
+                                                                   theta_line):
+    from psp_ros.cli.launch import Launcher, load_match_config
+    from psp_ros.ros.status import final_status_record, write_final_status
+
+    out = io.StringIO()
+    launcher = Launcher(load_match_config(None, home=home), tmp_path, out=out,
+                        status_stream=None)
+    for u in range(1, 12):
+        write_final_status(tmp_path, final_status_record(u, 3600, True,
+                                                         _status(u, 72, "abcd")))
+    assert launcher.report_learners({"time_over": True})
+    lines = out.getvalue().splitlines()
+    assert lines[-1] == "11/11 players agree at decision 72: digest abcd"
+    assert lines[:-1] == ([theta_line] if theta_line else [])
