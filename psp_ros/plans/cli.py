@@ -10,6 +10,7 @@ from __future__ import annotations
 import argparse
 import sys
 
+from psp_ros.cli.args import user_path
 from psp_ros.config import plural
 from psp_ros.plans.errors import PlanError
 from psp_ros.plans.loader import load_plan_file, load_pool, plan_files
@@ -21,7 +22,7 @@ def check_command(args: argparse.Namespace) -> int:
     files, errors = [], []
     for path in args.paths:
         try:
-            files.extend(f for f in plan_files(path) if f not in files)
+            files.extend(f for f in plan_files(user_path(path)) if f not in files)
         except PlanError as exc:
             errors.extend(exc.errors)
     n_plans = 0
@@ -43,7 +44,7 @@ def check_command(args: argparse.Namespace) -> int:
 def show_command(args: argparse.Namespace) -> int:
     """Print the plans of one file readably (roles with mapping, stages, actions)."""
     try:
-        plans = load_plan_file(args.file)
+        plans = load_plan_file(user_path(args.file))
     except PlanError as exc:
         for err in exc.errors:
             print(err)
@@ -62,7 +63,8 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     check = verbs.add_parser(
         "check", help="parse and check plan files; exit 1 if any is bad",
         description="Load the files (a directory means its *.plan files) as one pool "
-                    "and print each error as file:line:column: message.",
+                    "and print each error as file:line:column: message. Paths are found "
+                    "from the working directory, else under config/ (plans/pool30).",
     )
     check.add_argument("paths", nargs="+", metavar="FILE_OR_DIR")
     check.set_defaults(func=check_command)

@@ -99,3 +99,14 @@ def test_standalone_main(capsys: pytest.CaptureFixture[str]) -> None:
 
     assert main(["plans", "check", str(EXAMPLES)]) == 0
     assert capsys.readouterr().out.startswith("ok: ")
+
+
+def test_pool_paths_are_found_as_the_other_commands_find_them(
+        tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    # --pool plans/pool30 works from any folder (under config/): so do check and show
+    monkeypatch.chdir(tmp_path)
+    assert run("plans", "check", "plans/pool30") == 0
+    assert capsys.readouterr().out == "ok: 30 plans in 7 files\n"
+    assert run("plans", "show", "config/plans/pool30/centre.plan") == 0
+    assert capsys.readouterr().out.startswith("plan centre_through_ball  (")
