@@ -756,6 +756,20 @@ class _Monitor:
             self.node.destroy_node()
 
 
+GOALS_SHOWN = 12  # a long match's goals line names the first and last few
+
+
+def goals_text(goals: list[list[Any]]) -> str:
+    """``goals: 354 left, 569 left, ...`` (cycle and scorer); a long list is cut in the
+    middle, with the count (every goal is in summary.json)."""
+    named = [f"{c} {side}" for c, side in goals]
+    if len(named) > GOALS_SHOWN:
+        half = GOALS_SHOWN // 2
+        named = [*named[:half], f"... {len(goals) - GOALS_SHOWN} more (summary.json) ...",
+                 *named[-half:]]
+    return f"goals: {', '.join(named) or 'none'}" + (f" ({len(goals)})" if goals else "")
+
+
 def format_summary(s: dict[str, Any]) -> str:
     """The referee's summary for a human (the JSON line follows it)."""
     cycles = s.get("cycles", 0)
@@ -767,10 +781,11 @@ def format_summary(s: dict[str, Any]) -> str:
         f"final: {score[0]} - {score[1]} after {cycles} cycles "
         f"({cycles / CYCLES_PER_SECOND:.0f} s simulated, seed {s.get('seed')}, "
         f"{s.get('mode')}); goals per 100 s {rate[0]:.2f} - {rate[1]:.2f}",
-        f"goals: {', '.join(f'{c} {side}' for c, side in s.get('goals', [])) or 'none'}",
+        goals_text(s.get("goals", [])),
         f"misses: {misses.get('total', 0)} in {misses.get('cycles', 0)} cycles; dropped "
         f"messages: {', '.join(f'{k} {v}' for k, v in dropped.items()) or 'none'}; "
-        f"answers to republished cycles: {s.get('repeats', 0)}",
+        f"answers to republished cycles: {s.get('repeats', 0)} (late answers to a cycle "
+        f"the referee sent again, not errors)",
         "commands: " + ", ".join(f"{k} {v}" for k, v in s.get("command_stats", {}).items()),
         f"speed: {s.get('cycles_per_second', 0)} cycles/s over {s.get('wall_seconds', 0)} s",
     ]

@@ -191,3 +191,15 @@ def test_the_final_report_says_when_theta_is_and_only_for_a_learner(tmp_path, ho
     lines = out.getvalue().splitlines()
     assert lines[-1] == "11/11 players agree at decision 72: digest abcd"
     assert lines[:-1] == ([theta_line] if theta_line else [])
+
+
+def test_a_long_matchs_goals_line_names_the_first_and_last_goals():
+    from psp_ros.cli.launch import goals_text
+
+    assert goals_text([]) == "goals: none"
+    assert goals_text([[354, "left"], [569, "right"]]) == "goals: 354 left, 569 right (2)"
+    many = [[100 * k, "left"] for k in range(1, 31)]
+    assert goals_text(many) == (
+        "goals: 100 left, 200 left, 300 left, 400 left, 500 left, 600 left, ... 18 more "
+        "(summary.json) ..., 2500 left, 2600 left, 2700 left, 2800 left, 2900 left, "
+        "3000 left (30)")
