@@ -75,23 +75,33 @@ def uses_ros(args: argparse.Namespace) -> bool:
             or getattr(args, "mode", None) == "distributed")
 
 
+_VERB_DESTS = ("verb", "plans_verb", "which")  # the subcommands' own subcommands
+
+
+def command_words(args: argparse.Namespace) -> str:
+    """``topic echo``, ``bench distributed``, ``match``: what error lines are prefixed by."""
+    verb = next((getattr(args, d) for d in _VERB_DESTS if getattr(args, d, None)), None)
+    return f"{args.command} {verb}" if verb else args.command
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = build_parser()
     args = parser.parse_args(argv)
+    name = command_words(args)
     if uses_ros(args):
         from psp_ros.ros.transport import domain_id_problem
 
         problem = domain_id_problem()
         if problem:
-            print(f"psp-ros {args.command}: error: {problem}", file=sys.stderr)
+            print(f"psp-ros {name}: error: {problem}", file=sys.stderr)
             return 2
     try:
         return int(args.func(args) or 0)
     except (ConfigError, ValueError) as exc:
-        print(f"psp-ros {args.command}: error: {exc}", file=sys.stderr)
+        print(f"psp-ros {name}: error: {exc}", file=sys.stderr)
         return 2
     except KeyboardInterrupt:
-        print(f"psp-ros {args.command}: interrupted", file=sys.stderr)
+        print(f"psp-ros {name}: interrupted", file=sys.stderr)
         return 130
     except BrokenPipeError:
         # The reader went away (e.g. `psp-ros plans show F | head`): not an error.
@@ -100,7 +110,7 @@ def main(argv: list[str] | None = None) -> int:
     except OSError as exc:
         if exc.filename is None and not isinstance(exc, FileNotFoundError):
             raise
-        print(f"psp-ros {args.command}: error: {os_error_text(exc)}", file=sys.stderr)
+        print(f"psp-ros {name}: error: {os_error_text(exc)}", file=sys.stderr)
         return 2
 
 

@@ -63,3 +63,14 @@ def test_report_into_a_missing_folder_is_one_line_without_errno(capsys, tmp_path
         f"psp-ros report: error: argument --out: {out}: no folder '{tmp_path / 'nonexist'}' "
         "(create it first) (psp-ros report --help lists the options)\n")
     assert "Errno" not in err
+
+
+@pytest.mark.parametrize(("argv", "words"), [
+    (["match"], "match"), (["topic", "echo", "/t"], "topic echo"),
+    (["plans", "check", "x"], "plans check"), (["bench", "headless"], "bench headless"),
+    (["team", "status"], "team status"), (["node", "list"], "node list"),
+])
+def test_error_lines_name_the_command_and_its_verb(argv, words):
+    from psp_ros.cli.main import command_words
+
+    assert command_words(build_parser().parse_args(argv)) == words

@@ -28,7 +28,7 @@ def test_full_type_name(given: str, full: str) -> None:
 def test_a_type_that_is_not_installed_is_refused_before_the_graph(capsys) -> None:
     assert main(["topic", "echo", TOPIC, "nope_msgs/msg/Nope", "--timeout", "30"]) == 2
     err = capsys.readouterr().err
-    assert err.strip() == "psp-ros topic: error: message type 'nope_msgs/msg/Nope' " \
+    assert err.strip() == "psp-ros topic echo: error: message type 'nope_msgs/msg/Nope' " \
                           "is not installed"
 
 
