@@ -346,7 +346,8 @@ def misplaced_ros_args(plain: Sequence[str]) -> str | None:
 
 def params_file_text(path: str, detail: str, prog: str = "") -> str:
     """What is wrong with params file ``path`` (rcl's ``detail``) and what it must be."""
-    stem, node = _NODE_FILES.get(prog, ("player", "/psp/player_3"))
+    stem, node = _NODE_FILES.get(prog.removeprefix("psp-ros-"),
+                                 ("player", "/psp/player_3"))
     example = f"config/nodes/{stem}.yaml"
     file = Path(path)
     if not file.exists():

@@ -93,8 +93,8 @@ def test_a_bad_ros_domain_id_is_one_line(ros_env: dict[str, str], value: str) ->
     result = subprocess.run(python_module("psp_ros.ros.referee_node"), env=env,
                             capture_output=True, text=True, timeout=60)
     assert result.returncode == 2, result.stderr
-    assert result.stderr.strip() == (f"referee: error: ROS_DOMAIN_ID={value!r} is not a "
-                                     "domain: use an integer in 0..232 (e.g. export "
+    assert result.stderr.strip() == (f"psp-ros-referee: error: ROS_DOMAIN_ID={value!r} is "
+                                     "not a domain: use an integer in 0..232 (e.g. export "
                                      "ROS_DOMAIN_ID=42), or unset it for 0")
 
 

@@ -93,7 +93,7 @@ def test_a_node_refuses_a_params_file_before_ros_args(ros_env: dict[str, str],
     # The referee and the opponent used to start without it, on their defaults.
     result = node(ros_env, module, "--params-file", "x.yaml")
     assert result.returncode == 2, result.stdout + result.stderr
-    prog = module.rsplit(".", 1)[1].removesuffix("_node")
+    prog = "psp-ros-" + module.rsplit(".", 1)[1].removesuffix("_node")
     assert result.stderr.strip() == (
         f"{prog}: error: unrecognized arguments: --params-file x.yaml (ROS arguments go "
         f"after --ros-args: --ros-args --params-file x.yaml)")
@@ -110,8 +110,8 @@ def test_a_node_names_a_bad_params_file_in_one_line(ros_env: dict[str, str],
         assert result.returncode == 2, result.stderr
         # One line: neither rcl's own "[ERROR] [rcl]: ..." log nor its C locations.
         assert result.stderr.strip().splitlines() == [
-            f"{prog}: error: params file {bad}: cannot have a value before ros__parameters "
-            f"at line 2; {expected(name, prog)}"]
+            f"psp-ros-{prog}: error: params file {bad}: cannot have a value before "
+            f"ros__parameters at line 2; {expected(name, prog)}"]
 
 
 def test_a_cpp_source_location_is_left_out_too() -> None:
