@@ -113,6 +113,7 @@ class PlayerNode(LockstepResponder):
                                                  qos.STATUS_QOS)
         self._final_written = False
         self.respond_on(self._pub, p["exit_on_time_over"], subscribe=subscribe)
+        self.get_logger().info(f"player {self.unum} ready ({p['team']})")
 
     def answer(self, state: WorldState) -> bytes:
         """This player's PlayerCommand for ``state``, as ready CDR bytes (the same message

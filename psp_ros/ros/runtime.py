@@ -20,6 +20,7 @@ from collections.abc import Callable, Sequence
 from pathlib import Path
 
 import rclpy
+import yaml
 from psp_ros_msgs.msg import WorldState as WorldStateMsg
 from rclpy.clock import Clock, ClockType
 from rclpy.exceptions import ParameterException
@@ -406,6 +407,42 @@ def stop_on_signals(nodes: Sequence[PspNode]) -> None:
         signal.signal(sig, finish_all)
 
 
+def params_file_warnings(argv: Sequence[str], node_names: Sequence[str]) -> list[str]:
+    """One warning per ``--params-file`` of ``argv`` that has no section for any of
+    ``node_names`` (fully qualified): rcl then applies none of it, silently.
+
+    A section applies when it is a pattern (``/**``, ``/*/player_3``), the node's name
+    with or without its namespace, with or without the leading ``/``.
+    """
+    files, inside, previous = [], False, ""
+    for token in argv:
+        if token == "--ros-args":
+            inside = True
+        elif token == "--":
+            inside = False
+        elif inside and previous == "--params-file":
+            files.append(token)
+        previous = token
+    accepted = set()
+    for fq in node_names:
+        accepted |= {fq, fq.lstrip("/"), fq.rsplit("/", 1)[-1]}
+    warnings = []
+    for path in files:
+        try:
+            with open(path, encoding="utf-8") as f:
+                data = yaml.safe_load(f)
+        except (OSError, yaml.YAMLError):
+            continue  # rcl read it already; nothing better to say here
+        sections = [str(k) for k in data] if isinstance(data, dict) else []
+        if not sections or any("*" in k or k in accepted for k in sections):
+            continue
+        warnings.append(
+            f"params file {path} has no section for {', '.join(node_names)} (its sections: "
+            f"{', '.join(sections)}), so none of it applies: name the node "
+            f"('{node_names[0]}:') or use '/**:' for every node")
+    return warnings
+
+
 def run_nodes(prog: str, build: Callable[[], Sequence[PspNode]],
               args: Sequence[str] | None = None) -> int:
     """Init rclpy, build the nodes, spin until all are done; the process's exit code.
@@ -438,6 +475,10 @@ def run_nodes(prog: str, build: Callable[[], Sequence[PspNode]],
         except (NodeConfigError, ConfigError, ParameterException, ValueError) as exc:
             print(f"{prog}: error: {_one_line(exc)}", file=sys.stderr)
             return EXIT_CONFIG
+        if nodes:
+            names = [n.get_fully_qualified_name() for n in nodes]
+            for warning in params_file_warnings(argv, names):
+                nodes[0].get_logger().warning(warning)
         executor = make_executor()
         for node in nodes:
             executor.add_node(node)

@@ -10,7 +10,12 @@ from pathlib import Path
 import pytest
 from rclpy.utilities import remove_ros_args
 
-from psp_ros.ros.runtime import misplaced_ros_args, node_name_remap, ros_args_error_text
+from psp_ros.ros.runtime import (
+    misplaced_ros_args,
+    node_name_remap,
+    params_file_warnings,
+    ros_args_error_text,
+)
 
 
 def expected(node: str = "/psp/player_3", example: str = "player") -> str:
@@ -133,3 +138,27 @@ def test_a_cpp_source_location_is_left_out_too() -> None:
 ])
 def test_the_remap_that_renames_every_node_of_a_process(argv: list[str], rule) -> None:
     assert node_name_remap(argv) == rule
+
+
+@pytest.mark.parametrize(("sections", "warned"), [
+    (["player_9"], True),  # another node's section: rcl applies none of it, silently
+    (["/psp/player_9", "/psp/referee"], True),
+    (["/**"], False), (["/*/player_5"], False), (["/psp/player_5"], False),
+    (["psp/player_5"], False), (["player_5"], False), (["player_9", "/psp/player_5"], False),
+])
+def test_a_params_file_for_other_nodes_is_warned_about(tmp_path: Path, sections: list[str],
+                                                      warned: bool) -> None:
+    path = tmp_path / "p.yaml"
+    path.write_text("".join(f"{s}:\n  ros__parameters:\n    seed: 3\n" for s in sections))
+    argv = ["player", "--unum", "5", "--ros-args", "--params-file", str(path)]
+    warnings = params_file_warnings(argv, ["/psp/player_5"])
+    if not warned:
+        assert warnings == []
+    else:
+        assert warnings == [
+            f"params file {path} has no section for /psp/player_5 (its sections: "
+            f"{', '.join(sections)}), so none of it applies: name the node "
+            f"('/psp/player_5:') or use '/**:' for every node"]
+    # after the ROS arguments end, --params-file is the program's, not rcl's
+    assert params_file_warnings(["player", "--ros-args", "--", "--params-file", str(path)],
+                                ["/psp/player_5"]) == []
