@@ -1,32 +1,19 @@
 """What the opponents' defending costs (session 13): python opp_strength.py
 
 Goals per 100 s of non-planning and random-plans against opp_a, opp_b and 11 players
-standing still, and the goals the away team scored; 1 simulated hour x 3 seeds each.
+standing still (idle), and the goals the away team scored; 1 simulated hour x 3 seeds each.
 """
 import numpy as np
 
 from psp_ros.experiments.match import Match
 from psp_ros.sim.config import load_sim_config
-from psp_ros.sim.state import N_PER_TEAM, Commands
-from psp_ros.teams.base import Team
-
-
-class Still(Team):
-    """Eleven players who never move or kick."""
-
-    name = "still"
-
-    def act(self, obs):
-        return Commands.idle(N_PER_TEAM)
-
 
 cfg = load_sim_config()
 for home in ("non-planning", "random-plans"):
-    for away in ("opp_a", "opp_b", "still"):
+    for away in ("opp_a", "opp_b", "idle"):
         rates, against = [], 0
         for seed in (1, 2, 3):
-            opponent = (lambda rng: Still(cfg, rng)) if away == "still" else away
-            match = Match(home, opponent, cfg, seed)
+            match = Match(home, away, cfg, seed)
             match.run(36000)
             ours, theirs = match.referee.score
             rates.append(ours / 36)

@@ -94,8 +94,9 @@ class IdleBrain:
 
 
 def brain_names() -> list[str]:
-    """Names a player or opponent node accepts: every registered team, and ``idle``."""
-    return [*team_names(), IDLE]
+    """Names a player or opponent node accepts: every registered team (``idle`` among
+    them, which the nodes answer for without building it)."""
+    return team_names()
 
 
 def team_stream(seed: int, stream: int) -> np.random.Generator:

@@ -84,4 +84,4 @@ def make_team(name: str, config: SimConfig, rng: np.random.Generator) -> Team:
 
 def _load_builtin() -> None:
     # Imported for their @register side effect; late, so base stays import-cycle free.
-    from psp_ros.teams import non_planning, opponents, planning  # noqa: F401
+    from psp_ros.teams import idle, non_planning, opponents, planning  # noqa: F401

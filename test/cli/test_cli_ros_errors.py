@@ -9,8 +9,8 @@ def test_swap_to_an_unknown_team_is_refused_without_looking_for_a_launcher(capsy
     assert main(["swap-opponent", "opp_zz", "--timeout", "30"]) == 2
     err = capsys.readouterr().err
     assert err.strip() == ("psp-ros swap-opponent: error: unknown team 'opp_zz' (did you "
-                           "mean 'opp_b'?); valid: non-planning, opp_a, opp_b, psp, "
-                           "random-plans, idle")
+                           "mean 'opp_b'?); valid: idle, non-planning, opp_a, opp_b, psp, "
+                           "random-plans")
 
 
 @pytest.mark.parametrize("command", [["topic", "list"], ["node", "list"],

@@ -158,10 +158,10 @@ def test_an_option_the_home_team_would_ignore_is_refused(capsys, extra, message)
 
 @pytest.mark.parametrize(("extra", "message"), [
     (["--home", "nonplanning"], "--home: unknown team 'nonplanning' (did you mean "
-                                "'non-planning'?); valid teams: non-planning, opp_a, opp_b, "
-                                "psp, random-plans"),
+                                "'non-planning'?); valid teams: idle, non-planning, opp_a, "
+                                "opp_b, psp, random-plans"),
     (["--away", "opp-b"], "--away: unknown team 'opp-b' (did you mean 'opp_b'?); valid "
-                          "teams: non-planning, opp_a, opp_b, psp, random-plans"),
+                          "teams: idle, non-planning, opp_a, opp_b, psp, random-plans"),
 ])
 def test_a_misspelt_team_gets_a_suggestion(capsys, extra, message):
     assert main(["match", "--seconds", "36000", "--quiet", *extra]) == 2

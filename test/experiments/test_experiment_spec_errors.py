@@ -74,8 +74,8 @@ def test_a_wrong_key_still_names_the_file_once(tmp_path):
 
 @pytest.mark.parametrize(("text", "needle"), [
     (HEAD.replace("opp_a", "opp_q") + ONE,
-     "opponent 'opp_q' is not a team (did you mean 'opp_b'?); valid teams: non-planning, "
-     "opp_a, opp_b"),
+     "opponent 'opp_q' is not a team (did you mean 'opp_b'?); valid teams: idle, "
+     "non-planning, opp_a, opp_b"),
     (HEAD + "methods:\n  - {name: r, team: random-plans, pool: plans/nopool}\n",
      "method r: no plan pool 'plans/nopool' ("),
     (HEAD + "methods:\n  - {name: p, team: psp, pool: plans/pool30, "
@@ -135,15 +135,16 @@ def test_a_policy_from_an_unfinished_experiment_says_to_finish_it(tmp_path):
         start_policy(method, 1, tmp_path / "results")
 
 
-def test_a_distributed_experiment_may_play_idle_a_headless_one_not(tmp_path):
+def test_an_experiment_may_play_idle_headless_or_distributed(tmp_path):
+    # idle is a team (eleven players standing still): the reference an opponent's
+    # defending is measured against
     from psp_ros.experiments.runner import plan_runs
     from psp_ros.ros.brain import brain_names
 
     spec = ExperimentSpec("t", "t", "idle", (Method("n", "non-planning"),), hours=0.01,
                           window_minutes=0.2, seeds=(1,))
     plan_runs(spec, tmp_path / "results" / "t", brain_names())
-    with pytest.raises(ConfigError, match="opponent 'idle' is not a team"):
-        plan_runs(spec, tmp_path / "results" / "t")
+    plan_runs(spec, tmp_path / "results" / "t")
 
 
 def _source(experiment: str, method: str):
