@@ -110,9 +110,13 @@ def from_mapping(cls: type[T], data: Mapping[str, Any] | None, where: str = "con
     try:
         return cls(**kwargs)
     except ConfigError as exc:  # a range check: name the file, unless a nested one did
-        if str(exc).startswith(where):
+        text = str(exc)
+        if text.startswith(where):
             raise
-        raise ConfigError(f"{where}: {exc}") from None
+        outer, _, last = where.rpartition(": ")
+        if outer and text.startswith(f"{last}."):  # "physics.x must be": once, not twice
+            raise ConfigError(f"{outer}: {text}") from None
+        raise ConfigError(f"{where}: {text}") from None
     except (TypeError, ValueError) as exc:
         raise ConfigError(f"{where}: {exc}") from None
 

@@ -14,13 +14,14 @@ from pathlib import Path
 # Domain ids 1..101: 0 is the default that interactive sessions use, and above
 # 101 the DDS port ranges of a Linux host start to overlap the ephemeral ports.
 # PSP_ROS_TEST_DOMAINS=FIRST-LAST narrows them (a CI runner's share of the machine, or
-# ids kept clear of a match someone runs by hand: the locks only see test runs).
+# ids kept clear of a match someone runs by hand: the locks only see test runs). A
+# narrow range reuses an id sooner after a test released it.
 DOMAINS_ENV = "PSP_ROS_TEST_DOMAINS"
 _next_offset = itertools.count()
 
 
 def domain_ids(env: dict[str, str] | None = None) -> range:
-    """The ids the tests may take: 1-101, or PSP_ROS_TEST_DOMAINS=FIRST-LAST."""
+    """The ids the tests may take: 1-101, or PSP_ROS_TEST_DOMAINS=FIRST-LAST within it."""
     text = (os.environ if env is None else env).get(DOMAINS_ENV, "").strip()
     if not text:
         return range(1, 102)
@@ -29,9 +30,9 @@ def domain_ids(env: dict[str, str] | None = None) -> range:
         ids = range(int(first), int(last if sep else first) + 1)
     except ValueError:
         ids = range(0)
-    if not ids or ids[0] < 0 or ids[-1] > 232:
-        raise RuntimeError(f"{DOMAINS_ENV}={text!r}: expected FIRST-LAST, domain ids "
-                           f"0..232, e.g. 170-179")
+    if not ids or ids[0] < 1 or ids[-1] > 101:
+        raise RuntimeError(f"{DOMAINS_ENV}={text!r}: expected FIRST-LAST within 1-101, "
+                           f"e.g. 90-99")
     return ids
 
 

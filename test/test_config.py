@@ -49,3 +49,20 @@ def test_yaml_syntax_error_has_file_line_column(tmp_path):
 def test_missing_file(tmp_path):
     with pytest.raises(ConfigError, match="cannot read"):
         load_yaml(tmp_path / "nope.yaml")
+
+
+def test_a_range_error_in_a_file_names_the_file_and_the_key_once(tmp_path):
+    # A flat key and a nested one: the section is not written twice
+    # ("sim.yaml: physics: physics.ball_decay ...").
+    path = tmp_path / "sim.yaml"
+    path.write_text("physics: {ball_decay: 1.5}\n")
+    with pytest.raises(ConfigError) as info:
+        load_sim_config(path)
+    assert str(info.value) == f"{path}: physics.ball_decay must be in (0, 1)"
+    path.write_text("kickoff_formation: [[0, 0]]\n")
+    with pytest.raises(ConfigError) as info:
+        load_sim_config(path)
+    assert str(info.value) == f"{path}: kickoff_formation must list 11 positions"
+    path.write_text("reward: {goal_for: .nan}\n")
+    with pytest.raises(ConfigError, match=rf"^{path}: reward"):
+        load_sim_config(path)

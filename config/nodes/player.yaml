@@ -4,7 +4,7 @@
 /**:
   ros__parameters:
     unum: 1                  # 1..11 (players_node sets it per node)
-    team: non-planning       # a registered team (see `psp-ros match --help`) or idle
+    team: non-planning       # a registered team (see `psp-ros match --help`), idle among them
     seed: 1                  # the match seed: the home team's stream is derived from it
     sim_config: ""           # simulator YAML; "" = config/sim.yaml
     pool: ""                 # planning teams: plan pool (folder or .plan); "" = config/planning.yaml's

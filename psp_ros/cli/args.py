@@ -8,6 +8,19 @@ import math
 import os
 from collections.abc import Callable
 from pathlib import Path
+from typing import NoReturn
+
+
+class OneLineParser(argparse.ArgumentParser):
+    """An ArgumentParser whose errors are one line and exit 2: argparse would print the
+    whole usage first. Where the mistake is an option the parser does not know, or one
+    it misses, the line says where the options are listed."""
+
+    def error(self, message: str) -> NoReturn:
+        hint = (f" ({self.prog} --help lists the options)"
+                if message.startswith(("unrecognized arguments",
+                                       "the following arguments are required")) else "")
+        self.exit(2, f"{self.prog}: error: {message}{hint}\n")
 
 
 def _checked(text: str, parse: Callable[[str], float], kind: str, ok: Callable[[float], bool],

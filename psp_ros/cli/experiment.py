@@ -137,9 +137,7 @@ def run(args: argparse.Namespace) -> int:
     spec = base.scaled(args.hours, args.seeds, window)
     out = args.out or Path("results") / spec.name
     try:  # the opponent, the pools and the start policies, before anything is printed
-        from psp_ros.ros.brain import brain_names  # the opponent node may also be idle
-
-        plan_runs(spec, out, brain_names() if args.mode == "distributed" else None)
+        plan_runs(spec, out)
     except (ConfigError, PlanError) as exc:  # a plan pool's errors name their files
         raise ConfigError(f"{spec_file}: {exc}") from None
     if note:

@@ -171,8 +171,13 @@ class MatchLaunchConfig:
 def load_match_config(path: str | Path | None, **overrides: Any) -> MatchLaunchConfig:
     """Read a match YAML (None: defaults); ``overrides`` (not None) replace its keys."""
     data = load_yaml(path) if path is not None else {}
-    data.update({k: v for k, v in overrides.items() if v is not None})
-    cfg = from_mapping(MatchLaunchConfig, data, str(path or "match"))
+    where = str(path or "match")
+    given = {k: v for k, v in overrides.items() if v is not None}
+    if given:  # the file alone first: then an error in the merge is the options' own
+        from_mapping(MatchLaunchConfig, data, where)
+        options = ", ".join(f"--{k.replace('_', '-')} {v}" for k, v in given.items())
+        where = f"{where} with {options}"
+    cfg = from_mapping(MatchLaunchConfig, {**data, **given}, where)
     if cfg.pool:
         from psp_ros.cli.args import user_path
 
@@ -926,7 +931,10 @@ def run_launch(args: argparse.Namespace) -> int:
     cfg = load_match_config(path, players_per_process=args.players_per_process,
                             seed=args.seed, max_cycles=args.max_cycles, home=args.home,
                             away=args.away)
-    check_config(cfg)
+    try:
+        check_config(cfg)
+    except ConfigError as exc:  # the pool, policy or learner settings the file names
+        raise ConfigError(f"{path}: {exc}") from None
     launcher = Launcher(cfg, args.run_dir or default_run_dir(),
                         status_stream=None if args.quiet else sys.stderr)
     code, _ = launcher.run()

@@ -7,12 +7,13 @@ import os
 import sys
 from collections.abc import Sequence
 from pathlib import Path
-from typing import Any, NoReturn
+from typing import Any
 
+from psp_ros.cli.args import OneLineParser
 from psp_ros.config import ConfigError
 
 
-class CommandParser(argparse.ArgumentParser):
+class CommandParser(OneLineParser):
     """The parser of ``psp-ros`` and of each of its commands and verbs.
 
     argparse leaves the arguments a subcommand does not know to the top-level parser,
@@ -25,12 +26,6 @@ class CommandParser(argparse.ArgumentParser):
         super().__init__(*args, **kwargs)
         self.register("action", "parsers", _Subcommands)
         self.is_subcommand = False
-
-    def error(self, message: str) -> NoReturn:
-        """One line, exit 2 (argparse would print the whole usage first): the mistake,
-        then where the options are listed."""
-        self.exit(2, f"{self.prog}: error: {message} ({self.prog} --help lists the "
-                     f"options)\n")
 
     def parse_known_args(self, args: Sequence[str] | None = None,
                          namespace: argparse.Namespace | None = None

@@ -186,7 +186,9 @@ class Graph:
 
 
 @contextlib.contextmanager
-def graph(spin_time: float, settle: bool = False) -> Iterator[Graph]:
+def graph(spin_time: float, settle: str = "") -> Iterator[Graph]:
+    """A graph participant for ``spin_time`` s of discovery; with ``settle`` (the
+    command's words, for its warning) until the graph stops changing."""
     import rclpy
     from rclpy.signals import SignalHandlerOptions
 
@@ -205,9 +207,9 @@ def graph(spin_time: float, settle: bool = False) -> Iterator[Graph]:
     try:
         g.spin(spin_time)
         if settle and not g.settle():
-            print(f"psp-ros: discovery was still finding nodes or topics after "
-                  f"{_SETTLE_LIMIT_S:g} s: what follows may be incomplete (run the command "
-                  f"again)", file=sys.stderr, flush=True)
+            print(f"psp-ros {settle}: warning: discovery was still finding nodes or "
+                  f"topics after {_SETTLE_LIMIT_S:g} s: what follows may be incomplete "
+                  f"(run the command again)", file=sys.stderr, flush=True)
         yield g
     finally:
         with contextlib.suppress(Exception):
@@ -223,7 +225,7 @@ def _resolve(topic: str) -> str:
 
 # --- verbs ----------------------------------------------------------------------------------
 def topic_list(args: argparse.Namespace) -> int:
-    with graph(args.spin_time, settle=True) as g:
+    with graph(args.spin_time, settle="topic list") as g:
         for name, types in sorted(g.topic_types().items()):
             print(f"{name} [{', '.join(types)}]" if args.show_types else name)
     return 0
@@ -240,7 +242,7 @@ def _qos_text(qos: Any) -> str:
 
 def topic_info(args: argparse.Namespace) -> int:
     topic = _resolve(args.topic)
-    with graph(args.spin_time, settle=True) as g:
+    with graph(args.spin_time, settle="topic info") as g:
         types = g.topic_types().get(topic)
         if not types:
             print(f"psp-ros topic info: unknown topic {topic}", file=sys.stderr)
@@ -384,7 +386,7 @@ def topic_hz(args: argparse.Namespace) -> int:
 
 
 def node_list(args: argparse.Namespace) -> int:
-    with graph(args.spin_time, settle=True) as g:
+    with graph(args.spin_time, settle="node list") as g:
         me = g.node.get_fully_qualified_name()
         names = set()
         for name, ns in g.node.get_node_names_and_namespaces():

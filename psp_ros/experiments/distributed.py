@@ -133,10 +133,7 @@ def run_experiment_distributed(
 
     on_start(method, seed, index, count) announces a run; on_result(result) reports it.
     """
-    from psp_ros.ros.brain import brain_names
-
-    # mistakes now, not after hours; the opponent node may also be idle
-    expected, results, todo = plan_runs(spec, out, brain_names())
+    expected, results, todo = plan_runs(spec, out)  # mistakes now, not after hours
     out.mkdir(parents=True, exist_ok=True)
     for i, (m, s) in enumerate(todo, start=1):
         if on_start is not None:

@@ -24,7 +24,7 @@ import os
 import queue as queue_module
 import signal
 import time
-from collections.abc import Callable, Sequence
+from collections.abc import Callable
 from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
 from dataclasses import asdict, dataclass
 from pathlib import Path
@@ -210,10 +210,9 @@ def _source_methods(results_root: Path, experiment: str,
     return dict.fromkeys(methods) if isinstance(methods, dict) else None
 
 
-def check_opponent(spec: ExperimentSpec, names: Sequence[str] | None = None) -> None:
-    """ConfigError unless the spec's opponent is one of ``names`` (default: the
-    registered teams, what a headless match can play; they are listed)."""
-    names = list(team_names() if names is None else names)
+def check_opponent(spec: ExperimentSpec) -> None:
+    """ConfigError unless the spec's opponent is a registered team (they are listed)."""
+    names = team_names()
     if spec.opponent not in names:
         raise ConfigError(f"opponent {spec.opponent!r} is not a team"
                           f"{did_you_mean(spec.opponent, names)}; valid teams: "
@@ -228,14 +227,13 @@ def check_pools(spec: ExperimentSpec) -> None:
                               f"({config_dir() / m.pool} does not exist)")
 
 
-def plan_runs(spec: ExperimentSpec, out: Path, opponents: Sequence[str] | None = None
+def plan_runs(spec: ExperimentSpec, out: Path
               ) -> tuple[dict[str, str], dict[str, RunResult], list[tuple[Method, int]]]:
     """What running ``spec`` into ``out`` does, checked before anything is played: each
     run's expected fingerprint, the runs already finished there (reused), and the
     (method, seed) runs left to play. A wrong opponent, a missing pool or a missing
-    start policy of a run to play is a ConfigError now, not in a worker. ``opponents``:
-    the names the opponent may have (the distributed runner's nodes also play ``idle``)."""
-    check_opponent(spec, opponents)
+    start policy of a run to play is a ConfigError now, not in a worker."""
+    check_opponent(spec)
     check_pools(spec)
     expected = fingerprints(spec, out.parent)
     results = load_finished(spec, out, expected)

@@ -188,9 +188,4 @@ def load_spec(path: str | Path) -> ExperimentSpec:
     data = load_yaml(p)
     data.setdefault("name", p.stem)
     where = str(p)
-    try:
-        return from_mapping(ExperimentSpec, data, where)
-    except ConfigError as exc:
-        if str(exc).startswith(where):  # a wrong key or type: from_mapping names the file
-            raise
-        raise ConfigError(f"{where}: {exc}") from None
+    return from_mapping(ExperimentSpec, data, where)  # its errors name the file

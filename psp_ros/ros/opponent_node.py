@@ -24,7 +24,7 @@ from psp_ros.sim.config import load_sim_config
 from psp_ros.sim.state import N_PER_TEAM, Commands, Side, WorldState
 
 PARAMS = (
-    ParamSpec("team", "opp_a", "team brain of the right team (or idle)", choices=brain_names),
+    ParamSpec("team", "opp_a", "team brain of the right team", choices=brain_names),
     ParamSpec("seed", 1, "match seed (the away team's stream is derived from it)",
               range=(0, SEED_MAX)),
     ParamSpec("sim_config", "", "simulator YAML file; empty for config/sim.yaml"),

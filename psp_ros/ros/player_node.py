@@ -45,7 +45,7 @@ from psp_ros.sim.state import Side, WorldState
 
 PARAMS = (
     ParamSpec("unum", 1, "uniform number of this player (left team)", range=(1, 11)),
-    ParamSpec("team", "non-planning", "team brain this player runs its copy of (or idle)",
+    ParamSpec("team", "non-planning", "team brain this player runs its copy of",
               choices=brain_names),
     ParamSpec("seed", 1, "match seed (the home team's stream is derived from it)",
               range=(0, SEED_MAX)),

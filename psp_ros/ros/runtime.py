@@ -250,8 +250,10 @@ def die_with_parent() -> None:
 def node_parser(prog: str, description: str, epilog: str) -> argparse.ArgumentParser:
     """The argument parser of a node program: its own options go here, ROS arguments
     after ``--ros-args``; ``epilog`` lists its parameters (``params_help``)."""
-    return argparse.ArgumentParser(prog=prog, description=description, epilog=epilog,
-                                   formatter_class=argparse.RawDescriptionHelpFormatter)
+    from psp_ros.cli.args import OneLineParser
+
+    return OneLineParser(prog=prog, description=description, epilog=epilog,
+                         formatter_class=argparse.RawDescriptionHelpFormatter)
 
 
 def run_node_program(parser: argparse.ArgumentParser,
@@ -407,13 +409,34 @@ def stop_on_signals(nodes: Sequence[PspNode]) -> None:
         signal.signal(sig, finish_all)
 
 
+def params_file_sections(data: object) -> list[str]:
+    """The node names a params file's sections are for, as rcl reads them: nested
+    mappings down to ``ros__parameters`` joined by ``/`` (``psp: {referee: ...}`` is
+    ``/psp/referee``), a leading ``/`` added where it is missing."""
+    found: list[str] = []
+
+    def walk(node: object, path: list[str]) -> None:
+        if not isinstance(node, dict):
+            return
+        for key, value in node.items():
+            if key == "ros__parameters":
+                found.append("/" + "/".join(p.strip("/") for p in path if p.strip("/")))
+            else:
+                walk(value, [*path, str(key)])
+
+    walk(data, [])
+    return found
+
+
+def _section_matches(section: str, node: str) -> bool:
+    """rcl's rule: ``**`` stands for any part of the name, ``*`` for one token."""
+    pattern = re.escape(section).replace(r"\*\*", ".*").replace(r"\*", "[^/]*")
+    return re.fullmatch(pattern, node) is not None
+
+
 def params_file_warnings(argv: Sequence[str], node_names: Sequence[str]) -> list[str]:
     """One warning per ``--params-file`` of ``argv`` that has no section for any of
-    ``node_names`` (fully qualified): rcl then applies none of it, silently.
-
-    A section applies when it is a pattern (``/**``, ``/*/player_3``), the node's name
-    with or without its namespace, with or without the leading ``/``.
-    """
+    ``node_names`` (fully qualified): rcl then applies none of it, silently."""
     files, inside, previous = [], False, ""
     for token in argv:
         if token == "--ros-args":
@@ -423,18 +446,14 @@ def params_file_warnings(argv: Sequence[str], node_names: Sequence[str]) -> list
         elif inside and previous == "--params-file":
             files.append(token)
         previous = token
-    accepted = set()
-    for fq in node_names:
-        accepted |= {fq, fq.lstrip("/"), fq.rsplit("/", 1)[-1]}
     warnings = []
     for path in files:
         try:
             with open(path, encoding="utf-8") as f:
-                data = yaml.safe_load(f)
+                sections = params_file_sections(yaml.safe_load(f))
         except (OSError, yaml.YAMLError):
             continue  # rcl read it already; nothing better to say here
-        sections = [str(k) for k in data] if isinstance(data, dict) else []
-        if not sections or any("*" in k or k in accepted for k in sections):
+        if not sections or any(_section_matches(s, n) for s in sections for n in node_names):
             continue
         warnings.append(
             f"params file {path} has no section for {', '.join(node_names)} (its sections: "

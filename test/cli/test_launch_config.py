@@ -32,6 +32,20 @@ def test_bad_launch_config_is_one_clear_line(tmp_path, capsys, values, needle):
     assert needle in err, err
     assert "Traceback" not in err and len(err.strip().splitlines()) == 1
     assert not (tmp_path / "run" / "children.json").exists()  # nothing was started
+    assert f"{cfg}: " in err  # the file is named
+
+
+def test_a_bad_option_is_not_blamed_on_the_file(tmp_path, capsys):
+    cfg = tmp_path / "match.yaml"
+    cfg.write_text(yaml.safe_dump({"max_cycles": 3600}))
+    assert main(["launch", str(cfg), "--max-cycles", "-5", "--quiet"]) == 2
+    assert capsys.readouterr().err == (
+        f"psp-ros launch: error: {cfg} with --max-cycles -5: max_cycles must be >= 0 "
+        f"(0: no limit), got -5\n")
+    cfg.write_text(yaml.safe_dump({"max_cycles": -5}))  # the file's own mistake
+    assert main(["launch", str(cfg), "--seed", "3", "--quiet"]) == 2
+    assert capsys.readouterr().err == (f"psp-ros launch: error: {cfg}: max_cycles must be "
+                                       f">= 0 (0: no limit), got -5\n")
 
 
 @pytest.mark.parametrize("policy", ["batch", "normal"])

@@ -61,7 +61,7 @@ def test_report_into_a_missing_folder_is_one_line_without_errno(capsys, tmp_path
     err = capsys.readouterr().err
     assert err == (
         f"psp-ros report: error: argument --out: {out}: no folder '{tmp_path / 'nonexist'}' "
-        "(create it first) (psp-ros report --help lists the options)\n")
+        "(create it first)\n")
     assert "Errno" not in err
 
 

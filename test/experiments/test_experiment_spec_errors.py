@@ -139,12 +139,11 @@ def test_an_experiment_may_play_idle_headless_or_distributed(tmp_path):
     # idle is a team (eleven players standing still): the reference an opponent's
     # defending is measured against
     from psp_ros.experiments.runner import plan_runs
-    from psp_ros.ros.brain import brain_names
 
     spec = ExperimentSpec("t", "t", "idle", (Method("n", "non-planning"),), hours=0.01,
                           window_minutes=0.2, seeds=(1,))
-    plan_runs(spec, tmp_path / "results" / "t", brain_names())
-    plan_runs(spec, tmp_path / "results" / "t")
+    _, finished, todo = plan_runs(spec, tmp_path / "results" / "t")
+    assert finished == {} and [(m.name, s) for m, s in todo] == [("n", 1)]
 
 
 def _source(experiment: str, method: str):

@@ -140,25 +140,68 @@ def test_the_remap_that_renames_every_node_of_a_process(argv: list[str], rule) -
     assert node_name_remap(argv) == rule
 
 
-@pytest.mark.parametrize(("sections", "warned"), [
-    (["player_9"], True),  # another node's section: rcl applies none of it, silently
-    (["/psp/player_9", "/psp/referee"], True),
-    (["/**"], False), (["/*/player_5"], False), (["/psp/player_5"], False),
-    (["psp/player_5"], False), (["player_5"], False), (["player_9", "/psp/player_5"], False),
-])
-def test_a_params_file_for_other_nodes_is_warned_about(tmp_path: Path, sections: list[str],
-                                                      warned: bool) -> None:
-    path = tmp_path / "p.yaml"
-    path.write_text("".join(f"{s}:\n  ros__parameters:\n    seed: 3\n" for s in sections))
+# Params-file sections and whether rcl applies them to node /psp/player_5: a
+# bare name is /player_5 to rcl (root namespace), nested mappings are namespaces.
+SECTIONS = [
+    ("player_9:\n", False), ("/psp/player_9:\n", False), ("player_5:\n", False),
+    ("/**:\n", True), ("/*/player_5:\n", True), ("/psp/player_5:\n", True),
+    ("psp/player_5:\n", True), ("/psp/*:\n", True), ("psp:\n  player_5:\n", True),
+    ("player_9:\n  ros__parameters: {seed: 1}\n/psp/player_5:\n", True),
+]
+
+
+def _params_file(path: Path, head: str) -> Path:
+    indent = " " * (len(head.splitlines()[-1]) - len(head.splitlines()[-1].lstrip()) + 2)
+    path.write_text(f"{head}{indent}ros__parameters:\n{indent}  seed: 3\n")
+    return path
+
+
+@pytest.mark.parametrize(("head", "applies"), SECTIONS)
+def test_a_params_file_for_other_nodes_is_warned_about(tmp_path: Path, head: str,
+                                                      applies: bool) -> None:
+    path = _params_file(tmp_path / "p.yaml", head)
     argv = ["player", "--unum", "5", "--ros-args", "--params-file", str(path)]
     warnings = params_file_warnings(argv, ["/psp/player_5"])
-    if not warned:
+    if applies:
         assert warnings == []
     else:
-        assert warnings == [
-            f"params file {path} has no section for /psp/player_5 (its sections: "
-            f"{', '.join(sections)}), so none of it applies: name the node "
-            f"('/psp/player_5:') or use '/**:' for every node"]
+        assert len(warnings) == 1 and warnings[0].startswith(
+            f"params file {path} has no section for /psp/player_5 (its sections: ")
+        assert warnings[0].endswith("so none of it applies: name the node "
+                                    "('/psp/player_5:') or use '/**:' for every node")
     # after the ROS arguments end, --params-file is the program's, not rcl's
     assert params_file_warnings(["player", "--ros-args", "--", "--params-file", str(path)],
                                 ["/psp/player_5"]) == []
+
+
+@pytest.mark.ros
+@pytest.mark.parametrize(("head", "applies"), SECTIONS)
+def test_the_warning_agrees_with_what_rcl_applies(ros_env: dict[str, str], tmp_path: Path,
+                                                  head: str, applies: bool) -> None:
+    import rclpy
+
+    path = _params_file(tmp_path / "p.yaml", head)
+    context = rclpy.Context()
+    rclpy.init(args=["x", "--ros-args", "--params-file", str(path)], context=context)
+    try:
+        node = rclpy.create_node("player_5", namespace="psp", context=context,
+                                 start_parameter_services=False, enable_rosout=False)
+        seed = node.declare_parameter("seed", 1).value
+        node.destroy_node()
+    finally:
+        rclpy.try_shutdown(context=context)
+    assert (seed == 3) is applies
+
+
+def test_a_node_programs_own_option_errors_are_one_line(capsys) -> None:
+    from psp_ros.ros.runtime import node_parser
+
+    parser = node_parser("psp-ros-players", "d", "")
+    parser.add_argument("--unums", type=int)
+    for argv, line in ((["--unums", "x"], "argument --unums: invalid int value: 'x'"),
+                       (["--bogus"], "unrecognized arguments: --bogus (psp-ros-players "
+                                     "--help lists the options)")):
+        with pytest.raises(SystemExit) as exc:
+            parser.parse_args(argv)
+        assert exc.value.code == 2
+        assert capsys.readouterr().err == f"psp-ros-players: error: {line}\n"

@@ -64,7 +64,8 @@ def test_a_misspelt_expectation_is_refused(tmp_path):
 
 def test_every_scenario_expectation_key_is_checked():
     # EXPECT_KEYS and check_expectations must agree: each key, set to a wrong value,
-    # gives a problem (ball_tolerance only widens ball_pos, so it is left out).
+    # gives a problem (ball_tolerance only widens ball_pos, so it is left out; own_halves
+    # needs a run with a player outside his half, below).
     sc = load_scenario(SCENARIOS[0].parent / "kick_off_after_goal.yaml")
     run = run_scenario(sc)
     wrong = {"modes": ["goal_right"], "final_mode": "play_on", "score": [0, 1],
@@ -74,3 +75,7 @@ def test_every_scenario_expectation_key_is_checked():
     for key, value in wrong.items():
         sc_bad = dataclasses.replace(sc, expect={key: value})
         assert check_expectations(sc_bad, run), key
+    away = load_scenario(SCENARIOS[0].parent / "possession_reward.yaml")  # left 9 at x 30
+    away = dataclasses.replace(away, expect={"own_halves": True})
+    assert check_expectations(away, run_scenario(away)) == [
+        "a player is outside his own half at the kick-off"]
