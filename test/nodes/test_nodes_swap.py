@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import signal
 import subprocess
+import time
 from collections.abc import Callable
 
 import pytest
@@ -14,6 +15,7 @@ from nodes_harness import WorldWatcher, children_of, python_module, read_summary
 # machine speed (a fixed length was either too short for a loaded machine or, on a
 # fast one, over before the swap).
 SWAP_AT = 400
+DIAGNOSTICS_PERIOD_S = 1.0  # the referee's default diagnostics_period
 AFTER_SWAP = 1500
 
 
@@ -25,6 +27,9 @@ def test_swap_opponent_mid_match(launch: Callable, ros_env: dict[str, str]) -> N
                                    lockstep_timeout=2.0)
         wait_for(lambda: watcher.cycles and watcher.cycles[-1] >= SWAP_AT, 90,
                  what=f"cycle {SWAP_AT}")
+        # The launcher knows the match's cycle from the referee's /diagnostics, once a
+        # second: a swap asked before the first has no cycle to be reported near.
+        time.sleep(DIAGNOSTICS_PERIOD_S + 0.5)
         players_pid = children_of(run_dir)["players"]
         swap = subprocess.run(python_module("psp_ros.cli.main", "swap-opponent", "opp_b",
                                             "--timeout", "30"),
