@@ -12,6 +12,7 @@ from tqdm import tqdm
 
 from psp_ros.cli.args import output_file, positive_float, positive_int
 from psp_ros.config import ConfigError, plural
+from psp_ros.experiments.metrics import CYCLES_PER_SECOND
 from psp_ros.experiments.report import write_report
 from psp_ros.experiments.runner import (
     RunResult,
@@ -92,7 +93,8 @@ def tail_note(spec: ExperimentSpec) -> str | None:
     if not tail:
         return None
     return (f"{spec.window_minutes:g}-min windows do not divide runs of {spec.hours * 60:g} "
-            f"simulated min: the last {tail / 600:g} min of each run are in no window "
+            f"simulated min: the last {tail / CYCLES_PER_SECOND / 60:g} min of each run are "
+            f"in no window "
             f"(--window-minutes to choose one that divides it)")
 
 

@@ -44,6 +44,7 @@ from typing import Any, TextIO
 import yaml
 
 from psp_ros.config import ConfigError, from_mapping, load_yaml, require
+from psp_ros.ros import topics
 from psp_ros.ros.scheduling import SCHED_ENV
 from psp_ros.ros.transport import DOMAIN_ID_MAX, use_default_transport
 
@@ -392,7 +393,8 @@ class Launcher:
             while time.monotonic() < deadline:
                 if world_state_publishers(node):
                     self.say(another_match_text(
-                        self.env, "a node publishes /psp/world_state; nothing was started"))
+                        self.env, f"a node publishes {topics.WORLD_STATE}; nothing was "
+                                  f"started"))
                     return True
                 time.sleep(0.05)
             return False
@@ -523,14 +525,15 @@ class Launcher:
             return True
         from psp_ros.ros.status import theta_text
 
-        theta = agreement.theta() if self.learns else None
-        # theta moves every update_every cycles, the live line's at each decision: say
-        # which moment this one is (the end, or the last decision all reported).
-        cycles = {int(r.get("cycle", -1)) for r in agreement.statuses.values()}
-        when = (f"at the end (cycle {cycles.pop()})" if len(cycles) == 1 and
-                all("time_over" in r for r in agreement.statuses.values())
-                else f"at decision {agreement.decision_index}")
         if self.learns:
+            # theta moves every update_every cycles, the live line's at each decision:
+            # say which moment this one is (the end, or the last decision all reported).
+            records = agreement.statuses.values()
+            cycles = {int(r.get("cycle", -1)) for r in records}
+            when = (f"at the end (cycle {cycles.pop()})"
+                    if len(cycles) == 1 and all("time_over" in r for r in records)
+                    else f"at decision {agreement.decision_index}")
+            theta = agreement.theta()
             self.say(f"theta {when}: {theta_text(theta, 6) if theta is not None else '?'}")
         self.say(agreement.text())
         policies = sorted(self.run_dir.glob("policy_player_*.yaml"))
@@ -696,7 +699,6 @@ class _Monitor:
             return
         if publishers > 1 and not self._warned_publishers:
             self._warned_publishers = True
-            from psp_ros.ros import topics
             from psp_ros.ros.transport import domain_shown
 
             self.launcher.say(
@@ -719,7 +721,7 @@ class _Monitor:
         if publishers < 2:
             return False
         self.launcher.say(another_match_text(
-            self.launcher.env, f"{publishers} publishers of /psp/world_state"))
+            self.launcher.env, f"{publishers} publishers of {topics.WORLD_STATE}"))
         return True
 
     def status_line(self) -> str | None:
@@ -944,8 +946,6 @@ def run_launch(args: argparse.Namespace) -> int:
 def world_state_publishers(node: Any) -> int:
     """How many publishers of /psp/world_state ``node`` sees (one per match): another
     match's referee, whatever its node name, or a bag replayed into this domain."""
-    from psp_ros.ros import topics
-
     return node.count_publishers(topics.WORLD_STATE)
 
 

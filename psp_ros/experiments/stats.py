@@ -118,9 +118,14 @@ def summarise(spec: ExperimentSpec, cs: list[MethodCurve]) -> dict[str, Any]:
             "seeds": list(spec.seeds), "methods": methods, "paper": spec.paper}
 
 
+def has_interval(seeds: int) -> bool:
+    """Whether a mean over ``seeds`` runs has a confidence interval (one seed has none)."""
+    return seeds >= 2
+
+
 def _stored_ci(seeds: int, half: Any, digits: int = 3) -> float | None:
     """A CI half-width as summary.json stores it; None for one seed (no interval)."""
-    return None if seeds < 2 else round(float(half), digits)
+    return round(float(half), digits) if has_interval(seeds) else None
 
 
 def write_outputs(spec: ExperimentSpec, results: dict[str, RunResult], out: Path,
@@ -141,10 +146,10 @@ def write_outputs(spec: ExperimentSpec, results: dict[str, RunResult], out: Path
         w = csv.writer(f)
         w.writerow(["method", "window", "hours", "mean", "ci95_low", "ci95_high", "seeds"])
         for c in cs:
-            one = c.rates.shape[0] < 2  # one seed: no interval, empty cells (NaN)
+            interval = has_interval(c.rates.shape[0])  # else empty cells (NaN)
             for k, h in enumerate(c.hours):
-                low, high = ("", "") if one else (f"{c.mean[k] - c.half[k]:.4f}",
-                                                  f"{c.mean[k] + c.half[k]:.4f}")
+                low, high = (f"{c.mean[k] - c.half[k]:.4f}", f"{c.mean[k] + c.half[k]:.4f}"
+                             ) if interval else ("", "")
                 w.writerow([c.method, k, f"{h:.4f}", f"{c.mean[k]:.4f}", low, high,
                             c.rates.shape[0]])
     summary = summarise(spec, cs)

@@ -19,10 +19,10 @@ import numpy as np
 
 from psp_ros.sim.config import SimConfig
 from psp_ros.sim.referee import derive_streams
-from psp_ros.sim.state import CommandKind, WorldState
+from psp_ros.sim.state import WorldState
 from psp_ros.teams import Team, make_team, team_names
 
-IDLE = "idle"  # a brain that answers NONE at once: the transport-ceiling benchmark
+IDLE = "idle"  # the team that answers NONE at once (psp_ros.teams.idle): benchmarks
 HOME_STREAM, AWAY_STREAM = 1, 2  # indices into derive_streams(seed, 3), as in Match
 
 
@@ -77,22 +77,6 @@ class TeamBrain:
         return True
 
 
-class IdleBrain:
-    """Answers NONE without looking at the state (benchmarks: the transport alone)."""
-
-    def act(self, state: WorldState) -> tuple[int, float, float]:
-        return int(CommandKind.NONE), 0.0, 0.0
-
-    def status(self) -> dict[str, Any] | None:
-        return None
-
-    def decision_index(self) -> int | None:
-        return None
-
-    def save_policy(self, path: str) -> bool:
-        return False
-
-
 def brain_names() -> list[str]:
     """Names a player or opponent node accepts: every registered team (``idle`` among
     them, which the nodes answer for without building it)."""
@@ -136,8 +120,7 @@ def make_away_team(name: str, config: SimConfig, seed: int) -> Team:
 def make_player_brain(name: str, config: SimConfig, seed: int, unum: int, pool: str = "",
                       learning: str = "", policy: str = "",
                       reset_trace: bool = False) -> PlayerBrain:
-    """Player ``unum``'s brain: its own copy of team ``name``, or an IdleBrain."""
-    if name == IDLE:
-        return IdleBrain()
+    """Player ``unum``'s brain: its own copy of team ``name`` (``idle`` too, whose
+    ``act_for`` answers NONE without reading the state)."""
     return TeamBrain(make_home_team(name, config, seed, pool, learning, policy, reset_trace),
                      unum)

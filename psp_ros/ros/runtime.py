@@ -297,21 +297,27 @@ def strip_ros_args(prog: str, argv: Sequence[str]) -> list[str] | None:
     return plain
 
 
-def node_name_remap(argv: Sequence[str]) -> str | None:
-    """The remap rule in ``argv``'s ROS arguments that renames every node of the process
-    (``-r __node:=NAME``, ``__name``), if any; one that names its node
-    (``player_3:__node:=NAME``) renames that node only and is not returned."""
-    inside, previous = False, ""
+def ros_arg_values(argv: Sequence[str], flags: tuple[str, ...]) -> list[str]:
+    """The values of ``flags`` (``-r``, ``--params-file``, ...) among ``argv``'s ROS
+    arguments: after ``--ros-args``, before a closing ``--``."""
+    values, inside, previous = [], False, ""
     for token in argv:
         if token == "--ros-args":
             inside = True
         elif token == "--":
             inside = False
-        elif inside and previous in ("-r", "--remap") \
-                and token.startswith(("__node:=", "__name:=")):
-            return token
+        elif inside and previous in flags:
+            values.append(token)
         previous = token
-    return None
+    return values
+
+
+def node_name_remap(argv: Sequence[str]) -> str | None:
+    """The remap rule in ``argv``'s ROS arguments that renames every node of the process
+    (``-r __node:=NAME``, ``__name``), if any; one that names its node
+    (``player_3:__node:=NAME``) renames that node only and is not returned."""
+    return next((rule for rule in ros_arg_values(argv, ("-r", "--remap"))
+                 if rule.startswith(("__node:=", "__name:="))), None)
 
 
 # ROS arguments a user may write without --ros-args (rcl then leaves them to the
@@ -325,8 +331,10 @@ _EXAMPLES = {"-p": "-p unum:=7", "--param": "--param unum:=7", "-r": "-r __ns:=/
              "--remap": "--remap __ns:=/other", "--params-file": "--params-file FILE",
              "--log-level": "--log-level info"}
 # A node's example params file in config/nodes/ and an example of its node name.
-_NODE_FILES = {"player": ("player", "/psp/player_3"), "players": ("player", "/psp/player_3"),
-               "referee": ("referee", "/psp/referee"), "opponent": ("opponent", "/psp/opponent")}
+_NODE_FILES = {"psp-ros-player": ("player", "/psp/player_3"),
+               "psp-ros-players": ("player", "/psp/player_3"),
+               "psp-ros-referee": ("referee", "/psp/referee"),
+               "psp-ros-opponent": ("opponent", "/psp/opponent")}
 
 
 def misplaced_ros_args(plain: Sequence[str]) -> str | None:
@@ -349,8 +357,7 @@ def misplaced_ros_args(plain: Sequence[str]) -> str | None:
 
 def params_file_text(path: str, detail: str, prog: str = "") -> str:
     """What is wrong with params file ``path`` (rcl's ``detail``) and what it must be."""
-    stem, node = _NODE_FILES.get(prog.removeprefix("psp-ros-"),
-                                 ("player", "/psp/player_3"))
+    stem, node = _NODE_FILES.get(prog, ("player", "/psp/player_3"))
     example = f"config/nodes/{stem}.yaml"
     file = Path(path)
     if not file.exists():
@@ -437,17 +444,8 @@ def _section_matches(section: str, node: str) -> bool:
 def params_file_warnings(argv: Sequence[str], node_names: Sequence[str]) -> list[str]:
     """One warning per ``--params-file`` of ``argv`` that has no section for any of
     ``node_names`` (fully qualified): rcl then applies none of it, silently."""
-    files, inside, previous = [], False, ""
-    for token in argv:
-        if token == "--ros-args":
-            inside = True
-        elif token == "--":
-            inside = False
-        elif inside and previous == "--params-file":
-            files.append(token)
-        previous = token
     warnings = []
-    for path in files:
+    for path in ros_arg_values(argv, ("--params-file",)):
         try:
             with open(path, encoding="utf-8") as f:
                 sections = params_file_sections(yaml.safe_load(f))

@@ -1,7 +1,7 @@
 """The player brain: its cheap decision index agrees with the full status it stands for."""
 
 from psp_ros.experiments.match import Match
-from psp_ros.ros.brain import IdleBrain, make_player_brain
+from psp_ros.ros.brain import make_player_brain
 from psp_ros.sim.config import load_sim_config
 
 
@@ -24,7 +24,7 @@ def test_decision_index_is_the_status_decision_index_every_cycle():
 def test_brains_without_a_learner_have_no_decision_index():
     cfg = load_sim_config()
     assert make_player_brain("non-planning", cfg, 1, 3).decision_index() is None
-    assert IdleBrain().decision_index() is None
+    assert make_player_brain("idle", cfg, 1, 3).decision_index() is None
 
 
 def test_the_player_nodes_of_a_process_share_one_sim_config():

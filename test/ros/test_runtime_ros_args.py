@@ -35,7 +35,7 @@ def rcl_error(*ros_args: str) -> Exception:
 def test_a_params_file_without_ros_parameters(tmp_path: Path) -> None:
     bad = tmp_path / "bad.yaml"
     bad.write_text("player:\n  unum: 3\n")
-    text = ros_args_error_text(rcl_error("--params-file", str(bad)), "player")
+    text = ros_args_error_text(rcl_error("--params-file", str(bad)), "psp-ros-player")
     assert text == (f"params file {bad}: cannot have a value before ros__parameters at "
                     f"line 2; {expected()}")
 
@@ -43,14 +43,14 @@ def test_a_params_file_without_ros_parameters(tmp_path: Path) -> None:
 def test_a_params_file_that_is_not_yaml(tmp_path: Path) -> None:
     bad = tmp_path / "broken.yaml"
     bad.write_text("a: [\n")
-    text = ros_args_error_text(rcl_error("--params-file", str(bad)), "players")
+    text = ros_args_error_text(rcl_error("--params-file", str(bad)), "psp-ros-players")
     assert text.startswith(f"params file {bad}: ") and text.endswith(expected())
     assert "/project/src" not in text and ".c:" not in text
 
 
 def test_a_params_file_that_does_not_exist(tmp_path: Path) -> None:
     missing = tmp_path / "missing.yaml"
-    text = ros_args_error_text(rcl_error("--params-file", str(missing)), "referee")
+    text = ros_args_error_text(rcl_error("--params-file", str(missing)), "psp-ros-referee")
     assert text == (f"params file {missing}: no such file (check the path; "
                     f"config/nodes/referee.yaml is an example)")
 
@@ -68,7 +68,7 @@ def test_a_params_file_that_does_not_exist(tmp_path: Path) -> None:
                       "end them with -- before the program's own options)"),
 ])
 def test_other_bad_ros_arguments(ros_args: list[str], text: str) -> None:
-    assert ros_args_error_text(rcl_error(*ros_args), "player") == text
+    assert ros_args_error_text(rcl_error(*ros_args), "psp-ros-player") == text
 
 
 @pytest.mark.parametrize(("plain", "text"), [
