@@ -37,10 +37,10 @@ setup(
     entry_points={
         "console_scripts": [
             "psp-ros = psp_ros.cli.main:main",
-            "psp-ros-referee = psp_ros.ros.referee_node:main",
-            "psp-ros-player = psp_ros.ros.player_node:main",
-            "psp-ros-players = psp_ros.ros.players_node:main",
-            "psp-ros-opponent = psp_ros.ros.opponent_node:main",
+            "psp-ros-referee = psp_ros.ros.boot:referee",
+            "psp-ros-player = psp_ros.ros.boot:player",
+            "psp-ros-players = psp_ros.ros.boot:players",
+            "psp-ros-opponent = psp_ros.ros.boot:opponent",
         ],
     },
 )

@@ -10,6 +10,11 @@ Swapping opponents mid-match is stopping this node and starting another.
 
 from __future__ import annotations
 
+if __name__ == "__main__":  # before the imports below: a stop while they run is quiet
+    from psp_ros.ros.boot import quiet_early_stops
+
+    quiet_early_stops()
+
 import sys
 from typing import Any
 

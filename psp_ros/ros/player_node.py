@@ -19,6 +19,11 @@ then, ``policy_player_N.yaml`` (``psp-ros match --policy-in`` reads it).
 
 from __future__ import annotations
 
+if __name__ == "__main__":  # before the imports below: a stop while they run is quiet
+    from psp_ros.ros.boot import quiet_early_stops
+
+    quiet_early_stops()
+
 import argparse
 import array
 import functools

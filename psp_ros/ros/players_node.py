@@ -15,6 +15,11 @@ node's topic; see ``StateFanOut``).
 
 from __future__ import annotations
 
+if __name__ == "__main__":  # before the imports below: a stop while they run is quiet
+    from psp_ros.ros.boot import quiet_early_stops
+
+    quiet_early_stops()
+
 import argparse
 import sys
 

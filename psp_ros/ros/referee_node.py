@@ -24,6 +24,11 @@ rejects or clamps and counts them, exactly as in a headless match.
 
 from __future__ import annotations
 
+if __name__ == "__main__":  # before the imports below: a stop while they run is quiet
+    from psp_ros.ros.boot import quiet_early_stops
+
+    quiet_early_stops()
+
 import dataclasses
 import json
 import sys

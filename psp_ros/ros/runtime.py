@@ -46,6 +46,7 @@ PARENT_PID_ENV = "PSP_ROS_PARENT_PID"
 EXECUTOR_ENV = "PSP_ROS_EXECUTOR"  # "events" (default) or "single"
 _PR_SET_PDEATHSIG = 1
 _SPIN_SLICE_S = 1.0
+STOP_GRACE_S = 10.0  # a stopped node process alive this long after the signal ends
 
 
 class PspNode(Node):
@@ -403,12 +404,27 @@ def ros_args_error_text(exc: BaseException, prog: str = "") -> str:
     return text or type(exc).__name__
 
 
-def stop_on_signals(nodes: Sequence[PspNode]) -> None:
+def stop_on_signals(nodes: Sequence[PspNode], grace_s: float = STOP_GRACE_S) -> None:
     """On SIGINT or SIGTERM (Ctrl-C, the launcher stopping, the launcher's death), end
     every node as if it had finished: the callback that is running completes, the spin
     returns within a slice, and ``run_nodes`` shuts the nodes down in order.
+
+    A stop must end the process even when that order never completes (a middleware
+    teardown that hangs, with no launcher left to escalate after it was killed): a
+    second stop signal ends the process at once, and one that is still alive
+    ``grace_s`` after the first ends by SIGALRM's default action, which needs no
+    Python code to run. The launcher's own escalation (SIGINT, SIGTERM 5 s later,
+    SIGKILL 3 s after that) stays within it.
     """
+    stopping = False
+
     def finish_all(signum: int, frame: object) -> None:
+        nonlocal stopping
+        if stopping:
+            os._exit(128 + signum)
+        stopping = True
+        signal.signal(signal.SIGALRM, signal.SIG_DFL)
+        signal.setitimer(signal.ITIMER_REAL, grace_s)
         for node in nodes:
             node.finish(EXIT_OK)
 

@@ -74,3 +74,16 @@ def test_error_lines_name_the_command_and_its_verb(argv, words):
     from psp_ros.cli.main import command_words
 
     assert command_words(build_parser().parse_args(argv)) == words
+
+
+def test_ctrl_c_while_the_commands_import_is_one_line(monkeypatch, capsys):
+    """A Ctrl-C before a command runs (its modules take a second to import) is
+    ``psp-ros: interrupted`` and 130, as one during the command is."""
+    import psp_ros.cli.main as cli
+
+    def interrupted() -> argparse.ArgumentParser:
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(cli, "build_parser", interrupted)
+    assert main(["match"]) == 130
+    assert capsys.readouterr().err == "psp-ros: interrupted\n"

@@ -5,6 +5,7 @@ from __future__ import annotations
 import os
 import signal
 from collections.abc import Callable
+from pathlib import Path
 
 import pytest
 from nodes_harness import alive, children_of, wait_for
@@ -38,4 +39,22 @@ def test_killed_launcher_leaves_no_orphan(launch: Callable, sig: signal.Signals,
     rc = launcher.wait(timeout=30)
     assert rc == (-signal.SIGKILL if sig == signal.SIGKILL else 128 + sig)
     wait_for(lambda: not any(alive(pid) for pid in children.values()), 20,
-             what=f"no child alive ({children})")
+             raise_on_timeout=False)
+    left = {name: pid for name, pid in children.items() if alive(pid)}
+    assert not left, f"alive 20 s after the launcher's {sig.name}: " + "; ".join(
+        describe(name, pid, run_dir) for name, pid in left.items())
+
+
+def describe(name: str, pid: int, run_dir: Path) -> str:
+    """What a process left alive is doing: its state, where it waits, its log's end."""
+    proc = Path(f"/proc/{pid}")
+    try:
+        state = (proc / "stat").read_text().rsplit(")", 1)[1].split()[0]
+        wchan = (proc / "wchan").read_text()
+        threads = len(list((proc / "task").iterdir()))
+    except OSError:
+        return f"{name} ({pid}) gone"
+    log = run_dir / f"{name}.log"
+    tail = log.read_text(errors="replace").splitlines()[-3:] if log.exists() else []
+    return (f"{name} ({pid}) state {state}, wchan {wchan or '-'}, {threads} threads, "
+            f"log ends {tail}")

@@ -1,0 +1,116 @@
+"""A node process told to stop ends, even when its teardown never completes; a stop
+during its start-up is quiet.
+
+The processes here import ``psp_ros.ros.runtime`` (rclpy) but join no ROS graph: what
+is tested is the signal handling around the nodes, with a stand-in node whose
+shutdown hangs.
+"""
+
+from __future__ import annotations
+
+import signal
+import subprocess
+import sys
+import time
+
+import pytest
+
+# A "node" whose process never gets past its teardown once asked to finish.
+_HANGING = """
+import sys, time
+from psp_ros.ros.runtime import stop_on_signals
+
+class Node:
+    def finish(self, code):
+        print("finishing", code, flush=True)
+
+stop_on_signals([Node()], grace_s=float(sys.argv[1]))
+print("ready", flush=True)
+while True:
+    time.sleep(0.05)
+"""
+
+
+def _start(grace_s: float) -> subprocess.Popen[str]:
+    proc = subprocess.Popen([sys.executable, "-c", _HANGING, str(grace_s)],
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    assert proc.stdout is not None
+    line = proc.stdout.readline()
+    if line != "ready\n":
+        proc.kill()
+        pytest.fail(f"helper did not start: {line!r} {proc.communicate()[1]}")
+    return proc
+
+
+@pytest.mark.parametrize("sig", [signal.SIGTERM, signal.SIGINT])
+def test_a_stop_that_hangs_ends_after_the_grace(sig: signal.Signals) -> None:
+    proc = _start(grace_s=1.0)
+    try:
+        started = time.monotonic()
+        proc.send_signal(sig)
+        out, err = proc.communicate(timeout=20)
+        waited = time.monotonic() - started
+    finally:
+        proc.kill()
+    assert out == "finishing 0\n"  # the nodes were asked to finish first
+    assert proc.returncode == -signal.SIGALRM, err
+    assert waited >= 0.9  # it was given its grace
+
+
+def test_a_second_stop_signal_ends_at_once() -> None:
+    proc = _start(grace_s=600.0)
+    try:
+        proc.send_signal(signal.SIGINT)
+        assert proc.stdout is not None
+        assert proc.stdout.readline() == "finishing 0\n"
+        proc.send_signal(signal.SIGTERM)
+        out, err = proc.communicate(timeout=20)
+    finally:
+        proc.kill()
+    assert proc.returncode == 128 + signal.SIGTERM, err
+    assert out == "" and err == ""
+
+
+# Stand-ins for a node program's start-up: the imports and rclpy.init, which
+# ``run_nodes`` has not yet guarded.
+_STARTING = """
+import sys, time
+from psp_ros.ros.boot import quiet_early_stops
+
+quiet_early_stops()
+print("ready", flush=True)
+while True:
+    time.sleep(0.05)
+"""
+
+
+@pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGTERM])
+def test_a_stop_during_start_up_is_quiet(sig: signal.Signals) -> None:
+    proc = subprocess.Popen([sys.executable, "-c", _STARTING], stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE, text=True)
+    try:
+        assert proc.stdout is not None
+        assert proc.stdout.readline() == "ready\n"
+        proc.send_signal(sig)
+        out, err = proc.communicate(timeout=20)
+    finally:
+        proc.kill()
+    assert proc.returncode == 128 + sig
+    assert out == "" and err == ""  # no KeyboardInterrupt traceback
+
+
+def test_a_node_program_stopped_while_it_imports_prints_no_traceback() -> None:
+    """The real thing: SIGINT before ``python -m psp_ros.ros.player_node`` has
+    finished importing rclpy (about a second on this machine)."""
+    proc = subprocess.Popen([sys.executable, "-m", "psp_ros.ros.player_node", "--unum", "3"],
+                            stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    try:
+        time.sleep(0.2)
+        proc.send_signal(signal.SIGINT)
+        out, _ = proc.communicate(timeout=30)
+    finally:
+        proc.kill()
+    if "ready" in out:
+        pytest.skip("the node started within 0.2 s: nothing was left to interrupt")
+    assert "Traceback" not in out and "KeyboardInterrupt" not in out, out
+    assert proc.returncode == 128 + signal.SIGINT
