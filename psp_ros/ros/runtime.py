@@ -411,17 +411,19 @@ def stop_on_signals(nodes: Sequence[PspNode], grace_s: float = STOP_GRACE_S) -> 
 
     A stop must end the process even when that order never completes (a middleware
     teardown that hangs, with no launcher left to escalate after it was killed): a
-    second stop signal ends the process at once, and one that is still alive
-    ``grace_s`` after the first ends by SIGALRM's default action, which needs no
-    Python code to run. The launcher's own escalation (SIGINT, SIGTERM 5 s later,
-    SIGKILL 3 s after that) stays within it.
+    process still alive ``grace_s`` after the first signal ends by SIGALRM's default
+    action, which needs no Python code to run, and a second Ctrl-C (SIGINT) ends it at
+    once, as users expect. A SIGTERM after the SIGINT (the launcher's escalation,
+    5 s later, before its SIGKILL 3 s after that) leaves the teardown running.
     """
     stopping = False
 
     def finish_all(signum: int, frame: object) -> None:
         nonlocal stopping
         if stopping:
-            os._exit(128 + signum)
+            if signum == signal.SIGINT:
+                os._exit(128 + signum)
+            return
         stopping = True
         signal.signal(signal.SIGALRM, signal.SIG_DFL)
         signal.setitimer(signal.ITIMER_REAL, grace_s)

@@ -57,18 +57,37 @@ def test_a_stop_that_hangs_ends_after_the_grace(sig: signal.Signals) -> None:
     assert waited >= 0.9  # it was given its grace
 
 
-def test_a_second_stop_signal_ends_at_once() -> None:
+def test_a_second_ctrl_c_ends_at_once() -> None:
     proc = _start(grace_s=600.0)
     try:
         proc.send_signal(signal.SIGINT)
         assert proc.stdout is not None
         assert proc.stdout.readline() == "finishing 0\n"
-        proc.send_signal(signal.SIGTERM)
+        proc.send_signal(signal.SIGINT)
         out, err = proc.communicate(timeout=20)
     finally:
         proc.kill()
-    assert proc.returncode == 128 + signal.SIGTERM, err
+    assert proc.returncode == 128 + signal.SIGINT, err
     assert out == "" and err == ""
+
+
+def test_a_sigterm_after_the_sigint_leaves_the_teardown_its_grace() -> None:
+    """The launcher's escalation: SIGINT, then SIGTERM; the node is still given the
+    rest of its grace (then the launcher's SIGKILL, or the alarm, ends it)."""
+    proc = _start(grace_s=2.0)
+    try:
+        started = time.monotonic()
+        proc.send_signal(signal.SIGINT)
+        assert proc.stdout is not None
+        assert proc.stdout.readline() == "finishing 0\n"
+        proc.send_signal(signal.SIGTERM)
+        out, err = proc.communicate(timeout=20)
+        waited = time.monotonic() - started
+    finally:
+        proc.kill()
+    assert proc.returncode == -signal.SIGALRM, err
+    assert waited >= 1.9
+    assert out == ""  # asked to finish once
 
 
 # Stand-ins for a node program's start-up: the imports and rclpy.init, which
