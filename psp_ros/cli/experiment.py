@@ -27,7 +27,7 @@ from psp_ros.experiments.spec import (
     load_spec,
     spec_path,
 )
-from psp_ros.experiments.stats import write_outputs
+from psp_ros.experiments.stats import hours_text, write_outputs
 from psp_ros.plans.errors import PlanError
 
 
@@ -64,12 +64,14 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 def fitted_window(spec_window: float, hours: float | None,
                   window: float | None) -> tuple[float | None, str | None]:
-    """The window to use, and a note, when ``--hours`` alone makes a run shorter than the
-    spec's averaging window: a quarter of the run, so the curve still has 4 points."""
-    if hours is None or window is not None or spec_window <= hours * 60:
+    """The window to use, and a note, when ``--hours`` alone leaves a run fewer than two
+    of the spec's averaging windows (a curve of one point, or none): a quarter of the
+    run, so the curve still has 4 points."""
+    if hours is None or window is not None or 2 * spec_window <= hours * 60:
         return window, None
     fitted = hours * 60 / SHORT_RUN_WINDOWS
-    return fitted, (f"runs of {hours * 60:g} simulated min are shorter than the spec's "
+    what = "shorter than" if spec_window > hours * 60 else "less than twice"
+    return fitted, (f"runs of {hours * 60:g} simulated min are {what} the spec's "
                     f"{spec_window:g}-min window: averaging over {fitted:g} min "
                     f"(--window-minutes to choose)")
 
@@ -202,11 +204,11 @@ def run(args: argparse.Namespace) -> int:
         start_ci, end_ci, final_ci = ("" if one_seed else f" +- {m[key]:.2f}"
                                       for key in ("start_ci95", "end_ci95", "final_ci95"))
         print(f"  {name:14s} start {m['start']:5.2f}{start_ci}  end {m['end']:5.2f}{end_ci}  "
-              f"last {m['final_hours']:g} h {m['final']:5.2f}{final_ci}{theta}")
+              f"last {hours_text(m['final_hours'])} {m['final']:5.2f}{final_ci}{theta}")
     short = [m for m in summary["methods"].values() if m["short_run"]]
     if short:
         print(f"  (runs shorter than 2 h: start and end are their first and last "
-              f"{short[0]['span_hours']:g} h, not hours)")
+              f"{hours_text(short[0]['span_hours'])}, not hours)")
     if one_seed:
         print("  (one seed: no confidence interval"
               + (f"; the spec has {len(base.seeds)}: leave out --seeds to run them all)"

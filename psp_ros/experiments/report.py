@@ -10,6 +10,7 @@ from pathlib import Path
 
 from psp_ros.config import ConfigError, config_dir, plural
 from psp_ros.experiments.spec import DEFAULT_PLAYERS_PER_PROCESS, load_spec, spec_argument
+from psp_ros.experiments.stats import hours_text
 
 
 def command_line(spec: str, options: dict, mode: str = "headless") -> str:
@@ -90,12 +91,12 @@ def _row(exp: dict, name: str, m: dict, folder: Path | None = None) -> str:
     theta = "" if "theta" not in m else "[" + ", ".join(f"{w:+.2f}" for w in m["theta"]) + "]"
     paper = exp.get("paper", {}).get(name, "")
     seeds = int(m.get("seeds", len(exp.get("seeds", []))))
-    span = f"first {m['span_hours']:g} h" if m.get("short_run") else ""
+    span = f"first {hours_text(m['span_hours'])}" if m.get("short_run") else ""
     start = _mean(m["start"], m["start_ci95"], seeds, span)
     end = _mean(m["end"], m["end_ci95"], seeds,
-                f"last {m['span_hours']:g} h" if span else "")
+                f"last {hours_text(m['span_hours'])}" if span else "")
     final = ("-" if "final" not in m  # summaries written before the field existed
-             else _mean(m["final"], m["final_ci95"], seeds, f"{m['final_hours']:g} h"))
+             else _mean(m["final"], m["final_ci95"], seeds, hours_text(m["final_hours"])))
     command = reproduce_command(exp, folder)
     reproduce = (f"`{command}`" if command is not None else
                  f"spec not recorded (no config/experiments/{exp['experiment']}.yaml)")
@@ -144,17 +145,20 @@ def write_report(results: Path, out: Path | None = None) -> Path:
     """Collect results/*/summary.json into results/report.md (figures linked relatively).
 
     Experiment summaries give the results table and one section per figure;
-    plan-values summaries (they hold ``held_out_gain``) a table of their own.
+    plan-values summaries (they hold ``held_out_gain``) a table of their own. ``results``
+    may also be one experiment's own folder (its ``--out``): the page is then about it.
     """
     experiments, values = [], []
-    for path in sorted(results.glob("*/summary.json")):
+    own = [results / "summary.json"] if (results / "summary.json").is_file() else []
+    for path in own + sorted(results.glob("*/summary.json")):
         data = json.loads(path.read_text())
         if "held_out_gain" in data:
             values.append((path.parent, data))
         elif "experiment" in data:
             experiments.append((path.parent, data))
     if not experiments and not values:
-        raise ConfigError(f"{results}: no */summary.json found; run 'psp-ros experiment' first")
+        raise ConfigError(f"{results}: no summary.json in it or in its sub-folders; run "
+                          f"'psp-ros experiment' first")
     out = out or results / "report.md"
     parts = ["# PSP experiments", "",
              "Goals per 100 simulated seconds, mean over seeds with 95% confidence "

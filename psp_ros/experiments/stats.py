@@ -99,9 +99,9 @@ def summarise(spec: ExperimentSpec, cs: list[MethodCurve]) -> dict[str, Any]:
             "start": round(float(start_mean), 3), "start_ci95": ci(start_half),
             "end": round(float(end_mean), 3), "end_ci95": ci(end_half),
             "final": round(float(final_mean), 3), "final_ci95": ci(final_half),
-            "final_hours": round(float(q * spec.window_cycles / 36000), 2),
+            "final_hours": round(float(q * spec.window_cycles / 36000), 4),
             "short_run": short,
-            "span_hours": round(float(k * spec.window_cycles / 36000), 2),
+            "span_hours": round(float(k * spec.window_cycles / 36000), 4),
             "rise": round(float(end_mean - start_mean), 3),
             "fluctuation": round(float(c.rates.std(axis=1).mean()), 3),
             "hours_to_90": None if reach.size == 0 else round(float(c.hours[reach[0] + k - 1]), 2),
@@ -126,6 +126,13 @@ def has_interval(seeds: int) -> bool:
 def _stored_ci(seeds: int, half: Any, digits: int = 3) -> float | None:
     """A CI half-width as summary.json stores it; None for one seed (no interval)."""
     return round(float(half), digits) if has_interval(seeds) else None
+
+
+def hours_text(hours: float) -> str:
+    """A span of simulated time as people say it: ``5 h``, ``1.5 h``, ``50 min``."""
+    if hours >= 1 or hours == 0:
+        return f"{hours:.3g} h"
+    return f"{hours * 60:.3g} min"
 
 
 def write_outputs(spec: ExperimentSpec, results: dict[str, RunResult], out: Path,
@@ -164,7 +171,12 @@ def plot(spec: ExperimentSpec, cs: list[MethodCurve], path: Path) -> Path:
     """The paper's style: hours on x, goals per 100 s on y, one line and band per method."""
     fig, ax = plt.subplots(figsize=(8, 4.8))
     for c in cs:
-        (line,) = ax.plot(c.hours, c.mean, lw=1.8, label=f"{c.method} (n={c.rates.shape[0]})")
+        label = f"{c.method} (n={c.rates.shape[0]})"
+        if len(c.hours) == 1:  # a line and a band of one point draw nothing: a dot, a bar
+            yerr = c.half if has_interval(c.rates.shape[0]) else None
+            ax.errorbar(c.hours, c.mean, yerr=yerr, fmt="o", capsize=4, label=label)
+            continue
+        (line,) = ax.plot(c.hours, c.mean, lw=1.8, label=label)
         ax.fill_between(c.hours, c.mean - c.half, c.mean + c.half, color=line.get_color(),
                         alpha=0.2, lw=0)
     ax.set_xlabel("simulated hours")

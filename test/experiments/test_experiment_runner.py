@@ -259,7 +259,8 @@ def test_distributed_runs_under_changed_settings_are_refused_too(tmp_path, monke
 @pytest.mark.parametrize(("spec_window", "hours", "window", "expected"), [
     (15.0, None, None, None),   # nothing overridden
     (15.0, 1.0, None, None),    # 60 min runs hold the 15-min window
-    (15.0, 0.25, None, None),   # exactly one window
+    (15.0, 0.5, None, None),    # two windows: a curve of two points
+    (15.0, 0.25, None, 3.75),   # exactly one window: a curve of one point, so a quarter
     (15.0, 0.1, None, 1.5),     # 6 min runs: a quarter of the run
     (15.0, 0.1, 2.0, 2.0),      # the user chose
 ])
@@ -282,6 +283,7 @@ def test_hours_alone_shortens_a_spec_below_its_window(tmp_path, capsys):
     assert "note: runs of 0.6 simulated min are shorter than the spec's 15-min window: " \
            "averaging over 0.15 min" in err
     assert "+-" not in out and "(one seed: no confidence interval" in out
+    assert " last 0.15 min " in out  # the last quarter of the run: one window
     assert (tmp_path / "curves.csv").is_file()
 
 

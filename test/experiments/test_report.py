@@ -82,3 +82,15 @@ def test_a_run_records_its_command_for_the_report(tmp_path, capsys):
             in page)
     assert "| mine | n |" in page and "1 seed)" in page
     assert "1 seed x 0.005 h against opp_a." in page
+    # The experiment's own folder (its --out) is a page of its own, figure beside it.
+    assert main(["report", str(out)]) == 0
+    own = (out / "report.md").read_text()
+    assert "| mine | n |" in own and "![mine](mine.png)" in own
+    assert capsys.readouterr().out.endswith(f"wrote {out / 'report.md'}\n")
+
+
+def test_a_folder_without_any_summary_says_where_it_looked(tmp_path, capsys):
+    assert main(["report", str(tmp_path)]) == 2
+    assert capsys.readouterr().err == (
+        f"psp-ros report: error: {tmp_path}: no summary.json in it or in its sub-folders; "
+        f"run 'psp-ros experiment' first\n")

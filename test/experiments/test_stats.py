@@ -83,4 +83,44 @@ def test_a_window_that_does_not_divide_an_hour_is_not_a_short_run() -> None:
     mean, half = mean_ci(rates)
     hours = (np.arange(48) + 1) * 25 / 60
     m = summarise(spec, [MethodCurve("m", hours, rates, mean, half, None)])["methods"]["m"]
-    assert m["short_run"] is False and m["span_hours"] == 0.83
+    assert m["short_run"] is False and m["span_hours"] == 0.8333
+
+
+@pytest.mark.parametrize(("windows", "seeds"), [(1, 2), (1, 1), (3, 2)])
+def test_the_plot_draws_every_curve_even_of_one_point(tmp_path, monkeypatch, windows,
+                                                      seeds) -> None:
+    """A run of one window gives one point per method: a line and a band of one point
+    draw nothing, so it is a marker (with its interval as an error bar)."""
+    import matplotlib.pyplot as plt
+
+    from psp_ros.experiments import stats
+
+    spec = ExperimentSpec("x", "t", "opp_a", (Method("m", "non-planning"),),
+                          hours=0.5 * windows, window_minutes=30, seeds=tuple(range(seeds)))
+    rates = [[1.0 + s + w for w in range(windows)] for s in range(seeds)]
+    axes = []
+    monkeypatch.setattr(plt, "close", lambda fig: axes.append(fig.axes[0]))
+    stats.plot(spec, [_curve(rates)], tmp_path / "x.png")
+    assert (tmp_path / "x.png").stat().st_size > 0
+    (ax,) = axes
+    from matplotlib.collections import PolyCollection
+
+    bands = [c for c in ax.collections if isinstance(c, PolyCollection)]
+    if windows == 1:  # a marker, its interval as an error bar (none for one seed), no band
+        (bar,) = ax.containers
+        point = bar.lines[0]
+        assert list(point.get_xdata()) == [0.5] and point.get_marker() == "o"
+        assert bar.has_yerr == (seeds > 1) and not bands
+    else:
+        assert not ax.containers and len(bands) == 1
+        (line,) = ax.get_lines()
+        assert len(line.get_xdata()) == windows
+
+
+@pytest.mark.parametrize(("hours", "text"), [
+    (20.0, "20 h"), (1.5, "1.5 h"), (1.0, "1 h"), (0.8333, "50 min"), (0.0025, "0.15 min"),
+    (0.0, "0 h")])
+def test_spans_read_in_hours_or_minutes(hours, text) -> None:
+    from psp_ros.experiments.stats import hours_text
+
+    assert hours_text(hours) == text
