@@ -312,8 +312,8 @@ def topic_echo(args: argparse.Namespace) -> int:
         def on_msg(msg: Any) -> None:
             if done.done():
                 return
-            sys.stdout.write(message_to_yaml(msg, args.no_arr) + "---\n")
-            sys.stdout.flush()
+            if not _write(message_to_yaml(msg, args.no_arr) + "---\n", done):
+                return
             printed[0] += 1
             if not first.done():
                 first.set_result(True)
@@ -326,6 +326,31 @@ def topic_echo(args: argparse.Namespace) -> int:
                   file=sys.stderr)
             return 1
         g.spin_until(done, None)
+    return _reader_gone_check(done)
+
+
+def _write(text: str, stop: Any) -> bool:
+    """Print ``text`` at once; when the reader has gone (``| head``), end the command
+    through ``stop`` instead: raised inside an rclpy callback, the BrokenPipeError would
+    be logged by the executor as a FATAL error with its stack."""
+    try:
+        sys.stdout.write(text)
+        sys.stdout.flush()
+    except BrokenPipeError:
+        if not stop.done():
+            stop.set_result(_READER_GONE)
+        return False
+    return True
+
+
+_READER_GONE = "reader gone"
+
+
+def _reader_gone_check(stop: Any) -> int:
+    """0; or, when ``_write`` found the reader gone, the BrokenPipeError that ``psp-ros``
+    answers quietly (outside the callback now)."""
+    if stop.done() and stop.result() == _READER_GONE:
+        raise BrokenPipeError
     return 0
 
 
@@ -376,13 +401,15 @@ def topic_hz(args: argparse.Namespace) -> int:
                   file=sys.stderr)
             return 1
 
+        stop: Future = Future()
+
         def report() -> None:
             text = hz_report(stamps)
-            print(text if text else "no new messages", flush=True)
+            _write((text if text else "no new messages") + "\n", stop)
 
         g.node.create_timer(1.0, report)
-        g.spin_until(Future(), args.duration)
-    return 0
+        g.spin_until(stop, args.duration)
+    return _reader_gone_check(stop)
 
 
 def node_list(args: argparse.Namespace) -> int:

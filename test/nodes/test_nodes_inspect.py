@@ -57,6 +57,15 @@ def test_inspector_sees_the_live_match(launch: Callable, ros_env: dict[str, str]
     assert two.returncode == 0, two.stderr
     assert two.stdout.count("---\n") == 2 and "clock:" in two.stdout
 
+    # `topic echo ... | head`: the reader going away ends the command quietly.
+    for verb in (("echo", "/psp/world_state"), ("hz", "/psp/world_state")):
+        piped = subprocess.run(
+            " ".join([*python_module("psp_ros.cli.main", "topic", *verb, "--timeout", "30"),
+                      "| head -n 3"]), shell=True, env=ros_env, capture_output=True,
+            text=True, timeout=90)
+        assert piped.stdout.count("\n") == 3, piped
+        assert piped.stderr == "", piped.stderr  # no FATAL, no stack
+
     # /diagnostics is stamped with the simulated time of the cycle it reports, as the
     # world state and /clock are: one time line in a bag.
     diag = cli(ros_env, "topic", "echo", "/diagnostics", "--once", "--timeout", "30")
