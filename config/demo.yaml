@@ -2,8 +2,8 @@
 # PSP learning against OppA as the distributed team: the referee, 11 player
 # processes (each its own rclpy node and its own copy of the GPOMDP learner) and the
 # opponent node: 13 processes, stepped in lockstep. 3600 cycles = 6 simulated
-# minutes; at about 210 cycles/s on 2 cores the whole run, start-up included, takes
-# about half a minute. It prints a live status line (cycle, score, goals per 100 s,
+# minutes; at about 360 cycles/s on 2 cores the whole run, start-up included, takes
+# about 25 s. It prints a live status line (cycle, score, goals per 100 s,
 # theta, whether the 11 learners agree), then the final score, theta, the agreement
 # check and the path of the goal-rate PNG in the run folder (runs/<timestamp>/).
 # Keys: see config/match.yaml and psp_ros/cli/launch.py (MatchLaunchConfig).
