@@ -15,7 +15,7 @@ from psp_ros.config import config_dir, did_you_mean
 from psp_ros.experiments.match import CYCLES_PER_SECOND, Match, MatchResult, build_team
 from psp_ros.experiments.metrics import WindowedRate
 from psp_ros.experiments.render import render_gif, render_png
-from psp_ros.learning import LearnerConfig, load_learner_config
+from psp_ros.learning import LearnerConfig, PSPLearner, load_learner_config
 from psp_ros.ros.brain import PLANNING_TEAMS
 from psp_ros.sim.config import load_sim_config
 from psp_ros.sim.state import Side, WorldState
@@ -157,6 +157,10 @@ def run(args: argparse.Namespace) -> int:
         print(f"plans: {sum(st.chosen.values())} started ({st.choices} chosen among several), "
               f"theta {_fmt(team.chooser.theta)}; endings: "
               + ", ".join(f"{k} {v}" for k, v in sorted(st.endings.items())))
+    if team is not None:
+        note = no_choice_note(team, cycles)
+        if note:
+            print(f"note: {note}")
     if team is not None and args.plan_stats:
         print(format_plan_stats(team))
     if args.policy_out:
@@ -169,6 +173,25 @@ def run(args: argparse.Namespace) -> int:
         render_gif(frames, args.replay, cfg.pitch, args.home, args.away, fps=5)
         print(f"replay: {args.replay} ({len(frames)} frames)")
     return 0
+
+
+def no_choice_note(team: PlanningTeam, cycles: int) -> str | None:
+    """Why a learning team's theta stayed where it was, when its pool gave it no choice.
+
+    With one active plan at a decision the choice is forced and its score is 0, so
+    theta only moves at decisions with two or more active plans. Said only of a match
+    long enough for the learner to have updated theta (not of a fixed ``--theta``)."""
+    chooser = team.chooser
+    if not isinstance(chooser, PSPLearner) or team.stats.choices:
+        return None
+    config = chooser.config
+    if config.time_index == "cycle" and cycles < config.update_every:
+        return None
+    started = sum(team.stats.chosen.values())
+    what = ("no plan of the pool was ever active" if not started else
+            f"each of the {started} plans started was the only one active")
+    return (f"{what}: the learner never chose, so theta could not move (it learns where "
+            f"plans of the pool apply together; --plan-stats)")
 
 
 def fixed_theta(args: argparse.Namespace, cycles: int) -> LearnerConfig:

@@ -6,6 +6,7 @@ import re
 import pytest
 
 from psp_ros.cli.main import main
+from psp_ros.config import config_dir
 from psp_ros.experiments.match import Match
 from psp_ros.sim.config import load_sim_config
 
@@ -197,3 +198,20 @@ def test_the_window_lines_count_this_match_s_decisions_after_a_policy_in(capsys,
     window = re.search(r"decisions (\d+)", out)
     started = re.search(r"plans: (\d+) started", out)
     assert window and started and window.group(1) == started.group(1), out
+
+
+def test_a_pool_that_never_offers_a_choice_says_why_theta_stays(capsys, tmp_path):
+    """One plan in the pool: every decision is forced, so the learner's theta cannot
+    move, and the match says so instead of leaving a row of zeros to puzzle over."""
+    centre = (config_dir() / "plans" / "pool30" / "centre.plan").read_text()
+    first = centre[: centre.index("(define", centre.index("(define") + 1)]
+    (tmp_path / "one.plan").write_text(first)
+    argv = ["match", "--home", "psp", "--seconds", "600", "--seed", "1", "--quiet"]
+    assert main([*argv, "--pool", str(tmp_path)]) == 0
+    out = capsys.readouterr().out
+    assert "(0 chosen among several), theta [+0.000, +0.000, +0.000]" in out
+    assert "plans started was the only one active: the learner never chose, so " \
+           "theta could not move (it learns where plans of the pool apply together; " \
+           "--plan-stats)" in out
+    assert main(argv) == 0  # the default pool offers choices: no note
+    assert "note:" not in capsys.readouterr().out
