@@ -33,7 +33,9 @@ def register(sub: argparse._SubParsersAction) -> None:
                     "(same decision index and digest). Exit 0 if they agree, 1 if not, 2 "
                     "if no status arrived.")
     p.add_argument("--timeout", type=positive_float, default=DEFAULT_TIMEOUT,
-                   help=f"seconds to wait for the statuses (default {DEFAULT_TIMEOUT:g})")
+                   help=f"seconds to wait for the statuses once on the graph (default "
+                        f"{DEFAULT_TIMEOUT:g}; joining the graph and leaving it add a "
+                        f"second or two)")
     p.set_defaults(func=team_status)
 
 
