@@ -201,9 +201,11 @@ def run(args: argparse.Namespace) -> int:
     for name, m in summary["methods"].items():
         theta = ("  theta [" + ", ".join(f"{w:+.2f}" for w in m["theta"]) + "]"
                  if "theta" in m else "")
-        start_ci, end_ci, final_ci = ("" if one_seed else f" +- {m[key]:.2f}"
-                                      for key in ("start_ci95", "end_ci95", "final_ci95"))
-        print(f"  {name:14s} start {m['start']:5.2f}{start_ci}  end {m['end']:5.2f}{end_ci}  "
+        mean_ci, start_ci, end_ci, final_ci = (
+            "" if one_seed else f" +- {m[key]:.2f}"
+            for key in ("mean_ci95", "start_ci95", "end_ci95", "final_ci95"))
+        print(f"  {name:14s} mean {m['mean']:5.2f}{mean_ci}  start {m['start']:5.2f}{start_ci}"
+              f"  end {m['end']:5.2f}{end_ci}  "
               f"last {hours_text(m['final_hours'])} {m['final']:5.2f}{final_ci}{theta}")
     short = [m for m in summary["methods"].values() if m["short_run"]]
     if short:

@@ -90,12 +90,14 @@ def summarise(spec: ExperimentSpec, cs: list[MethodCurve]) -> dict[str, Any]:
         end_mean, end_half = mean_ci(c.rates[:, -k:].mean(axis=1))
         q = max(1, c.rates.shape[1] // 4)
         final_mean, final_half = mean_ci(c.rates[:, -q:].mean(axis=1))
+        run_mean, run_half = mean_ci(c.rates.mean(axis=1))  # each run's windows, then seeds
         smooth = np.convolve(c.mean, np.ones(k) / k, mode="valid")
         reach = np.flatnonzero(smooth >= 0.9 * float(end_mean))
         seeds = int(c.rates.shape[0])
         ci = partial(_stored_ci, seeds)
         entry: dict[str, Any] = {
             "seeds": seeds,
+            "mean": round(float(run_mean), 3), "mean_ci95": ci(run_half),
             "start": round(float(start_mean), 3), "start_ci95": ci(start_half),
             "end": round(float(end_mean), 3), "end_ci95": ci(end_half),
             "final": round(float(final_mean), 3), "final_ci95": ci(final_half),

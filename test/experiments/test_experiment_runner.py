@@ -150,7 +150,7 @@ def test_all_four_specs_chain_and_write_their_outputs(tmp_path):
         written = json.loads((out / "summary.json").read_text())
         assert written["experiment"] == name
         for m in written["methods"].values():
-            assert m["start_ci95"] is m["end_ci95"] is m["final_ci95"] is None
+            assert m["mean_ci95"] is m["start_ci95"] is m["end_ci95"] is m["final_ci95"] is None
     assert (tmp_path / "fig5" / "policies" / "psp_seed1.yaml").exists()
     # Finished runs are reused, not run again.
     runs = sorted((tmp_path / "fig4" / "runs").glob("*.json"))

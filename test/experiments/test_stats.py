@@ -24,6 +24,10 @@ def test_start_end_and_last_quarter_by_hand() -> None:
     rates = [[1.0, 2.0, 2.0, 2.0, 3.0, 3.0, 4.0, 6.0],
              [2.0, 3.0, 2.0, 2.0, 3.0, 3.0, 5.0, 4.0]]
     m = summarise(spec, [_curve(rates)])["methods"]["m"]
+    # mean of the whole run: seeds 23/8 = 2.875 and 24/8 = 3.0 -> 2.9375 (stored 2.938 or
+    # 2.937); CI 12.706 * sd 0.08839 / sqrt 2 = 0.794.
+    assert m["mean"] == pytest.approx(2.9375, abs=6e-4)
+    assert m["mean_ci95"] == pytest.approx(0.794, abs=1e-3)
     # start: seeds 1.5 and 2.5 -> 2.0; CI t(1) = 12.706 * sd 0.7071 / sqrt 2 = 6.353.
     assert m["start"] == 2.0 and m["start_ci95"] == pytest.approx(6.353, abs=1e-3)
     # end (last hour): 5.0 and 4.5 -> 4.75, CI 12.706 * 0.35355 / 1.41421 = 3.1765.
