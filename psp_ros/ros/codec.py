@@ -1,8 +1,9 @@
 """Conversions between the domain types of ``psp_ros.sim.state`` and psp_ros_msgs.
 
 Both sides use the same frame and units (see ``psp_ros.sim.state``), so the codec
-only copies values; it never transforms them and never validates them: receivers
-validate (the world rejects or clamps bad commands, teams guard against NaN).
+only copies values; it never transforms them. Commands are not validated here: the
+world rejects or clamps bad ones. A world state is, on decoding: its values must be
+finite and in range (``check_values``), since every brain reads it.
 
 These functions run once per cycle per topic, and in lockstep training far more
 often than the 10 Hz of real time, so they are written for speed: numpy arrays
@@ -80,16 +81,34 @@ def world_state_to_msg(state: DomainWorldState, msg: WorldState | None = None) -
     return msg
 
 
+# No honest referee sends a coordinate (m), speed (m/cycle), heading (rad) or reward
+# beyond this: the pitch is 105 m long. Values past it, NaN or inf, come from a broken or
+# hostile publisher, and would take the brains that read them down.
+MAX_ABS_VALUE = 1e4
+
+
+def check_values(players: np.ndarray, ball: np.ndarray, reward: float) -> None:
+    """Raise ValueError unless every player value (x, y, vx, vy, heading), every ball
+    value and the reward are finite and within ``MAX_ABS_VALUE``."""
+    # One comparison per array: a NaN fails ``<=`` as inf and 1e308 do.
+    if not (np.abs(players).max() <= MAX_ABS_VALUE and np.abs(ball).max() <= MAX_ABS_VALUE
+            and abs(reward) <= MAX_ABS_VALUE):
+        raise ValueError(f"WorldState with a value that is NaN, infinite or beyond "
+                         f"+-{MAX_ABS_VALUE:g} (players, ball or reward): not from a referee")
+
+
 def world_state_from_msg(msg: WorldState) -> DomainWorldState:
     """A new domain world state (owning fresh arrays) from a WorldState message.
 
     Players are taken in array order (index = side * 11 + unum - 1, the message
     contract); their ``side``/``unum`` fields are not consulted. ``sim_time`` and
     the header are not read either: the domain derives them from ``cycle``.
-    Raises ValueError for a play mode that is not a PlayMode.
+    Raises ValueError for a play mode that is not a PlayMode, or values no referee
+    sends (``check_values``).
     """
     players = np.array([_player_values(p) for p in msg.players], dtype=np.float64)
     ball = msg.ball
+    check_values(players, np.array((ball.x, ball.y, ball.vx, ball.vy)), msg.reward)
     return DomainWorldState(
         cycle=msg.cycle,
         play_mode=PlayMode(msg.play_mode),
@@ -232,12 +251,18 @@ def world_state_from_serialized(data: bytes) -> DomainWorldState:
 
     Same result as ``world_state_from_msg(deserialize_message(data, WorldState))``,
     bit for bit, in a fraction of the time. Raises ValueError for a play mode that
-    is not a PlayMode or a message too short for its layout.
+    is not a PlayMode, a message too short for its layout or not a WorldState at all,
+    or values no referee sends (``check_values``).
     """
     if data[:2] != _CDR_LE or len(data) < 16:
         from rclpy.serialization import deserialize_message
 
-        return world_state_from_msg(deserialize_message(data, WorldState))
+        try:
+            msg = deserialize_message(data, WorldState)
+        except Exception as exc:  # rclpy's RMWError: not a WorldState at all
+            raise ValueError(f"undecodable WorldState ({len(data)} bytes): "
+                             f"{' '.join(str(exc).split())[:160]}") from None
+        return world_state_from_msg(msg)
     buf = memoryview(data)[4:]  # CDR alignment counts from after the encapsulation header
     (frame_len,) = _U32.unpack_from(buf, 8)
     at = _ws_layout(frame_len)
@@ -253,6 +278,7 @@ def world_state_from_serialized(data: bytes) -> DomainWorldState:
     (reward,) = _F64.unpack_from(buf, at.reward)
     if play_mode >= len(_PLAY_MODES):
         PlayMode(play_mode)  # raises the ValueError that names the value
+    check_values(players, head[1:], reward)
     return DomainWorldState(
         cycle=cycle,
         play_mode=_PLAY_MODES[play_mode],

@@ -8,7 +8,10 @@ answer it also sends messages the referee must drop: a wrong cycle on its own
 topic, an unknown uniform number (12) on player 5's topic, a command with the
 right team's side on player 6's topic, a TeamCommand with the left side on the
 opponent's topic, and bytes that are no command at all (``MALFORMED``) on player 7's
-and on the opponent's topics. It ends on TIME_OVER (and is bounded: at most ``--timeout`` s).
+and on the opponent's topics. Every ``BAD_STATE_EVERY`` cycles it also publishes world
+states no referee sends, which every player and the opponent must drop: the next cycle
+with the ball at NaN, and bytes that are no WorldState. It ends on TIME_OVER (and is
+bounded: at most ``--timeout`` s).
 """
 
 from __future__ import annotations
@@ -22,11 +25,18 @@ import rclpy
 from psp_ros_msgs.msg import PlayerCommand, TeamCommand, WorldState
 
 from psp_ros.ros import qos, topics
-from psp_ros.ros.codec import player_command_to_msg, world_state_from_serialized
+from psp_ros.ros.codec import (
+    WorldStateEncoder,
+    player_command_to_msg,
+    world_state_from_serialized,
+)
 from psp_ros.sim.state import CommandKind, PlayMode, Side
 
 WRONG_CYCLE_OFFSET = 1000
 MALFORMED = b"\x00\x01\x00\x00\x07"  # a CDR header and one byte: too short for any command
+BAD_STATE_EVERY = 50
+STATE_READERS = 3  # the players process, the opponent and this peer's own subscription
+NOT_A_STATE = bytes(range(255, -1, -1)) * 4  # no CDR_LE header: rclpy cannot read it either
 
 
 def garbage_row(cycle: int) -> tuple[int, float, float]:
@@ -54,13 +64,20 @@ def main(argv: list[str] | None = None) -> int:
     other6 = node.create_publisher(PlayerCommand, topics.player_command(6), qos.COMMAND_QOS)
     other7 = node.create_publisher(PlayerCommand, topics.player_command(7), qos.COMMAND_QOS)
     right = node.create_publisher(TeamCommand, topics.RIGHT_COMMAND, qos.COMMAND_QOS)
-    state = {"last": -1, "sent": 0, "done": False}
+    states = node.create_publisher(WorldState, topics.WORLD_STATE, qos.WORLD_STATE_PUB_QOS)
+    encoder = WorldStateEncoder()
+    state = {"last": -1, "sent": 0, "done": False, "bad_states": 0}
 
     def on_state(data: bytes) -> None:
-        ws = world_state_from_serialized(data)
+        try:
+            ws = world_state_from_serialized(data)
+        except ValueError:  # its own bad world states, heard back
+            return
         if ws.play_mode is PlayMode.TIME_OVER:
             state["done"] = True
             return
+        if state["last"] < 0 and states.get_subscription_count() < STATE_READERS:
+            return  # not yet: kick-off waits for this player, so every reader will hear them
         kind, power, direction = garbage_row(ws.cycle)
         real = player_command_to_msg(ws.cycle, Side.LEFT, unum, kind, power, direction)
         if ws.cycle > state["last"]:
@@ -78,6 +95,13 @@ def main(argv: list[str] | None = None) -> int:
             right.publish(team)
             other7.publish(MALFORMED)  # bytes are sent as they are (publish_raw)
             right.publish(MALFORMED)
+            if ws.cycle % BAD_STATE_EVERY == 1:
+                fake = ws.copy()
+                fake.cycle += 1
+                fake.ball_pos[0] = math.nan
+                states.publish(encoder.encode(fake))
+                states.publish(NOT_A_STATE)
+                state["bad_states"] += 2
         own.publish(real)  # again for a republished cycle (before kick-off)
 
     node.create_subscription(WorldState, topics.WORLD_STATE, on_state, qos.WORLD_STATE_QOS,
@@ -89,7 +113,8 @@ def main(argv: list[str] | None = None) -> int:
     except KeyboardInterrupt:
         pass
     finally:
-        print(f"garbage peer: answered {state['sent']} cycles", flush=True)
+        print(f"garbage peer: answered {state['sent']} cycles, sent {state['bad_states']} "
+              f"bad world states", flush=True)
         node.destroy_node()
         rclpy.try_shutdown()
     return 0

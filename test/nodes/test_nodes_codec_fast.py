@@ -30,15 +30,21 @@ def test_fast_decode_matches_rclpy(frame_id_length: int) -> None:
         state = match.step()
     msg = world_state_to_msg(state)
     msg.header.frame_id = "f" * frame_id_length
-    if frame_id_length % 3 == 0:  # non-finite values travel unchanged (receivers validate)
-        msg.players[21].heading = math.nan
-        msg.ball.vx = -math.inf
+    if frame_id_length % 3 == 0:  # the ends of the integer fields, a negative zero
         msg.reward = -0.0
         msg.ball_owner = -1
         msg.cycle = 2**32 - 1
     data = serialize_message(msg)
     same(world_state_from_serialized(data),
          world_state_from_msg(deserialize_message(data, WorldState)))
+    # Non-finite values are refused by both paths, whatever the frame_id shifts.
+    msg.players[21].heading = math.nan
+    msg.ball.vx = -math.inf
+    data = serialize_message(msg)
+    for decode in (world_state_from_serialized,
+                   lambda d: world_state_from_msg(deserialize_message(d, WorldState))):
+        with pytest.raises(ValueError, match="NaN, infinite or beyond"):
+            decode(data)
 
 
 def test_fast_decode_refuses_bad_play_mode_and_short_data() -> None:
@@ -106,7 +112,13 @@ def test_world_state_encoder_writes_what_rclpy_serializes(index: int) -> None:
     same_but_padding(ours, serialize_message(world_state_to_msg(state)), padding_world_state())
     assert WorldStateEncoder().encode(state) == ours  # a reused buffer keeps nothing
     back = deserialize_message(ours, WorldState)
-    same(world_state_from_msg(back), world_state_from_serialized(ours))
+    if index == 4:  # NaN, inf, 1.8e308: written as rclpy writes them, refused on decoding
+        for decode in (lambda: world_state_from_msg(back),
+                       lambda: world_state_from_serialized(ours)):
+            with pytest.raises(ValueError, match="NaN, infinite or beyond"):
+                decode()
+    else:
+        same(world_state_from_msg(back), world_state_from_serialized(ours))
     assert back.header.stamp.sec == state.cycle // 10
     assert back.header.stamp.nanosec == state.cycle % 10 * 100_000_000
     assert back.header.frame_id == "" and back.sim_time == state.sim_time

@@ -51,10 +51,12 @@ def test_garbage_is_counted_and_changes_nothing_else(spawn: Callable, tmp_path: 
         "psp_ros.ros.referee_node", "--ros-args", "-p", f"seed:={SEED}",
         "-p", f"max_cycles:={CYCLES}", "-p", "lockstep_timeout:=10.0",
         "-p", f"summary_path:={summary_path}"))
-    spawn("players", python_module("psp_ros.ros.players_node", "--unums", "1-10",
-                                   "--ros-args", "-p", f"seed:={SEED}"))
-    spawn("opponent", python_module("psp_ros.ros.opponent_node", "--ros-args",
-                                    "-p", f"seed:={SEED}", "-p", "team:=opp_a"))
+    spawned = {
+        "players": spawn("players", python_module("psp_ros.ros.players_node", "--unums",
+                                                  "1-10", "--ros-args", "-p", f"seed:={SEED}")),
+        "opponent": spawn("opponent", python_module("psp_ros.ros.opponent_node", "--ros-args",
+                                                    "-p", f"seed:={SEED}", "-p", "team:=opp_a")),
+    }
     peer = spawn("garbage", [sys.executable, PEER, str(GARBAGE_UNUM)])
 
     assert referee.wait(timeout=120) == 0, referee.output()[-3000:]
@@ -83,3 +85,10 @@ def test_garbage_is_counted_and_changes_nothing_else(spawn: Callable, tmp_path: 
     assert 2 * (answered - 2) <= dropped["wrong_side"] <= 2 * answered
     assert 2 * (answered - 2) <= dropped["malformed"] <= 2 * answered
     assert f"answered {answered} cycles" in peer.output()
+    # The world states no referee sends: dropped by every player and the opponent, and
+    # said so in their logs, while the match above stayed the headless one.
+    for name in ("players", "opponent"):
+        log = spawned[name].output()
+        assert "bad world state dropped: WorldState with a value that is NaN" in log, name
+        assert "bad world state dropped: undecodable WorldState" in log, name
+        assert "Traceback" not in log, name

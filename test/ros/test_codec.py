@@ -128,14 +128,45 @@ def test_world_state_reused_msg_is_fully_overwritten() -> None:
     assert_same_state(codec.world_state_from_msg(msg), second)
 
 
-def test_world_state_passes_special_floats_unchanged() -> None:
+def test_world_state_keeps_the_sign_of_zero() -> None:
     state = distinctive_state()
-    state.pos[3] = (np.nan, -np.inf)
     state.heading[20] = -0.0
-    state.reward = np.inf
     got = codec.world_state_from_msg(codec.world_state_to_msg(state))
     assert_same_state(got, state)
     assert math.copysign(1.0, got.heading[20]) == -1.0
+
+
+def _spoil(state: DomainWorldState, where: str, value: float) -> None:
+    if where == "reward":
+        state.reward = value
+    else:
+        getattr(state, where).flat[1 if where.startswith("ball") else 7] = value
+
+
+@pytest.mark.parametrize("value", [np.nan, np.inf, -np.inf, 1e308, -1.0001e4])
+@pytest.mark.parametrize("where", ["pos", "vel", "heading", "ball_pos", "ball_vel", "reward"])
+def test_a_world_state_no_referee_would_send_is_refused_on_both_paths(where, value) -> None:
+    """NaN, inf or a value beyond 1e4 anywhere a brain reads: a ValueError (the node
+    drops and counts the message), not a brain that overflows or divides by NaN."""
+    state = distinctive_state()
+    _spoil(state, where, value)
+    with pytest.raises(ValueError, match="NaN, infinite or beyond"):
+        codec.world_state_from_msg(codec.world_state_to_msg(state))
+    with pytest.raises(ValueError, match="NaN, infinite or beyond"):
+        codec.world_state_from_serialized(codec.WorldStateEncoder().encode(state))
+
+
+def test_the_limit_itself_is_accepted() -> None:
+    state = distinctive_state()
+    state.pos[3] = (codec.MAX_ABS_VALUE, -codec.MAX_ABS_VALUE)
+    assert_same_state(codec.world_state_from_serialized(codec.WorldStateEncoder().encode(state)),
+                      state)
+
+
+def test_bytes_that_are_no_world_state_are_a_value_error() -> None:
+    junk = bytes(range(255, -1, -1)) * 12  # not CDR_LE: rclpy's deserializer refuses it
+    with pytest.raises(ValueError, match=r"undecodable WorldState \(3072 bytes\)"):
+        codec.world_state_from_serialized(junk)
 
 
 def test_world_state_from_msg_owns_its_arrays() -> None:
