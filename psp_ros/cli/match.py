@@ -20,7 +20,7 @@ from psp_ros.ros.brain import PLANNING_TEAMS
 from psp_ros.sim.config import load_sim_config
 from psp_ros.sim.state import Side, WorldState
 from psp_ros.teams import team_names
-from psp_ros.teams.planning import PlanningTeam
+from psp_ros.teams.planning import FeatureCountError, PlanningTeam
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -126,7 +126,10 @@ def run(args: argparse.Namespace) -> int:
         return build_team(args.home, cfg, rng, pool=pool, policy=args.policy_in,
                           reset_trace=args.reset_trace, learning=learning)
 
-    match = Match(home, args.away, cfg, args.seed)
+    try:
+        match = Match(home, args.away, cfg, args.seed)
+    except FeatureCountError as exc:
+        raise ValueError(f"{args.learning or config_dir() / 'learning.yaml'}: {exc}") from None
     window = WindowedRate(max(1, round(args.window * CYCLES_PER_SECOND)))
     keep = round(args.replay_seconds * CYCLES_PER_SECOND) if args.replay else 0
     frames: list[WorldState] = []

@@ -43,7 +43,7 @@ from psp_ros.experiments.spec import (
 )
 from psp_ros.learning import check_checkpoint
 from psp_ros.plans import load_pool
-from psp_ros.plans.features import FEATURE_DEFINITION
+from psp_ros.plans.features import FEATURE_DEFINITION, feature_count_problem
 from psp_ros.ros.summary import state_digest
 from psp_ros.sim.config import load_sim_config
 from psp_ros.teams import team_names
@@ -240,6 +240,9 @@ def plan_runs(spec: ExperimentSpec, out: Path
     todo = [(m, s) for m in spec.methods for s in spec.seeds
             if run_key(m.name, s) not in results]
     learner = spec.learner_config()
+    problem = feature_count_problem(learner.n_features)
+    if problem and any(m.team == "psp" for m in spec.methods):
+        raise ConfigError(f"learning: {problem}")
     for m, s in todo:
         policy = start_policy(m, s, out.parent)
         if policy is not None:

@@ -48,6 +48,16 @@ FEATURE_NAMES = ("toward_left_sideline", "toward_right_sideline", "toward_oppone
 FEATURE_DEFINITION = "psp-features/v3: ball-path reach left, right, goalward"
 
 
+def feature_count_problem(n_features: int) -> str | None:
+    """What is wrong with learner settings whose theta has ``n_features`` weights, for
+    plans that have ``N_FEATURES`` features; None when they fit."""
+    if n_features == N_FEATURES:
+        return None
+    return (f"n_features is {n_features}, but a plan has {N_FEATURES} features "
+            f"({FEATURE_DEFINITION}): set n_features: {N_FEATURES} and {N_FEATURES} "
+            f"theta_init values")
+
+
 def _clamped(p: np.ndarray, hx: float, hy: float) -> tuple[float, float]:
     """``p`` clamped to [-hx, hx] x [-hy, hy]: the values ``np.clip`` gives (NaN stays
     NaN), a tenth of its cost on a 2-vector (a decision rolls out every active plan)."""

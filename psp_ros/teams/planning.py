@@ -33,7 +33,7 @@ from psp_ros.learning import (
 )
 from psp_ros.plans import PlanPool, compile_plan, features_of, load_pool
 from psp_ros.plans.executor import PlanEnd, PlanExecutor, PlanRun
-from psp_ros.plans.features import FEATURE_DEFINITION
+from psp_ros.plans.features import FEATURE_DEFINITION, feature_count_problem
 from psp_ros.sim.config import SimConfig
 from psp_ros.sim.state import N_PER_TEAM, Commands, PlayMode, WorldState
 from psp_ros.skills import Orders, TeamView
@@ -146,6 +146,11 @@ class PlanStats:
 _last_active: list[tuple[WorldState, tuple[str, object], list, np.ndarray | None] | None] = [None]
 
 
+class FeatureCountError(ValueError):
+    """A learner's settings give theta another length than a plan's features (the
+    caller that knows the settings' file names it)."""
+
+
 class PlanningTeam(SkillTeam):
     """Individual skills + plans from a pool, chosen by a learner or at random."""
 
@@ -156,6 +161,9 @@ class PlanningTeam(SkillTeam):
         super().__init__(config, rng)
         self.planning = planning or load_planning_config()
         self.learner_config = learner or load_learner_config(config_dir() / "learning.yaml")
+        problem = feature_count_problem(self.learner_config.n_features)
+        if problem:
+            raise FeatureCountError(problem)
         self.pool = pool if pool is not None else load_pool(self.planning.pool_path())
         self.compiled = [compile_plan(p, config.pitch) for p in self.pool]
         self.executor = self._executor()

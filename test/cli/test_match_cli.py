@@ -215,3 +215,25 @@ def test_a_pool_that_never_offers_a_choice_says_why_theta_stays(capsys, tmp_path
            "--plan-stats)" in out
     assert main(argv) == 0  # the default pool offers choices: no note
     assert "note:" not in capsys.readouterr().out
+
+
+def test_learner_settings_with_another_number_of_features_are_refused_at_once(capsys,
+                                                                              tmp_path):
+    """theta must have one weight per plan feature: 4 would fail at the first decision
+    (or, in a launch, in every player process); it is one line naming the file."""
+    learning = tmp_path / "four.yaml"
+    learning.write_text("n_features: 4\ntheta_init: [0, 0, 0, 0]\n")
+    assert main(["match", "--home", "psp", "--learning", str(learning), "--seconds", "5",
+                 "--quiet"]) == 2
+    assert capsys.readouterr().err == (
+        f"psp-ros match: error: {learning}: n_features is 4, but a plan has 3 features "
+        f"(psp-features/v3: ball-path reach left, right, goalward): set n_features: 3 and "
+        f"3 theta_init values\n")
+    spec = tmp_path / "spec.yaml"
+    spec.write_text("title: t\nopponent: opp_a\nhours: 0.01\nwindow_minutes: 0.2\n"
+                    "seeds: [1]\nlearning: {n_features: 4, theta_init: [0, 0, 0, 0]}\n"
+                    "methods:\n  - {name: p, team: psp, pool: plans/pool30}\n")
+    assert main(["experiment", str(spec), "--out", str(tmp_path / "out"), "--quiet"]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith(f"psp-ros experiment: error: {spec}: learning: n_features is 4")
+    assert not (tmp_path / "out").exists()  # refused before anything ran
