@@ -47,6 +47,7 @@ from psp_ros.config import ConfigError, from_mapping, load_yaml, require
 from psp_ros.ros import topics
 from psp_ros.ros.scheduling import SCHED_ENV
 from psp_ros.ros.transport import DOMAIN_ID_MAX, use_default_transport
+from psp_ros.sim.state import MAX_CYCLES
 
 CYCLES_PER_SECOND = 10
 _POLL_S = 0.25
@@ -126,8 +127,8 @@ class MatchLaunchConfig:
                     f"{key}: unknown team {getattr(self, key)!r}; valid: {', '.join(names)}")
         require(self.mode in ("lockstep", "realtime"),
                 f"mode must be lockstep or realtime, got {self.mode!r}")
-        require(self.max_cycles >= 0, f"max_cycles must be >= 0 (0: no limit), got "
-                                      f"{self.max_cycles}")
+        require(0 <= self.max_cycles <= MAX_CYCLES, f"max_cycles must be in 0..{MAX_CYCLES} "
+                                                    f"(0: no limit), got {self.max_cycles}")
         require(0.001 <= self.lockstep_timeout <= 600.0, "lockstep_timeout must be in "
                 "[0.001, 600] s")
         require(0.0 <= self.startup_timeout <= 3600.0, "startup_timeout must be in [0, 3600] s")
@@ -135,6 +136,8 @@ class MatchLaunchConfig:
         require(len(set(self.players)) == len(self.players)
                 and all(1 <= u <= 11 for u in self.players),
                 "players must be distinct uniform numbers 1..11")
+        require(bool(self.players), "players must list at least one uniform number (1..11)")
+        require(self.respawn >= 0, f"respawn must be >= 0 (0: never), got {self.respawn}")
         require(self.players_per_process in (1, 11), "players_per_process must be 1 or 11")
         require(self.node_scheduling in ("batch", "normal"),
                 f"node_scheduling must be batch or normal, got {self.node_scheduling!r}")

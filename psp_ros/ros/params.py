@@ -120,7 +120,7 @@ def declare_all(node: Node, specs: Sequence[ParamSpec]) -> dict[str, Any]:
             raise NodeConfigError(f"parameter {spec.name}: {exc}") from None
         value = param.value
         if isinstance(spec.default, list | tuple):
-            value = list(value)
+            value = [] if value is None else list(value)  # [] has no type: rclpy gives None
         spec.validate(value)
         values[spec.name] = value
     unknown = sorted(name for name in overrides
@@ -157,6 +157,8 @@ def _range_text(spec: ParamSpec, exc: Exception, given: Any) -> str:
 def unums_check(value: Any) -> str | None:
     """Check for a list of distinct uniform numbers 1..11."""
     unums = list(value)
+    if not unums:
+        return "needs at least one uniform number (1..11)"
     if any(not isinstance(u, int) or not 1 <= u <= 11 for u in unums):
         return f"uniform numbers must be integers 1..11, got {unums}"
     if len(set(unums)) != len(unums):

@@ -52,12 +52,19 @@ from psp_ros.ros.codec import (
     sim_time,
     team_command_from_serialized,
 )
-from psp_ros.ros.params import SEED_MAX, ParamSpec, declare_all, params_help, unums_check
+from psp_ros.ros.params import (
+    SEED_MAX,
+    NodeConfigError,
+    ParamSpec,
+    declare_all,
+    params_help,
+    unums_check,
+)
 from psp_ros.ros.runtime import PspNode, node_parser, run_node_program
 from psp_ros.ros.summary import match_fields
 from psp_ros.sim.config import SimConfig, load_sim_config
 from psp_ros.sim.referee import Referee, derive_streams, load_kernels
-from psp_ros.sim.state import N_PER_TEAM, N_PLAYERS, Commands, Side, WorldState
+from psp_ros.sim.state import MAX_CYCLES, N_PER_TEAM, N_PLAYERS, Commands, Side, WorldState
 
 LOCKSTEP, REALTIME = "lockstep", "realtime"
 _SIDE_LEFT, _SIDE_RIGHT = int(Side.LEFT), int(Side.RIGHT)
@@ -75,7 +82,7 @@ PARAMS = (
     ParamSpec("mode", LOCKSTEP, "lockstep (step when all commands are in) or realtime",
               choices=(LOCKSTEP, REALTIME)),
     ParamSpec("max_cycles", 0, "end the match (TIME_OVER) after this many cycles; 0: never",
-              range=(0, 1_000_000_000)),
+              range=(0, MAX_CYCLES)),
     ParamSpec("lockstep_timeout", 1.0,
               "seconds to wait for a cycle's commands before no-ops are used and misses "
               "counted", range=(0.001, 600.0)),
@@ -106,6 +113,19 @@ def match_config(path: str, max_cycles: int) -> SimConfig:
     return cfg
 
 
+def output_file_problem(path: str) -> str | None:
+    """Why a file could not be written at ``path`` at the end of the match (None: it can,
+    or no path was given)."""
+    if not path:
+        return None
+    target = Path(path)
+    if target.is_dir():
+        return f"{path!r} is a folder, not a file"
+    if not target.parent.is_dir():
+        return f"no such folder {str(target.parent)!r} (create it first)"
+    return None
+
+
 class RefereeNode(PspNode):
     """Translate commands in, step the Referee, publish the world state, the clock, stats."""
 
@@ -113,6 +133,9 @@ class RefereeNode(PspNode):
         super().__init__(topics.REFEREE_NODE, **kwargs)
         p = declare_all(self, PARAMS)
         self.p = p
+        problem = output_file_problem(p["summary_path"])
+        if problem:  # found now, not when the match is over and its summary is due
+            raise NodeConfigError(f"parameter summary_path: {problem}")
         config = match_config(p["sim_config"], p["max_cycles"])
         load_kernels(config)  # before kick-off, not in the first (timed) cycle
         self.referee = Referee(config, derive_streams(p["seed"], 3)[0])

@@ -20,6 +20,8 @@ import numpy as np
 
 N_PER_TEAM = 11
 N_PLAYERS = 2 * N_PER_TEAM
+# The longest match a referee plays (its max_cycles), about 3 simulated years.
+MAX_CYCLES = 1_000_000_000
 _SWAP = np.r_[N_PER_TEAM:N_PLAYERS, 0:N_PER_TEAM]  # the other team first
 
 

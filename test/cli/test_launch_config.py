@@ -12,7 +12,10 @@ from psp_ros.cli.main import main
 
 @pytest.mark.parametrize(("values", "needle"), [
     ({"home": "brazil"}, "home: unknown team 'brazil'"),
-    ({"max_cycles": -1}, "max_cycles must be >= 0"),
+    ({"max_cycles": -1}, "max_cycles must be in 0..1000000000 (0: no limit), got -1"),
+    ({"max_cycles": 2_000_000_000}, "max_cycles must be in 0..1000000000"),  # the referee's
+    ({"players": []}, "players must list at least one uniform number (1..11)"),
+    ({"respawn": -1}, "respawn must be >= 0 (0: never), got -1"),
     ({"players_per_process": 4}, "players_per_process must be 1 or 11"),
     ({"ros_domain_id": 300}, "ros_domain_id must be in 0..232"),
     ({"home": "non-planning", "policy_in": "p.yaml"}, "policy_in and reset_trace apply to "
@@ -40,12 +43,12 @@ def test_a_bad_option_is_not_blamed_on_the_file(tmp_path, capsys):
     cfg.write_text(yaml.safe_dump({"max_cycles": 3600}))
     assert main(["launch", str(cfg), "--max-cycles", "-5", "--quiet"]) == 2
     assert capsys.readouterr().err == (
-        f"psp-ros launch: error: {cfg} with --max-cycles -5: max_cycles must be >= 0 "
-        f"(0: no limit), got -5\n")
+        f"psp-ros launch: error: {cfg} with --max-cycles -5: max_cycles must be in "
+        f"0..1000000000 (0: no limit), got -5\n")
     cfg.write_text(yaml.safe_dump({"max_cycles": -5}))  # the file's own mistake
     assert main(["launch", str(cfg), "--seed", "3", "--quiet"]) == 2
     assert capsys.readouterr().err == (f"psp-ros launch: error: {cfg}: max_cycles must be "
-                                       f">= 0 (0: no limit), got -5\n")
+                                       f"in 0..1000000000 (0: no limit), got -5\n")
 
 
 @pytest.mark.parametrize("policy", ["batch", "normal"])

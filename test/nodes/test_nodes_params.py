@@ -32,6 +32,12 @@ def run(env: dict[str, str], module: str, *args: str) -> subprocess.CompletedPro
     ("psp_ros.ros.referee_node", ["-p", "mode:=fast"], "mode: 'fast' is not one of"),
     ("psp_ros.ros.referee_node", ["-p", "lockstep_timeout:=0.0"], "lockstep_timeout"),
     ("psp_ros.ros.referee_node", ["-p", "left_unums:=[1,1]"], "must be distinct"),
+    ("psp_ros.ros.referee_node", ["-p", "left_unums:=[]"],
+     "left_unums: needs at least one uniform number (1..11)"),
+    ("psp_ros.ros.referee_node", ["-p", "summary_path:=/no/such/dir/s.json"],
+     "summary_path: no such folder '/no/such/dir' (create it first)"),
+    ("psp_ros.ros.referee_node", ["-p", "summary_path:=/tmp"],
+     "summary_path: '/tmp' is a folder, not a file"),
     ("psp_ros.ros.referee_node", ["--params-file", "/no/such/params.yaml"],
      "params file /no/such/params.yaml: no such file (check the path; "
      "config/nodes/referee.yaml is an example)"),
