@@ -26,9 +26,9 @@ import signal
 import time
 from collections.abc import Callable
 from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
-from dataclasses import asdict, dataclass
+from dataclasses import asdict, dataclass, fields
 from pathlib import Path
-from typing import Any
+from typing import Any, NoReturn
 
 from psp_ros.config import ConfigError, config_dir, did_you_mean
 from psp_ros.experiments.match import Match, build_team
@@ -291,8 +291,8 @@ def run_one(spec: ExperimentSpec, method: Method, seed: int, out: Path,
         done += 1
         closed = window.update(state_now.score[0]) is not None
         if done == resume_at and match_digest(match) != expected:
-            raise RuntimeError(f"{key}: the replay differs from the run checkpointed at "
-                               f"cycle {done} ({ckpt}); delete it to start the run again")
+            raise ConfigError(f"{key}: the replay differs from the run checkpointed at "
+                              f"cycle {done} ({ckpt}); delete it to start the run again")
         if closed and resume_at < done < spec.cycles:
             _atomic_write(ckpt, json.dumps({"fingerprint": fp, "done": done,
                                             "digest": match_digest(match)}).encode())
@@ -399,10 +399,38 @@ def load_finished(spec: ExperimentSpec, out: Path,
             key = run_key(m.name, seed)
             path = out / "runs" / f"{key}.json"
             if path.exists():
-                data = json.loads(path.read_text())
+                data = _run_record(path)
                 if same_settings(data.get("fingerprint"), expected[key]):
                     found[key] = RunResult(**data)
     return found
+
+
+_RUN_FIELDS = {f.name: f.type for f in fields(RunResult)}
+
+
+def _run_record(path: Path) -> dict[str, Any]:
+    """A finished run's record as RunResult takes it; ConfigError (naming the file, and
+    what to do) for one that is not: edited, cut short or from another program."""
+    def refuse(why: str) -> NoReturn:
+        raise ConfigError(f"{path}: not a finished run's record ({why}); delete it to play "
+                          f"that run again")
+
+    try:
+        data = json.loads(path.read_text(encoding="utf-8"))
+    except (OSError, UnicodeDecodeError, json.JSONDecodeError) as exc:
+        refuse(" ".join(str(exc).split()))
+    if not isinstance(data, dict):
+        refuse(f"a JSON {type(data).__name__}, not an object")
+    if set(data) != set(_RUN_FIELDS):
+        missing, extra = sorted(set(_RUN_FIELDS) - set(data)), sorted(set(data) - set(_RUN_FIELDS))
+        refuse("; ".join(part for part in (
+            f"missing {', '.join(missing)}" if missing else "",
+            f"unknown {', '.join(extra)}" if extra else "") if part))
+    rates = data["rates"]
+    if not isinstance(rates, list) or not all(
+            isinstance(r, int | float) and not isinstance(r, bool) for r in rates):
+        refuse("rates must be a list of numbers")
+    return data
 
 
 # --- parallel execution -----------------------------------------------------------------

@@ -89,9 +89,66 @@ def test_a_checkpoint_the_replay_does_not_reach_is_refused(tmp_path):
     fp = fingerprints(spec, tmp_path)[f"{method.name}_seed1"]
     ckpt.write_text(json.dumps({"fingerprint": fp, "done": spec.window_cycles,
                                 "digest": "0" * 64}))
-    with pytest.raises(RuntimeError, match=r"the replay differs from the run checkpointed "
-                                           r"at cycle 600 .*delete it"):
+    with pytest.raises(ConfigError, match=r"the replay differs from the run checkpointed "
+                                          r"at cycle 600 .*delete it"):
         run_one(spec, method, 1, out)
+
+
+def test_a_checkpoint_refused_in_a_worker_is_one_line(tmp_path, capsys):
+    """Through the process pool too: the parent says it in one line (no remote
+    traceback), and the checkpoint is left for the user to look at."""
+    spec_file = tmp_path / "mine.yaml"
+    spec_file.write_text("title: t\nopponent: opp_a\nhours: 0.02\nwindow_minutes: 0.3\n"
+                         "seeds: [1]\nmethods:\n  - {name: n, team: non-planning}\n")
+    out = tmp_path / "out"
+    spec = load_spec(spec_file)
+    ckpt = out / "checkpoints" / "n_seed1.json"
+    ckpt.parent.mkdir(parents=True)
+    fp = fingerprints(spec, tmp_path)["n_seed1"]
+    ckpt.write_text(json.dumps({"fingerprint": fp, "done": spec.window_cycles,
+                                "digest": "0" * 64}))
+    assert main(["experiment", str(spec_file), "--out", str(out), "--jobs", "2",
+                 "--quiet"]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith("psp-ros experiment: error: n_seed1: the replay differs from the "
+                          "run checkpointed at cycle 180"), err
+    assert len(err.splitlines()) == 1 and ckpt.exists()
+
+
+@pytest.mark.parametrize(("content", "why"), [
+    ('{"method": "n"', "Expecting"),  # cut short
+    ("[1, 2]", "a JSON list, not an object"),
+    ("EXTRA", "unknown extra"),
+    ("MISSING", "missing rates"),
+    ("RATES", "rates must be a list of numbers"),
+    (b"\xff\xfe", "codec can't decode"),
+])
+def test_a_damaged_run_record_is_refused_naming_its_file(tmp_path, capsys, content, why):
+    spec_file = tmp_path / "mine.yaml"
+    spec_file.write_text("title: t\nopponent: opp_a\nhours: 0.01\nwindow_minutes: 0.2\n"
+                         "seeds: [1]\nmethods:\n  - {name: n, team: non-planning}\n")
+    out = tmp_path / "out"
+    argv = ["experiment", str(spec_file), "--out", str(out), "--jobs", "1", "--quiet"]
+    assert main(argv) == 0
+    record = out / "runs" / "n_seed1.json"
+    good = json.loads(record.read_text())
+    if isinstance(content, bytes):
+        record.write_bytes(content)
+    elif content == "EXTRA":
+        record.write_text(json.dumps({**good, "extra": 1}))
+    elif content == "MISSING":
+        record.write_text(json.dumps({k: v for k, v in good.items() if k != "rates"}))
+    elif content == "RATES":
+        record.write_text(json.dumps({**good, "rates": "abc"}))
+    else:
+        record.write_text(content)
+    capsys.readouterr()
+    assert main(argv) == 2
+    err = capsys.readouterr().err
+    assert err.startswith(f"psp-ros experiment: error: {spec_file}: {record}: not a "
+                          f"finished run's record ("), err
+    assert why in err and err.endswith("; delete it to play that run again\n")
+    assert len(err.splitlines()) == 1
 
 
 def test_missing_legacy_policy_says_what_to_run(tmp_path):
