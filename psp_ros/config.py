@@ -12,6 +12,7 @@ from __future__ import annotations
 import dataclasses
 import difflib
 import math
+import re
 import types
 import typing
 from collections.abc import Mapping
@@ -121,6 +122,30 @@ def from_mapping(cls: type[T], data: Mapping[str, Any] | None, where: str = "con
         raise ConfigError(f"{where}: {exc}") from None
 
 
+class _ConfigLoader(yaml.SafeLoader):
+    """yaml.SafeLoader, with two of YAML 1.1's surprises taken out of config files: a
+    key given twice is an error (PyYAML keeps the last one silently), and ``1e-3``
+    is the number it looks like (YAML 1.1 wants ``1.0e-3``, and reads ``1e-3`` as a
+    string, which a config then refuses as "not a number")."""
+
+    def construct_mapping(self, node: yaml.MappingNode, deep: bool = False) -> dict:
+        seen: dict[Any, Any] = {}
+        for key_node, _ in node.value:
+            key = self.construct_object(key_node, deep=deep)
+            if key in seen:
+                raise yaml.constructor.ConstructorError(
+                    None, None, f"key {key!r} given twice (first at line "
+                    f"{seen[key].start_mark.line + 1})", key_node.start_mark)
+            seen[key] = key_node
+        return super().construct_mapping(node, deep=deep)
+
+
+_ConfigLoader.add_implicit_resolver(
+    "tag:yaml.org,2002:float",
+    re.compile(r"^[-+]?(?:[0-9][0-9_]*)(?:\.[0-9_]*)?[eE][-+]?[0-9]+$"),
+    list("-+0123456789"))
+
+
 def load_yaml(path: str | Path) -> dict[str, Any]:
     """Read a YAML mapping, turning I/O and syntax problems into ConfigError."""
     path = Path(path)
@@ -131,8 +156,11 @@ def load_yaml(path: str | Path) -> dict[str, Any]:
         if path.suffix != ".yaml" and path.with_name(path.name + ".yaml").is_file():
             hint = f"; did you mean {path.with_name(path.name + '.yaml')}?"
         raise ConfigError(f"{path}: cannot read ({exc.strerror}){hint}") from None
+    except UnicodeDecodeError as exc:
+        raise ConfigError(f"{path}: expected UTF-8 text, found byte "
+                          f"0x{exc.object[exc.start]:02x} at byte {exc.start}") from None
     try:
-        data = yaml.safe_load(text)
+        data = yaml.load(text, Loader=_ConfigLoader)  # a SafeLoader: no Python objects
     except yaml.YAMLError as exc:
         mark = getattr(exc, "problem_mark", None)
         loc = f"{path}:{mark.line + 1}:{mark.column + 1}" if mark else str(path)

@@ -66,3 +66,31 @@ def test_a_range_error_in_a_file_names_the_file_and_the_key_once(tmp_path):
     path.write_text("reward: {goal_for: .nan}\n")
     with pytest.raises(ConfigError, match=rf"^{path}: reward"):
         load_sim_config(path)
+
+
+def test_a_key_given_twice_is_an_error_with_both_lines(tmp_path):
+    path = tmp_path / "dup.yaml"
+    path.write_text("pitch:\n  length: 105.0\nseed: 1\npitch: {}\n")
+    with pytest.raises(ConfigError) as exc:
+        load_yaml(path)
+    assert str(exc.value) == (f"{path}:4:1: invalid YAML (key 'pitch' given twice (first at "
+                              f"line 1))")
+
+
+def test_an_exponent_without_a_dot_is_a_number(tmp_path):
+    """YAML 1.1 (PyYAML) reads 1e-3 as a string; in a config it is the number."""
+    path = tmp_path / "n.yaml"
+    path.write_text("a: 1e-300\nb: -2E5\nc: 1.5e3\nd: 1e\ne: 12\nf: 0.5\n")
+    assert load_yaml(path) == {"a": 1e-300, "b": -2e5, "c": 1500.0, "d": "1e", "e": 12,
+                               "f": 0.5}
+    import yaml
+
+    assert yaml.safe_load("a: 1e-3") == {"a": "1e-3"}  # PyYAML's own loader is untouched
+
+
+def test_a_file_that_is_not_utf8_names_itself(tmp_path):
+    path = tmp_path / "bin.yaml"
+    path.write_bytes(b"seed: 1\n\xcb\xff\n")
+    with pytest.raises(ConfigError, match=r"bin\.yaml: expected UTF-8 text, found byte 0xcb "
+                                          r"at byte 8$"):
+        load_yaml(path)
