@@ -96,7 +96,8 @@ def key_path(where: str, key: str) -> str:
 
 
 def from_mapping(cls: type[T], data: Mapping[str, Any] | None, where: str = "config") -> T:
-    """Build dataclass ``cls`` from ``data``; missing keys keep their defaults."""
+    """Build dataclass ``cls`` from ``data``; missing keys keep their defaults (a key
+    without a default is required: its absence is a ConfigError naming it)."""
     data = dict(data or {})
     fields = {f.name: f for f in dataclasses.fields(cls) if f.init}
     hints = typing.get_type_hints(cls)
@@ -107,6 +108,12 @@ def from_mapping(cls: type[T], data: Mapping[str, Any] | None, where: str = "con
             f"{where}: unknown key {key!r}{did_you_mean(str(key), list(fields))}; "
             f"valid keys: {', '.join(fields)}"
         )
+    required = [name for name, f in fields.items() if name not in data
+                and f.default is dataclasses.MISSING
+                and f.default_factory is dataclasses.MISSING]
+    if required:
+        raise ConfigError(f"{where}: missing key{'s' if len(required) > 1 else ''} "
+                          f"{', '.join(required)}")
     kwargs = {k: _coerce(v, hints[k], key_path(where, k)) for k, v in data.items()}
     try:
         return cls(**kwargs)

@@ -94,3 +94,23 @@ def test_a_file_that_is_not_utf8_names_itself(tmp_path):
     with pytest.raises(ConfigError, match=r"bin\.yaml: expected UTF-8 text, found byte 0xcb "
                                           r"at byte 8$"):
         load_yaml(path)
+
+
+def test_missing_required_keys_are_named_in_the_projects_words():
+    """Not dataclass's "__init__() missing 2 required positional arguments"."""
+    import dataclasses
+
+    from psp_ros.config import from_mapping
+
+    @dataclasses.dataclass
+    class Spec:
+        title: str
+        opponent: str
+        hours: float = 1.0
+
+    with pytest.raises(ConfigError) as exc:
+        from_mapping(Spec, {"hours": 2.0}, "spec.yaml")
+    assert str(exc.value) == "spec.yaml: missing keys title, opponent"
+    with pytest.raises(ConfigError, match=r"^spec\.yaml: missing key opponent$"):
+        from_mapping(Spec, {"title": "t"}, "spec.yaml")
+    assert from_mapping(Spec, {"title": "t", "opponent": "o"}, "spec.yaml").hours == 1.0
