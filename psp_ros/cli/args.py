@@ -66,6 +66,14 @@ def weights(text: str) -> tuple[float, ...]:
     return values
 
 
+def given_path(text: str) -> Path:
+    """An argparse type: a path, refusing the empty one (``Path("")`` is the working
+    directory, which a user who typed ``--pool ""`` did not mean)."""
+    if not text.strip():
+        raise argparse.ArgumentTypeError("expected a path, got an empty one")
+    return Path(text)
+
+
 def user_path(path: str | Path) -> Path:
     """A path a user gave: from the working directory if it is there, else under
     config/ (the config files name their pools that way, e.g. ``plans/pool30``), else

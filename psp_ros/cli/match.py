@@ -10,7 +10,14 @@ from pathlib import Path
 
 from tqdm import tqdm
 
-from psp_ros.cli.args import output_problem, positive_float, seed, user_path, weights
+from psp_ros.cli.args import (
+    given_path,
+    output_problem,
+    positive_float,
+    seed,
+    user_path,
+    weights,
+)
 from psp_ros.config import config_dir, did_you_mean
 from psp_ros.experiments.match import CYCLES_PER_SECOND, Match, MatchResult, build_team
 from psp_ros.experiments.metrics import WindowedRate
@@ -38,7 +45,7 @@ def register(sub: argparse._SubParsersAction) -> None:
                    help="simulator YAML (default: config/sim.yaml)")
     g = p.add_argument_group("planning teams (psp, random-plans; the learning options: psp "
                              "only)")
-    g.add_argument("--pool", type=Path, help="plan pool folder or .plan file, from the "
+    g.add_argument("--pool", type=given_path, help="plan pool folder or .plan file, from the "
                    "working directory or config/ (default: config/planning.yaml's, "
                    "plans/pool30)")
     g.add_argument("--learning", type=Path,

@@ -20,7 +20,14 @@ from typing import Any
 import numpy as np
 from tqdm import tqdm
 
-from psp_ros.cli.args import nonneg_float, positive_float, positive_int, seed, user_path
+from psp_ros.cli.args import (
+    given_path,
+    nonneg_float,
+    positive_float,
+    positive_int,
+    seed,
+    user_path,
+)
 from psp_ros.config import plural
 from psp_ros.experiments import plan_values as pv
 from psp_ros.sim.config import SimConfig, load_sim_config
@@ -43,7 +50,7 @@ def register(sub: argparse._SubParsersAction) -> None:
                     "and each plan's advantage.")
     p.add_argument("--opponent", default="opp_b",
                    help="the right team (default opp_b), any registered team")
-    p.add_argument("--pool", type=Path, default=Path("plans/pool45"),
+    p.add_argument("--pool", type=given_path, default=Path("plans/pool45"),
                    help="plan pool, relative to config/ or a path (default plans/pool45)")
     p.add_argument("--decisions", type=positive_int, default=120,
                    help="decisions with a choice per seed (default 120)")
@@ -85,6 +92,10 @@ def samples_problem(decisions: int, seeds: list[int]) -> str | None:
 
 
 def run(args: argparse.Namespace) -> int:
+    repeated = sorted({s for s in args.seeds if args.seeds.count(s) > 1})
+    if repeated:  # the same match twice would count its decisions twice
+        raise ValueError(f"--seeds: {', '.join(map(str, repeated))} given twice; the seeds "
+                         f"must be distinct")
     problem = samples_problem(args.decisions, args.seeds)
     if problem:
         raise ValueError(problem)

@@ -29,7 +29,7 @@ def load_plan_file(path: str | Path) -> list[Plan]:
         raise PlanError(f"cannot read plan file ({exc.strerror})", SourceLoc(str(path), 0, 0)
                         ) from None
     try:
-        text = data.decode("utf-8")
+        text = data.decode("utf-8-sig")  # a byte-order mark, as some editors write, is fine
     except UnicodeDecodeError as exc:
         before = data[: exc.start]
         line = before.count(b"\n") + 1

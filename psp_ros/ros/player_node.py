@@ -105,6 +105,9 @@ class PlayerNode(LockstepResponder):
             if p["final_status_dir"] and not Path(p["final_status_dir"]).is_dir():
                 raise NodeConfigError(f"parameter final_status_dir: no such folder "
                                       f"{p['final_status_dir']!r}")
+            if p["reset_trace"] and not p["policy_in"]:
+                raise NodeConfigError("parameter reset_trace: needs policy_in (it keeps a "
+                                      "saved policy's theta and restarts its trace)")
             if p["policy_in"] and not Path(p["policy_in"]).is_file():
                 raise NodeConfigError(f"parameter policy_in: no such file {p['policy_in']!r}")
             brain = make_player_brain(p["team"], sim_config(p["sim_config"]),

@@ -237,3 +237,13 @@ def test_learner_settings_with_another_number_of_features_are_refused_at_once(ca
     err = capsys.readouterr().err
     assert err.startswith(f"psp-ros experiment: error: {spec}: learning: n_features is 4")
     assert not (tmp_path / "out").exists()  # refused before anything ran
+
+
+def test_an_empty_pool_path_and_repeated_seeds_are_refused(capsys):
+    with pytest.raises(SystemExit) as exc:  # Path("") would be the working directory
+        main(["match", "--home", "random-plans", "--pool", "", "--seconds", "1"])
+    assert exc.value.code == 2
+    assert "argument --pool: expected a path, got an empty one" in capsys.readouterr().err
+    assert main(["plan-values", "--seeds", "3", "1", "3"]) == 2
+    assert capsys.readouterr().err == ("psp-ros plan-values: error: --seeds: 3 given twice; "
+                                       "the seeds must be distinct\n")

@@ -28,6 +28,8 @@ def run(env: dict[str, str], module: str, *args: str) -> subprocess.CompletedPro
     ("psp_ros.ros.player_node", ["-p", "seed:=-1"], "seed: -1 is out of range"),
     ("psp_ros.ros.player_node", ["-p", "unum:=2.5"], "unum: expected an integer"),
     ("psp_ros.ros.player_node", ["-p", "sim_config:=/no/such.yaml"], "cannot read"),
+    ("psp_ros.ros.player_node", ["-p", "team:=psp", "-p", "reset_trace:=true"],
+     "reset_trace: needs policy_in"),
     ("psp_ros.ros.opponent_node", ["-p", "team:=opp_z"], "team: 'opp_z' is not one of"),
     ("psp_ros.ros.referee_node", ["-p", "mode:=fast"], "mode: 'fast' is not one of"),
     ("psp_ros.ros.referee_node", ["-p", "lockstep_timeout:=0.0"], "lockstep_timeout"),

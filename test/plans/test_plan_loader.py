@@ -103,6 +103,22 @@ def test_bytes_that_are_not_utf8(tmp_path: Path) -> None:
     assert info.value.message == "expected UTF-8 text, found byte 0xff"
 
 
+def test_a_byte_order_mark_is_read_past(tmp_path: Path) -> None:
+    """Some editors start UTF-8 files with one; columns are counted after it."""
+    plain = write(tmp_path, "plain.plan", PLAN.format(name="p", dx=5))
+    marked = tmp_path / "marked.plan"
+    marked.write_bytes(b"\xef\xbb\xbf" + plain.read_bytes())
+    assert load_plan_file(marked) == load_plan_file(plain)
+    where = []
+    for prefix in (b"", b"\xef\xbb\xbf"):
+        broken = tmp_path / "broken.plan"
+        broken.write_bytes(prefix + b"(define (x) oops)")
+        with pytest.raises(PlanError) as info:
+            load_plan_file(broken)
+        where.append((info.value.line, info.value.column, info.value.message))
+    assert where[0] == where[1]
+
+
 @pytest.mark.parametrize("text", ["", "; only a comment\n\n  ; and another\n"])
 def test_a_file_without_a_plan_is_an_error(tmp_path: Path, text: str) -> None:
     # as a directory without plan files is: a pool would silently lack what was meant
