@@ -474,6 +474,10 @@ class Launcher:
             summary = self.read_summary()
             if summary is not None:
                 self.say(format_summary(summary))
+                for cycle, team in swap_cycles(summary, self.swaps):
+                    # The swap line above gave the cycle it was asked near; this is the
+                    # first the new opponent answered, where the plot marks it.
+                    self.say(f"opponent {team} played from cycle {cycle}")
                 if not self.report_learners(summary) and code == 0:
                     code = 1
                 self.report_plot(summary)
@@ -877,8 +881,8 @@ def plot_goal_rate(summary: dict[str, Any], path: Path, window_s: float = 30.0,
         for cycle, team in marks:
             x = cycle / CYCLES_PER_SECOND / 60
             ax.axvline(x, color="grey", linestyle="--", linewidth=1)
-            ax.annotate(f" {team}", (x, 1.0), xycoords=("data", "axes fraction"),
-                        va="top", fontsize=8, color="grey")
+            ax.annotate(f" {team}", (x, 0.01), xycoords=("data", "axes fraction"),
+                        va="bottom", fontsize=8, color="grey")  # the legend is at the top
         ax.set_xlabel("simulated time (minutes)")
         ax.set_ylabel(f"goals per 100 s (windows of {window_s:g} s)")
         ax.set_title(f"goal rate, seed {summary.get('seed')}, {summary.get('mode')}: "

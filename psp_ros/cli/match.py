@@ -152,8 +152,9 @@ def run(args: argparse.Namespace) -> int:
         if rate is not None:
             line = f"{(k + 1) / CYCLES_PER_SECOND / 3600:6.2f} h  goals/100 s {rate:5.2f}"
             if team is not None:
-                line += (f"  decisions {team.chooser.decisions - decided_before}  "
-                         f"theta {_fmt(team.chooser.theta)}")
+                line += f"  decisions {team.chooser.decisions - decided_before}"
+                if isinstance(team.chooser, PSPLearner):
+                    line += f"  theta {_fmt(team.chooser.theta)}"
             tqdm.write(line, file=sys.stdout)
         if keep and k >= cycles - keep and k % 2 == 0:
             frames.append(state)
@@ -164,8 +165,10 @@ def run(args: argparse.Namespace) -> int:
     print(format_result(match.result()))
     if team is not None:
         st = team.stats
-        print(f"plans: {sum(st.chosen.values())} started ({st.choices} chosen among several), "
-              f"theta {_fmt(team.chooser.theta)}; endings: "
+        theta = (f", theta {_fmt(team.chooser.theta)}"
+                 if isinstance(team.chooser, PSPLearner) else "")  # random-plans has none
+        print(f"plans: {sum(st.chosen.values())} started ({st.choices} chosen among several)"
+              f"{theta}; endings: "
               + ", ".join(f"{k} {v}" for k, v in sorted(st.endings.items())))
     if team is not None:
         note = no_choice_note(team, cycles)

@@ -507,6 +507,8 @@ def run_experiment(spec: ExperimentSpec, out: Path, jobs: int | None = None,
                 signal.signal(signal.SIGINT, previous)
         raise
     pool.shutdown(wait=True)
+    with contextlib.suppress(OSError):  # every run finished: no checkpoint is left in it
+        (out / "checkpoints").rmdir()
     refuse_mixed_settings(spec, results, expected)
     return results
 

@@ -76,6 +76,7 @@ def test_plan_stats_list_every_started_plan(capsys):
     assert main(["match", "--home", "random-plans", "--seconds", "120", "--seed", "1",
                  "--quiet", "--plan-stats"]) == 0
     out = capsys.readouterr().out
+    assert "theta" not in out  # planning without learning has none to show
     table = out[out.index("plan ") :].splitlines()
     assert table[0].split()[:2] == ["plan", "runs"]
     rows = [line.split() for line in table[1:] if line.strip()]

@@ -342,6 +342,7 @@ def test_hours_alone_shortens_a_spec_below_its_window(tmp_path, capsys):
     assert "+-" not in out and "(one seed: no confidence interval" in out
     assert " last 0.15 min " in out  # the last quarter of the run: one window
     assert (tmp_path / "curves.csv").is_file()
+    assert not (tmp_path / "checkpoints").exists()  # every run finished: nothing to resume
 
 
 def test_a_run_writes_its_policy_in_its_own_folder_only(tmp_path):

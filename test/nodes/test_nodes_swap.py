@@ -59,6 +59,9 @@ def test_swap_opponent_mid_match(launch: Callable, ros_env: dict[str, str]) -> N
     gaps = summary["misses"]["right_gaps"]  # misses.right is their total length
     assert all(first > SWAP_AT for first, _ in gaps), gaps
     assert "opponent swapped near cycle " in launcher.output()
+    took_over = gaps[0][1] + 1 if gaps else None  # what the plot marks (swap_cycles)
+    if took_over is not None:
+        assert f"opponent opp_b played from cycle {took_over}\n" in launcher.output()
     assert "opponent opp_b ready" in (run_dir / "opponent_2.log").read_text()
     # On the wire: every cycle in order, none lost. The referee republishes a cycle
     # it is still waiting on (cycle 0 before kick-off, the swap's gap): repeats of a
