@@ -107,7 +107,7 @@ def output_file(*suffixes: str) -> Callable[[str], Path]:
     """An argparse type for a file the command writes: ``type=output_file(".md")``
     refuses ``/nonexist/r.md`` at once (``output_problem``), with the command's usage."""
     def parse(text: str) -> Path:
-        path = Path(text)
+        path = given_path(text)
         problem = output_problem(path, tuple(s.lower() for s in suffixes))
         if problem:
             raise argparse.ArgumentTypeError(f"{text}: {problem}")

@@ -25,7 +25,7 @@ import tempfile
 from pathlib import Path
 from typing import Any
 
-from psp_ros.cli.args import seed
+from psp_ros.cli.args import given_path, seed
 
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
@@ -41,7 +41,7 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--seed", type=seed, default=1)
     p.add_argument("--home", default="non-planning", help="team of the player nodes")
     p.add_argument("--away", default="opp_a", help="team of the opponent node")
-    p.add_argument("--run-dir", type=Path, default=None,
+    p.add_argument("--run-dir", type=given_path, default=None,
                    help="keep the three runs' logs here (default: a temporary folder)")
     p.set_defaults(func=run)
 

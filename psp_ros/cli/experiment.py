@@ -10,7 +10,7 @@ from pathlib import Path
 
 from tqdm import tqdm
 
-from psp_ros.cli.args import output_file, positive_float, positive_int
+from psp_ros.cli.args import given_path, output_file, positive_float, positive_int
 from psp_ros.config import ConfigError, plural
 from psp_ros.experiments.metrics import CYCLES_PER_SECOND
 from psp_ros.experiments.report import write_report
@@ -39,7 +39,7 @@ def register(sub: argparse._SubParsersAction) -> None:
                     "Writes curves.csv, curves_mean.csv, summary.json and a PNG.")
     p.add_argument("spec", help="spec YAML, or a name in config/experiments "
                                 f"({', '.join(known_specs())})")
-    p.add_argument("--out", type=Path, help="output folder (default results/<name>)")
+    p.add_argument("--out", type=given_path, help="output folder (default results/<name>)")
     p.add_argument("--jobs", type=positive_int, help="parallel runs (default: cores)")
     p.add_argument("--hours", type=positive_float, help="override simulated hours per run")
     p.add_argument("--seeds", type=positive_int, help="use only the first N seeds")
@@ -55,7 +55,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.set_defaults(func=run)
     r = sub.add_parser("report", help="one Markdown page with every figure and the table")
-    r.add_argument("results", type=Path, nargs="?", default=Path("results"),
+    r.add_argument("results", type=given_path, nargs="?", default=Path("results"),
                    help="folder holding one sub-folder per experiment (default results/)")
     r.add_argument("--out", type=output_file(),
                    help="page to write (default RESULTS/report.md)")

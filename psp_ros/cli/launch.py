@@ -43,6 +43,7 @@ from typing import Any, TextIO
 
 import yaml
 
+from psp_ros.cli.args import given_path
 from psp_ros.config import ConfigError, from_mapping, load_yaml, require
 from psp_ros.ros import topics
 from psp_ros.ros.scheduling import SCHED_ENV
@@ -474,10 +475,14 @@ class Launcher:
             summary = self.read_summary()
             if summary is not None:
                 self.say(format_summary(summary))
-                for cycle, team in swap_cycles(summary, self.swaps):
+                for (cycle, team), (asked, _) in zip(swap_cycles(summary, self.swaps),
+                                                     self.swaps, strict=True):
                     # The swap line above gave the cycle it was asked near; this is the
-                    # first the new opponent answered, where the plot marks it.
-                    self.say(f"opponent {team} played from cycle {cycle}")
+                    # first the new opponent answered, where the plot marks it (known
+                    # when the opponents' answers had a gap: not when the lockstep wait
+                    # covered the new one's start).
+                    if cycle != (asked or 0):
+                        self.say(f"opponent {team} played from cycle {cycle}")
                 if not self.report_learners(summary) and code == 0:
                     code = 1
                 self.report_plot(summary)
@@ -910,11 +915,11 @@ def register(sub: argparse._SubParsersAction) -> None:
                        description="Start the referee, the player nodes and the opponent as "
                                    "child processes, show a live status line, and print the "
                                    "summary when the match is over.")
-    p.add_argument("config", type=Path, nargs="?", default=None,
+    p.add_argument("config", type=given_path, nargs="?", default=None,
                    help="match YAML (default: config/match.yaml)")
     p.add_argument("--players-per-process", type=int, choices=(1, 11), default=None,
                    help="1: a process per player; 11: all players in one process")
-    p.add_argument("--run-dir", type=Path, default=None,
+    p.add_argument("--run-dir", type=given_path, default=None,
                    help="folder for logs and parameters (default: runs/<timestamp>/)")
     p.add_argument("--seed", type=int, default=None, help="override the match seed")
     p.add_argument("--max-cycles", type=int, default=None, help="override max_cycles")

@@ -6,7 +6,6 @@ import argparse
 import math
 import sys
 from dataclasses import replace
-from pathlib import Path
 
 from tqdm import tqdm
 
@@ -41,23 +40,23 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--seconds", type=positive_float, default=600.0,
                    help="simulated seconds to play (default 600)")
     p.add_argument("--seed", type=seed, default=1, help="match seed (default 1)")
-    p.add_argument("--config", type=Path, default=None,
+    p.add_argument("--config", type=given_path, default=None,
                    help="simulator YAML (default: config/sim.yaml)")
     g = p.add_argument_group("planning teams (psp, random-plans; the learning options: psp "
                              "only)")
     g.add_argument("--pool", type=given_path, help="plan pool folder or .plan file, from the "
                    "working directory or config/ (default: config/planning.yaml's, "
                    "plans/pool30)")
-    g.add_argument("--learning", type=Path,
+    g.add_argument("--learning", type=given_path,
                    help="psp: learner YAML (default config/learning.yaml)")
-    g.add_argument("--policy-in", type=Path, metavar="YAML",
+    g.add_argument("--policy-in", type=given_path, metavar="YAML",
                    help="psp: continue from a saved (legacy) policy, e.g. one learned on "
                         "pool30: its theta and learner state, with this run's --learning "
                         "and --seed")
     g.add_argument("--reset-trace", action="store_true",
                    help="psp, with --policy-in: keep theta, restart z, Delta and the "
                         "reward baseline (a new opponent)")
-    g.add_argument("--policy-out", type=Path, metavar="YAML",
+    g.add_argument("--policy-out", type=given_path, metavar="YAML",
                    help="psp: save the learned policy at the end")
     g.add_argument("--theta", type=weights, metavar="W1,W2,W3",
                    help="psp: hold theta fixed at these weights (left sideline, right "
@@ -69,9 +68,9 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--window", type=positive_float, default=900.0,
                    help="report goals per 100 s every this many simulated seconds "
                         "(default 900: the paper's 15 minutes)")
-    p.add_argument("--render", type=Path, metavar="PNG",
+    p.add_argument("--render", type=given_path, metavar="PNG",
                    help="save a picture of the pitch at the end of the match")
-    p.add_argument("--replay", type=Path, metavar="GIF",
+    p.add_argument("--replay", type=given_path, metavar="GIF",
                    help="save an animation of the last --replay-seconds of the match")
     p.add_argument("--replay-seconds", type=positive_float, default=20.0,
                    help="length of the --replay animation (default 20 s)")

@@ -61,7 +61,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--warmup", type=nonneg_float, default=60.0,
                    help="simulated seconds before the first sampled decision (default 60)")
     p.add_argument("--jobs", type=positive_int, help="parallel processes (default: cores)")
-    p.add_argument("--out", type=Path, help="output folder (default "
+    p.add_argument("--out", type=given_path, help="output folder (default "
                    "results/plan_values_<opponent>)")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.set_defaults(func=run)

@@ -170,7 +170,7 @@ def write_report(results: Path, out: Path | None = None) -> Path:
         png = folder / f"{s['experiment']}.png"
         rel = os.path.relpath(png, out.parent)
         parts += [f"## {s['title']}", "", f"![{s['experiment']}]({rel})", "",
-                  f"{plural(len(s['seeds']), 'seed')} x {s['hours']:g} h against "
+                  f"{plural(len(s['seeds']), 'seed')} x {hours_text(s['hours'])} against "
                   f"{s['opponent']}.", ""]
     if values:
         parts += ["## What the plan choice is worth", "",

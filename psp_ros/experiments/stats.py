@@ -133,7 +133,7 @@ def _stored_ci(seeds: int, half: Any, digits: int = 3) -> float | None:
 def hours_text(hours: float) -> str:
     """A span of simulated time as people say it: ``5 h``, ``1.5 h``, ``50 min``."""
     if hours >= 1 or hours == 0:
-        return f"{hours:.3g} h"
+        return f"{hours:g} h"
     return f"{hours * 60:.3g} min"
 
 

@@ -16,6 +16,7 @@ checks (``ROS_PYTHON_CHECK_FIELDS=1``).
 from __future__ import annotations
 
 import functools
+import math
 import struct
 from operator import attrgetter
 from typing import NamedTuple
@@ -81,18 +82,19 @@ def world_state_to_msg(state: DomainWorldState, msg: WorldState | None = None) -
     return msg
 
 
-# No honest referee sends a coordinate (m), speed (m/cycle), heading (rad) or reward
-# beyond this: the pitch is 105 m long. Values past it, NaN or inf, come from a broken or
-# hostile publisher, and would take the brains that read them down.
-MAX_ABS_VALUE = 1e4
+# NaN, inf and values near the float limit (1e308 squares to inf) come from a broken or
+# hostile publisher, and would take the brains that read them down. An honest referee
+# stays far below this bound: players are not fenced in, but one dashing away for a
+# whole match would still be some 1e5 m out.
+MAX_ABS_VALUE = 1e9
 
 
 def check_values(players: np.ndarray, ball: np.ndarray, reward: float) -> None:
-    """Raise ValueError unless every player value (x, y, vx, vy, heading), every ball
-    value and the reward are finite and within ``MAX_ABS_VALUE``."""
+    """Raise ValueError unless every player value (x, y, vx, vy, heading) and every ball
+    value is finite and within ``MAX_ABS_VALUE``, and the reward is finite."""
     # One comparison per array: a NaN fails ``<=`` as inf and 1e308 do.
     if not (np.abs(players).max() <= MAX_ABS_VALUE and np.abs(ball).max() <= MAX_ABS_VALUE
-            and abs(reward) <= MAX_ABS_VALUE):
+            and math.isfinite(reward)):
         raise ValueError(f"WorldState with a value that is NaN, infinite or beyond "
                          f"+-{MAX_ABS_VALUE:g} (players, ball or reward): not from a referee")
 

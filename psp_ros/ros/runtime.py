@@ -46,6 +46,7 @@ PARENT_PID_ENV = "PSP_ROS_PARENT_PID"
 EXECUTOR_ENV = "PSP_ROS_EXECUTOR"  # "events" (default) or "single"
 _PR_SET_PDEATHSIG = 1
 _SPIN_SLICE_S = 1.0
+_LOGGED_DROPS = 10  # a node logs its first bad world states, then one in a thousand
 STOP_GRACE_S = 10.0  # a stopped node process alive this long after the signal ends
 
 
@@ -113,9 +114,12 @@ class LockstepResponder(PspNode):
         """Called once when the referee announces TIME_OVER."""
 
     def drop_bad_state(self, exc: ValueError) -> None:
-        """Count (and log) a world state that could not be decoded."""
+        """Count a world state that could not be decoded, and log the first ones (and
+        every thousandth: a flood of them must not flood the log too)."""
         self.bad_states += 1
-        self.get_logger().warning(f"bad world state dropped: {exc}")
+        if self.bad_states <= _LOGGED_DROPS or self.bad_states % 1000 == 0:
+            self.get_logger().warning(f"bad world state dropped ({self.bad_states} so far): "
+                                      f"{exc}")
 
     def respond(self, state: WorldState) -> object | None:
         """Apply the lockstep rule above to one decoded world state; the answer to send.
@@ -501,6 +505,16 @@ def run_nodes(prog: str, build: Callable[[], Sequence[PspNode]],
     except Exception as exc:  # rclpy raises RCLError (checked before: should not happen)
         print(f"{prog}: error: {ros_args_error_text(exc, prog)}", file=sys.stderr)
         return EXIT_CONFIG
+    # From here on the process has a DDS participant to tear down: a stop while the
+    # nodes are built (quiet_early_stops would exit at once) waits for them, then
+    # goes the normal way.
+    asked: list[int] = []
+
+    def stop_when_built(signum: int, frame: object) -> None:
+        asked.append(signum)
+
+    for sig in (signal.SIGINT, signal.SIGTERM):
+        signal.signal(sig, stop_when_built)
     nodes: list[PspNode] = []
     executor = None
     code = EXIT_OK
@@ -518,6 +532,8 @@ def run_nodes(prog: str, build: Callable[[], Sequence[PspNode]],
         for node in nodes:
             executor.add_node(node)
         stop_on_signals(nodes)
+        if asked:
+            os.kill(os.getpid(), asked[0])  # to stop_on_signals' handler, as if it came now
         for node in nodes:
             spin_until(executor, node.done)
         code = max((n.exit_code for n in nodes), default=EXIT_OK)
@@ -525,6 +541,8 @@ def run_nodes(prog: str, build: Callable[[], Sequence[PspNode]],
         code = EXIT_OK
     finally:
         for node in nodes:  # best effort at teardown: one failure must not skip the rest
+            if getattr(node, "bad_states", 0):
+                node.get_logger().warning(f"{node.bad_states} bad world states dropped in all")
             with contextlib.suppress(Exception):
                 node.on_shutdown()
             with contextlib.suppress(Exception):

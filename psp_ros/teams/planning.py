@@ -162,7 +162,7 @@ class PlanningTeam(SkillTeam):
         self.planning = planning or load_planning_config()
         self.learner_config = learner or load_learner_config(config_dir() / "learning.yaml")
         problem = feature_count_problem(self.learner_config.n_features)
-        if problem:
+        if problem and self.planning.chooser == "learn":  # a random choice reads no theta
             raise FeatureCountError(problem)
         self.pool = pool if pool is not None else load_pool(self.planning.pool_path())
         self.compiled = [compile_plan(p, config.pitch) for p in self.pool]

@@ -87,3 +87,15 @@ def test_ctrl_c_while_the_commands_import_is_one_line(monkeypatch, capsys):
     monkeypatch.setattr(cli, "build_parser", interrupted)
     assert main(["match"]) == 130
     assert capsys.readouterr().err == "psp-ros: interrupted\n"
+
+
+@pytest.mark.parametrize("argv", [
+    ["experiment", "config/experiments/fig4.yaml", "--out", ""],
+    ["match", "--learning", ""], ["match", "--render", ""], ["launch", ""],
+    ["report", ""], ["report", "--out", ""], ["bench", "distributed", "--run-dir", ""],
+])
+def test_an_empty_path_is_refused_not_taken_for_the_working_directory(capsys, argv):
+    with pytest.raises(SystemExit) as exc:
+        main(argv)
+    assert exc.value.code == 2
+    assert "expected a path, got an empty one" in capsys.readouterr().err

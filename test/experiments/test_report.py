@@ -81,7 +81,7 @@ def test_a_run_records_its_command_for_the_report(tmp_path, capsys):
     assert (f"| `psp-ros experiment {spec.resolve()} --hours 0.005 --seeds 1 --out {out}` |"
             in page)
     assert "| mine | n |" in page and "1 seed)" in page
-    assert "1 seed x 0.005 h against opp_a." in page
+    assert "1 seed x 0.3 min against opp_a." in page  # 0.005 h
     # The experiment's own folder (its --out) is a page of its own, figure beside it.
     assert main(["report", str(out)]) == 0
     own = (out / "report.md").read_text()

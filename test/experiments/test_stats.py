@@ -122,7 +122,8 @@ def test_the_plot_draws_every_curve_even_of_one_point(tmp_path, monkeypatch, win
 
 
 @pytest.mark.parametrize(("hours", "text"), [
-    (20.0, "20 h"), (1.5, "1.5 h"), (1.0, "1 h"), (0.8333, "50 min"), (0.0025, "0.15 min"),
+    (20.0, "20 h"), (1.5, "1.5 h"), (1.0, "1 h"), (1000.0, "1000 h"), (0.8333, "50 min"),
+    (0.0025, "0.15 min"),
     (0.0, "0 h")])
 def test_spans_read_in_hours_or_minutes(hours, text) -> None:
     from psp_ros.experiments.stats import hours_text

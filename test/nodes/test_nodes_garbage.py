@@ -88,7 +88,14 @@ def test_garbage_is_counted_and_changes_nothing_else(spawn: Callable, tmp_path: 
     # The world states no referee sends: dropped by every player and the opponent, and
     # said so in their logs, while the match above stayed the headless one.
     for name in ("players", "opponent"):
+        assert spawned[name].wait(timeout=30) == 0  # they end on TIME_OVER
         log = spawned[name].output()
-        assert "bad world state dropped: WorldState with a value that is NaN" in log, name
-        assert "bad world state dropped: undecodable WorldState" in log, name
+        assert "so far): WorldState with a value that is NaN" in log, name
+        assert "so far): undecodable WorldState" in log, name
         assert "Traceback" not in log, name
+        dropped = [int(line.split("]: ")[-1].split()[0]) for line in log.splitlines()
+                   if line.endswith("bad world states dropped in all")]
+        sent = int(peer.output().split("sent ")[1].split()[0])
+        # every node counts them; the players process's ten nodes, one line each
+        assert dropped and all(2 <= n <= sent for n in dropped), (dropped, sent)
+        assert len(dropped) == (10 if name == "players" else 1), dropped

@@ -143,11 +143,14 @@ def _spoil(state: DomainWorldState, where: str, value: float) -> None:
         getattr(state, where).flat[1 if where.startswith("ball") else 7] = value
 
 
-@pytest.mark.parametrize("value", [np.nan, np.inf, -np.inf, 1e308, -1.0001e4])
+@pytest.mark.parametrize("value", [np.nan, np.inf, -np.inf, 1e308, -1.0001e9])
 @pytest.mark.parametrize("where", ["pos", "vel", "heading", "ball_pos", "ball_vel", "reward"])
 def test_a_world_state_no_referee_would_send_is_refused_on_both_paths(where, value) -> None:
-    """NaN, inf or a value beyond 1e4 anywhere a brain reads: a ValueError (the node
-    drops and counts the message), not a brain that overflows or divides by NaN."""
+    """NaN, inf or a value beyond 1e9 anywhere a brain reads (the reward: any finite
+    value): a ValueError (the node drops and counts the message), not a brain that
+    overflows or divides by NaN."""
+    if where == "reward" and math.isfinite(value):
+        value = np.nan if value > 0 else -np.inf
     state = distinctive_state()
     _spoil(state, where, value)
     with pytest.raises(ValueError, match="NaN, infinite or beyond"):
@@ -156,9 +159,11 @@ def test_a_world_state_no_referee_would_send_is_refused_on_both_paths(where, val
         codec.world_state_from_serialized(codec.WorldStateEncoder().encode(state))
 
 
-def test_the_limit_itself_is_accepted() -> None:
+def test_the_limit_itself_and_a_large_reward_are_accepted() -> None:
     state = distinctive_state()
     state.pos[3] = (codec.MAX_ABS_VALUE, -codec.MAX_ABS_VALUE)
+    state.vel[5] = (12_014.0, 0.0)  # a player far off the pitch is still a state
+    state.reward = 1e12  # RewardConfig does not bound goal_for
     assert_same_state(codec.world_state_from_serialized(codec.WorldStateEncoder().encode(state)),
                       state)
 

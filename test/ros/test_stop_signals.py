@@ -131,5 +131,41 @@ def test_a_node_program_stopped_while_it_imports_prints_no_traceback() -> None:
         proc.kill()
     if "ready" in out:
         pytest.skip("the node started within 0.2 s: nothing was left to interrupt")
+    if "Traceback" in out and "player_node.py" not in out:
+        pytest.skip("SIGINT came before the module ran (a loaded machine): too early to tell")
     assert "Traceback" not in out and "KeyboardInterrupt" not in out, out
     assert proc.returncode == 128 + signal.SIGINT
+
+
+# A node program stopped while its nodes are built (rclpy is up: a DDS participant).
+_BUILDING = """
+import sys, time
+from psp_ros.ros.runtime import PspNode, run_nodes
+
+class Node(PspNode):
+    def on_shutdown(self):
+        print("shut down", flush=True)
+
+def build():
+    print("building", flush=True)
+    time.sleep(1.5)
+    return [Node("stop_test")]
+
+sys.exit(run_nodes("stop-test", build, ["stop-test"]))
+"""
+
+
+@pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGTERM])
+def test_a_stop_while_the_nodes_are_built_waits_for_them_and_tears_down(sig) -> None:
+    proc = subprocess.Popen([sys.executable, "-c", _BUILDING], stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE, text=True)
+    try:
+        assert proc.stdout is not None
+        assert proc.stdout.readline() == "building\n"
+        proc.send_signal(sig)
+        out, err = proc.communicate(timeout=30)
+    finally:
+        proc.kill()
+    assert proc.returncode == 0, err
+    assert out == "shut down\n"  # the normal teardown ran, once the node existed
+    assert "Traceback" not in err
