@@ -114,3 +114,13 @@ def test_missing_required_keys_are_named_in_the_projects_words():
     with pytest.raises(ConfigError, match=r"^spec\.yaml: missing key opponent$"):
         from_mapping(Spec, {"title": "t"}, "spec.yaml")
     assert from_mapping(Spec, {"title": "t", "opponent": "o"}, "spec.yaml").hours == 1.0
+
+
+def test_merge_keys_still_merge_and_an_unhashable_key_is_one_error(tmp_path):
+    path = tmp_path / "m.yaml"
+    path.write_text("base: &b {x: 1, y: 2}\nk:\n  <<: *b\n  y: 3\nf: .5e3\ng: 1_e3\nv: 1.2.3\n")
+    assert load_yaml(path) == {"base": {"x": 1, "y": 2}, "k": {"x": 1, "y": 3}, "f": 500.0,
+                               "g": "1_e3", "v": "1.2.3"}
+    path.write_text("? [1, 2]\n: 3\n")
+    with pytest.raises(ConfigError, match=r"m\.yaml:1:3: invalid YAML \(found unhashable key\)"):
+        load_yaml(path)
