@@ -15,7 +15,7 @@ import math
 import re
 import types
 import typing
-from collections.abc import Hashable, Mapping
+from collections.abc import Hashable, Mapping, Sequence
 from pathlib import Path
 from typing import Any, TypeVar
 
@@ -32,6 +32,11 @@ def did_you_mean(name: str, options: list[str]) -> str:
     """The hint ``" (did you mean 'x'?)"`` for the option closest to ``name``, or ""."""
     match = difflib.get_close_matches(name, options, n=1)
     return f" (did you mean {match[0]!r}?)" if match else ""
+
+
+def repeated(values: Sequence[Any]) -> list[Any]:
+    """The values given more than once, sorted (seeds, names that must be distinct)."""
+    return sorted({v for v in values if values.count(v) > 1})
 
 
 def plural(n: int, word: str) -> str:

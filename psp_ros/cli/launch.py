@@ -119,9 +119,9 @@ class MatchLaunchConfig:
     node_scheduling: str = "batch"
 
     def __post_init__(self) -> None:
-        from psp_ros.ros.brain import brain_names
+        from psp_ros.teams import team_names
 
-        names = brain_names()
+        names = team_names()
         require(0 <= self.seed < 2**32, f"seed must be in 0..{2**32 - 1}")
         for key in ("home", "away"):
             require(getattr(self, key) in names,
@@ -416,9 +416,9 @@ class Launcher:
 
         ``at_cycle``: the match's cycle as last reported when the swap was asked for
         (the goal-rate plot marks the swap at the opponent's gap that follows it)."""
-        from psp_ros.ros.brain import brain_names
+        from psp_ros.teams import team_names
 
-        if team not in brain_names():
+        if team not in team_names():
             return f"error: {unknown_team_text(team)}"
         old = [n for n in self.children if n.startswith("opponent")]
         for name in old:
@@ -975,9 +975,9 @@ def another_match_text(env: dict[str, str], found: str) -> str:
 def unknown_team_text(name: str) -> str:
     """``unknown team 'x' (did you mean ...?); valid: ...``"""
     from psp_ros.config import did_you_mean
-    from psp_ros.ros.brain import brain_names
+    from psp_ros.teams import team_names
 
-    names = brain_names()
+    names = team_names()
     return f"unknown team {name!r}{did_you_mean(name, names)}; valid: {', '.join(names)}"
 
 
@@ -991,9 +991,9 @@ def run_swap(args: argparse.Namespace) -> int:
 
     if not math.isfinite(args.timeout) or args.timeout <= 0:
         raise ValueError("--timeout must be > 0")
-    from psp_ros.ros.brain import brain_names
+    from psp_ros.teams import team_names
 
-    if args.name not in brain_names():  # the launcher checks too; say it without waiting
+    if args.name not in team_names():  # the launcher checks too; say it without waiting
         raise ValueError(unknown_team_text(args.name))
     use_default_transport()
     context = rclpy.Context()

@@ -140,6 +140,9 @@ def run(args: argparse.Namespace) -> int:
     keep = round(args.replay_seconds * CYCLES_PER_SECOND) if args.replay else 0
     frames: list[WorldState] = []
     team = match.home if isinstance(match.home, PlanningTeam) else None
+    # psp's learner (random-plans has a chooser and no theta)
+    learner = team.chooser if team is not None and isinstance(team.chooser, PSPLearner) \
+        else None
     # This match's decisions: a legacy policy's learner counts those of its earlier runs.
     decided_before = team.chooser.decisions if team is not None else 0
     bar = tqdm(total=cycles, unit="cyc", disable=args.quiet or None, file=sys.stderr,
@@ -152,8 +155,8 @@ def run(args: argparse.Namespace) -> int:
             line = f"{(k + 1) / CYCLES_PER_SECOND / 3600:6.2f} h  goals/100 s {rate:5.2f}"
             if team is not None:
                 line += f"  decisions {team.chooser.decisions - decided_before}"
-                if isinstance(team.chooser, PSPLearner):
-                    line += f"  theta {_fmt(team.chooser.theta)}"
+            if learner is not None:
+                line += f"  theta {_fmt(learner.theta)}"
             tqdm.write(line, file=sys.stdout)
         if keep and k >= cycles - keep and k % 2 == 0:
             frames.append(state)
@@ -164,17 +167,15 @@ def run(args: argparse.Namespace) -> int:
     print(format_result(match.result()))
     if team is not None:
         st = team.stats
-        theta = (f", theta {_fmt(team.chooser.theta)}"
-                 if isinstance(team.chooser, PSPLearner) else "")  # random-plans has none
+        theta = "" if learner is None else f", theta {_fmt(learner.theta)}"
         print(f"plans: {sum(st.chosen.values())} started ({st.choices} chosen among several)"
               f"{theta}; endings: "
               + ", ".join(f"{k} {v}" for k, v in sorted(st.endings.items())))
-    if team is not None:
         note = no_choice_note(team, cycles)
         if note:
             print(f"note: {note}")
-    if team is not None and args.plan_stats:
-        print(format_plan_stats(team))
+        if args.plan_stats:
+            print(format_plan_stats(team))
     if args.policy_out:
         team.save_policy(args.policy_out)
         print(f"policy: {args.policy_out}")

@@ -28,7 +28,7 @@ from psp_ros.cli.args import (
     seed,
     user_path,
 )
-from psp_ros.config import plural
+from psp_ros.config import plural, repeated
 from psp_ros.experiments import plan_values as pv
 from psp_ros.sim.config import SimConfig, load_sim_config
 from psp_ros.teams import make_team
@@ -92,9 +92,9 @@ def samples_problem(decisions: int, seeds: list[int]) -> str | None:
 
 
 def run(args: argparse.Namespace) -> int:
-    repeated = sorted({s for s in args.seeds if args.seeds.count(s) > 1})
-    if repeated:  # the same match twice would count its decisions twice
-        raise ValueError(f"--seeds: {', '.join(map(str, repeated))} given twice; the seeds "
+    twice = repeated(args.seeds)
+    if twice:  # the same match twice would count its decisions twice
+        raise ValueError(f"--seeds: {', '.join(map(str, twice))} given twice; the seeds "
                          f"must be distinct")
     problem = samples_problem(args.decisions, args.seeds)
     if problem:

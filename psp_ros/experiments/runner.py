@@ -405,7 +405,7 @@ def load_finished(spec: ExperimentSpec, out: Path,
     return found
 
 
-_RUN_FIELDS = {f.name: f.type for f in fields(RunResult)}
+_RUN_FIELDS = frozenset(f.name for f in fields(RunResult))
 
 
 def _run_record(path: Path) -> dict[str, Any]:
@@ -421,11 +421,10 @@ def _run_record(path: Path) -> dict[str, Any]:
         refuse(" ".join(str(exc).split()))
     if not isinstance(data, dict):
         refuse(f"a JSON {type(data).__name__}, not an object")
-    if set(data) != set(_RUN_FIELDS):
-        missing, extra = sorted(set(_RUN_FIELDS) - set(data)), sorted(set(data) - set(_RUN_FIELDS))
-        refuse("; ".join(part for part in (
-            f"missing {', '.join(missing)}" if missing else "",
-            f"unknown {', '.join(extra)}" if extra else "") if part))
+    missing, extra = sorted(_RUN_FIELDS - set(data)), sorted(set(data) - _RUN_FIELDS)
+    if missing or extra:
+        refuse("; ".join([f"missing {', '.join(missing)}"] * bool(missing)
+                         + [f"unknown {', '.join(extra)}"] * bool(extra)))
     rates = data["rates"]
     if not isinstance(rates, list) or not all(
             isinstance(r, int | float) and not isinstance(r, bool) for r in rates):

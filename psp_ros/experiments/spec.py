@@ -8,7 +8,7 @@ from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
-from psp_ros.config import ConfigError, config_dir, from_mapping, load_yaml, require
+from psp_ros.config import ConfigError, config_dir, from_mapping, load_yaml, repeated, require
 from psp_ros.learning import LearnerConfig, load_learner_config
 from psp_ros.learning.config import default_learning
 
@@ -101,14 +101,14 @@ class ExperimentSpec:
                 f"{self.window_minutes / 60:g}")
         seeds = list(self.seeds)
         require(len(seeds) >= 1, "seeds must list at least one seed, got []")
-        twice = sorted({s for s in seeds if seeds.count(s) > 1})
+        twice = repeated(seeds)
         require(not twice, f"seeds must be distinct, got {seeds} "
                            f"({', '.join(map(str, twice))} more than once)")
         require(all(s >= 0 for s in seeds), f"seeds must be >= 0, got {seeds}")
         names = [m.name for m in self.methods]
         require(len(names) >= 1, "the spec needs at least one method under 'methods:', "
                                  "got none")
-        twice = sorted({n for n in names if names.count(n) > 1})
+        twice = repeated(names)
         require(not twice, f"method names must be distinct, got {', '.join(twice)} "
                            f"more than once")
         if self.learning is None:  # "learning:" left empty: nothing overridden

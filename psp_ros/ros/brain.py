@@ -20,7 +20,7 @@ import numpy as np
 from psp_ros.sim.config import SimConfig
 from psp_ros.sim.referee import derive_streams
 from psp_ros.sim.state import WorldState
-from psp_ros.teams import Team, make_team, team_names
+from psp_ros.teams import Team, make_team
 
 IDLE = "idle"  # the team that answers NONE at once (psp_ros.teams.idle): benchmarks
 HOME_STREAM, AWAY_STREAM = 1, 2  # indices into derive_streams(seed, 3), as in Match
@@ -75,12 +75,6 @@ class TeamBrain:
             return False
         self.team.save_policy(path)
         return True
-
-
-def brain_names() -> list[str]:
-    """Names a player or opponent node accepts: every registered team (``idle`` among
-    them, which the nodes answer for without building it)."""
-    return team_names()
 
 
 def team_stream(seed: int, stream: int) -> np.random.Generator:

@@ -34,7 +34,7 @@ from typing import Any
 from psp_ros_msgs.msg import PlanStatus, PlayerCommand
 
 from psp_ros.ros import qos, topics
-from psp_ros.ros.brain import PlayerBrain, brain_names, make_player_brain
+from psp_ros.ros.brain import PlayerBrain, make_player_brain
 from psp_ros.ros.codec import player_command_to_serialized, sim_time
 from psp_ros.ros.params import (
     SEED_MAX,
@@ -47,11 +47,12 @@ from psp_ros.ros.runtime import LockstepResponder, node_parser, run_node_program
 from psp_ros.ros.status import final_status_record, write_final_status
 from psp_ros.sim.config import SimConfig, load_sim_config
 from psp_ros.sim.state import Side, WorldState
+from psp_ros.teams import team_names
 
 PARAMS = (
     ParamSpec("unum", 1, "uniform number of this player (left team)", range=(1, 11)),
     ParamSpec("team", "non-planning", "team brain this player runs its copy of",
-              choices=brain_names),
+              choices=team_names),
     ParamSpec("seed", 1, "match seed (the home team's stream is derived from it)",
               range=(0, SEED_MAX)),
     ParamSpec("sim_config", "", "simulator YAML file; empty for config/sim.yaml"),

@@ -541,8 +541,10 @@ def run_nodes(prog: str, build: Callable[[], Sequence[PspNode]],
         code = EXIT_OK
     finally:
         for node in nodes:  # best effort at teardown: one failure must not skip the rest
-            if getattr(node, "bad_states", 0):
-                node.get_logger().warning(f"{node.bad_states} bad world states dropped in all")
+            with contextlib.suppress(Exception):
+                if getattr(node, "bad_states", 0):
+                    node.get_logger().warning(f"{node.bad_states} bad world states dropped "
+                                              f"in all")
             with contextlib.suppress(Exception):
                 node.on_shutdown()
             with contextlib.suppress(Exception):

@@ -8,10 +8,12 @@ shutdown hangs.
 
 from __future__ import annotations
 
+import contextlib
 import signal
 import subprocess
 import sys
 import time
+from collections.abc import Iterator
 
 import pytest
 
@@ -31,42 +33,42 @@ while True:
 """
 
 
-def _start(grace_s: float) -> subprocess.Popen[str]:
-    proc = subprocess.Popen([sys.executable, "-c", _HANGING, str(grace_s)],
-                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-    assert proc.stdout is not None
-    line = proc.stdout.readline()
-    if line != "ready\n":
+@contextlib.contextmanager
+def _started(script: str, *args: str, marker: str = "ready"
+             ) -> Iterator[subprocess.Popen[str]]:
+    """``python -c script args``, once it has printed ``marker``; killed at the end."""
+    proc = subprocess.Popen([sys.executable, "-c", script, *args], stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE, text=True)
+    try:
+        assert proc.stdout is not None
+        line = proc.stdout.readline()
+        if line != f"{marker}\n":
+            proc.kill()
+            pytest.fail(f"helper did not start: {line!r} {proc.communicate()[1]}")
+        yield proc
+    finally:
         proc.kill()
-        pytest.fail(f"helper did not start: {line!r} {proc.communicate()[1]}")
-    return proc
 
 
 @pytest.mark.parametrize("sig", [signal.SIGTERM, signal.SIGINT])
 def test_a_stop_that_hangs_ends_after_the_grace(sig: signal.Signals) -> None:
-    proc = _start(grace_s=1.0)
-    try:
+    with _started(_HANGING, "1.0") as proc:
         started = time.monotonic()
         proc.send_signal(sig)
         out, err = proc.communicate(timeout=20)
         waited = time.monotonic() - started
-    finally:
-        proc.kill()
     assert out == "finishing 0\n"  # the nodes were asked to finish first
     assert proc.returncode == -signal.SIGALRM, err
     assert waited >= 0.9  # it was given its grace
 
 
 def test_a_second_ctrl_c_ends_at_once() -> None:
-    proc = _start(grace_s=600.0)
-    try:
+    with _started(_HANGING, "600") as proc:
         proc.send_signal(signal.SIGINT)
         assert proc.stdout is not None
         assert proc.stdout.readline() == "finishing 0\n"
         proc.send_signal(signal.SIGINT)
         out, err = proc.communicate(timeout=20)
-    finally:
-        proc.kill()
     assert proc.returncode == 128 + signal.SIGINT, err
     assert out == "" and err == ""
 
@@ -74,8 +76,7 @@ def test_a_second_ctrl_c_ends_at_once() -> None:
 def test_a_sigterm_after_the_sigint_leaves_the_teardown_its_grace() -> None:
     """The launcher's escalation: SIGINT, then SIGTERM; the node is still given the
     rest of its grace (then the launcher's SIGKILL, or the alarm, ends it)."""
-    proc = _start(grace_s=2.0)
-    try:
+    with _started(_HANGING, "2.0") as proc:
         started = time.monotonic()
         proc.send_signal(signal.SIGINT)
         assert proc.stdout is not None
@@ -83,8 +84,6 @@ def test_a_sigterm_after_the_sigint_leaves_the_teardown_its_grace() -> None:
         proc.send_signal(signal.SIGTERM)
         out, err = proc.communicate(timeout=20)
         waited = time.monotonic() - started
-    finally:
-        proc.kill()
     assert proc.returncode == -signal.SIGALRM, err
     assert waited >= 1.9
     assert out == ""  # asked to finish once
@@ -105,15 +104,9 @@ while True:
 
 @pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGTERM])
 def test_a_stop_during_start_up_is_quiet(sig: signal.Signals) -> None:
-    proc = subprocess.Popen([sys.executable, "-c", _STARTING], stdout=subprocess.PIPE,
-                            stderr=subprocess.PIPE, text=True)
-    try:
-        assert proc.stdout is not None
-        assert proc.stdout.readline() == "ready\n"
+    with _started(_STARTING) as proc:
         proc.send_signal(sig)
         out, err = proc.communicate(timeout=20)
-    finally:
-        proc.kill()
     assert proc.returncode == 128 + sig
     assert out == "" and err == ""  # no KeyboardInterrupt traceback
 
@@ -157,15 +150,9 @@ sys.exit(run_nodes("stop-test", build, ["stop-test"]))
 
 @pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGTERM])
 def test_a_stop_while_the_nodes_are_built_waits_for_them_and_tears_down(sig) -> None:
-    proc = subprocess.Popen([sys.executable, "-c", _BUILDING], stdout=subprocess.PIPE,
-                            stderr=subprocess.PIPE, text=True)
-    try:
-        assert proc.stdout is not None
-        assert proc.stdout.readline() == "building\n"
+    with _started(_BUILDING, marker="building") as proc:
         proc.send_signal(sig)
         out, err = proc.communicate(timeout=30)
-    finally:
-        proc.kill()
     assert proc.returncode == 0, err
     assert out == "shut down\n"  # the normal teardown ran, once the node existed
     assert "Traceback" not in err
