@@ -174,10 +174,10 @@ class PSPLearner:
             return
         pending = self._pending
         if pending is None:
-            self._estimator.step([0.0] * self.config.n_features, r, self._decay_always)
+            self._estimator.step_without_choice(r, self._decay_always)
         else:
             self._estimator.step(pending, r)
-        self._pending = None
+            self._pending = None
 
     def end_episode(self) -> None:
         """Close the open decision step with its reward, then z = 0 (theta, Delta kept).

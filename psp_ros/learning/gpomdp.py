@@ -135,18 +135,31 @@ class GPOMDP:
         """
         if len(score) != len(self._z):
             raise ValueError(f"score must have {len(self._z)} values, got {len(score)}")
+        gamma = self._gamma if decay else 1.0
+        return self._fold([gamma * zi + si for zi, si in zip(self._z, score, strict=True)],
+                          reward)
+
+    def step_without_choice(self, reward: float, decay: bool = True) -> bool:
+        """``step`` with a score of zeros (a step in which nothing was chosen), bit for
+        bit, without building the zeros: the learner takes one every cycle without a
+        decision, in every player."""
+        gamma = self._gamma if decay else 1.0
+        # "+ 0.0" is the zero score: it turns a -0.0 into 0.0, as step() does.
+        return self._fold([gamma * zi + 0.0 for zi in self._z], reward)
+
+    def _fold(self, z: list[float], reward: float) -> bool:
+        """The rest of a step, given the new trace ``z``."""
         if not math.isfinite(reward):
             raise ValueError(f"reward must be finite, got {reward}")
-        gamma = self._gamma if decay else 1.0
-        z = [gamma * zi + si for zi, si in zip(self._z, score, strict=True)]
         n = self._t + 1
         r = reward
         if self._baseline_steps:
             # b is the mean of the rewards *before* this one, so it does not depend on
             # this step's choice (what that does to the expectation: module docstring).
-            r = reward - self._b
+            b = self._b
+            r = reward - b
             self._b_n += 1
-            self._b += (reward - self._b) / min(self._b_n, self._baseline_steps)
+            self._b = b + (reward - b) / min(self._b_n, self._baseline_steps)
         self._delta = [di + (r * zi - di) / n for di, zi in zip(self._delta, z, strict=True)]
         self._z = z
         self._t = n

@@ -203,3 +203,26 @@ def test_a_state_without_baseline_packs_as_before_baselines_existed() -> None:
     with_b = dataclasses.replace(state, baseline=0.1, baseline_n=3)
     assert with_b.pack()[: 11 * 8] == state.pack()
     assert len(with_b.pack()) == 13 * 8
+
+
+@pytest.mark.parametrize("decay", [True, False])
+def test_a_step_without_choice_is_a_step_with_a_zero_score_bit_for_bit(decay: bool) -> None:
+    # The learner takes step_without_choice every cycle without a decision; it must be
+    # step([0, 0, 0], ...) exactly, -0.0 in the trace included (0.0 is added to it).
+    cfg = LearnerConfig(gamma=0.95, step_size=0.5, update_every=7, baseline_steps=4)
+    start = EstimatorState((0.25, -1.0, 2.0), (-0.0, 0.0, 0.3), (0.0, -0.0, 0.1), 2, 2)
+    a, b = GPOMDP(cfg, start), GPOMDP(cfg, start)
+    rewards = [0.0, 1.0, 0.0, -0.0, 0.0, 2.5, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 3.0, 0.0]
+    moved = 0
+    for k, r in enumerate(rewards):
+        if k % 5 == 3:  # a decision now and then puts a score into both traces
+            assert a.step((0.5, -0.25, 0.0), r, decay) == b.step((0.5, -0.25, 0.0), r, decay)
+            continue
+        moved_a = a.step([0.0, 0.0, 0.0], r, decay)
+        assert moved_a == b.step_without_choice(r, decay)
+        moved += moved_a
+        assert a.snapshot().pack() == b.snapshot().pack()
+    assert moved >= 1  # theta moved during the run: the update path was compared too
+    with pytest.raises(ValueError, match="finite"):
+        b.step_without_choice(float("nan"))
+    assert a.snapshot().pack() == b.snapshot().pack()  # a refused reward changes nothing
