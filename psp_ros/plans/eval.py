@@ -15,7 +15,7 @@ from __future__ import annotations
 import dataclasses
 import math
 import operator
-from collections.abc import Callable, Iterator, Mapping, Sequence
+from collections.abc import Callable, Iterable, Iterator, Mapping, Sequence
 from dataclasses import dataclass, field
 from types import MappingProxyType
 
@@ -77,8 +77,32 @@ def _any_of(fs: tuple[CondFn, ...]) -> CondFn:
 
 def _closest_index(pts: np.ndarray, p: np.ndarray) -> int:
     """Row of ``pts`` nearest to ``p`` (lowest row on ties)."""
-    d = pts - p
-    return int(np.argmin(np.einsum("ij,ij->i", d, d)))
+    px, py = p.tolist()
+    return _nearest(pts.tolist(), range(len(pts)), px, py)
+
+
+def _nearest(pts: Sequence[Sequence[float]], rows: Iterable[int], px: float, py: float
+             ) -> int:
+    """Of ``rows`` (ascending, at least one), the one whose point in ``pts`` is nearest
+    to (px, py); the first on ties.
+
+    Plain floats, not numpy: on the 10 or 11 players of a role map, numpy's per-call
+    cost is most of the work. The values are ``np.argmin`` of the squared distances
+    as ``np.einsum`` computes them (dx*dx + dy*dy, no fused multiply-add), NaN
+    included: the first NaN wins, as in argmin.
+    """
+    best, best_d = -1, math.inf
+    for i in rows:
+        x, y = pts[i]
+        dx, dy = x - px, y - py
+        d = dx * dx + dy * dy
+        if d < best_d or best < 0:
+            if d != d:  # NaN
+                return i
+            best, best_d = i, d
+        elif d != d:
+            return i
+    return best
 
 
 def iter_nodes(node: object) -> Iterator[object]:
@@ -350,29 +374,32 @@ class CompiledRoles:
     pitch: Pitch
 
     def map(self, state: WorldState) -> dict[str, int] | None:
-        free = np.ones(N_PER_TEAM, dtype=bool)
+        free = [True] * N_PER_TEAM
         free[0] = False  # the goalkeeper plays a role only when named by (unum 1)
         binding: dict[str, int] = {}
         for role, index in self.fixed:
             binding[role] = index
             free[index] = False
         ctx = EvalContext(state, self.pitch, binding)
-        ours = state.pos[:N_PER_TEAM]
+        ours = None
         for role, point_fn, region_fn in self.nearest:
-            candidates = np.flatnonzero(free)
-            if candidates.size == 0:
+            candidates = [i for i, f in enumerate(free) if f]
+            if not candidates:
                 return None
-            pts = ours[candidates]
             if point_fn is not None:
-                best = candidates[_closest_index(pts, point_fn(ctx))]
+                if ours is None:
+                    ours = state.pos[:N_PER_TEAM].tolist()
+                px, py = point_fn(ctx).tolist()
+                best = _nearest(ours, candidates, px, py)
             else:
+                pts = state.pos[candidates]
                 shape = region_fn(ctx)
                 d = pts - shape.centre
                 to_centre = np.einsum("ij,ij->i", d, d)
                 # Nearest to the region; players inside it (distance 0) by nearness
                 # to its centre; then the lowest index (lexsort is stable).
-                best = candidates[np.lexsort((to_centre, shape.distance_many(pts)))[0]]
-            binding[role] = int(best)
+                best = candidates[int(np.lexsort((to_centre, shape.distance_many(pts)))[0])]
+            binding[role] = best
             free[best] = False
         return {name: binding[name] for name in self.names}
 

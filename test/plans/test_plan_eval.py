@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import numpy as np
 import pytest
 
@@ -331,3 +333,69 @@ def test_stage_actions_resolve_to_player_indices_and_fixed_targets(make_state) -
     assert (mark.player, mark.target, mark.opponent) == (3, None, 15)
     state.pos[1] = (3, 3)  # targets are copies, fixed when resolved
     assert move.target.tolist() == [5, 0]
+
+
+def _argmin_rows(pts: np.ndarray, p: np.ndarray) -> int:
+    d = pts - p
+    return int(np.argmin(np.einsum("ij,ij->i", d, d)))
+
+
+def test_nearest_is_numpys_argmin_ties_nan_and_inf_included() -> None:
+    from psp_ros.plans.eval import _closest_index
+
+    rng = np.random.default_rng(3)
+    for _ in range(300):
+        pts = rng.choice([-3.0, 0.0, 1.5, 2.0], size=(rng.integers(1, 12), 2))  # many ties
+        p = rng.choice([-3.0, 0.0, 1.0], size=2)
+        if rng.random() < 0.2:
+            pts[rng.integers(len(pts))] = rng.choice([np.nan, np.inf, -np.inf])
+        assert _closest_index(pts, p) == _argmin_rows(pts, p), (pts, p)
+    assert _closest_index(np.full((3, 2), np.inf), np.zeros(2)) == 0
+
+
+def test_role_maps_are_the_numpy_ones_on_match_states() -> None:
+    # The role map computes in plain floats; this is the numpy algorithm it replaced
+    # (nearest free field player, roles in declaration order), on real match states.
+    from psp_ros.experiments.match import Match
+    from psp_ros.plans import compile_plan, load_pool
+    from psp_ros.plans.eval import EvalContext
+    from psp_ros.sim.config import load_sim_config
+    from psp_ros.sim.state import N_PER_TEAM
+
+    cfg = load_sim_config()
+    pool = load_pool(Path(__file__).resolve().parents[2] / "config" / "plans" / "pool45")
+    plans = [compile_plan(p, cfg.pitch) for p in pool]
+
+    def reference(roles, state):
+        free = np.ones(N_PER_TEAM, dtype=bool)
+        free[0] = False
+        binding = dict(roles.fixed)
+        for _, index in roles.fixed:
+            free[index] = False
+        ctx = EvalContext(state, roles.pitch, binding)
+        for role, point_fn, region_fn in roles.nearest:
+            candidates = np.flatnonzero(free)
+            if candidates.size == 0:
+                return None
+            pts = state.pos[:N_PER_TEAM][candidates]
+            if point_fn is not None:
+                best = candidates[_argmin_rows(pts, point_fn(ctx))]
+            else:
+                shape = region_fn(ctx)
+                d = pts - shape.centre
+                order = np.lexsort((np.einsum("ij,ij->i", d, d), shape.distance_many(pts)))
+                best = candidates[order[0]]
+            binding[role] = int(best)
+            free[best] = False
+        return {name: binding[name] for name in roles.names}
+
+    match = Match("non-planning", "opp_a", cfg, 2)
+    checked = 0
+    for cycle in range(900):
+        state = match.step()
+        if cycle % 9:
+            continue
+        for plan in plans:
+            assert plan.roles.map(state) == reference(plan.roles, state), (plan.name, cycle)
+            checked += 1
+    assert checked == 100 * len(plans)
