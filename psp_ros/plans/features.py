@@ -74,34 +74,58 @@ def ball_path(plan: CompiledPlan, state: WorldState,
         binding = plan.map_roles(state)
     if binding is None:
         return np.zeros((0, 2))
+    return np.array(_roll_out(plan, state, binding))
+
+
+_MOVES_BALL = (ActionKind.PASS, ActionKind.DRIBBLE, ActionKind.SHOOT)
+
+
+def _roll_out(plan: CompiledPlan, state: WorldState, binding: Mapping[str, int]
+              ) -> list[tuple[float, float]]:
+    """``ball_path`` as a list of points. Each stage's targets are resolved in the
+    projected state first (as ``CompiledStage.resolve`` does, without building its
+    actions: only the kind, the player and the clamped target serve here), then its
+    players and the ball move."""
     pitch = plan.pitch
     hx, hy = pitch.half_length, pitch.half_width
-    projected = state.copy()
+    # Formulas read the projected state and never write it; only the positions of our
+    # players and of the ball change, so only those are copied.
+    pos, ball_pos = state.pos.copy(), state.ball_pos.copy()
+    projected = WorldState(state.cycle, state.play_mode, state.score, ball_pos,
+                           state.ball_vel, pos, state.vel, state.heading, state.ball_owner,
+                           state.reward, state.mode_cycle, state.extra)
     ctx = EvalContext(projected, pitch, binding)
-    path = [_clamped(projected.ball_pos, hx, hy)]
+    path = [_clamped(ball_pos, hx, hy)]
     for stage in plan.stages:
-        actions = stage.resolve(ctx)
-        ball = next((a for a in actions if a.kind.moves_ball), None)
-        ball_to = None if ball is None else _clamped(ball.target, hx, hy)
-        for act in actions:  # everyone arrives at the end of the stage
-            if act.kind in (ActionKind.MOVE, ActionKind.DRIBBLE):
-                projected.pos[act.player] = _clamped(act.target, hx, hy)
-            elif act.kind is ActionKind.INTERCEPT and ball_to is not None:
-                projected.pos[act.player] = ball_to
+        resolved = [(ca.action.kind, binding[ca.action.role],
+                     None if ca.target is None else _clamped(ca.target(ctx), hx, hy))
+                    for ca in stage.actions]
+        ball = next((r for r in resolved if r[0] in _MOVES_BALL), None)
+        ball_to = None if ball is None else ball[2]
+        for kind, player, target in resolved:  # everyone arrives at the end of the stage
+            if kind is ActionKind.MOVE or kind is ActionKind.DRIBBLE:
+                pos[player] = target
+            elif kind is ActionKind.INTERCEPT and ball_to is not None:
+                pos[player] = ball_to
         if ball_to is not None:
-            projected.ball_pos[:] = ball_to
-            if ball.kind is not ActionKind.SHOOT:
+            ball_pos[:] = ball_to
+            if ball[0] is not ActionKind.SHOOT:
                 path.append(ball_to)
-    return np.array(path)
+    return path
 
 
 def features_of(
     plan: CompiledPlan, state: WorldState, binding: Mapping[str, int] | None = None
 ) -> np.ndarray:
     """The plan's feature vector (3,) in ``state`` (our frame)."""
-    path = ball_path(plan, state, binding)
-    if len(path) < 2:
+    if binding is None:
+        binding = plan.map_roles(state)
+    if binding is None:
         return np.zeros(N_FEATURES)
+    points = _roll_out(plan, state, binding)
+    if len(points) < 2:
+        return np.zeros(N_FEATURES)
+    path = np.array(points)
     pitch = plan.pitch
     ys = path[1:, 1]  # where the plan takes the ball, not where it is now
     to_goal = np.hypot(path[:, 0] - pitch.half_length, path[:, 1])

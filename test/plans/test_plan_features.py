@@ -168,3 +168,56 @@ def test_switches_of_play_point_to_their_sideline(make_state, name, sideline) ->
                7: (10, -28), 8: (20, 0), 9: (30, 10), 10: (30, -10)}
     f = features_of(p, make_state(players, ball=(0, y), owner=5))
     assert f[sideline] > 0.3 and f[1 - sideline] < 0.1 and f[2] > 0
+
+
+def test_features_are_those_of_a_roll_out_through_the_resolved_stages() -> None:
+    # features_of resolves each stage's targets itself; this is the roll-out through
+    # CompiledStage.resolve (what the executor runs), on real match states, bit for bit.
+    from psp_ros.experiments.match import Match
+    from psp_ros.plans.eval import EvalContext
+    from psp_ros.sim.config import load_sim_config
+
+    cfg = load_sim_config()
+    plans = [compile_plan(p, cfg.pitch) for p in load_pool(EXAMPLES.parent / "pool45")]
+    hx, hy = cfg.pitch.half_length, cfg.pitch.half_width
+
+    def reference(plan, state, binding):
+        projected = state.copy()
+        ctx = EvalContext(projected, plan.pitch, binding)
+        path = [np.clip(projected.ball_pos, [-hx, -hy], [hx, hy])]
+        for stage in plan.stages:
+            actions = stage.resolve(ctx)
+            ball = next((a for a in actions if a.kind.moves_ball), None)
+            ball_to = None if ball is None else np.clip(ball.target, [-hx, -hy], [hx, hy])
+            for a in actions:
+                if a.kind in (n.ActionKind.MOVE, n.ActionKind.DRIBBLE):
+                    projected.pos[a.player] = np.clip(a.target, [-hx, -hy], [hx, hy])
+                elif a.kind is n.ActionKind.INTERCEPT and ball_to is not None:
+                    projected.pos[a.player] = ball_to
+            if ball_to is not None:
+                projected.ball_pos[:] = ball_to
+                if ball.kind is not n.ActionKind.SHOOT:
+                    path.append(ball_to)
+        path = np.array(path)
+        if len(path) < 2:
+            return path, np.zeros(3)
+        to_goal = np.hypot(path[:, 0] - hx, path[:, 1])
+        return path, np.array([max(0.0, path[1:, 1].max()) / hy,
+                               max(0.0, -path[1:, 1].min()) / hy,
+                               (to_goal[0] - to_goal.min()) / cfg.pitch.length])
+
+    match = Match("psp", "opp_a", cfg, 4)
+    rolled = 0
+    for cycle in range(900):
+        state = match.step()
+        if cycle % 9:
+            continue
+        for plan in plans:
+            binding = plan.map_roles(state)
+            if binding is None:
+                continue
+            path, features = reference(plan, state, binding)
+            np.testing.assert_array_equal(ball_path(plan, state, binding), path)
+            np.testing.assert_array_equal(features_of(plan, state, binding), features)
+            rolled += len(path) > 1
+    assert rolled > 1000
