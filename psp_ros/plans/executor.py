@@ -154,8 +154,15 @@ class PlanExecutor:
         if stage.precondition(ctx):
             run.actions = stage.resolve(ctx)
 
-    def command(self, run: PlanRun, view: TeamView, orders: Orders) -> None:
-        """Write the orders of the players the running stage directs."""
+    def command(self, run: PlanRun, view: TeamView, orders: Orders,
+                only: int | None = None) -> None:
+        """Write the orders of the players the running stage directs.
+
+        With ``only`` (a player index), only that player's orders need be right (a
+        player node's copy of the team, ``act_for``): the others' skills are skipped,
+        but what the run remembers still happens for all of them (a pass that leaves
+        marks its role as gone), so every copy's run moves on alike.
+        """
         if run.actions is None:
             return
         s = view.state
@@ -166,6 +173,10 @@ class PlanExecutor:
                 continue
             kickable = bool(view.kickable[i])
             kind = a.kind
+            if only is not None and i != only:
+                if kind is ActionKind.PASS and kickable:
+                    run.passed.add(a.role)
+                continue
             if kind is ActionKind.PASS:
                 if a.role in run.passed:
                     continue  # gone: a following move (pass and go), else individual skills

@@ -304,7 +304,7 @@ class PlanningTeam(SkillTeam):
         directed = None if self.run is None else self.run.players()
         orders = self.individual_orders(view, directed, only)
         if self.run is not None:
-            self.executor.command(self.run, view, orders)
+            self.executor.command(self.run, view, orders, only)
         return view, orders
 
     def status(self) -> dict[str, Any]:
