@@ -39,7 +39,9 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
                    help="policy of the player and opponent processes (default batch; "
                         "docs/ros.md, Speed)")
     p.add_argument("--seed", type=seed, default=1)
-    p.add_argument("--home", default="non-planning", help="team of the player nodes")
+    p.add_argument("--home", default="non-planning",
+                   help="team of the player nodes in (b) and (c) (default non-planning; "
+                        "psp: the learning players)")
     p.add_argument("--away", default="opp_a", help="team of the opponent node")
     p.add_argument("--run-dir", type=given_path, default=None,
                    help="keep the three runs' logs here (default: a temporary folder)")
@@ -116,6 +118,8 @@ def run(args: argparse.Namespace) -> int:
         "b_over_a": round(statistics.median(ratios), 3) if ratios else None,
         "misses": misses, "transport": transport_in_use(),
         "node_scheduling": args.node_scheduling,
+        # (b) and (c): which teams they played (a plays idle against idle)
+        "home": args.home, "away": args.away,
     }
     if args.repeat > 1:
         print(f"medians of {args.repeat} rounds: a {a:.1f}, b {b:.1f}, c {c:.1f} cycles/s; "

@@ -51,6 +51,7 @@ def test_repeated_rounds_give_medians_and_the_rounds_own_ratio(monkeypatch, caps
     assert out["misses"] == {"transport_ceiling": 0, "full_13_processes": 3,
                              "players_in_one_process": 0}
     assert out["node_scheduling"] == "normal"
+    assert (out["home"], out["away"]) == ("non-planning", "opp_a")  # what (b), (c) played
 
 
 def test_repeat_must_be_positive() -> None:
