@@ -69,18 +69,12 @@ class TeamView:
 
     @classmethod
     def _compute(cls, state: WorldState, cfg: SimConfig) -> TeamView:
-        p, pitch = cfg.physics, cfg.pitch
-        factor, _ = _ball_factors(p.ball_decay)
+        n = len(state.pos)
         path = np.empty((HORIZON + 1, 2))
-        reach = np.empty(len(state.pos), dtype=np.int64)
-        kickable = np.empty(len(state.pos), dtype=np.bool_)
-        # Cycles to get there: one turn when the target is more than 0.5 rad off the
-        # body's line, then running at top speed; the ball counts as reached 0.2 m inside
-        # the kickable distance (see kernels.predict_reach).
-        predict_reach(state.pos, state.heading, state.ball_pos, state.ball_vel, factor[:, 0],
-                      pitch.half_length + 1.0, pitch.half_width + 1.0,
-                      p.kickable_distance - 0.2, p.player_speed_max, _COS_TURN,
-                      p.kickable_distance, path, reach, kickable)
+        reach = np.empty(n, dtype=np.int64)
+        kickable = np.empty(n, dtype=np.bool_)
+        predict_reach(state.pos, state.heading, state.ball_pos, state.ball_vel,
+                      *_reach_constants(cfg), path, reach, kickable)
         return cls(state, cfg, path, reach, kickable)
 
     def intercept_point(self, i: int) -> np.ndarray:
@@ -119,6 +113,29 @@ class TeamView:
 
 
 _last_view: list[TeamView | None] = [None]  # TeamView.build's last answer
+_REACH_CONSTANTS: dict[int, tuple[SimConfig, tuple]] = {}
+
+
+def _reach_constants(cfg: SimConfig) -> tuple:
+    """predict_reach's arguments that depend on ``cfg`` only, worked out once per config
+    (memoised by identity: every player's view is built every cycle).
+
+    Cycles to get there: one turn when the target is more than 0.5 rad off the body's
+    line, then running at top speed; the ball counts as reached 0.2 m inside the
+    kickable distance (see kernels.predict_reach).
+    """
+    hit = _REACH_CONSTANTS.get(id(cfg))
+    if hit is not None and hit[0] is cfg:
+        return hit[1]
+    p, pitch = cfg.physics, cfg.pitch
+    factor, _ = _ball_factors(p.ball_decay)
+    constants = (factor[:, 0], pitch.half_length + 1.0, pitch.half_width + 1.0,
+                 p.kickable_distance - 0.2, p.player_speed_max, _COS_TURN,
+                 p.kickable_distance)
+    if len(_REACH_CONSTANTS) >= 16:
+        _REACH_CONSTANTS.clear()
+    _REACH_CONSTANTS[id(cfg)] = (cfg, constants)  # holds cfg, so its id stays its own
+    return constants
 
 
 def go_to(view: TeamView, idx: np.ndarray, targets: np.ndarray, cmd: Commands,
