@@ -102,6 +102,8 @@ def _nearest(pts: Sequence[Sequence[float]], rows: Iterable[int], px: float, py:
             best, best_d = i, d
         elif d != d:
             return i
+    if best < 0:
+        raise ValueError("no points to choose the nearest from")
     return best
 
 

@@ -91,9 +91,11 @@ def _roll_out(plan: CompiledPlan, state: WorldState, binding: Mapping[str, int]
     # Formulas read the projected state and never write it; only the positions of our
     # players and of the ball change, so only those are copied.
     pos, ball_pos = state.pos.copy(), state.ball_pos.copy()
-    projected = WorldState(state.cycle, state.play_mode, state.score, ball_pos,
-                           state.ball_vel, pos, state.vel, state.heading, state.ball_owner,
-                           state.reward, state.mode_cycle, state.extra)
+    projected = WorldState(cycle=state.cycle, play_mode=state.play_mode, score=state.score,
+                           ball_pos=ball_pos, ball_vel=state.ball_vel, pos=pos,
+                           vel=state.vel, heading=state.heading,
+                           ball_owner=state.ball_owner, reward=state.reward,
+                           mode_cycle=state.mode_cycle, extra=state.extra)
     ctx = EvalContext(projected, pitch, binding)
     path = [_clamped(ball_pos, hx, hy)]
     for stage in plan.stages:

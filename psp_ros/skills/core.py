@@ -57,7 +57,7 @@ class TeamView:
         world state they share (``psp_ros.ros.runtime.StateFanOut``): it is computed
         once, not eleven times. That is exact because a view, like the state it is
         built from, is read-only: no skill or team writes into either (the plan
-        roll-out changes a ``state.copy()`` of its own, never viewed). The headless
+        roll-out moves copies of the positions of its own, never viewed). The headless
         match alternates two states (home's and the mirrored one), so it never hits.
         """
         last = _last_view[0]
@@ -113,10 +113,11 @@ class TeamView:
 
 
 _last_view: list[TeamView | None] = [None]  # TeamView.build's last answer
-_REACH_CONSTANTS: dict[int, tuple[SimConfig, tuple]] = {}
+_ReachConstants = tuple[np.ndarray, float, float, float, float, float, float]
+_REACH_CONSTANTS: dict[int, tuple[SimConfig, _ReachConstants]] = {}
 
 
-def _reach_constants(cfg: SimConfig) -> tuple:
+def _reach_constants(cfg: SimConfig) -> _ReachConstants:
     """predict_reach's arguments that depend on ``cfg`` only, worked out once per config
     (memoised by identity: every player's view is built every cycle).
 

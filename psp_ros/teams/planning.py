@@ -297,8 +297,9 @@ class PlanningTeam(SkillTeam):
     def _orders(self, obs: WorldState, shared: WorldState | None, only: int | None
                 ) -> tuple[TeamView, Orders]:
         # Learning, decisions and plan progress are the whole team's, whoever asks: every
-        # copy moves on alike. The plan's stage orders all run too (a pass marks its role
-        # as gone); only the individual skills skip what ``only`` does not need.
+        # copy moves on alike. The individual skills and the plan's stage orders skip
+        # what ``only`` does not need, but a pass that leaves marks its role as gone in
+        # every copy.
         self.observe(obs if shared is None else shared)
         view = TeamView.build(obs, self.cfg)
         directed = None if self.run is None else self.run.players()

@@ -35,8 +35,8 @@ def test_repeated_rounds_give_medians_and_the_rounds_own_ratio(monkeypatch, caps
                 "wall_seconds": 1.0, "misses": {"total": 1 if name.startswith("full") else 0}}
 
     monkeypatch.setattr(bench, "measure", fake_measure)
-    args = argparse.Namespace(cycles=500, repeat=3, seed=1, home="non-planning",
-                              away="opp_a", run_dir=None, node_scheduling="normal")
+    args = argparse.Namespace(cycles=500, repeat=3, seed=1, home="psp",
+                              away="opp_b", run_dir=None, node_scheduling="normal")
     assert bench.run(args) == 0
     out = json.loads(capsys.readouterr().out.strip().splitlines()[-1])
     assert [n for n, _ in seen[:4]] == ["transport_ceiling_1", "full_13_processes_1",
@@ -51,7 +51,7 @@ def test_repeated_rounds_give_medians_and_the_rounds_own_ratio(monkeypatch, caps
     assert out["misses"] == {"transport_ceiling": 0, "full_13_processes": 3,
                              "players_in_one_process": 0}
     assert out["node_scheduling"] == "normal"
-    assert (out["home"], out["away"]) == ("non-planning", "opp_a")  # what (b), (c) played
+    assert (out["home"], out["away"]) == ("psp", "opp_b")  # what (b) and (c) played
 
 
 def test_repeat_must_be_positive() -> None:

@@ -351,6 +351,25 @@ def test_nearest_is_numpys_argmin_ties_nan_and_inf_included() -> None:
             pts[rng.integers(len(pts))] = rng.choice([np.nan, np.inf, -np.inf])
         assert _closest_index(pts, p) == _argmin_rows(pts, p), (pts, p)
     assert _closest_index(np.full((3, 2), np.inf), np.zeros(2)) == 0
+    with pytest.raises(ValueError, match="no points"):
+        _closest_index(np.zeros((0, 2)), np.zeros(2))
+
+
+def test_nearest_squares_distances_as_einsum_does() -> None:
+    # The plain-float distances are einsum's to the bit (no fused multiply-add), on
+    # values whose squares round, at several scales.
+    from psp_ros.plans.eval import _closest_index
+
+    rng = np.random.default_rng(4)
+    pts = rng.uniform(-60.0, 60.0, (20000, 2)) * rng.choice([1e-8, 1e-3, 1.0, 1e3, 1e8],
+                                                           size=(20000, 1))
+    p = rng.uniform(-60.0, 60.0, 2)
+    d = pts - p
+    px, py = p.tolist()
+    plain = [(x - px) * (x - px) + (y - py) * (y - py) for x, y in pts.tolist()]
+    assert np.array(plain).tobytes() == np.einsum("ij,ij->i", d, d).tobytes()
+    for k in range(0, 20000, 400):
+        assert _closest_index(pts[k:k + 11], p) == _argmin_rows(pts[k:k + 11], p)
 
 
 def test_role_maps_are_the_numpy_ones_on_match_states() -> None:

@@ -106,6 +106,17 @@ def test_runs_intercepts_and_marks_do_not_move_the_ball(make_state) -> None:
     assert np.allclose(features_of(busy, state), features_of(base, state))
 
 
+def test_a_stages_targets_are_where_the_players_stand_when_it_starts(make_state) -> None:
+    # The language fixes a stage's targets at its start: a pass to c, with c's run to
+    # (36.5, -12) in the same stage, goes to where c stood, not to where c runs.
+    p = plan("(role a (unum 2)) (role b (unum 3)) (role c (unum 4))",
+             "(move c (point 36.5 -12));(pass a c)", "(pass c b)")
+    state = make_state({1: (0, 0), 2: (24.5, 21), 3: (12.5, -30)}, ball=(0, 0))
+    # stage 1: ball (0, 0) -> c's place at the start (12.5, -30); c ends at (36.5, -12)
+    # stage 2: ball -> b (24.5, 21)
+    assert ball_path(p, state).tolist() == [[0, 0], [12.5, -30], [24.5, 21]]
+
+
 def test_pass_and_go(make_state) -> None:
     p = plan("(role a (unum 2)) (role b (unum 3))",
              "(pass a b);(move a (point 30 0))", "(pass b a)")
@@ -217,7 +228,7 @@ def test_features_are_those_of_a_roll_out_through_the_resolved_stages() -> None:
             if binding is None:
                 continue
             path, features = reference(plan, state, binding)
-            np.testing.assert_array_equal(ball_path(plan, state, binding), path)
-            np.testing.assert_array_equal(features_of(plan, state, binding), features)
+            assert ball_path(plan, state, binding).tobytes() == path.tobytes()
+            assert features_of(plan, state, binding).tobytes() == features.tobytes()
             rolled += len(path) > 1
     assert rolled > 1000

@@ -37,6 +37,19 @@ def same_bits(a: tuple[int, float, float], b: tuple[int, float, float]) -> bool:
     return a[0] == b[0] and np.array(a[1:]).tobytes() == np.array(b[1:]).tobytes()
 
 
+def run_state(team: Team) -> tuple | None:
+    """A planning team's running plan as comparable values (None: none runs, or the
+    team does not plan)."""
+    run = getattr(team, "run", None)
+    if run is None:
+        return None
+    actions = None if run.actions is None else [
+        (a.kind, a.role, a.player, None if a.target is None else a.target.tobytes(),
+         a.receiver, a.opponent) for a in run.actions]
+    return (run.index, dict(run.binding), run.stage, run.stage_start, run.stages_done,
+            actions, sorted(run.passed))
+
+
 def play_row_by_row(home: str, away: str) -> tuple[Match, list[Team], list[str], int]:
     """A headless match in which 11 more copies of the home team each give only their
     own row every cycle. Returns the match, the copies, every row that differed from
@@ -54,6 +67,13 @@ def play_row_by_row(home: str, away: str) -> tuple[Match, list[Team], list[str],
             want = (int(full.kind[i]), float(full.power[i]), float(full.direction[i]))
             if not same_bits(row, want):
                 differ.append(f"cycle {state.cycle} player {i}: {row} != {want}")
+        # A copy skips the other players' stage skills, but its run must move on as the
+        # full team's does (a pass that left is gone in every copy).
+        want_run = run_state(match.home)
+        for i, team in enumerate(mine):
+            if run_state(team) != want_run:
+                differ.append(f"cycle {state.cycle} copy {i}: run {run_state(team)} != "
+                              f"{want_run}")
         kicks += int(np.count_nonzero(full.kind[:11] == CommandKind.KICK))
     return match, mine, differ, kicks
 
