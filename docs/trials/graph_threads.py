@@ -6,13 +6,16 @@ Launches the graph (PPP players per process), waits 25 s for it to run, then rea
 every thread's run time (/proc/PID/task/TID/schedstat) of the referee, player and
 opponent processes 10 s apart and divides by the cycles of those 10 s (the match's
 own rate, from its summary): CYCLES must keep the match running past 35 s.
-ROS_DOMAIN_ID: the environment's, else 213.
+ROS_DOMAIN_ID: the environment's, else 213; the transport as the environment says (the
+bench's UDPv4 unless ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST). The logs go to a new
+temporary folder.
 """
 import json, os, re, subprocess, sys, time, collections
 home, away, ppp, cycles = sys.argv[1], sys.argv[2], sys.argv[3], sys.argv[4]
 env = dict(os.environ)
 env.setdefault("ROS_DOMAIN_ID", "213")
-run = f"/tmp/graph_threads_{home}_{ppp}"
+import tempfile
+run = tempfile.mkdtemp(prefix=f"graph_threads_{home}_{ppp}_")
 p = subprocess.Popen([sys.executable, "-m", "psp_ros.cli.main", "launch", "--home", home, "--away", away,
                       "--players-per-process", ppp, "--max-cycles", cycles, "--quiet", "--run-dir", run],
                      stdout=subprocess.PIPE, stderr=subprocess.STDOUT, env=env, text=True)
