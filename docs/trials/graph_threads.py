@@ -6,7 +6,9 @@ Launches the graph (PPP players per process), waits 25 s for it to run, then rea
 every thread's run time (/proc/PID/task/TID/schedstat) of the referee, player and
 opponent processes 10 s apart and divides by the cycles of those 10 s (the match's
 own rate, from its summary): CYCLES must keep the match running past 35 s.
-ROS_DOMAIN_ID: the environment's, else 213; the transport as the environment says (the
+Also prints, a cycle: each role's minor page faults and context switches (voluntary,
+involuntary; /proc/PID/stat and status), and the machine's UDP datagrams sent
+(/proc/net/snmp: every process of the machine counts). ROS_DOMAIN_ID: the environment's, else 213; the transport as the environment says (the
 bench's UDPv4 unless ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST). The logs go to a new
 temporary folder.
 """
@@ -27,23 +29,32 @@ def children(pid):
         role = "referee" if "referee" in args else "opponent" if "opponent" in args else "players"
         res[int(cpid)] = role
     return res
+def udp_sent():
+    rows = [line.split() for line in open("/proc/net/snmp") if line.startswith("Udp:")]
+    return int(rows[1][rows[0].index("OutDatagrams")])
 def sample(kids):
-    acc = collections.Counter()
+    acc, events = collections.Counter(), collections.Counter()
     for pid, role in kids.items():
         try:
+            events[(role, "minor faults")] += int(open(f"/proc/{pid}/stat").read().rsplit(")", 1)[1].split()[7])
             for tid in os.listdir(f"/proc/{pid}/task"):
                 name = open(f"/proc/{pid}/task/{tid}/comm").read().strip()
                 name = re.sub(r"[.\d]+$", "", name) if name.startswith("dds") else name
                 ns = int(open(f"/proc/{pid}/task/{tid}/schedstat").read().split()[0])
                 acc[(role, name)] += ns
+                for line in open(f"/proc/{pid}/task/{tid}/status"):
+                    key = line.split(":")[0]
+                    if key in ("voluntary_ctxt_switches", "nonvoluntary_ctxt_switches"):
+                        events[(role, key.split("_")[0] + " switches")] += int(line.split()[1])
         except FileNotFoundError:
             pass
-    return acc
+    events[("machine", "UDP datagrams sent")] = udp_sent()
+    return acc, events
 time.sleep(25)
 kids = children(p.pid)
-s0 = sample(kids); t0 = time.monotonic()
+(s0, e0) = sample(kids); t0 = time.monotonic()
 time.sleep(10)
-s1 = sample(kids); t1 = time.monotonic()
+(s1, e1) = sample(kids); t1 = time.monotonic()
 out = p.communicate()[0]
 summary = json.loads(out.strip().splitlines()[-1])
 rate = summary["cycles_per_second"]
@@ -57,3 +68,5 @@ for k in sorted(s1, key=lambda k: -(s1[k] - s0.get(k, 0))):
     if d > 1: print(f"  {k[0]:9s} {k[1]:16s} {d:8.1f}")
 print(f"  total {tot:.0f} µs a cycle; wall {1e6/rate:.0f} µs; cores busy {tot*rate/1e6:.2f}")
 print("  by role:", {r: round(v) for r, v in per_role.items()})
+print("  a cycle:", ", ".join(f"{r} {what} {(e1[(r, what)] - e0[(r, what)]) / n:.2f}"
+                            for r, what in sorted(e1)))

@@ -96,12 +96,10 @@ def _nearest(pts: Sequence[Sequence[float]], rows: Iterable[int], px: float, py:
         x, y = pts[i]
         dx, dy = x - px, y - py
         d = dx * dx + dy * dy
-        if d < best_d or best < 0:
-            if d != d:  # NaN
-                return i
-            best, best_d = i, d
-        elif d != d:
+        if d != d:  # NaN: argmin's answer
             return i
+        if d < best_d or best < 0:
+            best, best_d = i, d
     if best < 0:
         raise ValueError("no points to choose the nearest from")
     return best

@@ -38,7 +38,7 @@ from collections.abc import Mapping, Sequence
 import numpy as np
 
 from psp_ros.plans.eval import CompiledPlan, EvalContext, compile_plan
-from psp_ros.plans.nodes import ActionKind, Plan
+from psp_ros.plans.nodes import BALL_ACTIONS, ActionKind, Plan
 from psp_ros.sim.geometry import Pitch
 from psp_ros.sim.state import WorldState
 
@@ -77,9 +77,6 @@ def ball_path(plan: CompiledPlan, state: WorldState,
     return np.array(_roll_out(plan, state, binding))
 
 
-_MOVES_BALL = (ActionKind.PASS, ActionKind.DRIBBLE, ActionKind.SHOOT)
-
-
 def _roll_out(plan: CompiledPlan, state: WorldState, binding: Mapping[str, int]
               ) -> list[tuple[float, float]]:
     """``ball_path`` as a list of points. Each stage's targets are resolved in the
@@ -102,7 +99,7 @@ def _roll_out(plan: CompiledPlan, state: WorldState, binding: Mapping[str, int]
         resolved = [(ca.action.kind, binding[ca.action.role],
                      None if ca.target is None else _clamped(ca.target(ctx), hx, hy))
                     for ca in stage.actions]
-        ball = next((r for r in resolved if r[0] in _MOVES_BALL), None)
+        ball = next((r for r in resolved if r[0] in BALL_ACTIONS), None)
         ball_to = None if ball is None else ball[2]
         for kind, player, target in resolved:  # everyone arrives at the end of the stage
             if kind is ActionKind.MOVE or kind is ActionKind.DRIBBLE:
@@ -120,14 +117,9 @@ def features_of(
     plan: CompiledPlan, state: WorldState, binding: Mapping[str, int] | None = None
 ) -> np.ndarray:
     """The plan's feature vector (3,) in ``state`` (our frame)."""
-    if binding is None:
-        binding = plan.map_roles(state)
-    if binding is None:
+    path = ball_path(plan, state, binding)
+    if len(path) < 2:
         return np.zeros(N_FEATURES)
-    points = _roll_out(plan, state, binding)
-    if len(points) < 2:
-        return np.zeros(N_FEATURES)
-    path = np.array(points)
     pitch = plan.pitch
     ys = path[1:, 1]  # where the plan takes the ball, not where it is now
     to_goal = np.hypot(path[:, 0] - pitch.half_length, path[:, 1])

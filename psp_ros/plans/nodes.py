@@ -254,7 +254,11 @@ class ActionKind(enum.Enum):
 
     @property
     def moves_ball(self) -> bool:
-        return self in (ActionKind.PASS, ActionKind.DRIBBLE, ActionKind.SHOOT)
+        return self in BALL_ACTIONS
+
+
+#: The actions that play the ball (one per stage at most).
+BALL_ACTIONS = frozenset({ActionKind.PASS, ActionKind.DRIBBLE, ActionKind.SHOOT})
 
 
 @dataclass(frozen=True, slots=True)

@@ -3,10 +3,13 @@ that importing it never clashes with another directory's helpers)."""
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+from collections.abc import Iterator, Mapping
+from pathlib import Path
 
 import numpy as np
 
+from psp_ros.plans import CompiledPlan, compile_plan, load_pool
+from psp_ros.sim.geometry import Pitch
 from psp_ros.sim.state import N_PLAYERS, PlayMode, WorldState
 from psp_ros.teams.non_planning import ATTACKING, Style
 
@@ -48,3 +51,27 @@ def midfield_state(ball: tuple[float, float], opponents: Style) -> WorldState:
     ours[carrier] = b
     pos = np.vstack([ours, theirs])
     return build_state({i: (float(x), float(y)) for i, (x, y) in enumerate(pos)}, ball, carrier)
+
+
+POOL45 = Path(__file__).resolve().parents[2] / "config" / "plans" / "pool45"
+
+
+def pool45(pitch: Pitch) -> list[CompiledPlan]:
+    """The shipped 45-plan pool, compiled for ``pitch``."""
+    return [compile_plan(p, pitch) for p in load_pool(POOL45)]
+
+
+def match_states(home: str, seed: int, cycles: int = 900, every: int = 9
+                 ) -> Iterator[tuple[int, WorldState]]:
+    """(cycle, state) of every ``every``-th cycle of a headless match of ``home``
+    against opp_a: states real play gives (ties, crowds, the ball anywhere), for
+    comparing a computation with a reference. Each state is the match's own: read it
+    before asking for the next."""
+    from psp_ros.experiments.match import Match
+    from psp_ros.sim.config import load_sim_config
+
+    match = Match(home, "opp_a", load_sim_config(), seed)
+    for cycle in range(cycles):
+        state = match.step()
+        if cycle % every == 0:
+            yield cycle, state

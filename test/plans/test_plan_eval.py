@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-from pathlib import Path
-
 import numpy as np
 import pytest
 
@@ -375,15 +373,12 @@ def test_nearest_squares_distances_as_einsum_does() -> None:
 def test_role_maps_are_the_numpy_ones_on_match_states() -> None:
     # The role map computes in plain floats; this is the numpy algorithm it replaced
     # (nearest free field player, roles in declaration order), on real match states.
-    from psp_ros.experiments.match import Match
-    from psp_ros.plans import compile_plan, load_pool
+    from plan_states import match_states, pool45
+
     from psp_ros.plans.eval import EvalContext
-    from psp_ros.sim.config import load_sim_config
     from psp_ros.sim.state import N_PER_TEAM
 
-    cfg = load_sim_config()
-    pool = load_pool(Path(__file__).resolve().parents[2] / "config" / "plans" / "pool45")
-    plans = [compile_plan(p, cfg.pitch) for p in pool]
+    plans = pool45(PITCH)
 
     def reference(roles, state):
         free = np.ones(N_PER_TEAM, dtype=bool)
@@ -408,12 +403,8 @@ def test_role_maps_are_the_numpy_ones_on_match_states() -> None:
             free[best] = False
         return {name: binding[name] for name in roles.names}
 
-    match = Match("non-planning", "opp_a", cfg, 2)
     checked = 0
-    for cycle in range(900):
-        state = match.step()
-        if cycle % 9:
-            continue
+    for cycle, state in match_states("non-planning", 2):
         for plan in plans:
             assert plan.roles.map(state) == reference(plan.roles, state), (plan.name, cycle)
             checked += 1

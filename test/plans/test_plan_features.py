@@ -184,13 +184,12 @@ def test_switches_of_play_point_to_their_sideline(make_state, name, sideline) ->
 def test_features_are_those_of_a_roll_out_through_the_resolved_stages() -> None:
     # features_of resolves each stage's targets itself; this is the roll-out through
     # CompiledStage.resolve (what the executor runs), on real match states, bit for bit.
-    from psp_ros.experiments.match import Match
-    from psp_ros.plans.eval import EvalContext
-    from psp_ros.sim.config import load_sim_config
+    from plan_states import match_states, pool45
 
-    cfg = load_sim_config()
-    plans = [compile_plan(p, cfg.pitch) for p in load_pool(EXAMPLES.parent / "pool45")]
-    hx, hy = cfg.pitch.half_length, cfg.pitch.half_width
+    from psp_ros.plans.eval import EvalContext
+
+    plans = pool45(PITCH)
+    hx, hy = PITCH.half_length, PITCH.half_width
 
     def reference(plan, state, binding):
         projected = state.copy()
@@ -215,14 +214,10 @@ def test_features_are_those_of_a_roll_out_through_the_resolved_stages() -> None:
         to_goal = np.hypot(path[:, 0] - hx, path[:, 1])
         return path, np.array([max(0.0, path[1:, 1].max()) / hy,
                                max(0.0, -path[1:, 1].min()) / hy,
-                               (to_goal[0] - to_goal.min()) / cfg.pitch.length])
+                               (to_goal[0] - to_goal.min()) / PITCH.length])
 
-    match = Match("psp", "opp_a", cfg, 4)
     rolled = 0
-    for cycle in range(900):
-        state = match.step()
-        if cycle % 9:
-            continue
+    for _, state in match_states("psp", 4):
         for plan in plans:
             binding = plan.map_roles(state)
             if binding is None:
