@@ -51,10 +51,16 @@ class OpponentNode(LockstepResponder):
         self.respond_on(self.create_publisher(TeamCommand, topics.RIGHT_COMMAND,
                                               qos.COMMAND_PUB_QOS), p["exit_on_time_over"])
         self.get_logger().info(f"opponent {p['team']} ready")
+        self.first_cycle: int | None = None
 
     def answer(self, state: WorldState) -> bytes:
         """The right team's TeamCommand for ``state``, as ready CDR bytes (tested equal to
         ``team_commands_to_msg``'s message)."""
+        if self.first_cycle is None:
+            # Where a swapped-in opponent took over: its brain's first cycle (its
+            # command for it may still come too late and count as a miss).
+            self.first_cycle = state.cycle
+            self.get_logger().info(f"opponent {self.p['team']} plays from cycle {state.cycle}")
         commands = self._idle if self.team is None else self.team.act(state.mirrored())
         return team_commands_to_serialized(state.cycle, Side.RIGHT, commands)
 

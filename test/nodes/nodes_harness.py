@@ -22,6 +22,10 @@ from typing import Any
 import yaml
 
 STOP_TIMEOUT_S = 5.0
+# The learner settings of the node tests whose players learn: config/learning.yaml
+# updates theta every 3000 cycles, once in a 3000-cycle match; every 300 cycles it
+# moves ten times or more in these matches, a real check of the learners.
+LEARNING = {"update_every": 300, "step_size": 3000.0}
 
 
 
@@ -105,6 +109,17 @@ def children_of(run_dir: Path) -> dict[str, int]:
 
 def read_summary(run_dir: Path) -> dict[str, Any]:
     return json.loads((run_dir / "summary.json").read_text())
+
+
+def learning_psp(cfg: Any) -> Callable[[Any], Any]:
+    """A factory of the headless psp team with ``LEARNING``, for ``Match``: the team the
+    launcher's player nodes run a copy of when given ``home: psp, learning: LEARNING``."""
+    from psp_ros.config import config_dir, load_yaml
+    from psp_ros.experiments.match import build_team
+    from psp_ros.learning import load_learner_config
+
+    learner = load_learner_config({**load_yaml(config_dir() / "learning.yaml"), **LEARNING})
+    return lambda rng: build_team("psp", cfg, rng, learning=learner)
 
 
 def python_module(module: str, *args: str) -> list[str]:

@@ -13,11 +13,17 @@ import subprocess
 from collections.abc import Callable
 
 import pytest
-from nodes_harness import WorldWatcher, python_module, read_summary, wait_for
+from nodes_harness import (
+    LEARNING,
+    WorldWatcher,
+    learning_psp,
+    python_module,
+    read_summary,
+    wait_for,
+)
 
-from psp_ros.config import config_dir, load_yaml
-from psp_ros.experiments.match import Match, build_team
-from psp_ros.learning import load_learner_config
+from psp_ros.config import load_yaml
+from psp_ros.experiments.match import Match
 from psp_ros.ros.status import read_final_statuses
 from psp_ros.ros.summary import COMPARED_KEYS, headless_summary
 from psp_ros.sim.config import load_sim_config
@@ -25,9 +31,6 @@ from psp_ros.sim.config import load_sim_config
 CYCLES = 3000
 SEED = 1
 STOP_AFTER = 2000  # cycles before the match stopped by hand is stopped
-# config/learning.yaml updates theta every 3000 cycles, once in a 3000-cycle match and
-# at its last cycle; every 300 cycles it moves 10 times during the match: a real check.
-LEARNING = {"update_every": 300, "step_size": 3000.0}
 
 
 def cli(env: dict[str, str], *args: str, timeout: float = 60) -> subprocess.CompletedProcess:
@@ -37,9 +40,7 @@ def cli(env: dict[str, str], *args: str, timeout: float = 60) -> subprocess.Comp
 
 def headless_match(cycles: int = CYCLES) -> Match:
     cfg = load_sim_config()
-    learner = load_learner_config({**load_yaml(config_dir() / "learning.yaml"), **LEARNING})
-    match = Match(lambda rng: build_team("psp", cfg, rng, learning=learner), "opp_a", cfg,
-                  SEED)
+    match = Match(learning_psp(cfg), "opp_a", cfg, SEED)
     match.run(cycles)
     return match
 
