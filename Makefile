@@ -39,11 +39,11 @@ demo: setup
 	$(BIN)/psp-ros launch config/demo.yaml
 
 test: setup
-	$(BIN)/ruff check psp_ros test
+	$(BIN)/ruff check .
 	$(PY) -m pytest -q
 
 lint: setup
-	$(BIN)/ruff check psp_ros test
+	$(BIN)/ruff check .
 
 bench: setup
 	$(BIN)/psp-ros bench headless

@@ -10,10 +10,12 @@ import pstats
 import sys
 import time
 
-if len(sys.argv) > 2: sys.path.insert(0, sys.argv[2])
+if len(sys.argv) > 2:
+    sys.path.insert(0, sys.argv[2])
 from psp_ros.experiments.match import Match
 from psp_ros.ros.brain import make_player_brain
 from psp_ros.sim.config import load_sim_config
+
 cfg = load_sim_config()
 m = Match("psp", "opp_a", cfg, 1)
 states = [m.state] + [m.step() for _ in range(3000)]
@@ -23,12 +25,14 @@ for home in ("psp", "non-planning"):
     for rep in range(3):
         brains = [make_player_brain(home, cfg, 1, u) for u in range(1, 12)]
         if mode == "prof" and rep == 2 and home == "psp":
-            pr = cProfile.Profile(); pr.enable()
+            pr = cProfile.Profile()
+            pr.enable()
         t = time.perf_counter_ns()
         for s in states:
             for b in brains:
                 b.act(s)
         best = min(best, time.perf_counter_ns() - t)
         if mode == "prof" and rep == 2 and home == "psp":
-            pr.disable(); pstats.Stats(pr).sort_stats("tottime").print_stats(45)
+            pr.disable()
+            pstats.Stats(pr).sort_stats("tottime").print_stats(45)
     print(f"{home}: 11 brains {best/len(states)/1e3:.1f} µs a cycle")

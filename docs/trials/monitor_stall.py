@@ -28,23 +28,32 @@ w._on_state = on
 w.node.destroy_subscription(list(w.node.subscriptions)[0])
 from psp_ros_msgs.msg import WorldState
 from rclpy.qos import HistoryPolicy, QoSProfile, ReliabilityPolicy
-w.node.create_subscription(WorldState, "/psp/world_state", on, QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1000, reliability=ReliabilityPolicy.RELIABLE), raw=True)
+w.node.create_subscription(WorldState, "/psp/world_state", on,
+                           QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1000,
+                                      reliability=ReliabilityPolicy.RELIABLE), raw=True)
 time.sleep(float(sys.argv[1]))
 c = w.cycles
 u = [x for i, x in enumerate(c) if not (i and c[i-1] == x)]
 gaps = [(a, b) for a, b in zip(u, u[1:]) if b != a + 1]
 pauses = sorted(((stamps[i+1] - stamps[i]), c[i]) for i in range(len(stamps)-1))[-4:]
-print(sys.argv[2], "received", len(u), "gaps", gaps[:5], len(gaps), "longest pauses", [(round(p*1000), cy) for p, cy in pauses])
+print(sys.argv[2], "received", len(u), "gaps", gaps[:5], len(gaps),
+      "longest pauses", [(round(p*1000), cy) for p, cy in pauses])
 w.close()
 '''
-launch = subprocess.Popen([sys.executable, "-m", "psp_ros.cli.main", "launch", "--players-per-process", "11",
-                           "--max-cycles", "30000", "--quiet", "--run-dir", f"/tmp/monitor_stall_{dom}"], env=env,
+launch = subprocess.Popen([sys.executable, "-m", "psp_ros.cli.main", "launch",
+                           "--players-per-process", "11", "--max-cycles", "30000", "--quiet",
+                           "--run-dir", f"/tmp/monitor_stall_{dom}"], env=env,
                           stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
 time.sleep(12)
 w = subprocess.Popen([sys.executable, "-c", child, "14", "stopped"], env=env)
 w2 = subprocess.Popen([sys.executable, "-c", child, "14", "running"], env=env)
 time.sleep(6)
 for _ in range(3):
-    os.kill(w.pid, signal.SIGSTOP); time.sleep(0.3); os.kill(w.pid, signal.SIGCONT); time.sleep(1.0)
-w.wait(); w2.wait()
-launch.send_signal(signal.SIGINT); launch.wait(60)
+    os.kill(w.pid, signal.SIGSTOP)
+    time.sleep(0.3)
+    os.kill(w.pid, signal.SIGCONT)
+    time.sleep(1.0)
+w.wait()
+w2.wait()
+launch.send_signal(signal.SIGINT)
+launch.wait(60)

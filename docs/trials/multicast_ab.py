@@ -3,9 +3,13 @@
 python multicast_ab.py CYCLES HOME PLAYERS_PER_PROCESS ROUNDS [AWAY]
 (multicast: FASTDDS_DEFAULT_PROFILES_FILE=multicast-profiles.xml, beside this script)
 """
-import os, statistics, sys
+import os
+import statistics
+import sys
 from pathlib import Path
+
 from psp_ros.cli.bench_distributed import measure
+
 cyc, home, ppp, rounds = int(sys.argv[1]), sys.argv[2], int(sys.argv[3]), int(sys.argv[4])
 away = sys.argv[5] if len(sys.argv) > 5 else "opp_a"
 profiles = str(Path(__file__).resolve().with_name("multicast-profiles.xml"))

@@ -4,8 +4,10 @@ python send_together_ab.py CYCLES HOME ROUNDS RUN_DIR
 """
 import sys
 from pathlib import Path
+
 from psp_ros.cli import launch
 from psp_ros.cli.bench_distributed import measure
+
 cyc, home, rounds, run_dir = int(sys.argv[1]), sys.argv[2], int(sys.argv[3]), Path(sys.argv[4])
 spawn = launch.Launcher.spawn
 def spawn_apart(self, name, module, params, extra=None):
