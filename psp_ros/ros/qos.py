@@ -22,6 +22,10 @@
   with ``STATUS_SUB_QOS`` (transient local too, a few deep so a burst is not dropped
   on the reader's side); a VOLATILE subscriber is compatible but gets no history.
 - Launcher control (swap requests and results): RELIABLE, depth 10.
+- ``/psp/markers``: RELIABLE, KEEP_LAST depth 1, VOLATILE: RViz's and Foxglove's marker
+  subscribers are reliable (a best-effort writer would match neither), and a viewer
+  wants the newest picture only; with one sample kept, a stalled viewer cannot hold
+  the referee back.
 """
 
 from __future__ import annotations
@@ -61,3 +65,7 @@ STATUS_SUB_QOS = QoSProfile(
     reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL,
 )
 CONTROL_QOS = DIAGNOSTICS_QOS
+MARKERS_QOS = QoSProfile(
+    history=HistoryPolicy.KEEP_LAST, depth=1,
+    reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.VOLATILE,
+)

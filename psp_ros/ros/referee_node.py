@@ -43,6 +43,7 @@ from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from psp_ros_msgs.msg import PlayerCommand, TeamCommand
 from psp_ros_msgs.msg import WorldState as WorldStateMsg
 from rosgraph_msgs.msg import Clock
+from visualization_msgs.msg import MarkerArray
 
 from psp_ros.ros import qos, topics
 from psp_ros.ros.codec import (
@@ -52,6 +53,7 @@ from psp_ros.ros.codec import (
     sim_time,
     team_command_from_serialized,
 )
+from psp_ros.ros.markers import MatchMarkers
 from psp_ros.ros.params import (
     SEED_MAX,
     NodeConfigError,
@@ -97,6 +99,8 @@ PARAMS = (
     ParamSpec("expect_opponent", True, "whether an opponent node drives the right team"),
     ParamSpec("diagnostics_period", 1.0, "seconds between /diagnostics messages",
               range=(0.05, 3600.0)),
+    ParamSpec("markers_period", 0.1, "wall-clock seconds between /psp/markers messages, "
+              "sent only while subscribed; 0: no markers", range=(0.0, 3600.0)),
     ParamSpec("summary_path", "", "also write the end-of-match summary JSON to this file"),
     ParamSpec("linger", 0.5, "seconds to stay up after TIME_OVER so the last state is "
               "delivered", range=(0.0, 60.0)),
@@ -180,6 +184,12 @@ class RefereeNode(PspNode):
         self.create_subscription(TeamCommand, topics.RIGHT_COMMAND, self._on_team_command,
                                  qos.COMMAND_QOS, raw=True)
         self.create_wall_timer(p["diagnostics_period"], self._publish_diagnostics)
+        self._markers: MatchMarkers | None = None
+        if p["markers_period"] > 0:
+            self._markers = MatchMarkers(config)
+            self._pub_markers = self.create_publisher(MarkerArray, topics.MARKERS,
+                                                      qos.MARKERS_QOS)
+            self.create_wall_timer(p["markers_period"], self._publish_markers)
         self._startup_deadline = time.monotonic() + p["startup_timeout"]
         self.create_wall_timer(_TICK_S, self._on_tick)
         self._step_timer = self.create_wall_timer(
@@ -231,6 +241,13 @@ class RefereeNode(PspNode):
             self._end_match()
             return
         self._open_cycle()
+
+    def _publish_markers(self) -> None:
+        """The current state as markers, if anyone watches: building and sending them
+        costs about 0.8 ms (rclpy serialises the 28 nested markers), counting the
+        subscribers microseconds, so a match nobody watches does not pay for them."""
+        if self._pub_markers.get_subscription_count() > 0:
+            self._pub_markers.publish(self._markers.of(self._state))
 
     def _on_step_timer(self) -> None:
         if not self.lockstep:

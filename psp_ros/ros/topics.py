@@ -8,6 +8,7 @@
 | ``/psp/left/player_N/psp_status`` | psp_ros_msgs/PlanStatus | player N (PSP) | per decision |
 | ``/psp/right/command`` | psp_ros_msgs/TeamCommand | opponent | every cycle |
 | ``/diagnostics`` | diagnostic_msgs/DiagnosticArray | referee | 1 Hz |
+| ``/psp/markers`` | visualization_msgs/MarkerArray | referee | 10 Hz, while subscribed |
 | ``/psp/launcher/swap`` | std_msgs/String (a team name) | ``psp-ros swap-opponent`` | on demand |
 | ``/psp/launcher/swap_result`` | std_msgs/String (``ok NAME``/``error:``) | launcher | on demand |
 """
@@ -23,6 +24,7 @@ RIVAL_WORLD_STATE = ("the players answer the newest cycle they hear, so this mat
 CLOCK = "/clock"
 RIGHT_COMMAND = "/psp/right/command"
 DIAGNOSTICS = "/diagnostics"
+MARKERS = "/psp/markers"
 SWAP_REQUEST = "/psp/launcher/swap"
 SWAP_RESULT = "/psp/launcher/swap_result"
 

@@ -97,6 +97,24 @@ def test_inspector_sees_the_live_match(launch: Callable, ros_env: dict[str, str]
     rate = float(hz.stdout.split("average rate:")[1].split()[0])
     assert rate > 5.0, hz.stdout  # lockstep runs far faster than real time
 
+    # The match as markers, for RViz or Foxglove: the whole picture in each message,
+    # about ten a second (the referee's markers_period), however fast the match runs.
+    drawn = cli(ros_env, "topic", "echo", "/psp/markers", "--once", "--timeout", "30")
+    assert drawn.returncode == 0, drawn.stderr
+    markers = yaml.safe_load(drawn.stdout[: -len("---\n")])["markers"]
+    assert {m["ns"] for m in markers} == {"grass", "lines", "players", "headings", "ball",
+                                          "numbers", "score"}
+    players = next(m for m in markers if m["ns"] == "players")
+    assert len(players["points"]) == 22 and players["header"]["frame_id"] == "pitch"
+    score = next(m for m in markers if m["ns"] == "score")["text"]
+    cycle = int(score.split("cycle ")[1].split()[0])
+    stamp = players["header"]["stamp"]
+    assert stamp["sec"] * 10 + stamp["nanosec"] // 100_000_000 == cycle > 0
+    hz = cli(ros_env, "topic", "hz", "/psp/markers", "--duration", "2.5", "--timeout", "20")
+    assert hz.returncode == 0, hz.stderr
+    drawn_rate = float(hz.stdout.split("average rate:")[1].split()[0])
+    assert 2.0 < drawn_rate < 20.0 < rate, (hz.stdout, rate)
+
     # On the graph (the launcher's publisher) but silent: a clear exit 1, not a hang.
     silent = cli(ros_env, "topic", "hz", "/psp/launcher/swap_result", "--duration", "1",
                  "--timeout", "3")

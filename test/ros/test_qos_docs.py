@@ -25,6 +25,7 @@ PROFILES = {
     topics.player_status(1).replace("_1", "_N"): qos.STATUS_QOS,
     topics.CLOCK: qos.CLOCK_QOS,
     topics.DIAGNOSTICS: qos.DIAGNOSTICS_QOS,
+    topics.MARKERS: qos.MARKERS_QOS,
 }
 
 
