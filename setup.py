@@ -29,7 +29,7 @@ setup(
         *share_tree("config"),
         *share_tree("msg_schemas"),
     ],
-    install_requires=["numpy", "numba", "pymunk", "pyyaml", "matplotlib", "tqdm"],
+    install_requires=["numpy", "numba", "pymunk", "pyyaml", "matplotlib", "tqdm", "rosbags"],
     zip_safe=True,
     maintainer="psp_ros developers",
     description="Policy Search Planning for multi-agent cooperation on ROS 2",

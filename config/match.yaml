@@ -18,3 +18,4 @@ reset_trace: false       # psp with policy_in: keep theta, restart the trace and
 plot_window: 30.0        # RUN_DIR/goal_rate.png: simulated seconds per window; 0 = no plot
 respawn: 2               # restart a crashed player/opponent node up to this many times (0: never)
 node_scheduling: batch   # players and opponent under SCHED_BATCH (they do not preempt the referee); normal: SCHED_OTHER
+record: false            # true (or launch --record): the match's topics to RUN_DIR/bag (rosbag2, MCAP) from cycle 0

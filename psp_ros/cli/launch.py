@@ -31,6 +31,7 @@ import itertools
 import json
 import math
 import os
+import shutil
 import signal
 import subprocess
 import sys
@@ -117,6 +118,9 @@ class MatchLaunchConfig:
     # is still sending that state to the others; psp_ros.ros.scheduling)
     # or normal. The referee always runs under the normal policy.
     node_scheduling: str = "batch"
+    # Record the match's topics to a bag (RUN_DIR/bag, MCAP; psp-ros bag info reads it),
+    # from cycle 0: the referee waits for the recorder before kick-off.
+    record: bool = False
 
     def __post_init__(self) -> None:
         from psp_ros.teams import team_names
@@ -350,15 +354,19 @@ class Launcher:
         tmp.replace(self.run_dir / "children.json")
 
     def start(self) -> None:
-        """Start every node: referee first (it waits for the others before kick-off)."""
+        """Start every node: referee first (it waits for the others before kick-off);
+        with ``record``, the recorder before it."""
         c = self.cfg
         common = self._common()
         self.summary_path.unlink(missing_ok=True)
+        if c.record:
+            self.start_recorder()
         self.spawn("referee", "psp_ros.ros.referee_node", {
             **common, "mode": c.mode, "max_cycles": c.max_cycles,
             "lockstep_timeout": c.lockstep_timeout, "startup_timeout": c.startup_timeout,
             "cycle_period": c.cycle_period, "left_unums": list(c.players),
-            "expect_opponent": c.opponent, "summary_path": str(self.summary_path)})
+            "expect_opponent": c.opponent, "summary_path": str(self.summary_path),
+            "wait_for_recorder": c.record})
         for pattern in ("final_status_player_*.json", "policy_player_*.yaml"):
             for old in self.run_dir.glob(pattern):
                 old.unlink()
@@ -405,6 +413,23 @@ class Launcher:
         finally:
             node.destroy_node()
 
+    @property
+    def bag_path(self) -> Path:
+        return self.run_dir / "bag"
+
+    def start_recorder(self) -> Child:
+        """``psp-ros bag record`` of the match's topics into RUN_DIR/bag (a bag a run
+        folder held from an earlier match is replaced, like its other files)."""
+        if self.bag_path.exists():
+            shutil.rmtree(self.bag_path)
+        log_path = self.run_dir / "recorder.log"
+        cmd = [sys.executable, "-m", "psp_ros.cli.main", "bag", "record", "-o",
+               str(self.bag_path)]
+        child = Child("recorder", self._popen("recorder", cmd, log_path, "wb"), log_path, cmd)
+        self.children["recorder"] = child
+        self._write_children()
+        return child
+
     def start_opponent(self, team: str) -> Child:
         self.opponents_started += 1
         name = "opponent" if self.opponents_started == 1 else \
@@ -432,8 +457,12 @@ class Launcher:
         return f"ok {team}"
 
     def stop(self) -> None:
-        stop_children([*self.children.values(), *self._retired], self.cfg.sigint_timeout,
-                      self.cfg.sigterm_timeout)
+        """Stop every node, the recorder last (it records until the others have gone)."""
+        nodes = [c for c in [*self.children.values(), *self._retired] if c.name != "recorder"]
+        stop_children(nodes, self.cfg.sigint_timeout, self.cfg.sigterm_timeout)
+        recorder = self.children.get("recorder")
+        if recorder is not None:
+            stop_children([recorder], self.cfg.sigint_timeout, self.cfg.sigterm_timeout)
 
     # --- run -------------------------------------------------------------------------
     def say(self, text: str) -> None:
@@ -486,6 +515,7 @@ class Launcher:
                 if not self.report_learners(summary) and code == 0:
                     code = 1
                 self.report_plot(summary)
+                self.report_bag()
                 print(json.dumps(summary), file=self.out, flush=True)
             elif code == 0:
                 code = 1
@@ -566,6 +596,18 @@ class Launcher:
             self.say(f"goal-rate plot not written: {type(exc).__name__}: {exc}")
             return
         self.say(f"goal-rate plot: {self.plot_path}")
+
+    def report_bag(self) -> None:
+        """The recorder's own account of the bag (it has stopped by now), if recording."""
+        recorder = self.children.get("recorder")
+        if recorder is None:
+            return
+        text = recorder.log_path.read_text(errors="replace")
+        at = text.rfind("bag: ")
+        if at < 0:
+            self.say(f"no bag was written; see {recorder.log_path}")
+        else:
+            self.say(text[at:].rstrip() + f"\n  (psp-ros bag info {self.bag_path})")
 
     def _kill_all(self) -> None:
         for c in [*self.children.values(), *self._retired]:
@@ -927,6 +969,9 @@ def register(sub: argparse._SubParsersAction) -> None:
                    help="override the home team (e.g. psp: the learning team)")
     p.add_argument("--away", default=None, help="override the opponent team")
     p.add_argument("--quiet", action="store_true", help="no live status line")
+    p.add_argument("--record", action="store_true", default=None,
+                   help="record the match's topics to RUN_DIR/bag (rosbag2, MCAP) from "
+                        "cycle 0 (match YAML: record)")
     p.set_defaults(func=run_launch)
 
     s = sub.add_parser("swap-opponent", help="replace the running opponent node",
@@ -944,7 +989,7 @@ def run_launch(args: argparse.Namespace) -> int:
     path = args.config if args.config is not None else config_dir() / "match.yaml"
     cfg = load_match_config(path, players_per_process=args.players_per_process,
                             seed=args.seed, max_cycles=args.max_cycles, home=args.home,
-                            away=args.away)
+                            away=args.away, record=args.record)
     try:
         check_config(cfg)
     except ConfigError as exc:  # the pool, policy or learner settings the file names

@@ -47,7 +47,7 @@ class _Subcommands(argparse._SubParsersAction):
 
 
 def build_parser() -> argparse.ArgumentParser:
-    from psp_ros.cli import bench, experiment, launch, match, plan_values, team, topic
+    from psp_ros.cli import bag, bench, experiment, launch, match, plan_values, team, topic
     from psp_ros.plans import cli as plans
 
     parser = CommandParser(
@@ -55,7 +55,7 @@ def build_parser() -> argparse.ArgumentParser:
         description="Policy Search Planning on ROS 2: matches, plans, learning, tools.",
     )
     sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
-    for module in (match, bench, plans, experiment, plan_values, launch, topic, team):
+    for module in (match, bench, plans, experiment, plan_values, launch, topic, team, bag):
         module.register(sub)
     return parser
 
@@ -66,6 +66,7 @@ _ROS_COMMANDS = ("launch", "swap-opponent", "topic", "node", "team")
 def uses_ros(args: argparse.Namespace) -> bool:
     """Whether the command joins a ROS graph (and so reads ROS_DOMAIN_ID)."""
     return (args.command in _ROS_COMMANDS
+            or (args.command == "bag" and args.verb == "record")
             or getattr(args, "which", None) == "distributed"
             or getattr(args, "mode", None) == "distributed")
 

@@ -186,9 +186,10 @@ class Graph:
 
 
 @contextlib.contextmanager
-def graph(spin_time: float, settle: str = "") -> Iterator[Graph]:
-    """A graph participant for ``spin_time`` s of discovery; with ``settle`` (the
-    command's words, for its warning) until the graph stops changing."""
+def graph(spin_time: float, settle: str = "", name: str = "_psp_ros_cli") -> Iterator[Graph]:
+    """A graph participant (a hidden node, ``name`` and the pid) for ``spin_time`` s of
+    discovery; with ``settle`` (the command's words, for its warning) until the graph
+    stops changing."""
     import rclpy
     from rclpy.signals import SignalHandlerOptions
 
@@ -200,7 +201,7 @@ def graph(spin_time: float, settle: str = "") -> Iterator[Graph]:
     # No rclpy signal handlers: Ctrl-C raises KeyboardInterrupt (psp-ros reports it).
     rclpy.init(context=context, signal_handler_options=SignalHandlerOptions.NO)
     executor = make_executor(context=context)
-    node = rclpy.create_node(f"_psp_ros_cli_{os.getpid()}", context=context,
+    node = rclpy.create_node(f"{name}_{os.getpid()}", context=context,
                              start_parameter_services=False)
     executor.add_node(node)
     g = Graph(node, executor)

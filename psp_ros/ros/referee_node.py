@@ -99,6 +99,9 @@ PARAMS = (
     ParamSpec("expect_opponent", True, "whether an opponent node drives the right team"),
     ParamSpec("diagnostics_period", 1.0, "seconds between /diagnostics messages",
               range=(0.05, 3600.0)),
+    ParamSpec("wait_for_recorder", False, "before kick-off, also wait (startup_timeout at "
+              "most) until a bag recorder (psp-ros bag record) reads the world state, so "
+              "that it records the match from cycle 0"),
     ParamSpec("markers_period", 0.1, "wall-clock seconds between /psp/markers messages, "
               "sent only while subscribed; 0: no markers", range=(0.0, 3600.0)),
     ParamSpec("summary_path", "", "also write the end-of-match summary JSON to this file"),
@@ -196,6 +199,7 @@ class RefereeNode(PspNode):
             p["lockstep_timeout"] if self.lockstep else p["cycle_period"], self._on_step_timer)
         self._step_timer.cancel()
         self._startup = True
+        self._recorder_seen_at: float | None = None
         self._next_publishers_warning = 0.0
         self._open_cycle()
         self.get_logger().info(
@@ -260,17 +264,35 @@ class RefereeNode(PspNode):
         """Republish the open cycle for nodes that joined (or restarted) since."""
         now = time.monotonic()
         if self._startup:
-            if self._missing == 0 or now >= self._startup_deadline:
+            if (self._missing == 0 and self._recorder_ready(now)) \
+                    or now >= self._startup_deadline:
                 if self._missing:
                     self.get_logger().warning(
                         f"kick-off without {self._missing_names()} after "
                         f"{self.p['startup_timeout']} s")
+                if not self._recorder_ready(now):
+                    self.get_logger().warning(
+                        f"kick-off without the recorder after {self.p['startup_timeout']} s: "
+                        f"it records from when it joins")
                 self._kick_off()
             else:
                 self._republish()
         elif self.lockstep and self._waiting and now - self._opened_at >= _REPUBLISH_S:
             self._republish()
             self._opened_at = now
+
+    def _recorder_ready(self, now: float) -> bool:
+        """With wait_for_recorder: whether a recorder has read the world state for a
+        tick (it then has cycle 0, republished each tick, and its commands)."""
+        if not self.p["wait_for_recorder"]:
+            return True
+        if self._recorder_seen_at is None:
+            readers = self.get_subscriptions_info_by_topic(topics.WORLD_STATE)
+            if any(r.node_name.startswith(topics.RECORDER_NODE) for r in readers):
+                self._recorder_seen_at = now
+                self.get_logger().info("recorder reading the world state")
+            return False
+        return now - self._recorder_seen_at >= _TICK_S
 
     def _republish(self) -> None:
         cycle = self._state.cycle
@@ -367,7 +389,8 @@ class RefereeNode(PspNode):
         self._missing -= 1
         if self._missing == 0 and self.lockstep:
             if self._startup:
-                self._kick_off()
+                if self._recorder_ready(time.monotonic()):
+                    self._kick_off()  # else at a tick, once the recorder reads
             else:
                 self._advance()
 

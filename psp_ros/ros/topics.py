@@ -31,6 +31,9 @@ SWAP_RESULT = "/psp/launcher/swap_result"
 REFEREE_NODE = "referee"
 OPPONENT_NODE = "opponent"
 LAUNCHER_NODE = "launcher"
+# psp-ros bag record's hidden node is this and its pid; a referee with wait_for_recorder
+# looks for a reader of the world state so named before kick-off.
+RECORDER_NODE = "_psp_ros_recorder"
 
 
 def player_command(unum: int) -> str:

@@ -1,0 +1,183 @@
+"""``psp-ros bag record`` and ``psp-ros bag info``: rosbag2 files, without rosbag2.
+
+``record`` with no topic records the match's topics (``psp_ros.ros.recorder``), which it
+subscribes to at once, before the match has started; ``-a`` records every topic of the
+graph as it appears, and named topics are recorded once they appear. The bag is a new
+rosbag2 folder (MCAP by default) that ``ros2 bag``, Foxglove and ``rosbags`` read. It
+stops on Ctrl-C, SIGTERM or after ``--duration`` seconds, and always closes the bag.
+"""
+
+from __future__ import annotations
+
+import argparse
+import signal
+import sys
+import time
+from pathlib import Path
+from typing import Any
+
+import yaml
+
+from psp_ros.cli.args import positive_float
+
+_DISCOVERY_S = 0.5  # -a and named topics: look for new topics this often
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    from psp_ros.ros.recorder import STORAGES
+
+    b = sub.add_parser("bag", help="record topics to a rosbag2 file (MCAP), or describe one")
+    verbs = b.add_subparsers(dest="verb", required=True, metavar="{record,info}")
+    p = verbs.add_parser("record", help="record topics of the live graph to a new bag")
+    p.add_argument("topics", nargs="*", metavar="TOPIC",
+                   help="topics to record, once they appear (default: the match's "
+                        "topics, from before it starts)")
+    p.add_argument("-a", "--all", action="store_true",
+                   help="record every topic of the graph, as it appears")
+    p.add_argument("-o", "--output", default=None,
+                   help="the bag's folder, which must not exist yet (default: "
+                        "rosbag2_YYYY_MM_DD-HH_MM_SS here)")
+    p.add_argument("-s", "--storage", choices=STORAGES, default="mcap",
+                   help="storage format (default mcap, as rosbag2 on Kilted)")
+    p.add_argument("--duration", type=positive_float, default=None,
+                   help="stop after S seconds (default: at Ctrl-C or SIGTERM)")
+    p.add_argument("--sim-time", action="store_true",
+                   help="stamp each message with the simulated time of the newest world "
+                        "state (0.1 s a cycle) instead of the time it came: a lockstep "
+                        "match then plays back at match speed")
+    p.set_defaults(func=bag_record)
+    p = verbs.add_parser("info", help="topics, types, message counts and time span of a bag")
+    p.add_argument("bag", help="a rosbag2 folder")
+    p.set_defaults(func=bag_info)
+
+
+def _output(args: argparse.Namespace) -> Path | str:
+    """The new bag's folder, or what is wrong with it."""
+    path = Path(args.output) if args.output else \
+        Path(time.strftime("rosbag2_%Y_%m_%d-%H_%M_%S"))
+    if path.exists():
+        return (f"{path} already exists: give another -o (a bag is never written over "
+                f"or added to)")
+    if not path.parent.is_dir():
+        return f"no folder {str(path.parent)!r} to write {path.name} in (create it first)"
+    return path
+
+
+def bag_record(args: argparse.Namespace) -> int:
+    from rclpy.task import Future
+
+    from psp_ros.cli.topic import graph, graph_advice
+    from psp_ros.ros import topics
+    from psp_ros.ros.recorder import Recorder, UnknownType, adapted_qos, match_topics
+    from psp_ros.ros.runtime import die_with_parent
+
+    if args.all and args.topics:
+        print("psp-ros bag record: error: give topics or -a, not both", file=sys.stderr)
+        return 2
+    path = _output(args)
+    if isinstance(path, str):
+        print(f"psp-ros bag record: error: {path}", file=sys.stderr)
+        return 2
+    wanted = {t if t.startswith("/") else "/" + t for t in args.topics}
+    known = {name: (kind, profile) for name, kind, profile in match_topics()}
+    stop: Future = Future()
+
+    def on_signal(signum: int, _frame: Any) -> None:
+        if not stop.done():  # end the spin; the bag is closed after it, never mid-write
+            stop.set_result(signum)
+
+    previous = {s: signal.signal(s, on_signal) for s in (signal.SIGINT, signal.SIGTERM)}
+    die_with_parent()  # a launcher's recorder: SIGTERM when the launcher dies
+    try:
+        with graph(0.0, name=topics.RECORDER_NODE) as g:
+            recorder = Recorder(g.node, path, args.storage, args.sim_time)
+            try:
+                if not args.all and not wanted:
+                    for name, (kind, profile) in known.items():
+                        recorder.add(name, kind, profile)
+                    what = f"the match's {len(known)} topics"
+                else:
+                    what = "every topic as it appears" if args.all else \
+                        f"{', '.join(sorted(wanted))} as they appear"
+                    for name in sorted(wanted & known.keys()):
+                        recorder.add(name, *known[name])
+                    skipped: set[str] = set()
+
+                    def discover() -> None:
+                        mine = g.node.get_fully_qualified_name()
+                        for name, types in g.topic_types().items():
+                            if name in recorder.counts or name in skipped \
+                                    or not (args.all or name in wanted):
+                                continue
+                            pubs = [p for p in g.node.get_publishers_info_by_topic(name)
+                                    if f"{p.node_namespace.rstrip('/')}/{p.node_name}"
+                                    != mine]
+                            if not pubs:
+                                continue  # only subscribers so far: no QoS to match yet
+                            try:
+                                recorder.add(name, types[0], adapted_qos(pubs))
+                            except UnknownType as exc:
+                                skipped.add(name)
+                                print(f"psp-ros bag record: warning: not recording {exc}",
+                                      file=sys.stderr, flush=True)
+
+                    discover()
+                    g.node.create_timer(_DISCOVERY_S, discover)
+                until = f" for {args.duration:g} s" if args.duration else \
+                    " (Ctrl-C to stop)"
+                print(f"recording {what} to {path}{until}", flush=True)
+                g.spin_until(stop, args.duration)
+            finally:
+                recorder.close()
+            print(recorder.summary(), flush=True)
+            if not any(c.messages for c in recorder.counts.values()):
+                print(f"psp-ros bag record: warning: no message was recorded. "
+                      f"{graph_advice()}", file=sys.stderr)
+    finally:
+        for s, handler in previous.items():
+            signal.signal(s, handler)
+    return 0
+
+
+def _when(ns: int) -> str:
+    """A bag time: seconds, and the UTC date when it is a time of receipt (not the
+    simulated time that --sim-time stamps, which starts at 0)."""
+    text = f"{ns / 1e9:.3f} s"
+    if ns > 10**18:  # after 2001: a wall-clock time
+        text += time.strftime(" (%Y-%m-%d %H:%M:%S UTC)", time.gmtime(ns / 1e9))
+    return text
+
+
+def bag_info(args: argparse.Namespace) -> int:
+    from rosbags.rosbag2 import Reader
+
+    path = Path(args.bag)
+    if not (path / "metadata.yaml").is_file():
+        what = "no such folder" if not path.exists() else "no metadata.yaml in it"
+        print(f"psp-ros bag info: error: {path} is not a rosbag2 folder ({what})",
+              file=sys.stderr)
+        return 2
+    try:
+        info = yaml.safe_load((path / "metadata.yaml").read_text())["rosbag2_bagfile_information"]
+        reader = Reader(path)
+        reader.open()
+    except Exception as exc:  # rosbags raises its own errors for damaged bags
+        print(f"psp-ros bag info: error: {path}: cannot read it ({exc})", file=sys.stderr)
+        return 2
+    try:
+        files = sorted(p.name for p in path.iterdir() if p.name != "metadata.yaml")
+        size = sum(p.stat().st_size for p in path.iterdir())
+        print(f"Files:      {', '.join(files)}")
+        print(f"Bag size:   {size / 2**20:.1f} MiB")
+        print(f"Storage id: {info.get('storage_identifier', '?')}")
+        if reader.message_count:
+            print(f"Duration:   {reader.duration / 1e9:.3f} s")
+            print(f"Start:      {_when(reader.start_time)}")
+            print(f"End:        {_when(reader.end_time)}")
+        print(f"Messages:   {reader.message_count}")
+        print("Topics:")
+        for conn in sorted(reader.connections, key=lambda c: c.topic):
+            print(f"  {conn.topic} [{conn.msgtype}]: {conn.msgcount}")
+    finally:
+        reader.close()
+    return 0

@@ -1,0 +1,200 @@
+"""Recording topics of the live graph to a rosbag2, the way ``ros2 bag record`` does.
+
+rosbag2 is not installable here (no ros2cli); the ``rosbags`` library writes the same
+format (MCAP by default, as rosbag2 on Kilted; or SQLite 3), which ``ros2 bag``,
+Foxglove and ``rosbags`` itself read. Messages are written as the CDR bytes that came
+in (raw subscriptions: nothing is deserialised), each topic with its type's definition
+and RIHS01 hash, worked out from the installed interface files (``<prefix>/share/PKG/
+msg/*.msg``) on top of Kilted's standard interfaces, so a reader needs no psp_ros.
+
+Timestamps are the time of receipt (``ros2 bag record``'s), or with ``sim_time`` the
+simulated time of the newest world state received: 0.1 s a cycle, so a lockstep match
+recorded at hundreds of cycles a second plays back at match speed.
+"""
+
+from __future__ import annotations
+
+import sys
+import time
+from collections.abc import Iterable
+from dataclasses import dataclass, field
+from functools import partial
+from pathlib import Path
+from typing import Any
+
+from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+
+from psp_ros.ros import qos, topics
+from psp_ros.ros.codec import world_state_from_serialized
+from psp_ros.sim.state import N_PER_TEAM
+
+STORAGES = ("mcap", "sqlite3")
+# A recorder's own queue: it must not drop what it has been sent while it writes.
+READER_DEPTH = 1000
+
+
+def recording_qos(profile: QoSProfile) -> QoSProfile:
+    """``profile`` (a topic's QoS) with a reader queue deep enough for a recorder."""
+    return QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=READER_DEPTH,
+                      reliability=profile.reliability, durability=profile.durability)
+
+
+def match_topics() -> list[tuple[str, str, QoSProfile]]:
+    """(topic, type, QoS to record it with) of every topic a match publishes
+    (``psp_ros.ros.topics``): known in advance, so they are subscribed before the
+    match starts and the recording has its first cycle."""
+    out = [(topics.WORLD_STATE, "psp_ros_msgs/msg/WorldState", qos.WORLD_STATE_QOS),
+           (topics.CLOCK, "rosgraph_msgs/msg/Clock", qos.CLOCK_QOS),
+           (topics.RIGHT_COMMAND, "psp_ros_msgs/msg/TeamCommand", qos.COMMAND_QOS),
+           (topics.DIAGNOSTICS, "diagnostic_msgs/msg/DiagnosticArray", qos.DIAGNOSTICS_QOS),
+           (topics.MARKERS, "visualization_msgs/msg/MarkerArray", qos.MARKERS_QOS),
+           (topics.SWAP_REQUEST, "std_msgs/msg/String", qos.CONTROL_QOS),
+           (topics.SWAP_RESULT, "std_msgs/msg/String", qos.CONTROL_QOS)]
+    for unum in range(1, N_PER_TEAM + 1):
+        out.append((topics.player_command(unum), "psp_ros_msgs/msg/PlayerCommand",
+                    qos.COMMAND_QOS))
+        out.append((topics.player_status(unum), "psp_ros_msgs/msg/PlanStatus",
+                    qos.STATUS_QOS))
+    return [(name, kind, recording_qos(profile)) for name, kind, profile in out]
+
+
+def adapted_qos(publishers: list[Any]) -> QoSProfile:
+    """A recorder's QoS for a topic with these publishers' endpoint infos: reliable
+    unless one of them is best effort, transient local only if all of them are (the
+    rules of ``ros2 bag record``: the reader matches every publisher)."""
+    reliable = bool(publishers) and all(
+        p.qos_profile.reliability == ReliabilityPolicy.RELIABLE for p in publishers)
+    latched = bool(publishers) and all(
+        p.qos_profile.durability == DurabilityPolicy.TRANSIENT_LOCAL for p in publishers)
+    return QoSProfile(
+        history=HistoryPolicy.KEEP_LAST, depth=READER_DEPTH,
+        reliability=ReliabilityPolicy.RELIABLE if reliable else ReliabilityPolicy.BEST_EFFORT,
+        durability=DurabilityPolicy.TRANSIENT_LOCAL if latched else DurabilityPolicy.VOLATILE)
+
+
+def interface_dirs() -> list[Path]:
+    """Where installed interface packages keep their definitions: ``share/`` of every
+    AMENT_PREFIX_PATH entry, and of this Python's prefix (the ros-* wheels')."""
+    import os
+
+    prefixes = [p for p in os.environ.get("AMENT_PREFIX_PATH", "").split(os.pathsep) if p]
+    prefixes.append(sys.prefix)
+    return [Path(p) / "share" for p in prefixes]
+
+
+def typestore_for(msgtypes: Iterable[str]) -> Any:
+    """Kilted's standard interfaces, plus every installed package ``msgtypes`` name
+    that the store does not know (all of its .msg files, so nested types resolve)."""
+    from rosbags.typesys import Stores, get_typestore
+
+    store = get_typestore(Stores.ROS2_KILTED)
+    register_packages(store, msgtypes)
+    return store
+
+
+def register_packages(store: Any, msgtypes: Iterable[str]) -> None:
+    """Add to ``store`` the installed packages of the ``msgtypes`` it does not know."""
+    from rosbags.typesys import get_types_from_msg
+
+    wanted = {t.split("/")[0] for t in msgtypes if t not in store.fielddefs}
+    for pkg in sorted(wanted):
+        for share in interface_dirs():
+            files = sorted((share / pkg / "msg").glob("*.msg"))
+            if files:
+                types: dict[str, Any] = {}
+                for f in files:
+                    types.update(get_types_from_msg(f.read_text(), f"{pkg}/msg/{f.stem}"))
+                store.register(types)
+                break
+
+
+class UnknownType(ValueError):
+    """A topic's type has no definition this recorder can find."""
+
+
+@dataclass
+class TopicCount:
+    msgtype: str
+    messages: int = 0
+
+
+@dataclass
+class Recorder:
+    """Raw subscriptions on ``node`` written to a new bag at ``path``."""
+
+    node: Any
+    path: Path
+    storage: str = "mcap"
+    sim_time: bool = False
+    counts: dict[str, TopicCount] = field(default_factory=dict)
+
+    def __post_init__(self) -> None:
+        from rosbags.rosbag2 import StoragePlugin, Writer
+
+        plugin = {"mcap": StoragePlugin.MCAP, "sqlite3": StoragePlugin.SQLITE3}[self.storage]
+        self._writer = Writer(self.path, version=9, storage_plugin=plugin)
+        self._writer.open()
+        self._store = typestore_for(t for _, t, _ in match_topics())
+        self._stamp_ns = 0
+        self.cycles: set[int] = set()
+        self.world_states = 0
+        self.bad_world_states = 0
+        self._subs: list[Any] = []
+
+    def add(self, topic: str, msgtype: str, profile: QoSProfile) -> None:
+        """Record ``topic`` (type ``pkg/msg/Name``) from now on, with reader QoS ``profile``."""
+        from psp_ros.ros.introspect import full_type_name, import_message_type
+
+        msgtype = full_type_name(msgtype)
+        register_packages(self._store, [msgtype])  # a package outside the known ones
+        if msgtype not in self._store.fielddefs:
+            raise UnknownType(f"{topic}: no definition of {msgtype} found under "
+                              f"{', '.join(str(d) for d in interface_dirs())}")
+        conn = self._writer.add_connection(topic, msgtype, typestore=self._store,
+                                           serialization_format="cdr")
+        self.counts[topic] = TopicCount(msgtype)
+        self._subs.append(self.node.create_subscription(
+            import_message_type(msgtype), topic, partial(self._on_message, conn, topic),
+            profile, raw=True))
+
+    def _on_message(self, conn: Any, topic: str, data: bytes) -> None:
+        if topic == topics.WORLD_STATE:
+            self.world_states += 1
+            try:
+                cycle = world_state_from_serialized(data).cycle
+            except ValueError:
+                self.bad_world_states += 1  # recorded all the same: it was on the wire
+            else:
+                self.cycles.add(cycle)
+                if self.sim_time:
+                    self._stamp_ns = cycle * 100_000_000
+        stamp = self._stamp_ns if self.sim_time else time.time_ns()
+        self._writer.write(conn, stamp, data)
+        self.counts[topic].messages += 1
+
+    def missing_cycles(self) -> int:
+        """Cycles between the first and last world state recorded that none came for."""
+        if not self.cycles:
+            return 0
+        return max(self.cycles) - min(self.cycles) + 1 - len(self.cycles)
+
+    def close(self) -> None:
+        for sub in self._subs:
+            self.node.destroy_subscription(sub)
+        self._subs.clear()
+        self._writer.close()
+
+    def summary(self) -> str:
+        """What was recorded, a line per topic that had messages, and what is missing."""
+        total = sum(c.messages for c in self.counts.values())
+        lines = [f"bag: {self.path} ({self.storage}), {total} messages"]
+        for topic, c in sorted(self.counts.items()):
+            if c.messages:
+                lines.append(f"  {topic} [{c.msgtype}]: {c.messages}")
+        if self.cycles:
+            lo, hi = min(self.cycles), max(self.cycles)
+            missing = self.missing_cycles()
+            lines.append(f"  world states of cycles {lo}..{hi}"
+                         + (f": {missing} cycles missing (the recorder fell behind)"
+                            if missing else ", none missing"))
+        return "\n".join(lines)

@@ -1,0 +1,94 @@
+"""``psp-ros launch --record``: the match's topics in a bag, from cycle 0, as played.
+
+The bag's world states are the headless match's states of the same seed, cycle for
+cycle, and a player's recorded commands are the headless team's commands for him: what
+was recorded is what was played, with nothing missing.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from typing import Any
+
+import numpy as np
+import pytest
+from nodes_harness import alive, children_of, python_module
+from rosbags.rosbag2 import Reader
+
+from psp_ros.experiments.match import Match
+from psp_ros.ros import topics
+from psp_ros.ros.recorder import typestore_for
+from psp_ros.sim.config import load_sim_config
+
+CYCLES = 600
+SEED = 2
+UNUM = 9
+
+
+class Recording:
+    """A team that notes player UNUM's command of every cycle it acts in."""
+
+    def __init__(self, team: Any) -> None:
+        self.team, self.name = team, team.name
+        self.commands: dict[int, tuple[int, float, float]] = {}
+
+    def act(self, state: Any) -> Any:
+        cmd = self.team.act(state)
+        i = UNUM - 1
+        self.commands[state.cycle] = (int(cmd.kind[i]), float(cmd.power[i]),
+                                      float(cmd.direction[i]))
+        return cmd
+
+
+def headless() -> tuple[dict[int, Any], dict[int, tuple[int, float, float]]]:
+    """The state of each cycle and player UNUM's command in it, headless."""
+    match = Match("non-planning", "opp_a", load_sim_config(), SEED)
+    match.home = home = Recording(match.home)
+    states = {0: match.state}
+    for _ in range(CYCLES):
+        state = match.step()
+        states[state.cycle] = state.copy()
+    return states, home.commands
+
+
+@pytest.mark.ros
+def test_a_recorded_match_is_the_match_played(launch: Callable, spawn: Callable) -> None:
+    launcher, run_dir = launch(max_cycles=CYCLES, seed=SEED, players_per_process=11,
+                               record=True)
+    assert launcher.wait(timeout=180) == 0, launcher.output()[-3000:]
+    out = launcher.output()
+    bag = run_dir / "bag"
+    assert f"world states of cycles 0..{CYCLES}, none missing" in out, out[-3000:]
+    assert f"(psp-ros bag info {bag})" in out
+    assert not alive(children_of(run_dir)["recorder"])  # stopped with the match
+
+    states, commands = headless()
+
+    kinds = ["psp_ros_msgs/msg/WorldState", "psp_ros_msgs/msg/PlayerCommand"]
+    store = typestore_for(kinds)
+    seen: set[int] = set()
+    recorded_commands = {}
+    with Reader(bag) as reader:
+        wanted = [c for c in reader.connections
+                  if c.topic in (topics.WORLD_STATE, topics.player_command(UNUM))]
+        for conn, _, raw in reader.messages(connections=wanted):
+            msg = store.deserialize_cdr(raw, conn.msgtype)
+            if conn.topic == topics.WORLD_STATE:
+                s = states[msg.cycle]
+                assert (msg.ball.x, msg.ball.y) == tuple(s.ball_pos.tolist()), msg.cycle
+                assert np.array_equal([(p.x, p.y) for p in msg.players], s.pos), msg.cycle
+                assert (msg.score_left, msg.score_right) == s.score
+                seen.add(msg.cycle)
+            else:
+                recorded_commands[msg.cycle] = (msg.kind, msg.power, msg.direction)
+    assert seen == set(range(CYCLES + 1))
+    assert recorded_commands == commands
+
+    info = spawn("info", python_module("psp_ros.cli.main", "bag", "info", str(bag)))
+    assert info.proc.wait(timeout=60) == 0
+    text = info.log_path.read_text()
+    assert "Storage id: mcap" in text
+    # Cycle 0 more than once: the referee republishes it until kick-off, and every node
+    # answers each time (all of it was on the wire, so all of it is in the bag).
+    line = f"  {topics.player_command(UNUM)} [psp_ros_msgs/msg/PlayerCommand]: "
+    assert int(text.split(line)[1].split()[0]) >= CYCLES, text
