@@ -21,6 +21,7 @@ import yaml
 from psp_ros.cli.args import positive_float
 
 _DISCOVERY_S = 0.5  # -a and named topics: look for new topics this often
+_STARTUP_REPORT_S = 0.1  # before kick-off: say what of cycle 0 has come this often
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -65,9 +66,10 @@ def _output(args: argparse.Namespace) -> Path | str:
 
 def bag_record(args: argparse.Namespace) -> int:
     from rclpy.task import Future
+    from std_msgs.msg import String
 
     from psp_ros.cli.topic import graph, graph_advice
-    from psp_ros.ros import topics
+    from psp_ros.ros import qos, topics
     from psp_ros.ros.recorder import Recorder, UnknownType, adapted_qos, match_topics
     from psp_ros.ros.runtime import die_with_parent
 
@@ -123,6 +125,15 @@ def bag_record(args: argparse.Namespace) -> int:
 
                     discover()
                     g.node.create_timer(_DISCOVERY_S, discover)
+                report = g.node.create_publisher(String, topics.RECORDER_STARTUP,
+                                                 qos.CONTROL_QOS)
+
+                def say_startup() -> None:
+                    text = recorder.startup_report()
+                    if text is not None:
+                        report.publish(String(data=text))
+
+                g.node.create_timer(_STARTUP_REPORT_S, say_startup)
                 until = f" for {args.duration:g} s" if args.duration else \
                     " (Ctrl-C to stop)"
                 print(f"recording {what} to {path}{until}", flush=True)

@@ -25,10 +25,15 @@ from typing import Any
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 
 from psp_ros.ros import qos, topics
-from psp_ros.ros.codec import world_state_from_serialized
+from psp_ros.ros.codec import (
+    player_command_from_serialized,
+    team_command_from_serialized,
+    world_state_from_serialized,
+)
 from psp_ros.sim.state import N_PER_TEAM
 
 STORAGES = ("mcap", "sqlite3")
+STARTUP_WORLD_STATE, STARTUP_OPPONENT = "world_state", "opponent"  # startup_report's words
 # A recorder's own queue: it must not drop what it has been sent while it writes.
 READER_DEPTH = 1000
 
@@ -140,6 +145,9 @@ class Recorder:
         self.world_states = 0
         self.bad_world_states = 0
         self._subs: list[Any] = []
+        # Which of cycle 0's lockstep messages have come (startup_report), until a
+        # world state past cycle 0 does: then the match is on.
+        self._startup: set[str] | None = set()
 
     def add(self, topic: str, msgtype: str, profile: QoSProfile) -> None:
         """Record ``topic`` (type ``pkg/msg/Name``) from now on, with reader QoS ``profile``."""
@@ -168,9 +176,36 @@ class Recorder:
                 self.cycles.add(cycle)
                 if self.sim_time:
                     self._stamp_ns = cycle * 100_000_000
+                if self._startup is not None:
+                    if cycle == 0:
+                        self._startup.add(STARTUP_WORLD_STATE)
+                    else:
+                        self._startup = None
+        elif self._startup is not None:
+            self._note_startup(topic, data)
         stamp = self._stamp_ns if self.sim_time else time.time_ns()
         self._writer.write(conn, stamp, data)
         self.counts[topic].messages += 1
+
+    def _note_startup(self, topic: str, data: bytes) -> None:
+        try:
+            if topic == topics.RIGHT_COMMAND:
+                if team_command_from_serialized(data)[0] == 0:
+                    self._startup.add(STARTUP_OPPONENT)
+            elif topic.endswith("/command"):
+                cycle, _, unum, *_ = player_command_from_serialized(data)
+                if cycle == 0:
+                    self._startup.add(str(unum))
+        except ValueError:
+            pass  # garbage on a command topic is the referee's to count
+
+    def startup_report(self) -> str | None:
+        """What of cycle 0 has come, for RECORDER_STARTUP: ``world_state``, ``opponent``
+        and the unums whose command arrived, space-separated; None once the match is on
+        (a world state past cycle 0 came)."""
+        if self._startup is None:
+            return None
+        return " ".join(sorted(self._startup))
 
     def missing_cycles(self) -> int:
         """Cycles between the first and last world state recorded that none came for."""

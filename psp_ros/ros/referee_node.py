@@ -43,6 +43,7 @@ from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from psp_ros_msgs.msg import PlayerCommand, TeamCommand
 from psp_ros_msgs.msg import WorldState as WorldStateMsg
 from rosgraph_msgs.msg import Clock
+from std_msgs.msg import String
 from visualization_msgs.msg import MarkerArray
 
 from psp_ros.ros import qos, topics
@@ -100,8 +101,8 @@ PARAMS = (
     ParamSpec("diagnostics_period", 1.0, "seconds between /diagnostics messages",
               range=(0.05, 3600.0)),
     ParamSpec("wait_for_recorder", False, "before kick-off, also wait (startup_timeout at "
-              "most) until a bag recorder (psp-ros bag record) reads the world state, so "
-              "that it records the match from cycle 0"),
+              "most) until a bag recorder (psp-ros bag record) says it has cycle 0 from "
+              "every node, so that it records the match from cycle 0"),
     ParamSpec("markers_period", 0.1, "wall-clock seconds between /psp/markers messages, "
               "sent only while subscribed; 0: no markers", range=(0.0, 3600.0)),
     ParamSpec("summary_path", "", "also write the end-of-match summary JSON to this file"),
@@ -199,7 +200,10 @@ class RefereeNode(PspNode):
             p["lockstep_timeout"] if self.lockstep else p["cycle_period"], self._on_step_timer)
         self._step_timer.cancel()
         self._startup = True
-        self._recorder_seen_at: float | None = None
+        self._recorder_has: set[str] | None = None
+        if p["wait_for_recorder"]:
+            self.create_subscription(String, topics.RECORDER_STARTUP,
+                                     self._on_recorder_startup, qos.CONTROL_QOS)
         self._next_publishers_warning = 0.0
         self._open_cycle()
         self.get_logger().info(
@@ -264,13 +268,13 @@ class RefereeNode(PspNode):
         """Republish the open cycle for nodes that joined (or restarted) since."""
         now = time.monotonic()
         if self._startup:
-            if (self._missing == 0 and self._recorder_ready(now)) \
+            if (self._missing == 0 and self._recorder_ready()) \
                     or now >= self._startup_deadline:
                 if self._missing:
                     self.get_logger().warning(
                         f"kick-off without {self._missing_names()} after "
                         f"{self.p['startup_timeout']} s")
-                if not self._recorder_ready(now):
+                if not self._recorder_ready():
                     self.get_logger().warning(
                         f"kick-off without the recorder after {self.p['startup_timeout']} s: "
                         f"it records from when it joins")
@@ -281,18 +285,25 @@ class RefereeNode(PspNode):
             self._republish()
             self._opened_at = now
 
-    def _recorder_ready(self, now: float) -> bool:
-        """With wait_for_recorder: whether a recorder has read the world state for a
-        tick (it then has cycle 0, republished each tick, and its commands)."""
+    def _recorder_ready(self) -> bool:
+        """With wait_for_recorder: whether the recorder has said it holds cycle 0's world
+        state and the cycle-0 command of every node this referee waits for. (That the
+        recorder's reader shows on the graph is not enough: in a loaded CI run it
+        then still missed the first 68 cycles, its side of the match not made yet.)"""
         if not self.p["wait_for_recorder"]:
             return True
-        if self._recorder_seen_at is None:
-            readers = self.get_subscriptions_info_by_topic(topics.WORLD_STATE)
-            if any(r.node_name.startswith(topics.RECORDER_NODE) for r in readers):
-                self._recorder_seen_at = now
-                self.get_logger().info("recorder reading the world state")
+        if self._recorder_has is None:
             return False
-        return now - self._recorder_seen_at >= _TICK_S
+        need = {"world_state", *(str(u) for u in self.p["left_unums"])}
+        if self._expect_right:
+            need.add("opponent")
+        return need <= self._recorder_has
+
+    def _on_recorder_startup(self, msg: Any) -> None:
+        first = self._recorder_has is None
+        self._recorder_has = set(msg.data.split())
+        if first:
+            self.get_logger().info("a recorder is listening")
 
     def _republish(self) -> None:
         cycle = self._state.cycle
@@ -389,8 +400,8 @@ class RefereeNode(PspNode):
         self._missing -= 1
         if self._missing == 0 and self.lockstep:
             if self._startup:
-                if self._recorder_ready(time.monotonic()):
-                    self._kick_off()  # else at a tick, once the recorder reads
+                if self._recorder_ready():
+                    self._kick_off()  # else at a tick, once the recorder has cycle 0
             else:
                 self._advance()
 

@@ -11,6 +11,7 @@
 | ``/psp/markers`` | visualization_msgs/MarkerArray | referee | 10 Hz, while subscribed |
 | ``/psp/launcher/swap`` | std_msgs/String (a team name) | ``psp-ros swap-opponent`` | on demand |
 | ``/psp/launcher/swap_result`` | std_msgs/String (``ok NAME``/``error:``) | launcher | on demand |
+| ``/psp/recorder/startup`` | std_msgs/String (what of cycle 0 it has) | bag recorder | 10 Hz, before kick-off |
 """
 
 from __future__ import annotations
@@ -31,9 +32,11 @@ SWAP_RESULT = "/psp/launcher/swap_result"
 REFEREE_NODE = "referee"
 OPPONENT_NODE = "opponent"
 LAUNCHER_NODE = "launcher"
-# psp-ros bag record's hidden node is this and its pid; a referee with wait_for_recorder
-# looks for a reader of the world state so named before kick-off.
+# psp-ros bag record's hidden node is this and its pid. Until it has a world state past
+# cycle 0 it says on RECORDER_STARTUP which of cycle 0's lockstep messages it has: a
+# referee with wait_for_recorder kicks off once they are all there.
 RECORDER_NODE = "_psp_ros_recorder"
+RECORDER_STARTUP = "/psp/recorder/startup"
 
 
 def player_command(unum: int) -> str:

@@ -172,3 +172,29 @@ def test_mistakes_get_one_line_and_no_bag(tmp_path: Path) -> None:
         info = psp_ros("bag", "info", str(path))
         assert info.returncode == 2
         assert info.stderr == f"psp-ros bag info: error: {path} is not a rosbag2 folder ({why})\n"
+
+
+def test_it_says_what_of_cycle_0_it_has_until_the_match_is_on(tmp_path: Path) -> None:
+    """What a referee with wait_for_recorder waits on before kick-off."""
+    from psp_ros.ros.codec import team_commands_to_serialized
+    from psp_ros.sim.state import Commands
+
+    match = Match("idle", "idle", load_sim_config(), 1)
+    encoder = WorldStateEncoder()
+    node = FakeNode()
+    recorder = Recorder(node, tmp_path / "bag")
+    for name, kind, profile in match_topics():
+        recorder.add(name, kind, profile)
+    feed = {topic: callback for topic, (callback, _) in node.subs.items()}
+    assert recorder.startup_report() == ""
+    feed[topics.player_command(7)](player_command_to_serialized(0, 0, 7, 0, 0.0, 0.0))
+    feed[topics.player_command(3)](player_command_to_serialized(4, 0, 3, 0, 0.0, 0.0))
+    feed[topics.player_command(5)](b"\x00\x01\x00\x00junk")  # not a command: nothing
+    feed[topics.WORLD_STATE](bytes(encoder.encode(match.state)))
+    assert recorder.startup_report() == "7 world_state"
+    feed[topics.RIGHT_COMMAND](team_commands_to_serialized(0, 1, Commands.idle()))
+    assert recorder.startup_report() == "7 opponent world_state"
+    match.step()
+    feed[topics.WORLD_STATE](bytes(encoder.encode(match.state)))  # cycle 1: the match is on
+    assert recorder.startup_report() is None
+    recorder.close()
