@@ -11,7 +11,7 @@
 | ``/psp/markers`` | visualization_msgs/MarkerArray | referee | 10 Hz, while subscribed |
 | ``/psp/launcher/swap`` | std_msgs/String (a team name) | ``psp-ros swap-opponent`` | on demand |
 | ``/psp/launcher/swap_result`` | std_msgs/String (``ok NAME``/``error:``) | launcher | on demand |
-| ``/psp/recorder/startup`` | std_msgs/String (what of cycle 0 it has) | bag recorder | 10 Hz, before kick-off |
+| ``/psp/recorder/startup`` | std_msgs/String (its cycle 0) | bag recorder | before kick-off |
 """
 
 from __future__ import annotations
