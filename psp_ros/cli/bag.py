@@ -20,13 +20,12 @@ import yaml
 
 from psp_ros.cli.args import positive_float
 
+STORAGES = ("mcap", "sqlite3")  # (here, not from the recorder: no rclpy for --help)
 _DISCOVERY_S = 0.5  # -a and named topics: look for new topics this often
 _STARTUP_REPORT_S = 0.1  # before kick-off: say what of cycle 0 has come this often
 
 
 def register(sub: argparse._SubParsersAction) -> None:
-    from psp_ros.ros.recorder import STORAGES
-
     b = sub.add_parser("bag", help="record topics to a rosbag2 file (MCAP), or describe one")
     verbs = b.add_subparsers(dest="verb", required=True, metavar="{record,info}")
     p = verbs.add_parser("record", help="record topics of the live graph to a new bag")
@@ -40,7 +39,7 @@ def register(sub: argparse._SubParsersAction) -> None:
                         "rosbag2_YYYY_MM_DD-HH_MM_SS here)")
     p.add_argument("-s", "--storage", choices=STORAGES, default="mcap",
                    help="storage format (default mcap, as rosbag2 on Kilted)")
-    p.add_argument("--duration", type=positive_float, default=None,
+    p.add_argument("--duration", type=positive_float, default=None, metavar="S",
                    help="stop after S seconds (default: at Ctrl-C or SIGTERM)")
     p.add_argument("--sim-time", action="store_true",
                    help="stamp each message with the simulated time of the newest world "
@@ -54,11 +53,13 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 def _output(args: argparse.Namespace) -> Path | str:
     """The new bag's folder, or what is wrong with it."""
-    path = Path(args.output) if args.output else \
+    path = Path(args.output) if args.output is not None else \
         Path(time.strftime("rosbag2_%Y_%m_%d-%H_%M_%S"))
     if path.exists():
         return (f"{path} already exists: give another -o (a bag is never written over "
                 f"or added to)")
+    if path.parent.exists() and not path.parent.is_dir():
+        return f"{str(path.parent)!r} is a file, not a folder to write {path.name} in"
     if not path.parent.is_dir():
         return f"no folder {str(path.parent)!r} to write {path.name} in (create it first)"
     return path
@@ -101,7 +102,9 @@ def bag_record(args: argparse.Namespace) -> int:
                 else:
                     what = "every topic as it appears" if args.all else \
                         f"{', '.join(sorted(wanted))} as they appear"
-                    for name in sorted(wanted & known.keys()):
+                    # The match's own topics at once (their types and QoS are known):
+                    # discovery would match them seconds into a match.
+                    for name in sorted(known.keys() if args.all else wanted & known.keys()):
                         recorder.add(name, *known[name])
                     skipped: set[str] = set()
 
@@ -141,6 +144,11 @@ def bag_record(args: argparse.Namespace) -> int:
             finally:
                 recorder.close()
             print(recorder.summary(), flush=True)
+            never = sorted(wanted - recorder.counts.keys())
+            if never:
+                print(f"psp-ros bag record: warning: never on the graph, not recorded: "
+                      f"{', '.join(never)} (psp-ros topic list shows what is there)",
+                      file=sys.stderr)
             if not any(c.messages for c in recorder.counts.values()):
                 print(f"psp-ros bag record: warning: no message was recorded. "
                       f"{graph_advice()}", file=sys.stderr)
@@ -163,6 +171,10 @@ def bag_info(args: argparse.Namespace) -> int:
     from rosbags.rosbag2 import Reader
 
     path = Path(args.bag)
+    if path.is_file() and (path.parent / "metadata.yaml").is_file():
+        print(f"psp-ros bag info: error: {path} is a file of a bag: give its folder, "
+              f"{path.parent}", file=sys.stderr)
+        return 2
     if not (path / "metadata.yaml").is_file():
         what = "no such folder" if not path.exists() else "no metadata.yaml in it"
         print(f"psp-ros bag info: error: {path} is not a rosbag2 folder ({what})",
@@ -173,7 +185,9 @@ def bag_info(args: argparse.Namespace) -> int:
         reader = Reader(path)
         reader.open()
     except Exception as exc:  # rosbags raises its own errors for damaged bags
-        print(f"psp-ros bag info: error: {path}: cannot read it ({exc})", file=sys.stderr)
+        why = " ".join(str(exc).split()) or type(exc).__name__
+        print(f"psp-ros bag info: error: {path} is damaged or unfinished (a recorder that "
+              f"was killed leaves no readable bag): {why[:200]}", file=sys.stderr)
         return 2
     try:
         files = sorted(p.name for p in path.iterdir() if p.name != "metadata.yaml")

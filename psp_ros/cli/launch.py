@@ -335,7 +335,8 @@ class Launcher:
         A node that refused its configuration (exit code 2) would refuse it again."""
         from psp_ros.ros.runtime import EXIT_CONFIG
 
-        if child.respawns >= self.cfg.respawn or child.proc.returncode == EXIT_CONFIG:
+        if child.respawns >= self.cfg.respawn or child.proc.returncode == EXIT_CONFIG \
+                or child.name == "recorder":  # a new one would lose the bag so far
             return False
         self._retired.append(Child(child.name, child.proc, child.log_path, child.command,
                                    reported=True))
@@ -515,7 +516,8 @@ class Launcher:
                 if not self.report_learners(summary) and code == 0:
                     code = 1
                 self.report_plot(summary)
-                self.report_bag()
+                if not self.report_bag() and code == 0:
+                    code = 1  # asked for a recording, and there is none to read
                 print(json.dumps(summary), file=self.out, flush=True)
             elif code == 0:
                 code = 1
@@ -597,17 +599,22 @@ class Launcher:
             return
         self.say(f"goal-rate plot: {self.plot_path}")
 
-    def report_bag(self) -> None:
-        """The recorder's own account of the bag (it has stopped by now), if recording."""
+    def report_bag(self) -> bool:
+        """The recorder's own account of the bag (it has stopped by now), if recording;
+        False when it ended without closing one (a killed recorder leaves no readable
+        bag: rosbags writes the bag's index and metadata.yaml when it closes)."""
         recorder = self.children.get("recorder")
         if recorder is None:
-            return
+            return True
         text = recorder.log_path.read_text(errors="replace")
         at = text.rfind("bag: ")
-        if at < 0:
-            self.say(f"no bag was written; see {recorder.log_path}")
-        else:
-            self.say(text[at:].rstrip() + f"\n  (psp-ros bag info {self.bag_path})")
+        if at < 0 or not (self.bag_path / "metadata.yaml").is_file():
+            self.say(f"error: the recorder ended without closing its bag (exit code "
+                     f"{recorder.proc.returncode}{last_words(recorder.log_path)}): "
+                     f"{self.bag_path} is not readable; see {recorder.log_path}")
+            return False
+        self.say(text[at:].rstrip() + f"\n  (psp-ros bag info {self.bag_path})")
+        return True
 
     def _kill_all(self) -> None:
         for c in [*self.children.values(), *self._retired]:
@@ -969,9 +976,9 @@ def register(sub: argparse._SubParsersAction) -> None:
                    help="override the home team (e.g. psp: the learning team)")
     p.add_argument("--away", default=None, help="override the opponent team")
     p.add_argument("--quiet", action="store_true", help="no live status line")
-    p.add_argument("--record", action="store_true", default=None,
+    p.add_argument("--record", action=argparse.BooleanOptionalAction, default=None,
                    help="record the match's topics to RUN_DIR/bag (rosbag2, MCAP) from "
-                        "cycle 0 (match YAML: record)")
+                        "cycle 0; --no-record: not, whatever the match YAML's record says")
     p.set_defaults(func=run_launch)
 
     s = sub.add_parser("swap-opponent", help="replace the running opponent node",

@@ -32,7 +32,8 @@ from psp_ros.ros.codec import (
 )
 from psp_ros.sim.state import N_PER_TEAM
 
-STORAGES = ("mcap", "sqlite3")
+# The command topics of the left team's players, and their unums.
+_COMMAND_UNUMS = {topics.player_command(u): u for u in range(1, N_PER_TEAM + 1)}
 STARTUP_WORLD_STATE, STARTUP_OPPONENT = "world_state", "opponent"  # startup_report's words
 # A recorder's own queue: it must not drop what it has been sent while it writes.
 READER_DEPTH = 1000
@@ -148,6 +149,10 @@ class Recorder:
         # Which of cycle 0's lockstep messages have come (startup_report), until a
         # world state past cycle 0 does: then the match is on.
         self._startup: set[str] | None = set()
+        self.command_cycles: dict[str, set[int]] = {}
+        # --sim-time: messages without a cycle of their own that come before the first
+        # world state wait for it (stamped 0, they would open the bag long before it).
+        self._held: list[tuple[Any, str, bytes]] | None = [] if self.sim_time else None
 
     def add(self, topic: str, msgtype: str, profile: QoSProfile) -> None:
         """Record ``topic`` (type ``pkg/msg/Name``) from now on, with reader QoS ``profile``."""
@@ -166,38 +171,55 @@ class Recorder:
             profile, raw=True))
 
     def _on_message(self, conn: Any, topic: str, data: bytes) -> None:
-        if topic == topics.WORLD_STATE:
-            self.world_states += 1
-            try:
-                cycle = world_state_from_serialized(data).cycle
-            except ValueError:
-                self.bad_world_states += 1  # recorded all the same: it was on the wire
-            else:
-                self.cycles.add(cycle)
-                if self.sim_time:
-                    self._stamp_ns = cycle * 100_000_000
-                if self._startup is not None:
-                    if cycle == 0:
-                        self._startup.add(STARTUP_WORLD_STATE)
-                    else:
-                        self._startup = None
-        elif self._startup is not None:
-            self._note_startup(topic, data)
-        stamp = self._stamp_ns if self.sim_time else time.time_ns()
+        cycle = self._cycle_of(topic, data)
+        if topic == topics.WORLD_STATE and cycle is not None:
+            self.cycles.add(cycle)
+            self._stamp_ns = cycle * 100_000_000
+            if self._startup is not None:
+                if cycle == 0:
+                    self._startup.add(STARTUP_WORLD_STATE)
+                else:
+                    self._startup = None
+            if self._held is not None:  # --sim-time: what came before, at this time
+                held, self._held = self._held, None
+                for c, t, d in held:
+                    self._write(c, t, self._stamp_ns, d)
+        elif cycle is not None and self._startup is not None and cycle == 0:
+            unum = _COMMAND_UNUMS.get(topic)
+            self._startup.add(STARTUP_OPPONENT if unum is None else str(unum))
+        if not self.sim_time:
+            self._write(conn, topic, time.time_ns(), data)
+        elif cycle is not None:  # a lockstep message: its own cycle's simulated time
+            self._write(conn, topic, cycle * 100_000_000, data)
+        elif self._held is not None:
+            self._held.append((conn, topic, data))
+        else:
+            self._write(conn, topic, self._stamp_ns, data)
+
+    def _write(self, conn: Any, topic: str, stamp: int, data: bytes) -> None:
         self._writer.write(conn, stamp, data)
         self.counts[topic].messages += 1
 
-    def _note_startup(self, topic: str, data: bytes) -> None:
+    def _cycle_of(self, topic: str, data: bytes) -> int | None:
+        """The cycle a world state or command is of (None: another topic, or bytes that
+        do not decode, which are recorded all the same: they were on the wire). The
+        cycles of the commands are kept, to say at the end which are missing."""
         try:
+            if topic == topics.WORLD_STATE:
+                self.world_states += 1
+                return world_state_from_serialized(data).cycle
             if topic == topics.RIGHT_COMMAND:
-                if team_command_from_serialized(data)[0] == 0:
-                    self._startup.add(STARTUP_OPPONENT)
-            elif topic.endswith("/command"):
-                cycle, _, unum, *_ = player_command_from_serialized(data)
-                if cycle == 0:
-                    self._startup.add(str(unum))
+                cycle = team_command_from_serialized(data)[0]
+            elif topic in _COMMAND_UNUMS:
+                cycle = player_command_from_serialized(data)[0]
+            else:
+                return None
         except ValueError:
-            pass  # garbage on a command topic is the referee's to count
+            if topic == topics.WORLD_STATE:
+                self.bad_world_states += 1
+            return None
+        self.command_cycles.setdefault(topic, set()).add(cycle)
+        return cycle
 
     def startup_report(self) -> str | None:
         """What of cycle 0 has come, for RECORDER_STARTUP: ``world_state``, ``opponent``
@@ -217,6 +239,9 @@ class Recorder:
         for sub in self._subs:
             self.node.destroy_subscription(sub)
         self._subs.clear()
+        for conn, topic, data in self._held or ():  # no world state ever came
+            self._write(conn, topic, 0, data)
+        self._held = None
         self._writer.close()
 
     def summary(self) -> str:
@@ -232,4 +257,13 @@ class Recorder:
             lines.append(f"  world states of cycles {lo}..{hi}"
                          + (f": {missing} cycles missing (the recorder fell behind)"
                             if missing else ", none missing"))
+        if self.command_cycles:
+            firsts = {min(c) for c in self.command_cycles.values()}
+            gaps = {t: max(c) - min(c) + 1 - len(c) for t, c in self.command_cycles.items()}
+            start = f"from cycle {min(firsts)}" if len(firsts) == 1 else \
+                f"from cycles {min(firsts)}-{max(firsts)}"
+            lost = sum(gaps.values())
+            lines.append(f"  commands on {len(self.command_cycles)} topics, {start}"
+                         + (f": {lost} missing on {sum(1 for g in gaps.values() if g)} topics"
+                            if lost else ", none missing"))
         return "\n".join(lines)

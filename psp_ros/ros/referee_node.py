@@ -104,7 +104,9 @@ PARAMS = (
               "most) until a bag recorder (psp-ros bag record) says it has cycle 0 from "
               "every node, so that it records the match from cycle 0"),
     ParamSpec("markers_period", 0.1, "wall-clock seconds between /psp/markers messages, "
-              "sent only while subscribed; 0: no markers", range=(0.0, 3600.0)),
+              "sent only while subscribed; 0: no markers", range=(0.0, 3600.0),
+              check=lambda v: None if v == 0 or v >= 0.01 else
+              "0 (no markers) or at least 0.01 s (a message costs about 0.8 ms to send)"),
     ParamSpec("summary_path", "", "also write the end-of-match summary JSON to this file"),
     ParamSpec("linger", 0.5, "seconds to stay up after TIME_OVER so the last state is "
               "delivered", range=(0.0, 60.0)),
@@ -294,8 +296,10 @@ class RefereeNode(PspNode):
             return True
         if self._recorder_has is None:
             return False
-        need = {"world_state", *(str(u) for u in self.p["left_unums"])}
-        if self._expect_right:
+        # What the nodes that answered sent (at kick-off that is every node, unless
+        # startup_timeout ran out; then a node that never answered is its own warning).
+        need = {"world_state", *(str(i + 1) for i in np.flatnonzero(self._held & self._controlled))}
+        if self._expect_right and self._held_right:
             need.add("opponent")
         return need <= self._recorder_has
 

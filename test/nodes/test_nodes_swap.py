@@ -117,7 +117,9 @@ def test_swap_opponent_mid_match(launch: Callable, ros_env: dict[str, str]) -> N
     gaps = summary["misses"]["right_gaps"]  # misses.right is their total length
     assert all(first > SWAP_AT for first, _ in gaps), gaps
     out = launcher.output()
-    assert "opponent swapped near cycle " in out
+    # "near cycle N" once the launcher has had the referee's /diagnostics (once a
+    # second); on a loaded machine the swap can come before the first.
+    assert "opponent swapped near cycle " in out or "opponent swapped: opp_b" in out, out
     took_over = gaps[0][1] + 1 if gaps else None  # what the plot marks (swap_cycles)
     if took_over is not None:
         assert f"opponent opp_b played from cycle {took_over}\n" in out

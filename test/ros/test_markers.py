@@ -137,6 +137,9 @@ def test_messages_are_refilled_not_left_stale(states) -> None:
     again = sent(markers.of(states[-1]))
     assert sent(markers.of(states[10])) == first  # the same state, the same picture
     assert again != first
+    sec, nanosec = sim_time(states[-1].cycle)
+    assert {(m.header.stamp.sec, m.header.stamp.nanosec) for m in again.markers} == {
+        (sec, nanosec)}
     (players,) = by_ns(again)["players"]
     assert np.array_equal(xy(players.points), states[-1].pos)
     assert not np.array_equal(states[10].pos, states[-1].pos)
