@@ -13,7 +13,7 @@
     left_unums: [1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11]  # left players that have a node
     expect_opponent: true    # an opponent node drives the right team
     diagnostics_period: 1.0  # s between /diagnostics messages
-    wait_for_recorder: false # before kick-off, also wait until psp-ros bag record has cycle 0
+    wait_for_recorder: ""    # a psp-ros bag record node name, or any: before kick-off, wait until it has cycle 0
     markers_period: 0.1      # s (0..3600) between /psp/markers, sent while subscribed; 0 = none
     summary_path: ""         # also write the end-of-match summary JSON here
     linger: 0.5              # s to stay up after TIME_OVER

@@ -133,8 +133,8 @@ def bag_record(args: argparse.Namespace) -> int:
 
                 def say_startup() -> None:
                     text = recorder.startup_report()
-                    if text is not None:
-                        report.publish(String(data=text))
+                    if text is not None:  # who says it: a referee waits for one recorder
+                        report.publish(String(data=f"{g.node.get_name()} {text}".strip()))
 
                 g.node.create_timer(_STARTUP_REPORT_S, say_startup)
                 until = f" for {args.duration:g} s" if args.duration else \

@@ -318,6 +318,10 @@ class Launcher:
         match's ``node_scheduling``, the referee the normal policy."""
         env = dict(self.env)
         env.pop(SCHED_ENV, None)
+        if self.cfg.record and name != "recorder":
+            from psp_ros.ros.qos import RECORDING_WRITER_DEPTH, WRITER_DEPTH_ENV
+
+            env[WRITER_DEPTH_ENV] = str(RECORDING_WRITER_DEPTH)
         if name != "referee" and self.cfg.node_scheduling == "batch":
             env[SCHED_ENV] = "batch"
         return env
@@ -360,14 +364,15 @@ class Launcher:
         c = self.cfg
         common = self._common()
         self.summary_path.unlink(missing_ok=True)
-        if c.record:
-            self.start_recorder()
+        # The referee waits for this recorder (its node is named after its pid), not for
+        # any other one that may run beside the match.
+        recorder = f"{topics.RECORDER_NODE}_{self.start_recorder().pid}" if c.record else ""
         self.spawn("referee", "psp_ros.ros.referee_node", {
             **common, "mode": c.mode, "max_cycles": c.max_cycles,
             "lockstep_timeout": c.lockstep_timeout, "startup_timeout": c.startup_timeout,
             "cycle_period": c.cycle_period, "left_unums": list(c.players),
             "expect_opponent": c.opponent, "summary_path": str(self.summary_path),
-            "wait_for_recorder": c.record})
+            "wait_for_recorder": recorder})
         for pattern in ("final_status_player_*.json", "policy_player_*.yaml"):
             for old in self.run_dir.glob(pattern):
                 old.unlink()

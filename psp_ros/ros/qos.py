@@ -35,6 +35,20 @@ from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPo
 STATE_DEPTH = 5
 COMMAND_DEPTH = 5
 WRITER_DEPTH = 50  # the writers of the lockstep topics (see above)
+# A recorded match (psp-ros launch --record) gives its nodes deeper lockstep writers
+# through this variable: a recorder that falls behind a 50-sample history under load
+# loses cycles, and a recording should rather slow the match than lose any.
+WRITER_DEPTH_ENV = "PSP_ROS_WRITER_DEPTH"
+RECORDING_WRITER_DEPTH = 2000
+
+
+def writer_depth() -> int:
+    """The lockstep writers' depth: WRITER_DEPTH, or a whole number 1..100000 in
+    PSP_ROS_WRITER_DEPTH (anything else there is ignored)."""
+    import os
+
+    text = os.environ.get(WRITER_DEPTH_ENV, "")
+    return int(text) if text.isdigit() and 1 <= int(text) <= 100_000 else WRITER_DEPTH
 
 
 def _lockstep(depth: int) -> QoSProfile:
@@ -46,8 +60,8 @@ def _lockstep(depth: int) -> QoSProfile:
 
 WORLD_STATE_QOS = _lockstep(STATE_DEPTH)
 COMMAND_QOS = _lockstep(COMMAND_DEPTH)
-WORLD_STATE_PUB_QOS = _lockstep(WRITER_DEPTH)
-COMMAND_PUB_QOS = _lockstep(WRITER_DEPTH)
+WORLD_STATE_PUB_QOS = _lockstep(writer_depth())
+COMMAND_PUB_QOS = _lockstep(writer_depth())
 CLOCK_QOS = QoSProfile(
     history=HistoryPolicy.KEEP_LAST, depth=1,
     reliability=ReliabilityPolicy.BEST_EFFORT, durability=DurabilityPolicy.VOLATILE,

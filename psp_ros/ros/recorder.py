@@ -46,34 +46,57 @@ def recording_qos(profile: QoSProfile) -> QoSProfile:
 
 
 def match_topics() -> list[tuple[str, str, QoSProfile]]:
-    """(topic, type, QoS to record it with) of every topic a match publishes
+    """(topic, type, its writers' QoS) of every topic a match publishes
     (``psp_ros.ros.topics``): known in advance, so they are subscribed before the
     match starts and the recording has its first cycle."""
-    out = [(topics.WORLD_STATE, "psp_ros_msgs/msg/WorldState", qos.WORLD_STATE_QOS),
+    out = [(topics.WORLD_STATE, "psp_ros_msgs/msg/WorldState", qos.WORLD_STATE_PUB_QOS),
            (topics.CLOCK, "rosgraph_msgs/msg/Clock", qos.CLOCK_QOS),
-           (topics.RIGHT_COMMAND, "psp_ros_msgs/msg/TeamCommand", qos.COMMAND_QOS),
+           (topics.RIGHT_COMMAND, "psp_ros_msgs/msg/TeamCommand", qos.COMMAND_PUB_QOS),
            (topics.DIAGNOSTICS, "diagnostic_msgs/msg/DiagnosticArray", qos.DIAGNOSTICS_QOS),
            (topics.MARKERS, "visualization_msgs/msg/MarkerArray", qos.MARKERS_QOS),
            (topics.SWAP_REQUEST, "std_msgs/msg/String", qos.CONTROL_QOS),
            (topics.SWAP_RESULT, "std_msgs/msg/String", qos.CONTROL_QOS)]
     for unum in range(1, N_PER_TEAM + 1):
         out.append((topics.player_command(unum), "psp_ros_msgs/msg/PlayerCommand",
-                    qos.COMMAND_QOS))
+                    qos.COMMAND_PUB_QOS))
         out.append((topics.player_status(unum), "psp_ros_msgs/msg/PlanStatus",
                     qos.STATUS_QOS))
-    return [(name, kind, recording_qos(profile)) for name, kind, profile in out]
+    return out
+
+
+def offered_qos(profile: QoSProfile) -> Any:
+    """A writer's ``profile`` in a bag's metadata (``offered_qos_profiles``): what
+    ``ros2 bag play`` publishes the topic with, so a latched topic is replayed latched.
+    Deadline, lifespan and lease 0 are the defaults (none)."""
+    from rosbags.interfaces import (
+        Qos,
+        QosDurability,
+        QosHistory,
+        QosLiveliness,
+        QosReliability,
+        QosTime,
+    )
+
+    none = QosTime(0, 0)
+    reliable = profile.reliability == ReliabilityPolicy.RELIABLE
+    latched = profile.durability == DurabilityPolicy.TRANSIENT_LOCAL
+    return Qos(QosHistory.KEEP_LAST, profile.depth,
+               QosReliability.RELIABLE if reliable else QosReliability.BEST_EFFORT,
+               QosDurability.TRANSIENT_LOCAL if latched else QosDurability.VOLATILE,
+               none, none, QosLiveliness.AUTOMATIC, none, False)
 
 
 def adapted_qos(publishers: list[Any]) -> QoSProfile:
     """A recorder's QoS for a topic with these publishers' endpoint infos: reliable
     unless one of them is best effort, transient local only if all of them are (the
-    rules of ``ros2 bag record``: the reader matches every publisher)."""
+    rules of ``ros2 bag record``: the reader matches every publisher). Discovery does
+    not announce depths: 10, the ROS default, stands for them."""
     reliable = bool(publishers) and all(
         p.qos_profile.reliability == ReliabilityPolicy.RELIABLE for p in publishers)
     latched = bool(publishers) and all(
         p.qos_profile.durability == DurabilityPolicy.TRANSIENT_LOCAL for p in publishers)
     return QoSProfile(
-        history=HistoryPolicy.KEEP_LAST, depth=READER_DEPTH,
+        history=HistoryPolicy.KEEP_LAST, depth=10,
         reliability=ReliabilityPolicy.RELIABLE if reliable else ReliabilityPolicy.BEST_EFFORT,
         durability=DurabilityPolicy.TRANSIENT_LOCAL if latched else DurabilityPolicy.VOLATILE)
 
@@ -155,7 +178,8 @@ class Recorder:
         self._held: list[tuple[Any, str, bytes]] | None = [] if self.sim_time else None
 
     def add(self, topic: str, msgtype: str, profile: QoSProfile) -> None:
-        """Record ``topic`` (type ``pkg/msg/Name``) from now on, with reader QoS ``profile``."""
+        """Record ``topic`` (type ``pkg/msg/Name``) from now on; ``profile`` is its
+        writers' QoS, which the bag keeps and the reader follows, with a deep queue."""
         from psp_ros.ros.introspect import full_type_name, import_message_type
 
         msgtype = full_type_name(msgtype)
@@ -164,11 +188,12 @@ class Recorder:
             raise UnknownType(f"{topic}: no definition of {msgtype} found under "
                               f"{', '.join(str(d) for d in interface_dirs())}")
         conn = self._writer.add_connection(topic, msgtype, typestore=self._store,
-                                           serialization_format="cdr")
+                                           serialization_format="cdr",
+                                           offered_qos_profiles=[offered_qos(profile)])
         self.counts[topic] = TopicCount(msgtype)
         self._subs.append(self.node.create_subscription(
             import_message_type(msgtype), topic, partial(self._on_message, conn, topic),
-            profile, raw=True))
+            recording_qos(profile), raw=True))
 
     def _on_message(self, conn: Any, topic: str, data: bytes) -> None:
         cycle = self._cycle_of(topic, data)

@@ -100,9 +100,10 @@ PARAMS = (
     ParamSpec("expect_opponent", True, "whether an opponent node drives the right team"),
     ParamSpec("diagnostics_period", 1.0, "seconds between /diagnostics messages",
               range=(0.05, 3600.0)),
-    ParamSpec("wait_for_recorder", False, "before kick-off, also wait (startup_timeout at "
-              "most) until a bag recorder (psp-ros bag record) says it has cycle 0 from "
-              "every node, so that it records the match from cycle 0"),
+    ParamSpec("wait_for_recorder", "", "before kick-off, also wait (startup_timeout at "
+              "most) until this bag recorder (the node name of a psp-ros bag record, or "
+              "'any') says it has cycle 0 from every node, so that it records the match "
+              "from cycle 0; empty: do not wait"),
     ParamSpec("markers_period", 0.1, "wall-clock seconds between /psp/markers messages, "
               "sent only while subscribed; 0: no markers", range=(0.0, 3600.0),
               check=lambda v: None if v == 0 or v >= 0.01 else
@@ -295,7 +296,7 @@ class RefereeNode(PspNode):
         if not self.p["wait_for_recorder"]:
             return True
         if self._recorder_has is None:
-            return False
+            return False  # not heard from the recorder (a recorder by hand does not count)
         # What the nodes that answered sent (at kick-off that is every node, unless
         # startup_timeout ran out; then a node that never answered is its own warning).
         need = {"world_state", *(str(i + 1) for i in np.flatnonzero(self._held & self._controlled))}
@@ -304,10 +305,12 @@ class RefereeNode(PspNode):
         return need <= self._recorder_has
 
     def _on_recorder_startup(self, msg: Any) -> None:
-        first = self._recorder_has is None
-        self._recorder_has = set(msg.data.split())
-        if first:
-            self.get_logger().info("a recorder is listening")
+        name, *has = msg.data.split() or [""]
+        if self.p["wait_for_recorder"] not in ("any", name):
+            return  # another recorder, e.g. one started by hand beside this match
+        if self._recorder_has is None:
+            self.get_logger().info(f"recorder {name} is listening")
+        self._recorder_has = set(has)
 
     def _republish(self) -> None:
         cycle = self._state.cycle

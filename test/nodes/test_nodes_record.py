@@ -83,6 +83,7 @@ def test_a_recorded_match_is_the_match_played(launch: Callable, spawn: Callable,
     store = typestore_for(kinds)
     seen: set[int] = set()
     recorded_commands = {}
+    commands_read = 0
     with Reader(bag) as reader:
         wanted = [c for c in reader.connections
                   if c.topic in (topics.WORLD_STATE, topics.player_command(UNUM))]
@@ -96,6 +97,7 @@ def test_a_recorded_match_is_the_match_played(launch: Callable, spawn: Callable,
                 seen.add(msg.cycle)
             else:
                 recorded_commands[msg.cycle] = (msg.kind, msg.power, msg.direction)
+                commands_read += 1
     assert len(seen) == CYCLES + 1 - lost and min(seen) == 0 and lost < CYCLES // 10
     assert {c: commands[c] for c in recorded_commands} == recorded_commands
     assert 0 in recorded_commands and len(recorded_commands) >= len(seen) - 1 - lost
@@ -109,7 +111,7 @@ def test_a_recorded_match_is_the_match_played(launch: Callable, spawn: Callable,
     assert info.proc.wait(timeout=60) == 0
     text = info.log_path.read_text()
     assert "Storage id: mcap" in text
-    # Cycle 0 more than once: the referee republishes it until kick-off, and every node
-    # answers each time (all of it was on the wire, so all of it is in the bag).
+    # Every message, cycle 0 more than once: the referee republishes it until kick-off,
+    # and every node answers each time (all of it was on the wire).
     line = f"  {topics.player_command(UNUM)} [psp_ros_msgs/msg/PlayerCommand]: "
-    assert int(text.split(line)[1].split()[0]) >= CYCLES, text
+    assert int(text.split(line)[1].split()[0]) == commands_read, text

@@ -45,21 +45,28 @@ class FakeNode:
         self.subs.pop(sub)
 
 
-def test_the_match_topics_are_every_topic_a_match_publishes() -> None:
+def test_the_match_topics_are_every_topic_a_match_publishes(tmp_path: Path) -> None:
     listed = {name: (kind, profile) for name, kind, profile in match_topics()}
     want = {topics.WORLD_STATE, topics.CLOCK, topics.RIGHT_COMMAND, topics.DIAGNOSTICS,
             topics.MARKERS, topics.SWAP_REQUEST, topics.SWAP_RESULT,
             *(topics.player_command(u) for u in range(1, 12)),
             *(topics.player_status(u) for u in range(1, 12))}
     assert set(listed) == want
-    for name, (kind, profile) in listed.items():
+    for kind, _ in listed.values():
         import_message_type(kind)  # installed
-        assert profile.depth == READER_DEPTH, name
-    # The publishers' reliability and durability: a latched status is read latched, the
-    # best-effort clock best effort (a reliable reader would match no clock writer).
-    assert listed[topics.player_status(3)][1].durability == DurabilityPolicy.TRANSIENT_LOCAL
-    assert listed[topics.CLOCK][1].reliability == ReliabilityPolicy.BEST_EFFORT
-    assert listed[topics.WORLD_STATE][1].reliability == qos.WORLD_STATE_QOS.reliability
+    # The writers' QoS: a latched status is read latched, the best-effort clock best
+    # effort (a reliable reader would match no clock writer); the reader's queue is deep.
+    assert listed[topics.player_status(3)][1] == qos.STATUS_QOS
+    assert listed[topics.CLOCK][1] == qos.CLOCK_QOS
+    assert listed[topics.WORLD_STATE][1] == qos.WORLD_STATE_PUB_QOS
+    assert listed[topics.player_command(2)][1] == qos.COMMAND_PUB_QOS
+    node = FakeNode()
+    recorder = Recorder(node, tmp_path / "bag")
+    recorder.add(topics.player_status(3), *listed[topics.player_status(3)])
+    (_, reading), = node.subs.values()
+    assert (reading.durability, reading.depth) == (DurabilityPolicy.TRANSIENT_LOCAL,
+                                                   READER_DEPTH)
+    recorder.close()
 
 
 def test_type_definitions_hash_as_the_installed_interfaces_do() -> None:
@@ -91,7 +98,7 @@ def test_a_discovered_topic_is_read_the_way_its_publishers_write() -> None:
     assert one_latched.durability == DurabilityPolicy.TRANSIENT_LOCAL
     mixed = adapted_qos(publishers(reliable, best_effort))
     assert mixed.reliability == ReliabilityPolicy.BEST_EFFORT
-    assert mixed.depth == both.depth == READER_DEPTH
+    assert mixed.depth == both.depth == 10  # discovery gives no depth: the ROS default
 
 
 @pytest.mark.parametrize("storage", ["mcap", "sqlite3"])
@@ -123,12 +130,22 @@ def test_what_arrives_is_written_as_it_came(tmp_path: Path, storage: str) -> Non
     assert "world states of cycles 0..30: 1 cycles missing (the recorder fell behind)" in text
 
     store = typestore_for(["psp_ros_msgs/msg/WorldState"])
-    with Reader(tmp_path / "bag") as reader:
+    with Reader(tmp_path / "bag") as reader:  # (what ros2 bag play would publish with, too)
         counts = {c.topic: c.msgcount for c in reader.connections}
+        offered = {c.topic: c.ext.offered_qos_profiles for c in reader.connections}
         assert counts[topics.WORLD_STATE] == len(sent) + 2
         assert counts[topics.player_command(7)] == len(sent)
         assert counts[topics.MARKERS] == 0  # every match topic has its connection
         got = [(c.topic, t, raw) for c, t, raw in reader.messages()]
+    # What ros2 bag play publishes each topic with: the statuses latched, as they were.
+    (status,) = offered[topics.player_status(4)]
+    (world,) = offered[topics.WORLD_STATE]
+    (clock,) = offered[topics.CLOCK]
+    assert (status.durability.name, status.reliability.name, status.depth) == (
+        "TRANSIENT_LOCAL", "RELIABLE", 1)
+    assert (world.durability.name, world.reliability.name, world.depth) == (
+        "VOLATILE", "RELIABLE", qos.WRITER_DEPTH)
+    assert clock.reliability.name == "BEST_EFFORT"
     states_in = [(t, raw) for topic, t, raw in got if topic == topics.WORLD_STATE]
     assert [raw for _, raw in states_in].count(b"\x00\x01\x00\x00garbage") == 1
     by_cycle = {s.cycle: s for s in states}
