@@ -102,10 +102,16 @@ def test_a_recorded_match_is_the_match_played(launch: Callable, spawn: Callable,
     assert {c: commands[c] for c in recorded_commands} == recorded_commands
     assert 0 in recorded_commands and len(recorded_commands) >= len(seen) - 1 - lost
 
-    with Reader(every) as reader:  # -a: the world state and what every node logs
+    # -a: what every node logs (found by discovery), and what it has of the world state
+    # is the match's. How much of it depends on when discovery matched this recorder,
+    # which nothing waits for: in a loaded CI run, 500 cycles into the match.
+    with Reader(every) as reader:
         counts = {c.topic: c.msgcount for c in reader.connections}
-    assert counts[topics.WORLD_STATE] > CYCLES // 2 and counts[topics.player_command(3)] > 0
-    assert counts.get("/rosout", 0) > 0
+        wanted = [c for c in reader.connections if c.topic == topics.WORLD_STATE]
+        for conn, _, raw in reader.messages(connections=wanted):
+            msg = store.deserialize_cdr(raw, conn.msgtype)
+            assert (msg.ball.x, msg.ball.y) == tuple(states[msg.cycle].ball_pos.tolist())
+    assert counts.get("/rosout", 0) > 0, counts
 
     info = spawn("info", python_module("psp_ros.cli.main", "bag", "info", str(bag)))
     assert info.proc.wait(timeout=60) == 0
