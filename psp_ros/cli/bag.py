@@ -71,7 +71,7 @@ def bag_record(args: argparse.Namespace) -> int:
 
     from psp_ros.cli.topic import graph, graph_advice
     from psp_ros.ros import qos, topics
-    from psp_ros.ros.recorder import Recorder, UnknownType, adapted_qos, match_topics
+    from psp_ros.ros.recorder import Recorder, adapted_qos, match_topics
     from psp_ros.ros.runtime import die_with_parent
 
     if args.all and args.topics:
@@ -121,9 +121,10 @@ def bag_record(args: argparse.Namespace) -> int:
                                 continue  # only subscribers so far: no QoS to match yet
                             try:
                                 recorder.add(name, types[0], adapted_qos(pubs))
-                            except UnknownType as exc:
+                            except ValueError as exc:  # not installed, or no definition
                                 skipped.add(name)
-                                print(f"psp-ros bag record: warning: not recording {exc}",
+                                print(f"psp-ros bag record: warning: not recording "
+                                      f"{name}: {exc}",
                                       file=sys.stderr, flush=True)
 
                     discover()

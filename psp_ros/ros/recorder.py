@@ -138,7 +138,8 @@ def register_packages(store: Any, msgtypes: Iterable[str]) -> None:
 
 
 class UnknownType(ValueError):
-    """A topic's type has no definition this recorder can find."""
+    """A topic's type has no definition this recorder can find (a type that is not
+    installed at all is a plain ValueError, from import_message_type)."""
 
 
 @dataclass
@@ -183,16 +184,17 @@ class Recorder:
         from psp_ros.ros.introspect import full_type_name, import_message_type
 
         msgtype = full_type_name(msgtype)
+        cls = import_message_type(msgtype)  # ValueError when not installed: before the bag
         register_packages(self._store, [msgtype])  # a package outside the known ones
         if msgtype not in self._store.fielddefs:
-            raise UnknownType(f"{topic}: no definition of {msgtype} found under "
+            raise UnknownType(f"no definition of {msgtype} found under "
                               f"{', '.join(str(d) for d in interface_dirs())}")
         conn = self._writer.add_connection(topic, msgtype, typestore=self._store,
                                            serialization_format="cdr",
                                            offered_qos_profiles=[offered_qos(profile)])
         self.counts[topic] = TopicCount(msgtype)
         self._subs.append(self.node.create_subscription(
-            import_message_type(msgtype), topic, partial(self._on_message, conn, topic),
+            cls, topic, partial(self._on_message, conn, topic),
             recording_qos(profile), raw=True))
 
     def _on_message(self, conn: Any, topic: str, data: bytes) -> None:
