@@ -23,6 +23,10 @@ from psp_ros.cli.args import positive_float
 STORAGES = ("mcap", "sqlite3")  # (here, not from the recorder: no rclpy for --help)
 _DISCOVERY_S = 0.5  # -a and named topics: look for new topics this often
 _STARTUP_REPORT_S = 0.1  # before kick-off: say what of cycle 0 has come this often
+# At the stop, what arrived is written until nothing has come for DRAIN_QUIET_S (the
+# launcher gives a recorder 5 s after SIGINT before SIGTERM).
+DRAIN_QUIET_S = 0.3
+DRAIN_MAX_S = 3.0
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -65,6 +69,20 @@ def _output(args: argparse.Namespace) -> Path | str:
     return path
 
 
+def drain(g: Any, recorder: Any, hurry: Any) -> None:
+    """Take what has arrived but is not written yet: spin until nothing has come for
+    DRAIN_QUIET_S, DRAIN_MAX_S at most (or a second signal). Under load a recorder runs
+    behind what its readers hold: stopped at once, one lost a player's last 160 cycles of
+    commands that the players had sent, and the recorder's readers had acknowledged."""
+    from psp_ros.ros.runtime import spin_until
+
+    deadline = time.monotonic() + DRAIN_MAX_S
+    while not hurry.done() and time.monotonic() < deadline:
+        if time.monotonic() - recorder.last_message_at >= DRAIN_QUIET_S:
+            return
+        spin_until(g.executor, hurry, DRAIN_QUIET_S / 3)
+
+
 def bag_record(args: argparse.Namespace) -> int:
     from rclpy.task import Future
     from std_msgs.msg import String
@@ -84,10 +102,15 @@ def bag_record(args: argparse.Namespace) -> int:
     wanted = {t if t.startswith("/") else "/" + t for t in args.topics}
     known = {name: (kind, profile) for name, kind, profile in match_topics()}
     stop: Future = Future()
+    hurry: Future = Future()  # a second signal: close now, backlog or not
 
     def on_signal(signum: int, _frame: Any) -> None:
-        if not stop.done():  # end the spin; the bag is closed after it, never mid-write
-            stop.set_result(signum)
+        # End the spin; the bag is closed after it (and after the backlog), never
+        # in the middle of a write.
+        for future in (stop, hurry):
+            if not future.done():
+                future.set_result(signum)
+                break
 
     previous = {s: signal.signal(s, on_signal) for s in (signal.SIGINT, signal.SIGTERM)}
     die_with_parent()  # a launcher's recorder: SIGTERM when the launcher dies
@@ -142,6 +165,7 @@ def bag_record(args: argparse.Namespace) -> int:
                     " (Ctrl-C to stop)"
                 print(f"recording {what} to {path}{until}", flush=True)
                 g.spin_until(stop, args.duration)
+                drain(g, recorder, hurry)
             finally:
                 recorder.close()
             print(recorder.summary(), flush=True)

@@ -166,6 +166,7 @@ class Recorder:
         self._writer.open()
         self._store = typestore_for(t for _, t, _ in match_topics())
         self._stamp_ns = 0
+        self.last_message_at = time.monotonic()  # (of the last message written)
         self.cycles: set[int] = set()
         self.world_states = 0
         self.bad_world_states = 0
@@ -226,6 +227,7 @@ class Recorder:
     def _write(self, conn: Any, topic: str, stamp: int, data: bytes) -> None:
         self._writer.write(conn, stamp, data)
         self.counts[topic].messages += 1
+        self.last_message_at = time.monotonic()
 
     def _cycle_of(self, topic: str, data: bytes) -> int | None:
         """The cycle a world state or command is of (None: another topic, or bytes that

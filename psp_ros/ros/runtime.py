@@ -47,6 +47,9 @@ EXECUTOR_ENV = "PSP_ROS_EXECUTOR"  # "events" (default) or "single"
 _PR_SET_PDEATHSIG = 1
 _SPIN_SLICE_S = 1.0
 _LOGGED_DROPS = 10  # a node logs its first bad world states, then one in a thousand
+# Longest wait at the end for readers to acknowledge what a node process published
+# (flush_publishers): well inside STOP_GRACE_S, the time a stopping node has.
+FLUSH_S = 1.0
 STOP_GRACE_S = 10.0  # a stopped node process alive this long after the signal ends
 
 
@@ -540,6 +543,8 @@ def run_nodes(prog: str, build: Callable[[], Sequence[PspNode]],
     except (KeyboardInterrupt, ExternalShutdownException):
         code = EXIT_OK
     finally:
+        with contextlib.suppress(Exception):
+            flush_publishers(nodes)
         for node in nodes:  # best effort at teardown: one failure must not skip the rest
             with contextlib.suppress(Exception):
                 if getattr(node, "bad_states", 0):
@@ -554,6 +559,25 @@ def run_nodes(prog: str, build: Callable[[], Sequence[PspNode]],
                 executor.shutdown()
         rclpy.try_shutdown()
     return code
+
+
+def flush_publishers(nodes: Sequence[PspNode], seconds: float = FLUSH_S) -> bool:
+    """Wait, ``seconds`` at most in all, until every reliable reader has acknowledged
+    what ``nodes`` published; True if all did. A node's writers die with it, and with
+    them what a reader that lags has not taken yet: a recorder behind a loaded match
+    lost the last 160 cycles of commands when the players exited at TIME_OVER, while
+    the referee, which lingers, lost nothing. Readers that keep up acknowledge at once."""
+    from rclpy.duration import Duration
+
+    deadline = time.monotonic() + seconds
+    acked = True
+    for node in nodes:
+        for pub in list(node.publishers):
+            left = deadline - time.monotonic()
+            if left <= 0:
+                return False
+            acked = pub.wait_for_all_acked(Duration(nanoseconds=int(left * 1e9))) and acked
+    return acked
 
 
 def _one_line(exc: BaseException) -> str:

@@ -100,7 +100,8 @@ def test_a_recorded_match_is_the_match_played(launch: Callable, spawn: Callable,
                 commands_read += 1
     assert len(seen) == CYCLES + 1 - lost and min(seen) == 0 and lost < CYCLES // 10
     assert {c: commands[c] for c in recorded_commands} == recorded_commands
-    assert 0 in recorded_commands and len(recorded_commands) >= len(seen) - 1 - lost
+    assert 0 in recorded_commands and len(recorded_commands) >= len(seen) - 1 - lost, \
+        (sorted(recorded_commands)[-5:], out[-2500:])
 
     # -a: what every node logs (found by discovery), and what it has of the world state
     # is the match's. How much of it depends on when discovery matched this recorder,
