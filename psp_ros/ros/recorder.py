@@ -288,7 +288,12 @@ class Recorder:
                             if missing else ", none missing"))
         if self.command_cycles:
             firsts = {min(c) for c in self.command_cycles.values()}
-            gaps = {t: max(c) - min(c) + 1 - len(c) for t, c in self.command_cycles.items()}
+            # A command answers a world state: every cycle from a topic's first to the
+            # one before the last world state's should be there (a reader cut off from
+            # a node's writers shows as a topic that ends early).
+            last = max(self.cycles) - 1 if self.cycles else None
+            gaps = {t: max(max(c), last if last is not None else max(c)) - min(c) + 1
+                    - len(c) for t, c in self.command_cycles.items()}
             start = f"from cycle {min(firsts)}" if len(firsts) == 1 else \
                 f"from cycles {min(firsts)}-{max(firsts)}"
             lost = sum(gaps.values())

@@ -128,6 +128,7 @@ def test_what_arrives_is_written_as_it_came(tmp_path: Path, storage: str) -> Non
     text = recorder.summary()
     assert f"bag: {tmp_path / 'bag'} ({storage}), {2 * len(sent) + 2} messages" in text
     assert "world states of cycles 0..30: 1 cycles missing (the recorder fell behind)" in text
+    assert "commands on 1 topics, from cycle 0: 1 missing on 1 topics" in text
 
     store = typestore_for(["psp_ros_msgs/msg/WorldState"])
     with Reader(tmp_path / "bag") as reader:  # (what ros2 bag play would publish with, too)
