@@ -10,6 +10,7 @@ stops on Ctrl-C, SIGTERM or after ``--duration`` seconds, and always closes the 
 from __future__ import annotations
 
 import argparse
+import os
 import signal
 import sys
 import time
@@ -46,9 +47,10 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--duration", type=positive_float, default=None, metavar="S",
                    help="stop after S seconds (default: at Ctrl-C or SIGTERM)")
     p.add_argument("--sim-time", action="store_true",
-                   help="stamp each message with the simulated time of the newest world "
-                        "state (0.1 s a cycle) instead of the time it came: a lockstep "
-                        "match then plays back at match speed")
+                   help="stamp world states and commands with their cycle's simulated "
+                        "time (0.1 s a cycle), the rest with the newest world state's, "
+                        "instead of the time they came: a lockstep match then plays "
+                        "back at match speed")
     p.set_defaults(func=bag_record)
     p = verbs.add_parser("info", help="topics, types, message counts and time span of a bag")
     p.add_argument("bag", help="a rosbag2 folder")
@@ -83,13 +85,44 @@ def drain(g: Any, recorder: Any, hurry: Any) -> None:
         spin_until(g.executor, hurry, DRAIN_QUIET_S / 3)
 
 
+class Discovery:
+    """A timer callback: start recording each topic of the graph (``wanted`` only,
+    unless None) that the recorder lacks, once it has a publisher other than the
+    recorder itself, with a QoS that matches them all. A topic whose type is not
+    installed or has no definition is named once and left out."""
+
+    def __init__(self, g: Any, recorder: Any, wanted: set[str] | None) -> None:
+        self.g, self.recorder, self.wanted = g, recorder, wanted
+        self.skipped: set[str] = set()
+
+    def __call__(self) -> None:
+        from psp_ros.cli.topic import _fq
+        from psp_ros.ros.qos import matching_qos
+
+        node = self.g.node
+        mine = node.get_fully_qualified_name()
+        for name, types in self.g.topic_types().items():
+            if name in self.recorder.counts or name in self.skipped \
+                    or (self.wanted is not None and name not in self.wanted):
+                continue
+            pubs = [p for p in node.get_publishers_info_by_topic(name) if _fq(p) != mine]
+            if not pubs:
+                continue  # only subscribers so far, or only our own report
+            try:
+                self.recorder.add(name, types[0], matching_qos(pubs))
+            except ValueError as exc:  # not installed, or no definition
+                self.skipped.add(name)
+                print(f"psp-ros bag record: warning: not recording {name}: {exc}",
+                      file=sys.stderr, flush=True)
+
+
 def bag_record(args: argparse.Namespace) -> int:
     from rclpy.task import Future
     from std_msgs.msg import String
 
     from psp_ros.cli.topic import graph, graph_advice
     from psp_ros.ros import qos, topics
-    from psp_ros.ros.recorder import Recorder, adapted_qos, match_topics
+    from psp_ros.ros.recorder import Recorder, match_topics, startup_text
     from psp_ros.ros.runtime import die_with_parent
 
     if args.all and args.topics:
@@ -115,41 +148,19 @@ def bag_record(args: argparse.Namespace) -> int:
     previous = {s: signal.signal(s, on_signal) for s in (signal.SIGINT, signal.SIGTERM)}
     die_with_parent()  # a launcher's recorder: SIGTERM when the launcher dies
     try:
-        with graph(0.0, name=topics.RECORDER_NODE) as g:
+        with graph(0.0, node_name=topics.recorder_node(os.getpid())) as g:
             recorder = Recorder(g.node, path, args.storage, args.sim_time)
             try:
+                # The match's own topics at once (their types and QoS are known):
+                # discovery would match them seconds into a match.
+                for name in sorted(known if args.all or not wanted else wanted & known.keys()):
+                    recorder.add(name, *known[name])
                 if not args.all and not wanted:
-                    for name, (kind, profile) in known.items():
-                        recorder.add(name, kind, profile)
                     what = f"the match's {len(known)} topics"
                 else:
                     what = "every topic as it appears" if args.all else \
                         f"{', '.join(sorted(wanted))} as they appear"
-                    # The match's own topics at once (their types and QoS are known):
-                    # discovery would match them seconds into a match.
-                    for name in sorted(known.keys() if args.all else wanted & known.keys()):
-                        recorder.add(name, *known[name])
-                    skipped: set[str] = set()
-
-                    def discover() -> None:
-                        mine = g.node.get_fully_qualified_name()
-                        for name, types in g.topic_types().items():
-                            if name in recorder.counts or name in skipped \
-                                    or not (args.all or name in wanted):
-                                continue
-                            pubs = [p for p in g.node.get_publishers_info_by_topic(name)
-                                    if f"{p.node_namespace.rstrip('/')}/{p.node_name}"
-                                    != mine]
-                            if not pubs:
-                                continue  # only subscribers so far: no QoS to match yet
-                            try:
-                                recorder.add(name, types[0], adapted_qos(pubs))
-                            except ValueError as exc:  # not installed, or no definition
-                                skipped.add(name)
-                                print(f"psp-ros bag record: warning: not recording "
-                                      f"{name}: {exc}",
-                                      file=sys.stderr, flush=True)
-
+                    discover = Discovery(g, recorder, None if args.all else wanted)
                     discover()
                     g.node.create_timer(_DISCOVERY_S, discover)
                 report = g.node.create_publisher(String, topics.RECORDER_STARTUP,
@@ -157,8 +168,8 @@ def bag_record(args: argparse.Namespace) -> int:
 
                 def say_startup() -> None:
                     text = recorder.startup_report()
-                    if text is not None:  # who says it: a referee waits for one recorder
-                        report.publish(String(data=f"{g.node.get_name()} {text}".strip()))
+                    if text is not None:
+                        report.publish(String(data=startup_text(g.node.get_name(), text)))
 
                 g.node.create_timer(_STARTUP_REPORT_S, say_startup)
                 until = f" for {args.duration:g} s" if args.duration else \

@@ -366,7 +366,7 @@ class Launcher:
         self.summary_path.unlink(missing_ok=True)
         # The referee waits for this recorder (its node is named after its pid), not for
         # any other one that may run beside the match.
-        recorder = f"{topics.RECORDER_NODE}_{self.start_recorder().pid}" if c.record else ""
+        recorder = topics.recorder_node(self.start_recorder().pid) if c.record else ""
         self.spawn("referee", "psp_ros.ros.referee_node", {
             **common, "mode": c.mode, "max_cycles": c.max_cycles,
             "lockstep_timeout": c.lockstep_timeout, "startup_timeout": c.startup_timeout,

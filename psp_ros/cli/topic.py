@@ -186,10 +186,10 @@ class Graph:
 
 
 @contextlib.contextmanager
-def graph(spin_time: float, settle: str = "", name: str = "_psp_ros_cli") -> Iterator[Graph]:
-    """A graph participant (a hidden node, ``name`` and the pid) for ``spin_time`` s of
-    discovery; with ``settle`` (the command's words, for its warning) until the graph
-    stops changing."""
+def graph(spin_time: float, settle: str = "", node_name: str = "") -> Iterator[Graph]:
+    """A graph participant (a hidden node, ``node_name`` or ``_psp_ros_cli_<pid>``) for
+    ``spin_time`` s of discovery; with ``settle`` (the command's words, for its
+    warning) until the graph stops changing."""
     import rclpy
     from rclpy.signals import SignalHandlerOptions
 
@@ -201,7 +201,7 @@ def graph(spin_time: float, settle: str = "", name: str = "_psp_ros_cli") -> Ite
     # No rclpy signal handlers: Ctrl-C raises KeyboardInterrupt (psp-ros reports it).
     rclpy.init(context=context, signal_handler_options=SignalHandlerOptions.NO)
     executor = make_executor(context=context)
-    node = rclpy.create_node(f"{name}_{os.getpid()}", context=context,
+    node = rclpy.create_node(node_name or f"_psp_ros_cli_{os.getpid()}", context=context,
                              start_parameter_services=False)
     executor.add_node(node)
     g = Graph(node, executor)
@@ -270,17 +270,9 @@ def _fq(info: Any) -> str:
 
 def _subscriber_qos(g: Graph, topic: str) -> Any:
     """Compatible with every publisher: best effort if one is, transient local if all are."""
-    from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+    from psp_ros.ros.qos import matching_qos
 
-    pubs = g.node.get_publishers_info_by_topic(topic)
-    reliable = bool(pubs) and all(
-        p.qos_profile.reliability == ReliabilityPolicy.RELIABLE for p in pubs)
-    latched = bool(pubs) and all(
-        p.qos_profile.durability == DurabilityPolicy.TRANSIENT_LOCAL for p in pubs)
-    return QoSProfile(
-        history=HistoryPolicy.KEEP_LAST, depth=10,
-        reliability=ReliabilityPolicy.RELIABLE if reliable else ReliabilityPolicy.BEST_EFFORT,
-        durability=DurabilityPolicy.TRANSIENT_LOCAL if latched else DurabilityPolicy.VOLATILE)
+    return matching_qos(g.node.get_publishers_info_by_topic(topic))
 
 
 def topic_echo(args: argparse.Namespace) -> int:

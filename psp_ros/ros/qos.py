@@ -30,6 +30,8 @@
 
 from __future__ import annotations
 
+from typing import Any
+
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 
 STATE_DEPTH = 5
@@ -79,6 +81,21 @@ STATUS_SUB_QOS = QoSProfile(
     reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL,
 )
 CONTROL_QOS = DIAGNOSTICS_QOS
+def matching_qos(publishers: list[Any], depth: int = 10) -> QoSProfile:
+    """A reader's QoS that matches every one of these publishers (their endpoint
+    infos): reliable unless one of them is best effort, transient local only if all of
+    them are (the rules of ``ros2 topic echo`` and ``ros2 bag record``). Discovery does
+    not announce depths: ``depth`` is the reader's own."""
+    reliable = bool(publishers) and all(
+        p.qos_profile.reliability == ReliabilityPolicy.RELIABLE for p in publishers)
+    latched = bool(publishers) and all(
+        p.qos_profile.durability == DurabilityPolicy.TRANSIENT_LOCAL for p in publishers)
+    return QoSProfile(
+        history=HistoryPolicy.KEEP_LAST, depth=depth,
+        reliability=ReliabilityPolicy.RELIABLE if reliable else ReliabilityPolicy.BEST_EFFORT,
+        durability=DurabilityPolicy.TRANSIENT_LOCAL if latched else DurabilityPolicy.VOLATILE)
+
+
 MARKERS_QOS = QoSProfile(
     history=HistoryPolicy.KEEP_LAST, depth=1,
     reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.VOLATILE,

@@ -8,8 +8,13 @@ and RIHS01 hash, worked out from the installed interface files (``<prefix>/share
 msg/*.msg``) on top of Kilted's standard interfaces, so a reader needs no psp_ros.
 
 Timestamps are the time of receipt (``ros2 bag record``'s), or with ``sim_time`` the
-simulated time of the newest world state received: 0.1 s a cycle, so a lockstep match
-recorded at hundreds of cycles a second plays back at match speed.
+simulated time of the message's own cycle (world states, commands) or of the newest
+world state (the rest): 0.1 s a cycle, so a lockstep match recorded at hundreds of
+cycles a second plays back at match speed.
+
+Before kick-off the recorder says what of cycle 0 it holds (``startup_report``, sent as
+``startup_text`` on RECORDER_STARTUP); a referee with ``wait_for_recorder`` reads it
+with ``parse_startup`` and kicks off once it covers ``startup_needs``.
 """
 
 from __future__ import annotations
@@ -86,19 +91,23 @@ def offered_qos(profile: QoSProfile) -> Any:
                none, none, QosLiveliness.AUTOMATIC, none, False)
 
 
-def adapted_qos(publishers: list[Any]) -> QoSProfile:
-    """A recorder's QoS for a topic with these publishers' endpoint infos: reliable
-    unless one of them is best effort, transient local only if all of them are (the
-    rules of ``ros2 bag record``: the reader matches every publisher). Discovery does
-    not announce depths: 10, the ROS default, stands for them."""
-    reliable = bool(publishers) and all(
-        p.qos_profile.reliability == ReliabilityPolicy.RELIABLE for p in publishers)
-    latched = bool(publishers) and all(
-        p.qos_profile.durability == DurabilityPolicy.TRANSIENT_LOCAL for p in publishers)
-    return QoSProfile(
-        history=HistoryPolicy.KEEP_LAST, depth=10,
-        reliability=ReliabilityPolicy.RELIABLE if reliable else ReliabilityPolicy.BEST_EFFORT,
-        durability=DurabilityPolicy.TRANSIENT_LOCAL if latched else DurabilityPolicy.VOLATILE)
+def startup_needs(unums: Iterable[int], opponent: bool) -> set[str]:
+    """What a recorder must hold of cycle 0 for a match of these players (and an
+    opponent): the words of ``Recorder.startup_report``."""
+    return {STARTUP_WORLD_STATE, *(str(u) for u in unums),
+            *((STARTUP_OPPONENT,) if opponent else ())}
+
+
+def startup_text(node_name: str, report: str) -> str:
+    """A RECORDER_STARTUP message: who says it (a referee waits for one recorder), then
+    the report."""
+    return f"{node_name} {report}".strip()
+
+
+def parse_startup(text: str) -> tuple[str, set[str]]:
+    """(recorder node name, what it holds) of a RECORDER_STARTUP message."""
+    name, *has = text.split() or [""]
+    return name, set(has)
 
 
 def interface_dirs() -> list[Path]:
@@ -168,7 +177,6 @@ class Recorder:
         self._stamp_ns = 0
         self.last_message_at = time.monotonic()  # (of the last message written)
         self.cycles: set[int] = set()
-        self.world_states = 0
         self.bad_world_states = 0
         self._subs: list[Any] = []
         # Which of cycle 0's lockstep messages have come (startup_report), until a
@@ -235,7 +243,6 @@ class Recorder:
         cycles of the commands are kept, to say at the end which are missing."""
         try:
             if topic == topics.WORLD_STATE:
-                self.world_states += 1
                 return world_state_from_serialized(data).cycle
             if topic == topics.RIGHT_COMMAND:
                 cycle = team_command_from_serialized(data)[0]
@@ -291,9 +298,9 @@ class Recorder:
             # A command answers a world state: every cycle from a topic's first to the
             # one before the last world state's should be there (a reader cut off from
             # a node's writers shows as a topic that ends early).
-            last = max(self.cycles) - 1 if self.cycles else None
-            gaps = {t: max(max(c), last if last is not None else max(c)) - min(c) + 1
-                    - len(c) for t, c in self.command_cycles.items()}
+            last = max(self.cycles) - 1 if self.cycles else -1
+            gaps = {t: max(*c, last) - min(c) + 1 - len(c)
+                    for t, c in self.command_cycles.items()}
             start = f"from cycle {min(firsts)}" if len(firsts) == 1 else \
                 f"from cycles {min(firsts)}-{max(firsts)}"
             lost = sum(gaps.values())

@@ -63,6 +63,7 @@ from psp_ros.ros.params import (
     params_help,
     unums_check,
 )
+from psp_ros.ros.recorder import parse_startup, startup_needs
 from psp_ros.ros.runtime import PspNode, node_parser, run_node_program
 from psp_ros.ros.summary import match_fields
 from psp_ros.sim.config import SimConfig, load_sim_config
@@ -299,18 +300,17 @@ class RefereeNode(PspNode):
             return False  # not heard from the recorder (a recorder by hand does not count)
         # What the nodes that answered sent (at kick-off that is every node, unless
         # startup_timeout ran out; then a node that never answered is its own warning).
-        need = {"world_state", *(str(i + 1) for i in np.flatnonzero(self._held & self._controlled))}
-        if self._expect_right and self._held_right:
-            need.add("opponent")
-        return need <= self._recorder_has
+        answered = np.flatnonzero(self._held & self._controlled) + 1
+        return startup_needs(answered.tolist(), self._expect_right and self._held_right) \
+            <= self._recorder_has
 
     def _on_recorder_startup(self, msg: Any) -> None:
-        name, *has = msg.data.split() or [""]
+        name, has = parse_startup(msg.data)
         if self.p["wait_for_recorder"] not in ("any", name):
             return  # another recorder, e.g. one started by hand beside this match
         if self._recorder_has is None:
             self.get_logger().info(f"recorder {name} is listening")
-        self._recorder_has = set(has)
+        self._recorder_has = has
 
     def _republish(self) -> None:
         cycle = self._state.cycle

@@ -561,23 +561,21 @@ def run_nodes(prog: str, build: Callable[[], Sequence[PspNode]],
     return code
 
 
-def flush_publishers(nodes: Sequence[PspNode], seconds: float = FLUSH_S) -> bool:
+def flush_publishers(nodes: Sequence[PspNode], seconds: float = FLUSH_S) -> None:
     """Wait, ``seconds`` at most in all, until every reliable reader has acknowledged
-    what ``nodes`` published; True if all did. A node's writers die with it, and with
+    what ``nodes`` published. A node's writers die with it, and with
     them what a reader that lags has not taken yet: a recorder behind a loaded match
     lost the last 160 cycles of commands when the players exited at TIME_OVER, while
     the referee, which lingers, lost nothing. Readers that keep up acknowledge at once."""
     from rclpy.duration import Duration
 
     deadline = time.monotonic() + seconds
-    acked = True
     for node in nodes:
         for pub in list(node.publishers):
             left = deadline - time.monotonic()
             if left <= 0:
-                return False
-            acked = pub.wait_for_all_acked(Duration(nanoseconds=int(left * 1e9))) and acked
-    return acked
+                return
+            pub.wait_for_all_acked(Duration(nanoseconds=int(left * 1e9)))
 
 
 def _one_line(exc: BaseException) -> str:

@@ -39,6 +39,11 @@ RECORDER_NODE = "_psp_ros_recorder"
 RECORDER_STARTUP = "/psp/recorder/startup"
 
 
+def recorder_node(pid: int) -> str:
+    """The node name of the ``psp-ros bag record`` that runs as process ``pid``."""
+    return f"{RECORDER_NODE}_{pid}"
+
+
 def player_command(unum: int) -> str:
     """The command topic of the left team's player ``unum``."""
     return f"/psp/left/player_{unum}/command"

@@ -18,10 +18,10 @@ from psp_ros.experiments.match import Match
 from psp_ros.ros import qos, topics
 from psp_ros.ros.codec import WorldStateEncoder, player_command_to_serialized
 from psp_ros.ros.introspect import import_message_type
+from psp_ros.ros.qos import matching_qos
 from psp_ros.ros.recorder import (
     READER_DEPTH,
     Recorder,
-    adapted_qos,
     interface_dirs,
     match_topics,
     typestore_for,
@@ -91,12 +91,12 @@ def publishers(*profiles: QoSProfile) -> list[Any]:
 def test_a_discovered_topic_is_read_the_way_its_publishers_write() -> None:
     reliable, latched = qos.DIAGNOSTICS_QOS, qos.STATUS_QOS
     best_effort = qos.CLOCK_QOS
-    both = adapted_qos(publishers(reliable, latched))
+    both = matching_qos(publishers(reliable, latched))
     assert (both.reliability, both.durability) == (ReliabilityPolicy.RELIABLE,
                                                    DurabilityPolicy.VOLATILE)
-    one_latched = adapted_qos(publishers(latched, latched))
+    one_latched = matching_qos(publishers(latched, latched))
     assert one_latched.durability == DurabilityPolicy.TRANSIENT_LOCAL
-    mixed = adapted_qos(publishers(reliable, best_effort))
+    mixed = matching_qos(publishers(reliable, best_effort))
     assert mixed.reliability == ReliabilityPolicy.BEST_EFFORT
     assert mixed.depth == both.depth == 10  # discovery gives no depth: the ROS default
 
