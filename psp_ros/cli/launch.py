@@ -733,6 +733,10 @@ class _Monitor:
                     if launcher.respawn(child):
                         launcher.say(f"{child.name} started again ({child.respawns} of "
                                      f"{launcher.cfg.respawn})")
+        if self._recorder_gone_before_kick_off():
+            self.code = 1
+            self.done.set_result(True)
+            return
         if referee is not None and not referee.running():
             self.code = referee.proc.returncode
             if self.code != 0:
@@ -754,6 +758,19 @@ class _Monitor:
             line = self.status_line()
             if line:
                 launcher.show_status(line)
+
+    def _recorder_gone_before_kick_off(self) -> bool:
+        """Whether the recorder has ended while the referee still waits for it to kick
+        off: it would wait ``startup_timeout`` for nothing, then play a match whose
+        recording was asked for and will not be made. (A recorder that ends after the
+        kick-off leaves the match to go on: the launch then exits 1, saying why.)"""
+        recorder = self.launcher.children.get("recorder")
+        if recorder is None or recorder.running() or self._diag.get("cycle", "0") != "0":
+            return False
+        self.launcher.say(f"error: the recorder ended before the kick-off (exit code "
+                          f"{recorder.proc.returncode}), so the match cannot be recorded "
+                          f"from cycle 0: stopping (`--no-record` plays without a recording)")
+        return True
 
     def _warn_other_publishers(self) -> None:
         """Once, when the referee reports that another node publishes the world state

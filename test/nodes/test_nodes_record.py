@@ -7,6 +7,7 @@ was recorded is what was played, with nothing missing.
 
 from __future__ import annotations
 
+import os
 import re
 import signal
 from collections.abc import Callable
@@ -15,7 +16,7 @@ from typing import Any
 
 import numpy as np
 import pytest
-from nodes_harness import alive, children_of, python_module
+from nodes_harness import alive, children_of, python_module, wait_for
 from rosbags.rosbag2 import Reader
 
 from psp_ros.experiments.match import Match
@@ -134,3 +135,20 @@ def test_a_recorded_match_is_the_match_played(launch: Callable, spawn: Callable,
     # and every node answers each time (all of it was on the wire).
     line = f"  {topics.player_command(UNUM)} [psp_ros_msgs/msg/PlayerCommand]: "
     assert int(text.split(line)[1].split()[0]) == commands_read, text
+
+
+@pytest.mark.ros
+def test_a_recorder_that_ends_before_the_kick_off_stops_the_launch(
+        launch: Callable, tmp_path: Path) -> None:
+    # The referee would wait startup_timeout (here far longer than the launch is given)
+    # for a recorder that is gone, then play a match that is not recorded.
+    launcher, run_dir = launch(max_cycles=CYCLES, players_per_process=11, record=True,
+                               startup_timeout=600.0)
+    recorder = wait_for(lambda: children_of(run_dir).get("recorder"), timeout=30,
+                        interval=0.02, what="the recorder's start")
+    os.kill(recorder, signal.SIGKILL)  # long before it can report: rclpy takes a second
+    assert launcher.wait(timeout=90) == 1, launcher.output()[-3000:]
+    out = launcher.output()
+    assert "error: the recorder ended before the kick-off (exit code -9)" in out, out
+    assert "--no-record" in out
+    assert not any(alive(pid) for pid in children_of(run_dir).values())
