@@ -39,9 +39,10 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
                    help="policy of the player and opponent processes (default batch; "
                         "docs/ros.md, Speed)")
     p.add_argument("--seed", type=seed, default=1)
-    p.add_argument("--home", default="non-planning",
-                   help="team of the player nodes in (b) and (c) (default non-planning; "
-                        "psp: the learning players)")
+    p.add_argument("--home", default="psp",
+                   help="team of the player nodes in (b) and (c) (default psp: the "
+                        "learning players, as make demo runs them; non-planning: "
+                        "players without plans or learners)")
     p.add_argument("--away", default="opp_a", help="team of the opponent node")
     p.add_argument("--run-dir", type=given_path, default=None,
                    help="keep the three runs' logs here (default: a temporary folder)")
