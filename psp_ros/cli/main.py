@@ -47,7 +47,7 @@ class _Subcommands(argparse._SubParsersAction):
 
 
 def build_parser() -> argparse.ArgumentParser:
-    from psp_ros.cli import bag, bench, experiment, launch, match, plan_values, team, topic
+    from psp_ros.cli import bag, bench, experiment, launch, match, param, plan_values, team, topic
     from psp_ros.plans import cli as plans
 
     parser = CommandParser(
@@ -55,12 +55,13 @@ def build_parser() -> argparse.ArgumentParser:
         description="Policy Search Planning on ROS 2: matches, plans, learning, tools.",
     )
     sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
-    for module in (match, bench, plans, experiment, plan_values, launch, topic, team, bag):
+    for module in (match, bench, plans, experiment, plan_values, launch, topic, param, team,
+                   bag):
         module.register(sub)
     return parser
 
 
-_ROS_COMMANDS = ("launch", "swap-opponent", "topic", "node", "team")
+_ROS_COMMANDS = ("launch", "swap-opponent", "topic", "node", "param", "team")
 
 
 def uses_ros(args: argparse.Namespace) -> bool:
