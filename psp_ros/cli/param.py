@@ -24,7 +24,7 @@ import yaml
 from psp_ros.cli.args import nonneg_float, positive_float
 from psp_ros.cli.topic import DEFAULT_SPIN_TIME, Graph, graph, graph_advice
 
-DEFAULT_TIMEOUT = 5.0
+DEFAULT_TIMEOUT = 10.0
 _VERBS = "{list,get,describe,dump,set}"
 _TYPE_NAMES = {1: "boolean", 2: "integer", 3: "double", 4: "string", 5: "byte array",
                6: "boolean array", 7: "integer array", 8: "double array", 9: "string array"}

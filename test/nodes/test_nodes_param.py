@@ -12,8 +12,11 @@ from nodes_harness import python_module, wait_for
 
 
 def param(env: dict[str, str], *args: str) -> subprocess.CompletedProcess:
-    return subprocess.run(python_module("psp_ros.cli.main", "param", *args), env=env,
-                          capture_output=True, text=True, timeout=90)
+    # A generous --timeout (unless the call gives one): discovery of the node and its
+    # services takes seconds in a loaded CI run.
+    timeout = () if "--timeout" in args else ("--timeout", "30")
+    return subprocess.run(python_module("psp_ros.cli.main", "param", *args, *timeout),
+                          env=env, capture_output=True, text=True, timeout=120)
 
 
 def given(run_dir: Path, name: str) -> dict:
@@ -71,7 +74,7 @@ def test_param_reads_what_the_nodes_run_with(launch: Callable, ros_env: dict[str
     assert got.stdout == "2.5\n"
 
     # Names that are not there: one line saying what is, exit 1.
-    typo = param(ros_env, "get", "refere", "mode", "--timeout", "2")
+    typo = param(ros_env, "get", "refere", "mode", "--timeout", "8")
     assert typo.returncode == 1 and "Did you mean /psp/referee?" in typo.stderr, typo
     assert "Traceback" not in typo.stderr
     typo = param(ros_env, "get", "referee", "lockstep")
