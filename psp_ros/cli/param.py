@@ -22,7 +22,7 @@ from typing import Any
 import yaml
 
 from psp_ros.cli.args import nonneg_float, positive_float
-from psp_ros.cli.topic import DEFAULT_SPIN_TIME, Graph, graph, graph_advice
+from psp_ros.cli.topic import DEFAULT_SPIN_TIME, Graph, GraphError, find_node, graph, node_names
 
 DEFAULT_TIMEOUT = 10.0
 _VERBS = "{list,get,describe,dump,set}"
@@ -79,32 +79,6 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.set_defaults(func=param_set)
 
 
-class ParamError(Exception):
-    """A node or a parameter that is not there: the message, exit 1."""
-
-
-def _node_names(g: Graph) -> list[str]:
-    me = g.node.get_fully_qualified_name()
-    names = {f"{ns.rstrip('/')}/{name}" for name, ns in g.node.get_node_names_and_namespaces()}
-    names.discard(me)
-    return sorted(names)
-
-
-def resolve_node(name: str, running: list[str]) -> str:
-    """The fully qualified name of node ``name`` among ``running``; ParamError if none.
-
-    ``referee`` is ``/referee`` if that runs, else ``/psp/referee``."""
-    candidates = [name] if name.startswith("/") else [f"/{name}", f"/psp/{name}"]
-    for fq in candidates:
-        if fq in running:
-            return fq
-    close = difflib.get_close_matches(candidates[-1], running, n=3, cutoff=0.6)
-    hint = f" Did you mean {' or '.join(close)}?" if close else ""
-    shown = ", ".join(n for n in running if not n.rsplit("/", 1)[-1].startswith("_"))
-    raise ParamError(f"no node {candidates[-1]} on the graph.{hint} Running: "
-                     f"{shown or 'none'}. " + graph_advice())
-
-
 class _Client:
     """Parameter requests to one node, each bounded by ``timeout`` s."""
 
@@ -114,12 +88,12 @@ class _Client:
         self.g, self.node, self.timeout = g, node, timeout
         self.client = AsyncParameterClient(g.node, node)
         if not self.client.wait_for_services(timeout_sec=timeout):
-            raise ParamError(f"node {node} does not answer parameter requests (its "
+            raise GraphError(f"node {node} does not answer parameter requests (its "
                              f"parameter services were not found within {timeout:g} s)")
 
     def call(self, future: Any, what: str) -> Any:
         if not self.g.spin_until(future, self.timeout) or future.result() is None:
-            raise ParamError(f"node {self.node} did not answer the {what} request within "
+            raise GraphError(f"node {self.node} did not answer the {what} request within "
                              f"{self.timeout:g} s")
         return future.result()
 
@@ -134,12 +108,12 @@ class _Client:
                     .descriptors)
 
     def known(self, name: str) -> None:
-        """ParamError unless the node has a parameter ``name``."""
+        """GraphError unless the node has a parameter ``name``."""
         names = self.names()
         if name not in names:
             close = difflib.get_close_matches(name, names, n=3, cutoff=0.6)
             hint = f" Did you mean {' or '.join(close)}?" if close else ""
-            raise ParamError(f"node {self.node} has no parameter {name!r}.{hint} "
+            raise GraphError(f"node {self.node} has no parameter {name!r}.{hint} "
                              f"(psp-ros param list {self.node} lists them)")
 
 
@@ -150,28 +124,13 @@ def _python(value: Any) -> Any:
     return list(v) if not isinstance(v, (bool, int, float, str, type(None))) else v
 
 
-def _find_node(g: Graph, name: str, timeout: float) -> str:
-    """Node ``name``'s fully qualified name once discovery has found it (``timeout`` s at
-    most; then ParamError, naming the nodes that were found)."""
-    import time
-
-    deadline = time.monotonic() + timeout
-    while True:
-        try:
-            return resolve_node(name, _node_names(g))
-        except ParamError:
-            if time.monotonic() >= deadline:
-                raise
-        g.spin(0.1)
-
-
 def _run(args: argparse.Namespace, body: Any) -> int:
     # Every node: the graph must have settled. One node: it is enough that it was found.
     settle = f"param {args.verb}" if getattr(args, "node", "") is None else ""
     with graph(args.spin_time, settle=settle) as g:
         try:
             return body(g)
-        except ParamError as exc:
+        except GraphError as exc:
             print(f"psp-ros param {args.verb}: error: {exc}", file=sys.stderr)
             return 1
 
@@ -179,13 +138,13 @@ def _run(args: argparse.Namespace, body: Any) -> int:
 def param_list(args: argparse.Namespace) -> int:
     def body(g: Graph) -> int:
         if args.node is not None:
-            nodes = [_find_node(g, args.node, args.timeout)]
+            nodes = [find_node(g, args.node, args.timeout)]
         else:
-            nodes = [n for n in _node_names(g) if not n.rsplit("/", 1)[-1].startswith("_")]
+            nodes = [n for n in node_names(g) if not n.rsplit("/", 1)[-1].startswith("_")]
         for fq in nodes:
             try:
                 client = _Client(g, fq, args.timeout)
-            except ParamError as exc:
+            except GraphError as exc:
                 if args.node is not None:
                     raise
                 print(f"psp-ros param list: warning: {exc}", file=sys.stderr)
@@ -204,11 +163,11 @@ def param_list(args: argparse.Namespace) -> int:
 
 def param_get(args: argparse.Namespace) -> int:
     def body(g: Graph) -> int:
-        client = _Client(g, _find_node(g, args.node, args.timeout), args.timeout)
+        client = _Client(g, find_node(g, args.node, args.timeout), args.timeout)
         client.known(args.name)
         (value,) = client.values([args.name])
         if value.type not in _GET_WORDS:
-            raise ParamError(f"parameter {args.name!r} of {client.node} is not set")
+            raise GraphError(f"parameter {args.name!r} of {client.node} is not set")
         shown = _python(value)
         if isinstance(shown, bool):
             shown = str(shown)
@@ -237,7 +196,7 @@ def describe_text(name: str, d: Any) -> str:
 
 def param_describe(args: argparse.Namespace) -> int:
     def body(g: Graph) -> int:
-        client = _Client(g, _find_node(g, args.node, args.timeout), args.timeout)
+        client = _Client(g, find_node(g, args.node, args.timeout), args.timeout)
         for name in args.names:
             client.known(name)
         for name, d in zip(args.names, client.descriptors(args.names), strict=True):
@@ -263,7 +222,7 @@ def dump_yaml(node: str, values: dict[str, Any]) -> str:
 
 def param_dump(args: argparse.Namespace) -> int:
     def body(g: Graph) -> int:
-        client = _Client(g, _find_node(g, args.node, args.timeout), args.timeout)
+        client = _Client(g, find_node(g, args.node, args.timeout), args.timeout)
         names = client.names()
         values = {n: _python(v) for n, v in zip(names, client.values(names), strict=True)
                   if v.type in _GET_WORDS}
@@ -284,12 +243,12 @@ def param_set(args: argparse.Namespace) -> int:
         value = args.value
 
     def body(g: Graph) -> int:
-        client = _Client(g, _find_node(g, args.node, args.timeout), args.timeout)
+        client = _Client(g, find_node(g, args.node, args.timeout), args.timeout)
         client.known(args.name)
         try:
             param = Parameter(args.name, value=value)
         except TypeError as exc:
-            raise ParamError(f"{args.value!r} is not a parameter value: {exc}") from None
+            raise GraphError(f"{args.value!r} is not a parameter value: {exc}") from None
         (result,) = client.call(client.client.set_parameters([param]), "set").results
         if not result.successful:
             print(f"Setting parameter failed: {result.reason or 'refused by the node'}",

@@ -15,6 +15,7 @@ from __future__ import annotations
 import argparse
 import collections
 import contextlib
+import difflib
 import os
 import statistics
 import sys
@@ -32,6 +33,7 @@ DEFAULT_SPIN_TIME = 1.0
 _SETTLE_QUIET_S = 2.0
 _SETTLE_STEP_S = 0.25
 _SETTLE_LIMIT_S = 8.0
+_NODE_INFO_QUIET_S = 1.0
 _ANNOUNCE_WAIT_S = 1.0  # echo/hz: a wait for a topic longer than this is announced
 
 
@@ -82,11 +84,17 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.set_defaults(func=topic_hz)
 
     n = sub.add_parser("node", help="inspect nodes of the live graph")
-    nverbs = n.add_subparsers(dest="verb", required=True, metavar="{list}")
+    nverbs = n.add_subparsers(dest="verb", required=True, metavar="{list,info}")
     p = nverbs.add_parser("list", help="fully qualified names of the running nodes")
     p.add_argument("-a", "--all", action="store_true", help="include hidden nodes (_name)")
     common(p)
     p.set_defaults(func=node_list)
+    p = nverbs.add_parser("info", help="a node's subscriptions, publishers and services")
+    p.add_argument("node", help="its name: /psp/referee, or referee (the match's)")
+    p.add_argument("--timeout", type=nonneg_float, default=10.0,
+                   help="wait at most S seconds for discovery to find the node (default 10)")
+    common(p)
+    p.set_defaults(func=node_info)
 
 
 def graph_advice(needs: str = "a match is running (psp-ros launch)") -> str:
@@ -99,6 +107,47 @@ def graph_advice(needs: str = "a match is running (psp-ros launch)") -> str:
 
     return (f"Check that {needs}, in this ROS_DOMAIN_ID ({domain_shown()}), with the same "
             f"ROS_AUTOMATIC_DISCOVERY_RANGE; `psp-ros topic list` shows what is on the graph.")
+
+
+class GraphError(Exception):
+    """A node or a parameter that is not on the graph: the message (exit 1)."""
+
+
+def node_names(g: Graph) -> list[str]:
+    """Fully qualified names of the nodes on the graph, but ``g``'s own."""
+    me = g.node.get_fully_qualified_name()
+    names = {f"{ns.rstrip('/')}/{name}" for name, ns in g.node.get_node_names_and_namespaces()}
+    names.discard(me)
+    return sorted(names)
+
+
+def resolve_node(name: str, running: list[str]) -> str:
+    """The fully qualified name of node ``name`` among ``running``; GraphError if none.
+
+    A name without ``/`` is ``/NAME`` if that runs, else the match's ``/psp/NAME``
+    (``referee``)."""
+    candidates = [name] if name.startswith("/") else [f"/{name}", f"/psp/{name}"]
+    for fq in candidates:
+        if fq in running:
+            return fq
+    close = difflib.get_close_matches(candidates[-1], running, n=3, cutoff=0.6)
+    hint = f" Did you mean {' or '.join(close)}?" if close else ""
+    shown = ", ".join(n for n in running if not n.rsplit("/", 1)[-1].startswith("_"))
+    raise GraphError(f"no node {candidates[-1]} on the graph.{hint} Running: "
+                     f"{shown or 'none'}. " + graph_advice())
+
+
+def find_node(g: Graph, name: str, timeout: float) -> str:
+    """Node ``name``'s fully qualified name once discovery has found it (``timeout`` s at
+    most; then GraphError, naming the nodes that were found)."""
+    deadline = time.monotonic() + timeout
+    while True:
+        try:
+            return resolve_node(name, node_names(g))
+        except GraphError:
+            if time.monotonic() >= deadline:
+                raise
+        g.spin(0.1)
 
 
 # --- a short-lived graph participant ------------------------------------------------------
@@ -417,3 +466,42 @@ def node_list(args: argparse.Namespace) -> int:
         for fq in sorted(names):
             print(fq)
     return 0
+
+
+def node_info(args: argparse.Namespace) -> int:
+    """``ros2 node info``'s sections: each endpoint's name and type, sorted."""
+    with graph(args.spin_time) as g:
+        try:
+            fq = find_node(g, args.node, args.timeout)
+        except GraphError as exc:
+            print(f"psp-ros node info: error: {exc}", file=sys.stderr)
+            return 1
+        ns, _, name = fq.rpartition("/")
+        ns = ns or "/"
+        # The endpoints come with the node's discovery data, after its name and one by
+        # one on a loaded machine: answer once they have not changed for a second
+        # (within --timeout, as the graph's settle).
+        sections = _node_endpoints(g, name, ns)
+        deadline = time.monotonic() + args.timeout
+        stable_since = time.monotonic()
+        while time.monotonic() - stable_since < _NODE_INFO_QUIET_S \
+                and time.monotonic() < deadline:
+            g.spin(_SETTLE_STEP_S)
+            again = _node_endpoints(g, name, ns)
+            if again != sections:
+                sections, stable_since = again, time.monotonic()
+        print(fq)
+        for title, endpoints in sections:
+            print(f"  {title}:")
+            for topic, types in endpoints:
+                print(f"    {topic}: {', '.join(types)}")
+    return 0
+
+
+def _node_endpoints(g: Graph, name: str, ns: str) -> list[tuple[str, list]]:
+    node = g.node
+    return [(title, sorted((t, list(types)) for t, types in get(name, ns)))
+            for title, get in (("Subscribers", node.get_subscriber_names_and_types_by_node),
+                               ("Publishers", node.get_publisher_names_and_types_by_node),
+                               ("Service Servers", node.get_service_names_and_types_by_node),
+                               ("Service Clients", node.get_client_names_and_types_by_node))]

@@ -6,7 +6,8 @@ import pytest
 import yaml
 from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescriptor
 
-from psp_ros.cli.param import ParamError, describe_text, dump_yaml, resolve_node
+from psp_ros.cli.param import describe_text, dump_yaml
+from psp_ros.cli.topic import GraphError, resolve_node
 
 RUNNING = ["/psp/launcher", "/psp/player_1", "/psp/referee", "/talker"]
 
@@ -15,10 +16,10 @@ def test_a_bare_name_is_the_root_node_else_the_match_node() -> None:
     assert resolve_node("referee", RUNNING) == "/psp/referee"
     assert resolve_node("talker", RUNNING) == "/talker"
     assert resolve_node("/psp/player_1", RUNNING) == "/psp/player_1"
-    with pytest.raises(ParamError, match=r"no node /psp/refere on the graph\. Did you mean "
+    with pytest.raises(GraphError, match=r"no node /psp/refere on the graph\. Did you mean "
                                          r"/psp/referee\? Running: /psp/launcher, "):
         resolve_node("refere", RUNNING)
-    with pytest.raises(ParamError, match="no node /referee on the graph"):
+    with pytest.raises(GraphError, match="no node /referee on the graph"):
         resolve_node("/referee", RUNNING)  # a full name is taken as given
 
 

@@ -80,3 +80,28 @@ def test_param_reads_what_the_nodes_run_with(launch: Callable, ros_env: dict[str
     typo = param(ros_env, "get", "referee", "lockstep")
     assert typo.returncode == 1, typo
     assert "has no parameter 'lockstep'. Did you mean lockstep_timeout?" in typo.stderr
+
+    # node info: the endpoints of a node, in ros2 node info's sections. In one process
+    # the players share one world-state subscription, on the first player's node.
+    info = subprocess.run(python_module("psp_ros.cli.main", "node", "info", "referee",
+                                        "--timeout", "30"),
+                          env=ros_env, capture_output=True, text=True, timeout=120)
+    assert info.returncode == 0, info.stderr
+    lines = info.stdout.splitlines()
+    assert lines[0] == "/psp/referee"
+    heads = [lines.index(f"  {h}:") for h in ("Subscribers", "Publishers", "Service Servers",
+                                              "Service Clients")]
+    assert heads == sorted(heads)
+    subscribed, published = lines[heads[0]:heads[1]], lines[heads[1]:heads[2]]
+    assert "    /psp/right/command: psp_ros_msgs/msg/TeamCommand" in subscribed
+    assert "    /psp/world_state: psp_ros_msgs/msg/WorldState" in published
+    assert "    /psp/referee/get_parameters: rcl_interfaces/srv/GetParameters" in lines
+    for unum, subscribes in ((1, True), (2, False)):
+        info = subprocess.run(python_module("psp_ros.cli.main", "node", "info",
+                                            f"player_{unum}", "--timeout", "30"),
+                              env=ros_env, capture_output=True, text=True, timeout=120)
+        assert info.returncode == 0, info.stderr
+        assert ("    /psp/world_state: psp_ros_msgs/msg/WorldState" in info.stdout) \
+            is subscribes, info.stdout
+        assert f"    /psp/left/player_{unum}/command: psp_ros_msgs/msg/PlayerCommand" \
+            in info.stdout
