@@ -214,6 +214,18 @@ class Child:
         return self.proc.poll() is None
 
 
+def exit_text(code: int, log_path: Path) -> str:
+    """How a node's process ended: "was killed by SIGKILL", or "exited with code N: <the
+    last line of its log>" (what a node that stopped said last)."""
+    if code < 0:
+        try:
+            name = signal.Signals(-code).name
+        except ValueError:
+            name = f"signal {-code}"
+        return f"was killed by {name}"
+    return f"exited with code {code}{last_words(log_path)}"
+
+
 def last_words(log_path: Path, limit: int = 300) -> str:
     """": <the last line of a node's log>" (what a node that stopped said last), or ""."""
     try:
@@ -723,13 +735,25 @@ class _Monitor:
             self.code = 128 + launcher._stop_signal
             self.done.set_result(True)
             return
+        from psp_ros.ros.runtime import EXIT_CONFIG
+
         referee = launcher.children.get("referee")
         for child in launcher.children.values():
             if not child.running() and not child.reported and child is not referee:
                 child.reported = True
-                if child.proc.returncode != 0:
-                    launcher.say(f"{child.name} exited with code {child.proc.returncode}"
-                                 f"{last_words(child.log_path)}; see {child.log_path}")
+                code = child.proc.returncode
+                if code == EXIT_CONFIG:
+                    # It refused its parameters, and would again: without it the match
+                    # would only play on with no-ops, a lockstep timeout a cycle.
+                    launcher.say(f"error: {child.name} refused its configuration"
+                                 f"{last_words(child.log_path)}; stopping the match (see "
+                                 f"{child.log_path})")
+                    self.code = EXIT_CONFIG
+                    self.done.set_result(True)
+                    return
+                if code != 0:
+                    launcher.say(f"{child.name} {exit_text(code, child.log_path)}; see "
+                                 f"{child.log_path}")
                     if launcher.respawn(child):
                         launcher.say(f"{child.name} started again ({child.respawns} of "
                                      f"{launcher.cfg.respawn})")
@@ -740,8 +764,8 @@ class _Monitor:
         if referee is not None and not referee.running():
             self.code = referee.proc.returncode
             if self.code != 0:
-                launcher.say(f"referee exited with code {self.code}"
-                             f"{last_words(referee.log_path)}; see {referee.log_path}")
+                launcher.say(f"referee {exit_text(self.code, referee.log_path)}; see "
+                             f"{referee.log_path}")
             self.done.set_result(True)
             return
         now = time.monotonic()

@@ -111,6 +111,36 @@ def test_a_node_that_refused_its_config_is_not_started_again(tmp_path):
             child.proc.wait()
 
 
+def test_a_node_that_refused_its_config_stops_the_match(tmp_path):
+    # Not started again, it would leave the match playing on with no-ops, one lockstep
+    # timeout a cycle: the launcher's supervision stops it, exit 2.
+    import signal
+    import subprocess
+    import sys
+    from types import SimpleNamespace
+
+    from rclpy.task import Future
+
+    from psp_ros.cli.launch import Child, Launcher, _Monitor, exit_text, load_match_config
+
+    out = io.StringIO()
+    launcher = Launcher(load_match_config(None), tmp_path, out=out, status_stream=None)
+    log = tmp_path / "player_3.log"
+    log.write_text("psp-ros-player: error: parameter policy_in: no such file 'p.yaml'\n")
+    proc = subprocess.Popen([sys.executable, "-c", "raise SystemExit(2)"])
+    proc.wait()
+    launcher.children["player_3"] = Child("player_3", proc, log, [sys.executable])
+    monitor = SimpleNamespace(launcher=launcher, done=Future(), code=0)
+    _Monitor._tick(monitor)
+    assert monitor.done.done() and monitor.code == 2
+    assert out.getvalue() == (
+        f"error: player_3 refused its configuration: psp-ros-player: error: parameter "
+        f"policy_in: no such file 'p.yaml'; stopping the match (see {log})\n")
+    # A process killed by a signal is named by it, not by its log's last line.
+    assert exit_text(-signal.SIGKILL, log) == "was killed by SIGKILL"
+    assert exit_text(1, log).startswith("exited with code 1: psp-ros-player: error:")
+
+
 def test_a_pool_is_found_from_the_working_directory_or_under_config(tmp_path, monkeypatch):
     from psp_ros.cli.args import user_path
     from psp_ros.cli.launch import load_match_config
