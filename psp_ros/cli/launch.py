@@ -436,8 +436,9 @@ class Launcher:
         return self.run_dir / "bag"
 
     def start_recorder(self) -> Child:
-        """``psp-ros bag record`` of the match's topics into RUN_DIR/bag (a bag a run
-        folder held from an earlier match is replaced, like its other files)."""
+        """``psp-ros bag record`` of the match's topics into RUN_DIR/bag. (``psp-ros
+        launch`` refuses a run folder that holds an earlier run; a caller of the class
+        that gives one, as the bench's rounds could, gets its bag replaced.)"""
         if self.bag_path.exists():
             shutil.rmtree(self.bag_path)
         log_path = self.run_dir / "recorder.log"
@@ -1000,6 +1001,23 @@ def plot_goal_rate(summary: dict[str, Any], path: Path, window_s: float = 30.0,
     return path
 
 
+# What a launch leaves in its run folder that another one would write over or delete.
+_RUN_MARKS = ("children.json", "summary.json", "policy_player_*.yaml", "bag")
+
+
+def check_run_dir(run_dir: Path) -> None:
+    """ConfigError if ``run_dir`` is not a folder a launch may use: a file, or the folder
+    of an earlier run (a new launch would write over its summary, logs and bag, and
+    delete its learned policies, which a ``policy_in`` may be reading)."""
+    if run_dir.exists() and not run_dir.is_dir():
+        raise ConfigError(f"--run-dir {run_dir}: is a file, not a folder")
+    found = [m for m in _RUN_MARKS if run_dir.is_dir() and any(run_dir.glob(m))]
+    if found:
+        raise ConfigError(f"--run-dir {run_dir}: holds an earlier run ({', '.join(found)}), "
+                          f"which this launch would write over: give a new folder (or "
+                          f"none, for runs/<timestamp>/), or delete that one")
+
+
 def default_run_dir() -> Path:
     return Path("runs") / datetime.now().strftime("%Y%m%d-%H%M%S-%f")
 
@@ -1047,6 +1065,8 @@ def run_launch(args: argparse.Namespace) -> int:
         check_config(cfg)
     except ConfigError as exc:  # the pool, policy or learner settings the file names
         raise ConfigError(f"{path}: {exc}") from None
+    if args.run_dir is not None:
+        check_run_dir(args.run_dir)
     launcher = Launcher(cfg, args.run_dir or default_run_dir(),
                         status_stream=None if args.quiet else sys.stderr)
     code, _ = launcher.run()

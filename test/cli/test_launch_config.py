@@ -141,6 +141,27 @@ def test_a_node_that_refused_its_config_stops_the_match(tmp_path):
     assert exit_text(1, log).startswith("exited with code 1: psp-ros-player: error:")
 
 
+@pytest.mark.parametrize("mark", ["children.json", "summary.json", "policy_player_4.yaml",
+                                  "bag"])
+def test_a_run_folder_of_an_earlier_run_is_refused(tmp_path, capsys, mark):
+    # A launch would write over its summary and bag and delete its learned policies
+    # (perhaps the very policy_in it was given): refused before anything starts.
+    run = tmp_path / "run"
+    run.mkdir()
+    (run / mark).write_text("{}")
+    (run / "kept.txt").write_text("mine")
+    assert main(["launch", "--run-dir", str(run), "--quiet"]) == 2
+    err = capsys.readouterr().err.strip()
+    assert err == (f"psp-ros launch: error: --run-dir {run}: holds an earlier run "
+                   f"({mark.replace('4', '*')}), which this launch would write over: give a "
+                   f"new folder (or none, for runs/<timestamp>/), or delete that one")
+    assert sorted(p.name for p in run.iterdir()) == sorted([mark, "kept.txt"])
+    (run / mark).unlink()
+    (run / "file").write_text("")
+    assert main(["launch", "--run-dir", str(run / "file"), "--quiet"]) == 2
+    assert "is a file, not a folder" in capsys.readouterr().err
+
+
 def test_a_pool_is_found_from_the_working_directory_or_under_config(tmp_path, monkeypatch):
     from psp_ros.cli.args import user_path
     from psp_ros.cli.launch import load_match_config
