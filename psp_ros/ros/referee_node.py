@@ -78,6 +78,7 @@ _REPUBLISHED_KEPT = 16  # the last republished cycles: late repeats of older one
 _DROP_KEYS = ("wrong_side", "unknown_unum", "not_controlled", "stale_cycle", "future_cycle",
               "duplicate", "malformed")
 _MALFORMED_LOG_S = 5.0  # a stream of undecodable commands is logged once per this period
+_BAD_COMMAND_LOG_S = 5.0  # so are dropped, rejected and clamped commands
 
 PARAMS = (
     ParamSpec("seed", 1, "match seed: spawns the physics, home and away streams",
@@ -169,6 +170,8 @@ class RefereeNode(PspNode):
         self.right_gaps: list[list[int]] = []
         self.missed_cycles = 0
         self.dropped = dict.fromkeys(_DROP_KEYS, 0)
+        self._bad_seen = (0, 0)  # physics stats (rejected, clamped) last looked at
+        self._said_at: dict[str, float] = {}  # kind of bad command: when last logged
         self.repeats = 0  # answers to a republished cycle: the protocol, not a fault
         self._republished: deque[int] = deque(maxlen=_REPUBLISHED_KEPT)
         self._started_at: float | None = None
@@ -247,12 +250,26 @@ class RefereeNode(PspNode):
             self._started_at = time.perf_counter()
             self._started_cycle = self.referee.cycle
         self._state = self.referee.step(self._cmd)
+        stats = self.referee.physics.stats
+        if stats.rejected != self._bad_seen[0] or stats.clamped != self._bad_seen[1]:
+            self._say_sanitised(stats.rejected, stats.clamped)
         if self.referee.finished:
             self._ended_at = time.perf_counter()
             self._publish_state(self._state)
             self._end_match()
             return
         self._open_cycle()
+
+    def _say_sanitised(self, rejected: int, clamped: int) -> None:
+        """Log commands the step rejected or clamped (each kind as _drop does)."""
+        news = [k for k, n, seen in (("rejected", rejected, self._bad_seen[0]),
+                                     ("clamped", clamped, self._bad_seen[1])) if n != seen]
+        self._bad_seen = (rejected, clamped)
+        if any([self._time_to_say(k) for k in news]):
+            self.get_logger().warning(
+                f"cycle {self._state.cycle - 1}: a command with a NaN or infinite value or "
+                f"an unknown kind is rejected (a no-op), an out-of-range power or angle "
+                f"clamped; so far {rejected} rejected, {clamped} clamped")
 
     def _publish_markers(self) -> None:
         """The current state as markers, if anyone watches: building and sending them
@@ -328,14 +345,14 @@ class RefereeNode(PspNode):
             self._step_timer.reset()
 
     # --- receiving ------------------------------------------------------------------------
-    def _accept(self, cycle: int) -> bool:
+    def _accept(self, cycle: int, topic: str) -> bool:
         if not self._waiting or cycle != self._state.cycle:
             if cycle in self._republished and cycle <= self._state.cycle:
                 self.repeats += 1  # a late repeat of a republished cycle
                 return False
             key = "stale_cycle" if cycle < self._state.cycle or not self._waiting \
                 else "future_cycle"
-            self.dropped[key] += 1
+            self._drop(key, topic)
             return False
         return True
 
@@ -351,19 +368,19 @@ class RefereeNode(PspNode):
             self._malformed(topics.player_command(unum), exc)
             return
         if side != _SIDE_LEFT:
-            self.dropped["wrong_side"] += 1
+            self._drop("wrong_side", topics.player_command(unum))
             return
         if msg_unum != unum:
-            self.dropped["unknown_unum"] += 1
+            self._drop("unknown_unum", topics.player_command(unum))
             return
         i = unum - 1
         if not self._controlled[i]:
-            self.dropped["not_controlled"] += 1
+            self._drop("not_controlled", topics.player_command(unum))
             return
-        if not self._accept(cycle):
+        if not self._accept(cycle, topics.player_command(unum)):
             return
         if self._held[i]:
-            self._duplicate()
+            self._duplicate(topics.player_command(unum))
             return
         cmd = self._cmd
         cmd.kind[i] = kind if kind < 128 else -1  # > 127: unknown, rejected
@@ -379,15 +396,15 @@ class RefereeNode(PspNode):
             self._malformed(topics.RIGHT_COMMAND, exc)
             return
         if side != _SIDE_RIGHT:
-            self.dropped["wrong_side"] += 1
+            self._drop("wrong_side", topics.RIGHT_COMMAND)
             return
         if not self._expect_right:
-            self.dropped["not_controlled"] += 1
+            self._drop("not_controlled", topics.RIGHT_COMMAND)
             return
-        if not self._accept(cycle):
+        if not self._accept(cycle, topics.RIGHT_COMMAND):
             return
         if self._held_right:
-            self._duplicate()
+            self._duplicate(topics.RIGHT_COMMAND)
             return
         cmd = self._cmd
         for i, (_, _, _, kind, power, direction) in enumerate(commands, start=N_PER_TEAM):
@@ -397,11 +414,30 @@ class RefereeNode(PspNode):
         self._held_right = True
         self._got_one()
 
-    def _duplicate(self) -> None:
+    def _duplicate(self, topic: str) -> None:
         if self._republished and self._republished[-1] == self._state.cycle:
             self.repeats += 1  # the node answers the republished cycle again
         else:
-            self.dropped["duplicate"] += 1
+            self._drop("duplicate", topic)
+
+    def _drop(self, key: str, topic: str) -> None:
+        """Count a command dropped for reason ``key`` and say so (every kind counted so
+        far, at most once per _BAD_COMMAND_LOG_S: a flood does not flood the log)."""
+        self.dropped[key] += 1
+        if self._time_to_say(key):
+            counts = ", ".join(f"{k} {n}" for k, n in self.dropped.items() if n)
+            self.get_logger().warning(
+                f"command on {topic} dropped ({key}); dropped so far: {counts}")
+
+    def _time_to_say(self, kind: str) -> bool:
+        """Whether a bad command of ``kind`` is to be logged now: the first of its kind at
+        once, then at most one per _BAD_COMMAND_LOG_S (each line gives the counts)."""
+        now = time.monotonic()
+        last = self._said_at.get(kind)
+        if last is not None and now - last < _BAD_COMMAND_LOG_S:
+            return False
+        self._said_at[kind] = now
+        return True
 
     def _got_one(self) -> None:
         self._missing -= 1

@@ -85,6 +85,15 @@ def test_garbage_is_counted_and_changes_nothing_else(spawn: Callable, tmp_path: 
     assert 2 * (answered - 2) <= dropped["wrong_side"] <= 2 * answered
     assert 2 * (answered - 2) <= dropped["malformed"] <= 2 * answered
     assert f"answered {answered} cycles" in peer.output()
+    # ... and said in the referee's log, with every kind counted so far (at most every
+    # 5 s: a flood of garbage does not flood the log).
+    log = referee.output()
+    said = [line for line in log.splitlines() if "dropped so far: " in line]
+    assert said and len(said) < CYCLES // 10, len(said)
+    last = said[-1].split("dropped so far: ")[1]
+    assert {"future_cycle", "unknown_unum", "wrong_side"} <= set(last.split()[::2]), last
+    assert " rejected, " in log and " clamped" in log and "so far " in log
+    assert "Traceback" not in log
     # The world states no referee sends: dropped by every player and the opponent, and
     # said so in their logs, while the match above stayed the headless one.
     for name in ("players", "opponent"):
