@@ -95,6 +95,8 @@ def output_problem(path: Path, suffixes: tuple[str, ...] = ()) -> str | None:
     before the work, not after (a long run would lose its output to a typo)."""
     if suffixes and path.suffix.lower() not in suffixes:
         return f"expected a {' / '.join(suffixes)} file"
+    if path.is_dir():
+        return "is a folder (give a file name in it)"
     folder = path.parent
     if not folder.is_dir():
         return f"no folder {str(folder)!r} (create it first)"

@@ -19,10 +19,12 @@ def test_a_writable_output_is_taken(tmp_path: Path) -> None:
 @pytest.mark.parametrize(("name", "problem"), [
     ("nonexist/r.md", "no folder '{tmp}/nonexist' (create it first)"),
     ("r.txt", "expected a .md file"),
+    ("folder.md", "is a folder (give a file name in it)"),  # found after the work, else
 ])
 def test_an_output_that_cannot_be_written_is_refused(tmp_path: Path, name: str,
                                                      problem: str) -> None:
     path = str(tmp_path / name)
+    (tmp_path / "folder.md").mkdir()
     with pytest.raises(argparse.ArgumentTypeError) as err:
         output_file(".md")(path)
     assert str(err.value) == f"{path}: {problem.format(tmp=tmp_path)}"
