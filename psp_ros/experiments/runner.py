@@ -227,6 +227,20 @@ def check_pools(spec: ExperimentSpec) -> None:
                               f"({config_dir() / m.pool} does not exist)")
 
 
+def check_out_folder(spec: ExperimentSpec, out: Path) -> None:
+    """ConfigError if ``out`` holds another experiment's results (its summary.json names
+    it): running ``spec`` there would replace that one's runs, policies and summary, and
+    break a spec that starts from its policies."""
+    try:
+        other = json.loads((out / "summary.json").read_text(encoding="utf-8"))["experiment"]
+    except (OSError, UnicodeDecodeError, ValueError, TypeError, KeyError):
+        return  # no summary (a new or unfinished folder), or none this runner wrote
+    if isinstance(other, str) and other != spec.name:
+        raise ConfigError(f"--out {out}: holds the results of experiment {other!r}, not "
+                          f"{spec.name!r}; running {spec.name!r} there would replace them: "
+                          f"give it its own folder (results/{spec.name} by default)")
+
+
 def plan_runs(spec: ExperimentSpec, out: Path
               ) -> tuple[dict[str, str], dict[str, RunResult], list[tuple[Method, int]]]:
     """What running ``spec`` into ``out`` does, checked before anything is played: each
@@ -235,6 +249,7 @@ def plan_runs(spec: ExperimentSpec, out: Path
     start policy of a run to play is a ConfigError now, not in a worker."""
     check_opponent(spec)
     check_pools(spec)
+    check_out_folder(spec, out)
     expected = fingerprints(spec, out.parent)
     results = load_finished(spec, out, expected)
     todo = [(m, s) for m in spec.methods for s in spec.seeds

@@ -217,3 +217,23 @@ def test_an_empty_learning_key_overrides_nothing(tmp_path):
     assert loaded.learning == {}
     assert loaded.learner_config() == ExperimentSpec(
         "t", "t", "opp_a", loaded.methods, hours=0.01, window_minutes=0.2).learner_config()
+
+
+def test_an_out_folder_of_another_experiment_is_refused(tmp_path, capsys):
+    # Its runs, policies and summary would be replaced (and a spec starting from its
+    # policies broken), before anything is played.
+    spec = tmp_path / "mine.yaml"
+    spec.write_text(HEAD + ONE)
+    out = tmp_path / "results" / "other"
+    (out / "runs").mkdir(parents=True)
+    summary = json.dumps({"experiment": "other", "title": "someone else's"})
+    (out / "summary.json").write_text(summary)
+    (out / "runs" / "n_seed1.json").write_text("{}")
+    assert main(["experiment", str(spec), "--out", str(out), "--jobs", "1", "--quiet"]) == 2
+    std, err = capsys.readouterr()
+    assert std == "" and err.strip() == (
+        f"psp-ros experiment: error: {spec}: --out {out}: holds the results of experiment 'other', "
+        f"not 'mine'; running 'mine' there would replace them: give it its own folder "
+        f"(results/mine by default)")
+    assert (out / "summary.json").read_text() == summary
+    assert sorted(p.name for p in out.rglob("*")) == ["n_seed1.json", "runs", "summary.json"]
