@@ -94,3 +94,34 @@ def test_a_folder_without_any_summary_says_where_it_looked(tmp_path, capsys):
     assert capsys.readouterr().err == (
         f"psp-ros report: error: {tmp_path}: no summary.json in it or in its sub-folders; "
         f"run 'psp-ros experiment' first\n")
+
+
+def test_a_damaged_summary_is_one_error_naming_it(tmp_path, capsys):
+    good = tmp_path / "fig5"
+    good.mkdir()
+    (good / "summary.json").write_text(json.dumps(_summary("fig5", [1, 2])))
+    bad = tmp_path / "mine" / "summary.json"
+    bad.parent.mkdir()
+    for text, why in [
+            ("{\"experiment\": ", "not readable as JSON (Expecting value: line 1 column 16 "
+                                 "(char 15)); run its spec again, or move it out of the way"),
+            ("[1, 2]", "a JSON list, not a summary; run its spec again, or move it out of "
+                       "the way"),
+            (json.dumps({**_summary("mine", [1]), "methods": "x"}),
+             "not the summary a psp-ros experiment run writes (a value of the wrong kind: "
+             "'str' object has no attribute 'items'); run its spec again, or move it out "
+             "of the way"),
+            (json.dumps({k: v for k, v in _summary("mine", [1]).items() if k != "title"}),
+             "not the summary a psp-ros experiment run writes (no 'title'); run its spec "
+             "again, or move it out of the way")]:
+        bad.write_text(text)
+        assert main(["report", str(tmp_path)]) == 2
+        assert capsys.readouterr().err == f"psp-ros report: error: {bad}: {why}\n"
+        assert not (tmp_path / "report.md").exists()
+    # A summary that is no experiment's (a launched match's run folder): left out, said.
+    bad.write_text(json.dumps({"event": "match_summary", "cycles": 3000}))
+    assert main(["report", str(tmp_path)]) == 0
+    err = capsys.readouterr().err
+    assert err == (f"psp-ros report: warning: {bad} left out: not an experiment's or a "
+                   f"plan-values run's summary\n")
+    assert "## fig5" in (tmp_path / "report.md").read_text()
