@@ -19,6 +19,7 @@ from __future__ import annotations
 import contextlib
 import hashlib
 import json
+import math
 import multiprocessing as mp
 import os
 import queue as queue_module
@@ -416,8 +417,50 @@ def load_finished(spec: ExperimentSpec, out: Path,
             if path.exists():
                 data = _run_record(path)
                 if same_settings(data.get("fingerprint"), expected[key]):
+                    _check_run_values(path, data, spec, m, seed)
                     found[key] = RunResult(**data)
     return found
+
+
+def _is_number(x: object) -> bool:
+    return isinstance(x, int | float) and not isinstance(x, bool) and math.isfinite(x)
+
+
+def _is_count(x: object) -> bool:
+    return isinstance(x, int) and not isinstance(x, bool) and x >= 0
+
+
+def _check_run_values(path: Path, data: dict[str, Any], spec: ExperimentSpec, method: Method,
+                      seed: int) -> None:
+    """ConfigError (as ``_run_record``'s) unless a record whose fingerprint is this run's
+    holds what such a run gives: its method and seed, the spec's cycles and window, a
+    finite rate per whole window, a score, and a finite theta of the learner's size
+    (psp) or none. An edited value would otherwise go into the curves (a NaN rate made
+    the table 'nan +- nan') or fail deep in numpy."""
+    n_features = spec.learner_config().n_features
+    problems = [
+        (data["method"] == method.name and data["seed"] == seed,
+         f"it is the record of {data['method']!r} seed {data['seed']!r}"),
+        (data["cycles"] == spec.cycles and data["window_cycles"] == spec.window_cycles,
+         f"{data['cycles']!r} cycles in windows of {data['window_cycles']!r}, where the "
+         f"spec plays {spec.cycles} in windows of {spec.window_cycles}"),
+        (len(data["rates"]) == spec.cycles // spec.window_cycles
+         and all(_is_number(r) and r >= 0 for r in data["rates"]),
+         f"rates must be {spec.cycles // spec.window_cycles} finite numbers >= 0"),
+        (isinstance(data["score"], list) and len(data["score"]) == 2
+         and all(_is_count(g) for g in data["score"]), "score must be two goal counts"),
+        (data["theta"] is None if method.team != "psp" else
+         isinstance(data["theta"], list) and len(data["theta"]) == n_features
+         and all(_is_number(w) for w in data["theta"]),
+         "theta must be none" if method.team != "psp" else
+         f"theta must be {n_features} finite numbers"),
+        (data["decisions"] is None or _is_count(data["decisions"]),
+         "decisions must be none or a count"),
+    ]
+    for ok, why in problems:
+        if not ok:
+            raise ConfigError(f"{path}: not a finished run's record ({why}); delete it to "
+                              f"play that run again")
 
 
 _RUN_FIELDS = frozenset(f.name for f in fields(RunResult))

@@ -122,6 +122,15 @@ def test_a_checkpoint_refused_in_a_worker_is_one_line(tmp_path, capsys):
     ("MISSING", "missing rates"),
     ("RATES", "rates must be a list of numbers"),
     (b"\xff\xfe", "codec can't decode"),
+    # Values a run does not give, under the run's own fingerprint (edited):
+    ({"rates": [float("nan")] * 3}, "rates must be 3 finite numbers >= 0"),
+    ({"rates": [1.0]}, "rates must be 3 finite numbers >= 0"),
+    ({"cycles": -5}, "-5 cycles in windows of 120, where the spec plays 360 in windows of "
+                     "120"),
+    ({"seed": 7}, "it is the record of 'n' seed 7"),
+    ({"score": "abc"}, "score must be two goal counts"),
+    ({"theta": [1, 2]}, "theta must be none"),
+    ({"decisions": -1}, "decisions must be none or a count"),
 ])
 def test_a_damaged_run_record_is_refused_naming_its_file(tmp_path, capsys, content, why):
     spec_file = tmp_path / "mine.yaml"
@@ -134,6 +143,8 @@ def test_a_damaged_run_record_is_refused_naming_its_file(tmp_path, capsys, conte
     good = json.loads(record.read_text())
     if isinstance(content, bytes):
         record.write_bytes(content)
+    elif isinstance(content, dict):
+        record.write_text(json.dumps({**good, **content}))
     elif content == "EXTRA":
         record.write_text(json.dumps({**good, "extra": 1}))
     elif content == "MISSING":
