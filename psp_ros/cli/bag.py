@@ -51,6 +51,11 @@ def register(sub: argparse._SubParsersAction) -> None:
                         "time (0.1 s a cycle), the rest with the newest world state's, "
                         "instead of the time they came: a lockstep match then plays "
                         "back at match speed")
+    p.add_argument("--drain", action="store_true",
+                   help="after the stop, go on writing what the readers still hold until "
+                        "nothing has come for 0.3 s (3 s at most): for a recorder stopped "
+                        "after the nodes it records, as launch --record does (beside a "
+                        "running match it would record up to 3 s more)")
     p.set_defaults(func=bag_record)
     p = verbs.add_parser("info", help="topics, types, message counts and time span of a bag")
     p.add_argument("bag", help="a rosbag2 folder")
@@ -176,7 +181,8 @@ def bag_record(args: argparse.Namespace) -> int:
                     " (Ctrl-C to stop)"
                 print(f"recording {what} to {path}{until}", flush=True)
                 g.spin_until(stop, args.duration)
-                drain(g, recorder, hurry)
+                if args.drain:
+                    drain(g, recorder, hurry)
             finally:
                 recorder.close()
             print(recorder.summary(), flush=True)

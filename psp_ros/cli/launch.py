@@ -442,7 +442,8 @@ class Launcher:
         if self.bag_path.exists():
             shutil.rmtree(self.bag_path)
         log_path = self.run_dir / "recorder.log"
-        cmd = [sys.executable, "-m", "psp_ros.cli.main", "bag", "record", "-o",
+        # --drain: it is stopped after the nodes, and writes all they sent.
+        cmd = [sys.executable, "-m", "psp_ros.cli.main", "bag", "record", "--drain", "-o",
                str(self.bag_path)]
         child = Child("recorder", self._popen("recorder", cmd, log_path, "wb"), log_path, cmd)
         self.children["recorder"] = child

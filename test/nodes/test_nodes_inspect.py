@@ -5,10 +5,12 @@ from __future__ import annotations
 import subprocess
 import time
 from collections.abc import Callable
+from pathlib import Path
 
 import pytest
 import yaml
 from nodes_harness import python_module, wait_for
+from rosbags.rosbag2 import Reader
 
 
 def cli(env: dict[str, str], *args: str, timeout: float = 60) -> subprocess.CompletedProcess:
@@ -35,7 +37,8 @@ def until_complete(env: dict[str, str], args: tuple[str, ...], needles: list[str
 
 
 @pytest.mark.ros
-def test_inspector_sees_the_live_match(launch: Callable, ros_env: dict[str, str]) -> None:
+def test_inspector_sees_the_live_match(launch: Callable, ros_env: dict[str, str],
+                                       tmp_path: Path) -> None:
     _, run_dir = launch(max_cycles=0, players_per_process=11)
     referee_log = run_dir / "referee.log"
     wait_for(lambda: referee_log.exists() and "kick-off" in referee_log.read_text(), 90,
@@ -114,6 +117,17 @@ def test_inspector_sees_the_live_match(launch: Callable, ros_env: dict[str, str]
     assert hz.returncode == 0, hz.stderr
     drawn_rate = float(hz.stdout.split("average rate:")[1].split()[0])
     assert 2.0 < drawn_rate < 20.0 < rate, (hz.stdout, rate)
+
+    # A recording by hand beside the running match: --duration S holds S seconds of it
+    # (every message is stamped with its time of receipt, within the recording's span;
+    # a drain after the stop used to add 3 s of a match that never goes quiet).
+    bag = tmp_path / "two_seconds"
+    made = cli(ros_env, "bag", "record", "/psp/world_state", "--duration", "2", "-o",
+               str(bag), timeout=90)
+    assert made.returncode == 0, made.stderr
+    with Reader(bag) as reader:
+        assert reader.message_count > 0, made.stdout
+        assert reader.duration <= 2_000_000_000, reader.duration
 
     # On the graph (the launcher's publisher) but silent: a clear exit 1, not a hang.
     silent = cli(ros_env, "topic", "hz", "/psp/launcher/swap_result", "--duration", "1",
