@@ -466,9 +466,10 @@ def _section_matches(section: str, node: str) -> bool:
     return re.fullmatch(pattern, node) is not None
 
 
-def params_file_warnings(argv: Sequence[str], node_names: Sequence[str]) -> list[str]:
-    """One warning per ``--params-file`` of ``argv`` that has no section for any of
-    ``node_names`` (fully qualified): rcl then applies none of it, silently."""
+def params_file_problems(argv: Sequence[str], node_names: Sequence[str]) -> list[str]:
+    """One problem per ``--params-file`` of ``argv`` that has no section for any of
+    ``node_names`` (fully qualified): rcl would apply none of it, silently, and the node
+    run on its defaults (as player 1 of the non-planning team, say), so it is refused."""
     warnings = []
     for path in ros_arg_values(argv, ("--params-file",)):
         try:
@@ -529,8 +530,11 @@ def run_nodes(prog: str, build: Callable[[], Sequence[PspNode]],
             return EXIT_CONFIG
         if nodes:
             names = [n.get_fully_qualified_name() for n in nodes]
-            for warning in params_file_warnings(argv, names):
-                nodes[0].get_logger().warning(warning)
+            problems = params_file_problems(argv, names)
+            for problem in problems:
+                print(f"{prog}: error: {problem}", file=sys.stderr)
+            if problems:
+                return EXIT_CONFIG
         executor = make_executor()
         for node in nodes:
             executor.add_node(node)

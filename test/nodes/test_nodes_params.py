@@ -74,6 +74,20 @@ def test_bad_value_in_a_params_file(ros_env: dict[str, str], tmp_path: Path) -> 
 
 
 @pytest.mark.ros
+def test_a_params_file_for_another_node_is_refused(ros_env: dict[str, str],
+                                                  tmp_path: Path) -> None:
+    # rcl would apply none of it, and the node would play on its defaults (as player 1
+    # of the non-planning team, beside a match's own player 1).
+    params = tmp_path / "for_the_referee.yaml"
+    params.write_text("/psp/referee:\n  ros__parameters:\n    unum: 5\n")
+    result = run(ros_env, "psp_ros.ros.player_node", "--ros-args", "--params-file",
+                 str(params))
+    assert result.returncode == 2, result.stderr
+    assert f"psp-ros-player: error: params file {params} has no section for /psp/player_1 " \
+           f"(its sections: /psp/referee)" in result.stderr
+
+
+@pytest.mark.ros
 def test_referee_alone_counts_every_miss(ros_env: dict[str, str], tmp_path: Path) -> None:
     """No player answers: each cycle waits lockstep_timeout, then no-ops, all counted."""
     summary_path = tmp_path / "summary.json"

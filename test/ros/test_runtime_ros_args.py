@@ -13,7 +13,7 @@ from rclpy.utilities import remove_ros_args
 from psp_ros.ros.runtime import (
     misplaced_ros_args,
     node_name_remap,
-    params_file_warnings,
+    params_file_problems,
     ros_args_error_text,
 )
 
@@ -157,11 +157,11 @@ def _params_file(path: Path, head: str) -> Path:
 
 
 @pytest.mark.parametrize(("head", "applies"), SECTIONS)
-def test_a_params_file_for_other_nodes_is_warned_about(tmp_path: Path, head: str,
+def test_a_params_file_for_other_nodes_is_refused(tmp_path: Path, head: str,
                                                       applies: bool) -> None:
     path = _params_file(tmp_path / "p.yaml", head)
     argv = ["player", "--unum", "5", "--ros-args", "--params-file", str(path)]
-    warnings = params_file_warnings(argv, ["/psp/player_5"])
+    warnings = params_file_problems(argv, ["/psp/player_5"])
     if applies:
         assert warnings == []
     else:
@@ -170,7 +170,7 @@ def test_a_params_file_for_other_nodes_is_warned_about(tmp_path: Path, head: str
         assert warnings[0].endswith("so none of it applies: name the node "
                                     "('/psp/player_5:') or use '/**:' for every node")
     # after the ROS arguments end, --params-file is the program's, not rcl's
-    assert params_file_warnings(["player", "--ros-args", "--", "--params-file", str(path)],
+    assert params_file_problems(["player", "--ros-args", "--", "--params-file", str(path)],
                                 ["/psp/player_5"]) == []
 
 
