@@ -6,7 +6,9 @@ import argparse
 import signal
 import sys
 import time
+from collections.abc import Callable
 from pathlib import Path
+from typing import TextIO
 
 from tqdm import tqdm
 
@@ -126,6 +128,43 @@ def invocation(spec_file: Path, args: argparse.Namespace) -> dict:
     return {"spec": str(spec_file.resolve()), "mode": args.mode, "options": options}
 
 
+class ProgressLines:
+    """Progress as a line at every tenth of the cycles, or a minute after the last line:
+    the bar's place when it is not drawn. The time left is reckoned from the cycles
+    played in this call (runs reused or resumed count as done from the start)."""
+
+    def __init__(self, name: str, stream: TextIO, every_s: float = 60.0,
+                 clock: Callable[[], float] = time.monotonic) -> None:
+        self.name, self.stream, self.every_s, self.clock = name, stream, every_s, clock
+        self.done = 0
+        self.base: int | None = None  # cycles done before this call played any
+        self.started = self.last = clock()
+        self.next_tenth = 1
+
+    def update(self, n: int, total: int) -> None:
+        if self.base is None:
+            self.base, self.done = n, n
+            self.next_tenth = n * 10 // max(total, 1) + 1
+            return
+        self.done += n
+        now = self.clock()
+        tenth = self.done * 10 // max(total, 1)
+        if tenth < self.next_tenth and now - self.last < self.every_s:
+            return
+        self.next_tenth = tenth + 1
+        self.last = now
+        played, left = self.done - self.base, total - self.done
+        eta = "" if played <= 0 or now <= self.started else \
+            f", about {_minutes((now - self.started) * left / played)} left"
+        print(f"{self.name}: {100 * self.done // max(total, 1)} % ({self.done:,} of "
+              f"{total:,} cycles), {_minutes(now - self.started)} so far{eta}",
+              file=self.stream, flush=True)
+
+
+def _minutes(seconds: float) -> str:
+    return f"{seconds:.0f} s" if seconds < 90 else f"{seconds / 60:.1f} min"
+
+
 def run(args: argparse.Namespace) -> int:
     spec_file = spec_path(args.spec)
     base = load_spec(spec_file)
@@ -155,11 +194,15 @@ def run(args: argparse.Namespace) -> int:
           f"{spec.opponent} -> {out}/")
     bar = tqdm(total=runs * spec.cycles, unit="cyc", unit_scale=True, file=sys.stderr,
                disable=args.quiet or None, desc=spec.name, smoothing=0.05)
+    # tqdm draws no bar when stderr is no terminal (a log file, nohup, CI): lines then.
+    lines = None if args.quiet or not bar.disable else ProgressLines(spec.name, sys.stderr)
     start = time.perf_counter()
     fresh: list[RunResult] = []
 
     def on_progress(n: int, total: int) -> None:
         bar.update(n)
+        if lines is not None:
+            lines.update(n, total)
 
     def on_result(r: RunResult) -> None:
         mean = sum(r.rates) / len(r.rates) if r.rates else 0.0
