@@ -129,7 +129,7 @@ class MatchLaunchConfig:
         require(0 <= self.seed < 2**32, f"seed must be in 0..{2**32 - 1}")
         for key in ("home", "away"):
             require(getattr(self, key) in names,
-                    f"{key}: unknown team {getattr(self, key)!r}; valid: {', '.join(names)}")
+                    f"{key}: {unknown_team_text(getattr(self, key))}")
         require(self.mode in ("lockstep", "realtime"),
                 f"mode must be lockstep or realtime, got {self.mode!r}")
         require(0 <= self.max_cycles <= MAX_CYCLES, f"max_cycles must be in 0..{MAX_CYCLES} "
@@ -1059,6 +1059,8 @@ def run_launch(args: argparse.Namespace) -> int:
     from psp_ros.config import config_dir
 
     path = args.config if args.config is not None else config_dir() / "match.yaml"
+    if not path.exists() and not path.is_absolute() and (config_dir() / path).is_file():
+        path = config_dir() / path  # demo.yaml is config/demo.yaml, as pools and specs
     cfg = load_match_config(path, players_per_process=args.players_per_process,
                             seed=args.seed, max_cycles=args.max_cycles, home=args.home,
                             away=args.away, record=args.record)
