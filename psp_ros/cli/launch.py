@@ -472,7 +472,8 @@ class Launcher:
             stop_children([child], sigint_timeout=3.0, sigterm_timeout=2.0)
         new = self.start_opponent(team)
         self.swaps.append((at_cycle, team))
-        when = "" if at_cycle is None else f" near cycle {at_cycle}"
+        when = "" if at_cycle is None else \
+            f" (asked at cycle {at_cycle}; it plays from the first cycle it answers)"
         self.say(f"opponent swapped{when}: {team} (pid {new.pid}, log {new.log_path.name})")
         return f"ok {team}"
 
@@ -685,6 +686,7 @@ class _Monitor:
         self.done = Future()
         self.code = 0
         self._diag: dict[str, str] = {}
+        self._since_swap: tuple[int, int, int] | None = None  # (cycle, score) at the last
         self._String = String
         from psp_ros_msgs.msg import PlanStatus
 
@@ -728,6 +730,10 @@ class _Monitor:
         except (KeyError, ValueError):
             cycle = None  # before the referee's first /diagnostics
         result = self.launcher.swap_opponent(msg.data.strip(), at_cycle=cycle)
+        if result.startswith("ok") and cycle is not None:
+            with contextlib.suppress(KeyError, ValueError):
+                self._since_swap = (cycle, int(self._diag["score_left"]),
+                                    int(self._diag["score_right"]))
         self._swap_result.publish(self._String(data=result))
 
     def _tick(self) -> None:
@@ -842,18 +848,29 @@ class _Monitor:
             return None
         from psp_ros.experiments.match import goals_per_100s
 
+        swaps = self.launcher.swaps
+        opponent = swaps[-1][1] if swaps else self.launcher.cfg.away
         parts = [
             f"cycle {cycle} ({cycle / CYCLES_PER_SECOND:.0f} s)",
             d.get("play_mode", "?"),
-            f"score {left}-{right}",
-            f"goals/100s {goals_per_100s(left, cycle):.2f}-{goals_per_100s(right, cycle):.2f}",
+            f"score {left}-{right} v {opponent}",
         ]
+        since = self._since_swap
+        if since is None or cycle <= since[0]:
+            parts.append(f"goals/100s {goals_per_100s(left, cycle):.2f}-"
+                         f"{goals_per_100s(right, cycle):.2f}")
+        else:  # the rate against the opponent now on, not both together
+            c0, l0, r0 = since
+            parts.append(f"goals/100s since the swap {goals_per_100s(left - l0, cycle - c0):.2f}"
+                         f"-{goals_per_100s(right - r0, cycle - c0):.2f}")
         latest = self.board.latest
         if latest is not None:
             from psp_ros.ros.status import theta_text
 
             if self.launcher.learns:  # random-plans reports decisions, but learns nothing
-                parts.append(f"theta {theta_text(latest['theta'], 3)}")
+                # as of the last decision (PlanStatus): the summary's is the final one
+                parts.append(f"theta@{latest['decision_index']} "
+                             f"{theta_text(latest['theta'], 3)}")
             parts.append(self.board.agreement().brief())
         parts.append(f"misses {d.get('misses_total', '?')}")
         parts.append(f"{d.get('cycles_per_second', '?')} cycles/s")

@@ -162,6 +162,30 @@ def test_a_run_folder_of_an_earlier_run_is_refused(tmp_path, capsys, mark):
     assert "is a file, not a folder" in capsys.readouterr().err
 
 
+def test_the_status_line_names_the_opponent_and_its_rate_since_a_swap(tmp_path):
+    from types import SimpleNamespace
+
+    from psp_ros.cli.launch import Launcher, _Monitor, load_match_config
+    from psp_ros.ros.status import StatusBoard
+
+    launcher = Launcher(load_match_config(None, home="psp", players=[1]), tmp_path,
+                        status_stream=None)
+    board = StatusBoard([1])
+    board.add({"unum": 1, "decision_index": 40, "plan_id": 2, "plan_name": "p", "stage": 0,
+               "theta": [1.0, -2.0, 0.5], "digest": "ab", "cycle": 1990})
+    diag = {"cycle": "2000", "score_left": "4", "score_right": "1", "play_mode": "play_on",
+            "misses_total": "0", "cycles_per_second": "500.0"}
+    monitor = SimpleNamespace(_diag=diag, launcher=launcher, board=board, _since_swap=None)
+    line = _Monitor.status_line(monitor)
+    assert "score 4-1 v opp_a  goals/100s 2.00-0.50  theta@40 [" in line, line
+    # After a swap at cycle 1000 with the score 3-1: the new opponent, and the rate
+    # against it alone.
+    launcher.swaps.append((1000, "opp_b"))
+    monitor._since_swap = (1000, 3, 1)
+    line = _Monitor.status_line(monitor)
+    assert "score 4-1 v opp_b  goals/100s since the swap 1.00-0.00" in line, line
+
+
 def test_a_pool_is_found_from_the_working_directory_or_under_config(tmp_path, monkeypatch):
     from psp_ros.cli.args import user_path
     from psp_ros.cli.launch import load_match_config

@@ -119,7 +119,7 @@ def test_swap_opponent_mid_match(launch: Callable, ros_env: dict[str, str]) -> N
     out = launcher.output()
     # "near cycle N" once the launcher has had the referee's /diagnostics (once a
     # second); on a loaded machine the swap can come before the first.
-    assert "opponent swapped near cycle " in out or "opponent swapped: opp_b" in out, out
+    assert "opponent swapped (asked at cycle " in out or "opponent swapped: opp_b" in out, out
     took_over = gaps[0][1] + 1 if gaps else None  # what the plot marks (swap_cycles)
     if took_over is not None:
         assert f"opponent opp_b played from cycle {took_over}\n" in out
