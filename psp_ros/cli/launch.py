@@ -1119,6 +1119,13 @@ def unknown_team_text(name: str) -> str:
     return f"unknown team {name!r}{did_you_mean(name, names)}; valid: {', '.join(names)}"
 
 
+_SWAP_FIND_LAUNCHER_S = 8.0  # discovery of a running launcher, on a loaded machine
+
+
+def _has_node(node: Any, name: str) -> bool:
+    return any(n == name for n, _ in node.get_node_names_and_namespaces())
+
+
 def run_swap(args: argparse.Namespace) -> int:
     import rclpy
     from rclpy.task import Future
@@ -1155,11 +1162,18 @@ def run_swap(args: argparse.Namespace) -> int:
 
         node.create_timer(0.05, check)
         deadline = time.monotonic() + args.timeout
-        if not spin_until(executor, ready, args.timeout):
+        # No launcher node on the graph after discovery has had its time: no match, so
+        # say so then rather than at the end of --timeout.
+        waited = min(args.timeout, _SWAP_FIND_LAUNCHER_S)
+        found = spin_until(executor, ready, waited)
+        if not found and waited < args.timeout and _has_node(node, topics.LAUNCHER_NODE):
+            waited = args.timeout  # a launcher is there: wait for its topics to match
+            found = spin_until(executor, ready, max(0.0, deadline - time.monotonic()))
+        if not found:
             from psp_ros.cli.topic import graph_advice
 
             print("psp-ros swap-opponent: error: no launcher found on "
-                  f"{topics.SWAP_REQUEST} within {args.timeout} s. {graph_advice()}",
+                  f"{topics.SWAP_REQUEST} within {waited} s. {graph_advice()}",
                   file=sys.stderr)
             return 2
         pub.publish(String(data=args.name))
