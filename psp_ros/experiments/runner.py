@@ -23,6 +23,7 @@ import math
 import multiprocessing as mp
 import os
 import queue as queue_module
+import shlex
 import signal
 import time
 from collections.abc import Callable
@@ -175,9 +176,11 @@ def start_policy(method: Method, seed: int, results_root: Path) -> Path | None:
             f"{head} seed {seed}, but {policy} does not exist: run {src.experiment}'s "
             f"spec with --out {results_root / src.experiment} first (with the same seeds)")
     # The command goes last and unquoted: spec_argument quotes a path for the shell.
+    out = results_root / src.experiment
+    where_to = "" if results_root == Path("results") else f" --out {shlex.quote(str(out))}"
     raise ConfigError(f"{head} seed {seed}, but {policy} does not exist; run first, with "
-                      f"the same --out root and seeds: psp-ros experiment "
-                      f"{spec_argument(spec_file)}")
+                      f"the same seeds: psp-ros experiment {spec_argument(spec_file)}"
+                      f"{where_to}")
 
 
 def source_spec(results_root: Path, experiment: str) -> Path | None:

@@ -93,8 +93,8 @@ def test_a_wrong_key_still_names_the_file_once(tmp_path):
      "'nothere' (no config/experiments/nothere.yaml, and no results in "),
     (HEAD + "methods:\n  - {name: p, team: psp, pool: plans/pool30, "
             "policy_from: {experiment: fig5, method: psp}}\n",
-     "psp_seed1.yaml does not exist; run first, with the same --out root and seeds: "
-     "psp-ros experiment config/experiments/fig5.yaml\n"),
+     "psp_seed1.yaml does not exist; run first, with the same seeds: "
+     "psp-ros experiment config/experiments/fig5.yaml --out "),  # ROOT/fig5, pasted as is
 ])
 def test_a_spec_that_cannot_run_is_refused_before_the_header(tmp_path, capsys, text,
                                                             needle):
@@ -122,8 +122,9 @@ def test_a_policy_from_another_spec_names_the_spec_its_results_record(tmp_path):
     with pytest.raises(ConfigError) as missing:
         start_policy(right, 1, tmp_path / "results")
     head, command = str(missing.value).split("seeds: ")
-    assert "learner_seed1.yaml does not exist; run first" in head
-    assert shlex.split(command) == ["psp-ros", "experiment", str(mine)]
+    assert "learner_seed1.yaml does not exist; run first, with the same " in head
+    assert shlex.split(command) == ["psp-ros", "experiment", str(mine), "--out",
+                                    str(tmp_path / "results" / "base")]
 
 
 def test_a_policy_from_an_unfinished_experiment_says_to_finish_it(tmp_path):
