@@ -223,7 +223,10 @@ def bag_info(args: argparse.Namespace) -> int:
               file=sys.stderr)
         return 2
     try:
-        info = yaml.safe_load((path / "metadata.yaml").read_text())["rosbag2_bagfile_information"]
+        meta = yaml.safe_load((path / "metadata.yaml").read_text())
+        info = meta.get("rosbag2_bagfile_information") if isinstance(meta, dict) else None
+        if not isinstance(info, dict):
+            raise ValueError("its metadata.yaml holds no rosbag2_bagfile_information")
         reader = Reader(path)
         reader.open()
     except Exception as exc:  # rosbags raises its own errors for damaged bags

@@ -190,6 +190,11 @@ def test_mistakes_get_one_line_and_no_bag(tmp_path: Path) -> None:
         info = psp_ros("bag", "info", str(path))
         assert info.returncode == 2
         assert info.stderr == f"psp-ros bag info: error: {path} is not a rosbag2 folder ({why})\n"
+    (tmp_path / "old" / "metadata.yaml").write_text("garbage\n")  # not a bag's metadata
+    info = psp_ros("bag", "info", str(tmp_path / "old"))
+    assert info.returncode == 2 and info.stderr.endswith(
+        "is damaged or unfinished (a recorder that was killed leaves no readable bag): its "
+        "metadata.yaml holds no rosbag2_bagfile_information\n"), info.stderr
 
 
 def test_it_says_what_of_cycle_0_it_has_until_the_match_is_on(tmp_path: Path) -> None:
