@@ -126,7 +126,7 @@ class _PlanBuilder:
             "tri": ("POINT POINT POINT", lambda lst, a: n.Tri(
                 *self._all(self.point, a), loc=lst.loc)),
             "circle": ("POINT NUMBER", lambda lst, a: n.Circle(
-                self.point(a[0]), self.number(a[1]), loc=lst.loc)),
+                self.point(a[0]), self._radius(a[1]), loc=lst.loc)),
         })
         self.mappings = self._table({
             "closest_to": ("POINT_OR_REGION", lambda lst, a: n.ClosestTo(
@@ -263,6 +263,14 @@ class _PlanBuilder:
         if isinstance(x, SList):
             return self._apply(x, "opponent", self.opponents)
         raise _expected("an opponent '(closest_opponent_to POINT)'", x)
+
+    def _radius(self, x: SExpr) -> n.NumExpr:
+        """A circle's radius: a number, which when written out must be > 0 (a computed
+        one is the plan's to get right)."""
+        r = self.number(x)
+        if isinstance(r, n.Num) and not r.value > 0:
+            raise PlanError(f"expected a radius > 0, found {x.token.text}", x.loc)
+        return r
 
     def integer(self, x: SExpr, low: int, high: int | None, what: str) -> int:
         if not (isinstance(x, SAtom) and x.token.kind is TokenKind.NUMBER and x.token.is_int):

@@ -50,6 +50,10 @@ def test_base_is_valid() -> None:
                  "found 'our$'", id="bad-token"),
     pytest.param(edit("(unum 9)", "(unum 1e999)"), "f.plan:5:18",
                  "number 1e999 is out of range", id="number-range"),
+    pytest.param(edit("(closest_to ball)", "(closest_to (circle ball -6))"), "f.plan:4:37",
+                 "expected a radius > 0, found -6", id="negative-radius"),
+    pytest.param(edit("(closest_to ball)", "(closest_to (circle ball 0))"), "f.plan:4:37",
+                 "expected a radius > 0, found 0", id="zero-radius"),
     pytest.param("(plan (p))", "f.plan:1:1", "expected '(define (PLAN_NAME) ...)', "
                  "found '(plan ...)'", id="not-define"),
     pytest.param(edit("(define (p)", "(define p"), "f.plan:1:9",
