@@ -99,6 +99,11 @@ def check_values(players: np.ndarray, ball: np.ndarray, reward: float) -> None:
                          f"+-{MAX_ABS_VALUE:g} (players, ball or reward): not from a referee")
 
 
+def _bad_owner(owner: int) -> ValueError:
+    return ValueError(f"WorldState with ball_owner {owner} (a player index 0..{N_PLAYERS - 1}, "
+                      f"or -1): not from a referee")
+
+
 def world_state_from_msg(msg: WorldState) -> DomainWorldState:
     """A new domain world state (owning fresh arrays) from a WorldState message.
 
@@ -111,6 +116,8 @@ def world_state_from_msg(msg: WorldState) -> DomainWorldState:
     players = np.array([_player_values(p) for p in msg.players], dtype=np.float64)
     ball = msg.ball
     check_values(players, np.array((ball.x, ball.y, ball.vx, ball.vy)), msg.reward)
+    if not -1 <= msg.ball_owner < N_PLAYERS:
+        raise _bad_owner(msg.ball_owner)
     return DomainWorldState(
         cycle=msg.cycle,
         play_mode=PlayMode(msg.play_mode),
@@ -281,6 +288,8 @@ def world_state_from_serialized(data: bytes) -> DomainWorldState:
     if play_mode >= len(_PLAY_MODES):
         PlayMode(play_mode)  # raises the ValueError that names the value
     check_values(players, head[1:], reward)
+    if not -1 <= ball_owner < N_PLAYERS:
+        raise _bad_owner(ball_owner)
     return DomainWorldState(
         cycle=cycle,
         play_mode=_PLAY_MODES[play_mode],

@@ -159,6 +159,22 @@ def test_a_world_state_no_referee_would_send_is_refused_on_both_paths(where, val
         codec.world_state_from_serialized(codec.WorldStateEncoder().encode(state))
 
 
+@pytest.mark.parametrize("owner", [-2, 22, 300])
+def test_a_ball_owner_that_is_no_player_is_refused_on_both_paths(owner: int) -> None:
+    state = distinctive_state()
+    state.ball_owner = owner
+    for decode in (lambda: codec.world_state_from_msg(codec.world_state_to_msg(state)),
+                   lambda: codec.world_state_from_serialized(
+                       codec.WorldStateEncoder().encode(state))):
+        with pytest.raises(ValueError, match=f"WorldState with ball_owner {owner} \\(a "
+                                             f"player index 0..21, or -1\\)"):
+            decode()
+    for owner in (-1, 0, 21):  # nobody, and both ends of the players
+        state.ball_owner = owner
+        assert codec.world_state_from_serialized(
+            codec.WorldStateEncoder().encode(state)).ball_owner == owner
+
+
 def test_the_limit_itself_and_a_large_reward_are_accepted() -> None:
     state = distinctive_state()
     state.pos[3] = (codec.MAX_ABS_VALUE, -codec.MAX_ABS_VALUE)
