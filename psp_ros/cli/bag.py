@@ -137,7 +137,9 @@ def bag_record(args: argparse.Namespace) -> int:
     if isinstance(path, str):
         print(f"psp-ros bag record: error: {path}", file=sys.stderr)
         return 2
-    wanted = {t if t.startswith("/") else "/" + t for t in args.topics}
+    from psp_ros.cli.topic import resolve_topic
+
+    wanted = {resolve_topic(t) for t in args.topics}
     known = {name: (kind, profile) for name, kind, profile in match_topics()}
     stop: Future = Future()
     hurry: Future = Future()  # a second signal: close now, backlog or not

@@ -269,8 +269,19 @@ def graph(spin_time: float, settle: str = "", node_name: str = "") -> Iterator[G
         rclpy.try_shutdown(context=context)
 
 
-def _resolve(topic: str) -> str:
-    return topic if topic.startswith("/") else "/" + topic
+def resolve_topic(topic: str) -> str:
+    """``topic`` as a full name (``/`` first); ValueError for one ROS would never carry
+    (rcl's rule: a wait for it would never end)."""
+    from rclpy.exceptions import InvalidTopicNameException
+    from rclpy.validate_full_topic_name import validate_full_topic_name
+
+    full = topic if topic.startswith("/") else "/" + topic
+    try:
+        validate_full_topic_name(full)
+    except InvalidTopicNameException as exc:
+        why = str(exc).splitlines()[0].removeprefix("Invalid topic name: ").rstrip(":")
+        raise ValueError(f"{topic!r} is not a topic name: {why}") from None
+    return full
 
 
 # --- verbs ----------------------------------------------------------------------------------
@@ -291,7 +302,7 @@ def _qos_text(qos: Any) -> str:
 
 
 def topic_info(args: argparse.Namespace) -> int:
-    topic = _resolve(args.topic)
+    topic = resolve_topic(args.topic)
     with graph(args.spin_time, settle="topic info") as g:
         types = g.topic_types().get(topic)
         if not types:
@@ -329,7 +340,7 @@ def topic_echo(args: argparse.Namespace) -> int:
 
     from psp_ros.ros.introspect import full_type_name, import_message_type, message_to_yaml
 
-    topic = _resolve(args.topic)
+    topic = resolve_topic(args.topic)
     limit = 1 if args.once else args.count
     wanted = None if args.type is None else full_type_name(args.type)
     msg_type = None if args.type is None else import_message_type(args.type)
@@ -419,7 +430,7 @@ def topic_hz(args: argparse.Namespace) -> int:
 
     from psp_ros.ros.introspect import import_message_type
 
-    topic = _resolve(args.topic)
+    topic = resolve_topic(args.topic)
     with graph(args.spin_time) as g:
         types = g.wait_for_topic(topic, args.timeout, verb="hz")
         if not types:

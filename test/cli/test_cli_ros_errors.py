@@ -30,3 +30,15 @@ def test_a_headless_command_does_not_read_ros_domain_id(monkeypatch, capsys):
     from psp_ros.config import config_dir
 
     assert main(["plans", "check", str(config_dir() / "plans" / "pool30")]) == 0
+
+
+@pytest.mark.parametrize("command", [["topic", "echo"], ["topic", "hz"], ["topic", "info"],
+                                     ["bag", "record"]])
+def test_a_name_that_is_no_topic_name_is_refused_at_once(capsys, tmp_path, command):
+    # A wait for it would never end: no node can publish it.
+    extra = ["-o", str(tmp_path / "bag")] if command[0] == "bag" else []
+    assert main([*command, "bad topic!", *extra]) == 2
+    assert capsys.readouterr().err == (
+        f"psp-ros {' '.join(command)}: error: 'bad topic!' is not a topic name: topic name "
+        f"must not contain characters other than alphanumerics, '_', or '/'\n")
+    assert not (tmp_path / "bag").exists()
