@@ -79,6 +79,7 @@ _DROP_KEYS = ("wrong_side", "unknown_unum", "not_controlled", "stale_cycle", "fu
               "duplicate", "malformed")
 _MALFORMED_LOG_S = 5.0  # a stream of undecodable commands is logged once per this period
 _BAD_COMMAND_LOG_S = 5.0  # so are dropped, rejected and clamped commands
+_PLAYER_TOPICS = ("", *(topics.player_command(u) for u in range(1, N_PER_TEAM + 1)))
 
 PARAMS = (
     ParamSpec("seed", 1, "match seed: spawns the physics, home and away streams",
@@ -362,25 +363,26 @@ class RefereeNode(PspNode):
                                   throttle_duration_sec=_MALFORMED_LOG_S)
 
     def _on_player_command(self, unum: int, data: bytes) -> None:
+        topic = _PLAYER_TOPICS[unum]
         try:
             cycle, side, msg_unum, kind, power, direction = player_command_from_serialized(data)
         except ValueError as exc:
-            self._malformed(topics.player_command(unum), exc)
+            self._malformed(topic, exc)
             return
         if side != _SIDE_LEFT:
-            self._drop("wrong_side", topics.player_command(unum))
+            self._drop("wrong_side", topic)
             return
         if msg_unum != unum:
-            self._drop("unknown_unum", topics.player_command(unum))
+            self._drop("unknown_unum", topic)
             return
         i = unum - 1
         if not self._controlled[i]:
-            self._drop("not_controlled", topics.player_command(unum))
+            self._drop("not_controlled", topic)
             return
-        if not self._accept(cycle, topics.player_command(unum)):
+        if not self._accept(cycle, topic):
             return
         if self._held[i]:
-            self._duplicate(topics.player_command(unum))
+            self._duplicate(topic)
             return
         cmd = self._cmd
         cmd.kind[i] = kind if kind < 128 else -1  # > 127: unknown, rejected

@@ -11,10 +11,12 @@ from __future__ import annotations
 import argparse
 import contextlib
 import ctypes
+import faulthandler
 import os
 import re
 import signal
 import sys
+import threading
 import time
 from collections.abc import Callable, Sequence
 from pathlib import Path
@@ -50,6 +52,7 @@ _LOGGED_DROPS = 10  # a node logs its first bad world states, then one in a thou
 # Longest wait at the end for readers to acknowledge what a node process published
 # (flush_publishers): well inside STOP_GRACE_S, the time a stopping node has.
 FLUSH_S = 1.0
+TEARDOWN_S = 8.0  # the middleware's teardown at a normal end: bounded (teardown_guard)
 STOP_GRACE_S = 10.0  # a stopped node process alive this long after the signal ends
 
 
@@ -556,13 +559,46 @@ def run_nodes(prog: str, build: Callable[[], Sequence[PspNode]],
                                               f"in all")
             with contextlib.suppress(Exception):
                 node.on_shutdown()
-            with contextlib.suppress(Exception):
-                node.destroy_node()
-        if executor is not None:
-            with contextlib.suppress(Exception):
-                executor.shutdown()
-        rclpy.try_shutdown()
+        # What the nodes leave (summary, final status, policy) is written: the rest is
+        # the middleware's teardown, which once hung a player process in a loaded CI run.
+        guard = teardown_guard(prog, lambda: code)
+        try:
+            for node in nodes:
+                with contextlib.suppress(Exception):
+                    node.destroy_node()
+            if executor is not None:
+                with contextlib.suppress(Exception):
+                    executor.shutdown()
+            rclpy.try_shutdown()
+        finally:
+            guard.cancel()
     return code
+
+
+class _Guard:
+    def __init__(self, timer: threading.Timer) -> None:
+        self.timer = timer
+
+    def cancel(self) -> None:
+        self.timer.cancel()
+        faulthandler.cancel_dump_traceback_later()
+
+
+def teardown_guard(prog: str, code: Callable[[], int], seconds: float = TEARDOWN_S) -> _Guard:
+    """End the process with ``code()`` if the middleware's teardown has not returned
+    within ``seconds`` (it says so on stderr); if even that cannot run (the hang holds
+    the GIL), faulthandler prints every thread's stack and exits 1, ``seconds`` later."""
+    def give_up() -> None:
+        sys.stderr.write(f"{prog}: the middleware's teardown still runs after {seconds:g} "
+                         f"s: exiting without it\n")
+        sys.stderr.flush()
+        os._exit(code())
+
+    timer = threading.Timer(seconds, give_up)
+    timer.daemon = True
+    timer.start()
+    faulthandler.dump_traceback_later(2 * seconds, exit=True)
+    return _Guard(timer)
 
 
 def flush_publishers(nodes: Sequence[PspNode], seconds: float = FLUSH_S) -> None:

@@ -3,6 +3,7 @@
 import csv
 import json
 import math
+import re
 from dataclasses import replace
 
 import numpy as np
@@ -164,8 +165,10 @@ def test_a_damaged_run_record_is_refused_naming_its_file(tmp_path, capsys, conte
 
 def test_missing_legacy_policy_says_what_to_run(tmp_path):
     spec = _tiny("fig6")
+    # --out: the results root is not results/, so the command names where fig6 looks.
     with pytest.raises(ConfigError, match=r"run first, .*: psp-ros experiment "
-                                          r"config/experiments/fig5.yaml$"):
+                                          r"config/experiments/fig5.yaml --out "
+                                          + re.escape(str(tmp_path / "fig5")) + "$"):
         run_experiment(spec, tmp_path / "fig6", jobs=1)
 
 

@@ -119,15 +119,16 @@ def test_inspector_sees_the_live_match(launch: Callable, ros_env: dict[str, str]
     assert 2.0 < drawn_rate < 20.0 < rate, (hz.stdout, rate)
 
     # A recording by hand beside the running match: --duration S holds S seconds of it
-    # (every message is stamped with its time of receipt, within the recording's span;
-    # a drain after the stop used to add 3 s of a match that never goes quiet).
+    # (every message is stamped with its time of receipt, within the recording's span,
+    # give or take the last callback; a drain after the stop used to add 3 s of a match
+    # that never goes quiet).
     bag = tmp_path / "two_seconds"
     made = cli(ros_env, "bag", "record", "/psp/world_state", "--duration", "2", "-o",
                str(bag), timeout=90)
     assert made.returncode == 0, made.stderr
     with Reader(bag) as reader:
         assert reader.message_count > 0, made.stdout
-        assert reader.duration <= 2_000_000_000, reader.duration
+        assert reader.duration <= 2_300_000_000, reader.duration
 
     # On the graph (the launcher's publisher) but silent: a clear exit 1, not a hang.
     silent = cli(ros_env, "topic", "hz", "/psp/launcher/swap_result", "--duration", "1",

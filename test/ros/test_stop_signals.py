@@ -156,3 +156,37 @@ def test_a_stop_while_the_nodes_are_built_waits_for_them_and_tears_down(sig) -> 
     assert proc.returncode == 0, err
     assert out == "shut down\n"  # the normal teardown ran, once the node existed
     assert "Traceback" not in err
+
+
+# A process whose middleware teardown hangs after its work is done (the outputs written).
+_TEARDOWN_HANGS = """
+import sys, time
+from psp_ros.ros.runtime import teardown_guard
+
+guard = teardown_guard("psp-ros-player", lambda: 0, seconds=float(sys.argv[1]))
+print("ready", flush=True)
+while True:  # a destroy_node that never returns
+    time.sleep(0.05)
+"""
+
+_TEARDOWN_RETURNS = """
+from psp_ros.ros.runtime import teardown_guard
+
+guard = teardown_guard("psp-ros-player", lambda: 3, seconds=0.5)
+print("ready", flush=True)
+guard.cancel()
+import time
+time.sleep(1.5)  # past both deadlines: cancelled, nothing fires
+print("done", flush=True)
+"""
+
+
+def test_a_teardown_that_hangs_ends_the_process_with_the_nodes_code() -> None:
+    with _started(_TEARDOWN_HANGS, "0.5") as proc:
+        out, err = proc.communicate(timeout=20)
+    assert proc.returncode == 0, err
+    assert err == ("psp-ros-player: the middleware's teardown still runs after 0.5 s: "
+                   "exiting without it\n")
+    with _started(_TEARDOWN_RETURNS) as proc:
+        out, err = proc.communicate(timeout=20)
+    assert (proc.returncode, out, err) == (0, "done\n", "")
