@@ -52,6 +52,7 @@ _LOGGED_DROPS = 10  # a node logs its first bad world states, then one in a thou
 # Longest wait at the end for readers to acknowledge what a node process published
 # (flush_publishers): well inside STOP_GRACE_S, the time a stopping node has.
 FLUSH_S = 1.0
+RECORDING_FLUSH_S = 4.0  # the same, when a recorder reads the match (flush_seconds)
 TEARDOWN_S = 8.0  # the middleware's teardown at a normal end: bounded (teardown_guard)
 STOP_GRACE_S = 10.0  # a stopped node process alive this long after the signal ends
 
@@ -551,7 +552,7 @@ def run_nodes(prog: str, build: Callable[[], Sequence[PspNode]],
         code = EXIT_OK
     finally:
         with contextlib.suppress(Exception):
-            flush_publishers(nodes)
+            flush_publishers(nodes, flush_seconds())
         for node in nodes:  # best effort at teardown: one failure must not skip the rest
             with contextlib.suppress(Exception):
                 if getattr(node, "bad_states", 0):
@@ -599,6 +600,18 @@ def teardown_guard(prog: str, code: Callable[[], int], seconds: float = TEARDOWN
     timer.start()
     faulthandler.dump_traceback_later(2 * seconds, exit=True)
     return _Guard(timer)
+
+
+def flush_seconds() -> float:
+    """How long a node process waits at its end for its readers' acknowledgements:
+    FLUSH_S, or RECORDING_FLUSH_S when a recorder reads the match (``launch --record``
+    sets PSP_ROS_WRITER_DEPTH). A recorder that has fallen behind a fast match needs
+    the time: in a CI run (the suite alone) one still lacked the players' last 380
+    cycles when their writers died after 1 s. Readers that keep up acknowledge at once,
+    so the wait costs nothing then; within the launcher's 5 s from SIGINT to SIGTERM."""
+    from psp_ros.ros.qos import WRITER_DEPTH_ENV
+
+    return RECORDING_FLUSH_S if os.environ.get(WRITER_DEPTH_ENV) else FLUSH_S
 
 
 def flush_publishers(nodes: Sequence[PspNode], seconds: float = FLUSH_S) -> None:
