@@ -301,7 +301,7 @@ def run_one(spec: ExperimentSpec, method: Method, seed: int, out: Path,
     fp = fingerprint(spec, method, seed, out.parent)
     ckpt = out / "checkpoints" / f"{key}.json"
     start = time.perf_counter()
-    resume_at, expected = _read_checkpoint(ckpt, fp)
+    resume_at, expected = _read_checkpoint(ckpt, fp, spec.cycles)
     match = _make_match(spec, method, seed, out.parent)
     window = WindowedRate(spec.window_cycles)
     done = reported = 0
@@ -351,15 +351,35 @@ def match_digest(match: Match) -> str:
     return h.hexdigest()
 
 
-def _read_checkpoint(path: Path, fp: str) -> tuple[int, str]:
-    """``(cycle, digest)`` of a usable checkpoint at ``path``, else ``(0, "")``."""
+def _read_checkpoint(path: Path, fp: str, cycles: int) -> tuple[int, str]:
+    """``(cycle, digest)`` of the checkpoint at ``path``: ``(0, "")`` when there is none
+    or it is of other settings (the run is then played again). One that is not what
+    this runner writes (edited, or from another program) is a ConfigError naming it:
+    ignored, the run it claims to check would go unchecked."""
     try:
-        saved = json.loads(path.read_text())
-        if saved.get("fingerprint") == fp:
-            return int(saved["done"]), str(saved["digest"])
-    except (OSError, ValueError, KeyError, TypeError):
-        pass
-    return 0, ""
+        text = path.read_text(encoding="utf-8")
+    except FileNotFoundError:
+        return 0, ""
+    except (OSError, UnicodeDecodeError) as exc:
+        text, problem = "", " ".join(str(exc).split())
+    else:
+        problem = ""
+    try:
+        saved = json.loads(text) if not problem else None
+    except ValueError as exc:
+        saved, problem = None, " ".join(str(exc).split())
+    if isinstance(saved, dict):
+        if saved.get("fingerprint") != fp:
+            return 0, ""
+        done, digest = saved.get("done"), saved.get("digest")
+        if isinstance(done, int) and not isinstance(done, bool) and 0 < done < cycles \
+                and isinstance(digest, str) and len(digest) == 64:
+            return done, digest
+        problem = f"done must be a cycle in 1..{cycles - 1}, digest a SHA-256"
+    elif not problem:
+        problem = f"a JSON {type(saved).__name__}, not an object"
+    raise ConfigError(f"{path}: not a checkpoint of this run ({problem}); delete it to "
+                      f"play the run from its start")
 
 
 def save_result(out: Path, result: RunResult) -> Path:

@@ -95,6 +95,34 @@ def test_a_checkpoint_the_replay_does_not_reach_is_refused(tmp_path):
         run_one(spec, method, 1, out)
 
 
+@pytest.mark.parametrize(("content", "why"), [
+    ("garbage", "Expecting value"),
+    ("[1]", "a JSON list, not an object"),
+    ({"done": 10**9}, "done must be a cycle in 1..1799, digest a SHA-256"),
+    ({"done": "abc"}, "done must be a cycle in 1..1799"),
+    ({"digest": 5}, "digest a SHA-256"),
+])
+def test_a_checkpoint_this_runner_did_not_write_is_refused(tmp_path, content, why):
+    # Ignored, the run would go unchecked (it replays from its start either way).
+    spec = _tiny("fig4")
+    method = spec.methods[0]
+    out = tmp_path / spec.name
+    ckpt = out / "checkpoints" / f"{method.name}_seed1.json"
+    ckpt.parent.mkdir(parents=True)
+    fp = fingerprints(spec, tmp_path)[f"{method.name}_seed1"]
+    good = {"fingerprint": fp, "done": spec.window_cycles, "digest": "0" * 64}
+    ckpt.write_text(json.dumps({**good, **content}) if isinstance(content, dict)
+                    else content)
+    with pytest.raises(ConfigError) as err:
+        run_one(spec, method, 1, out)
+    assert str(err.value).startswith(f"{ckpt}: not a checkpoint of this run (")
+    assert why in str(err.value) and str(err.value).endswith(
+        "); delete it to play the run from its start")
+    # One of other settings is no error: the run is played again, from its start.
+    ckpt.write_text(json.dumps({**good, "fingerprint": "other", "done": "abc"}))
+    assert run_one(spec, method, 1, out).cycles == spec.cycles
+
+
 def test_a_checkpoint_refused_in_a_worker_is_one_line(tmp_path, capsys):
     """Through the process pool too: the parent says it in one line (no remote
     traceback), and the checkpoint is left for the user to look at."""
