@@ -125,7 +125,7 @@ def bag_record(args: argparse.Namespace) -> int:
     from rclpy.task import Future
     from std_msgs.msg import String
 
-    from psp_ros.cli.topic import graph, graph_advice
+    from psp_ros.cli.topic import graph, graph_advice, resolve_topic
     from psp_ros.ros import qos, topics
     from psp_ros.ros.recorder import Recorder, match_topics, startup_text
     from psp_ros.ros.runtime import die_with_parent
@@ -137,8 +137,6 @@ def bag_record(args: argparse.Namespace) -> int:
     if isinstance(path, str):
         print(f"psp-ros bag record: error: {path}", file=sys.stderr)
         return 2
-    from psp_ros.cli.topic import resolve_topic
-
     wanted = {resolve_topic(t) for t in args.topics}
     known = {name: (kind, profile) for name, kind, profile in match_topics()}
     stop: Future = Future()

@@ -1027,9 +1027,11 @@ def check_run_dir(run_dir: Path) -> None:
     """ConfigError if ``run_dir`` is not a folder a launch may use: a file, or the folder
     of an earlier run (a new launch would write over its summary, logs and bag, and
     delete its learned policies, which a ``policy_in`` may be reading)."""
-    if run_dir.exists() and not run_dir.is_dir():
+    if not run_dir.exists():
+        return
+    if not run_dir.is_dir():
         raise ConfigError(f"--run-dir {run_dir}: is a file, not a folder")
-    found = [m for m in _RUN_MARKS if run_dir.is_dir() and any(run_dir.glob(m))]
+    found = [m for m in _RUN_MARKS if any(run_dir.glob(m))]
     if found:
         raise ConfigError(f"--run-dir {run_dir}: holds an earlier run ({', '.join(found)}), "
                           f"which this launch would write over: give a new folder (or "
@@ -1122,15 +1124,12 @@ def unknown_team_text(name: str) -> str:
 _SWAP_FIND_LAUNCHER_S = 8.0  # discovery of a running launcher, on a loaded machine
 
 
-def _has_node(node: Any, name: str) -> bool:
-    return any(n == name for n, _ in node.get_node_names_and_namespaces())
-
-
 def run_swap(args: argparse.Namespace) -> int:
     import rclpy
     from rclpy.task import Future
     from std_msgs.msg import String
 
+    from psp_ros.cli.topic import node_names
     from psp_ros.ros import qos, topics
     from psp_ros.ros.runtime import make_executor, spin_until
 
@@ -1166,7 +1165,8 @@ def run_swap(args: argparse.Namespace) -> int:
         # say so then rather than at the end of --timeout.
         waited = min(args.timeout, _SWAP_FIND_LAUNCHER_S)
         found = spin_until(executor, ready, waited)
-        if not found and waited < args.timeout and _has_node(node, topics.LAUNCHER_NODE):
+        launcher = f"{topics.NAMESPACE}/{topics.LAUNCHER_NODE}"
+        if not found and waited < args.timeout and launcher in node_names(node):
             waited = args.timeout  # a launcher is there: wait for its topics to match
             found = spin_until(executor, ready, max(0.0, deadline - time.monotonic()))
         if not found:

@@ -17,12 +17,21 @@ from __future__ import annotations
 import argparse
 import difflib
 import sys
+from collections.abc import Callable
 from typing import Any
 
 import yaml
 
 from psp_ros.cli.args import nonneg_float, positive_float
-from psp_ros.cli.topic import DEFAULT_SPIN_TIME, Graph, GraphError, find_node, graph, node_names
+from psp_ros.cli.topic import (
+    DEFAULT_SPIN_TIME,
+    Graph,
+    GraphError,
+    find_node,
+    graph,
+    is_hidden,
+    node_names,
+)
 
 DEFAULT_TIMEOUT = 10.0
 _VERBS = "{list,get,describe,dump,set}"
@@ -124,7 +133,7 @@ def _python(value: Any) -> Any:
     return list(v) if not isinstance(v, (bool, int, float, str, type(None))) else v
 
 
-def _run(args: argparse.Namespace, body: Any) -> int:
+def _run(args: argparse.Namespace, body: Callable[[Graph], int]) -> int:
     # Every node: the graph must have settled. One node: it is enough that it was found.
     settle = f"param {args.verb}" if getattr(args, "node", "") is None else ""
     with graph(args.spin_time, settle=settle) as g:
@@ -135,12 +144,18 @@ def _run(args: argparse.Namespace, body: Any) -> int:
             return 1
 
 
+def _run_on_node(args: argparse.Namespace, body: Callable[[_Client], int]) -> int:
+    """``_run`` for a verb about one node (``args.node``): ``body`` gets its client."""
+    return _run(args, lambda g: body(_Client(g, find_node(g, args.node, args.timeout),
+                                             args.timeout)))
+
+
 def param_list(args: argparse.Namespace) -> int:
     def body(g: Graph) -> int:
         if args.node is not None:
             nodes = [find_node(g, args.node, args.timeout)]
         else:
-            nodes = [n for n in node_names(g) if not n.rsplit("/", 1)[-1].startswith("_")]
+            nodes = [n for n in node_names(g.node) if not is_hidden(n)]
         for fq in nodes:
             try:
                 client = _Client(g, fq, args.timeout)
@@ -162,8 +177,7 @@ def param_list(args: argparse.Namespace) -> int:
 
 
 def param_get(args: argparse.Namespace) -> int:
-    def body(g: Graph) -> int:
-        client = _Client(g, find_node(g, args.node, args.timeout), args.timeout)
+    def body(client: _Client) -> int:
         client.known(args.name)
         (value,) = client.values([args.name])
         if value.type not in _GET_WORDS:
@@ -174,7 +188,7 @@ def param_get(args: argparse.Namespace) -> int:
         print(shown if args.hide_type else f"{_GET_WORDS[value.type]}: {shown}")
         return 0
 
-    return _run(args, body)
+    return _run_on_node(args, body)
 
 
 def describe_text(name: str, d: Any) -> str:
@@ -195,15 +209,14 @@ def describe_text(name: str, d: Any) -> str:
 
 
 def param_describe(args: argparse.Namespace) -> int:
-    def body(g: Graph) -> int:
-        client = _Client(g, find_node(g, args.node, args.timeout), args.timeout)
+    def body(client: _Client) -> int:
         for name in args.names:
             client.known(name)
         for name, d in zip(args.names, client.descriptors(args.names), strict=True):
             print(describe_text(name, d))
         return 0
 
-    return _run(args, body)
+    return _run_on_node(args, body)
 
 
 def dump_yaml(node: str, values: dict[str, Any]) -> str:
@@ -221,15 +234,14 @@ def dump_yaml(node: str, values: dict[str, Any]) -> str:
 
 
 def param_dump(args: argparse.Namespace) -> int:
-    def body(g: Graph) -> int:
-        client = _Client(g, find_node(g, args.node, args.timeout), args.timeout)
+    def body(client: _Client) -> int:
         names = client.names()
         values = {n: _python(v) for n, v in zip(names, client.values(names), strict=True)
                   if v.type in _GET_WORDS}
         sys.stdout.write(dump_yaml(client.node, values))
         return 0
 
-    return _run(args, body)
+    return _run_on_node(args, body)
 
 
 def param_set(args: argparse.Namespace) -> int:
@@ -242,8 +254,7 @@ def param_set(args: argparse.Namespace) -> int:
     if value is None:
         value = args.value
 
-    def body(g: Graph) -> int:
-        client = _Client(g, find_node(g, args.node, args.timeout), args.timeout)
+    def body(client: _Client) -> int:
         client.known(args.name)
         try:
             param = Parameter(args.name, value=value)
@@ -257,4 +268,4 @@ def param_set(args: argparse.Namespace) -> int:
         print("Set parameter successful")
         return 0
 
-    return _run(args, body)
+    return _run_on_node(args, body)

@@ -20,7 +20,7 @@ import os
 import statistics
 import sys
 import time
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from typing import Any
 
 from psp_ros.cli.args import nonneg_float, positive_int
@@ -113,12 +113,17 @@ class GraphError(Exception):
     """A node or a parameter that is not on the graph: the message (exit 1)."""
 
 
-def node_names(g: Graph) -> list[str]:
-    """Fully qualified names of the nodes on the graph, but ``g``'s own."""
-    me = g.node.get_fully_qualified_name()
-    names = {f"{ns.rstrip('/')}/{name}" for name, ns in g.node.get_node_names_and_namespaces()}
-    names.discard(me)
+def node_names(node: Any) -> list[str]:
+    """Fully qualified names of the nodes on the graph (as rclpy ``node`` sees it), but
+    ``node``'s own."""
+    names = {f"{ns.rstrip('/')}/{name}" for name, ns in node.get_node_names_and_namespaces()}
+    names.discard(node.get_fully_qualified_name())
     return sorted(names)
+
+
+def is_hidden(fq: str) -> bool:
+    """A hidden node (its name starts with ``_``: the command-line tools' own)."""
+    return fq.rsplit("/", 1)[-1].startswith("_")
 
 
 def resolve_node(name: str, running: list[str]) -> str:
@@ -132,7 +137,7 @@ def resolve_node(name: str, running: list[str]) -> str:
             return fq
     close = difflib.get_close_matches(candidates[-1], running, n=3, cutoff=0.6)
     hint = f" Did you mean {' or '.join(close)}?" if close else ""
-    shown = ", ".join(n for n in running if not n.rsplit("/", 1)[-1].startswith("_"))
+    shown = ", ".join(n for n in running if not is_hidden(n))
     raise GraphError(f"no node {candidates[-1]} on the graph.{hint} Running: "
                      f"{shown or 'none'}. " + graph_advice())
 
@@ -143,7 +148,7 @@ def find_node(g: Graph, name: str, timeout: float) -> str:
     deadline = time.monotonic() + timeout
     while True:
         try:
-            return resolve_node(name, node_names(g))
+            return resolve_node(name, node_names(g.node))
         except GraphError:
             if time.monotonic() >= deadline:
                 raise
@@ -166,21 +171,24 @@ class Graph:
         spin_until(self.executor, Future(), seconds)
 
     def settle(self, quiet: float = _SETTLE_QUIET_S, limit: float = _SETTLE_LIMIT_S,
-               step: float = _SETTLE_STEP_S) -> bool:
-        """Spin on while discovery still changes the graph (endpoints, nodes), for at
-        most ``limit`` s; True once it stayed the same for ``quiet`` s.
+               step: float = _SETTLE_STEP_S,
+               signature: Callable[[], object] | None = None) -> bool:
+        """Spin on while discovery still changes the graph (endpoints, nodes; or what
+        ``signature`` gives), for at most ``limit`` s; True once it stayed the same for
+        ``quiet`` s.
 
         Without the ros2 daemon every call starts discovery from scratch, and a graph
         of 14 nodes takes a few seconds to be known in full on a busy machine.
         """
+        look = signature or self._signature
         deadline = time.monotonic() + limit
-        last = self._signature()
+        last = look()
         stable_since = time.monotonic()
         while time.monotonic() - stable_since < quiet:
             if time.monotonic() >= deadline:
                 return False
             self.spin(step)
-            now = self._signature()
+            now = look()
             if now != last:
                 last, stable_since = now, time.monotonic()
         return True
@@ -467,15 +475,9 @@ def topic_hz(args: argparse.Namespace) -> int:
 
 def node_list(args: argparse.Namespace) -> int:
     with graph(args.spin_time, settle="node list") as g:
-        me = g.node.get_fully_qualified_name()
-        names = set()
-        for name, ns in g.node.get_node_names_and_namespaces():
-            fq = f"{ns.rstrip('/')}/{name}"
-            if fq == me or (name.startswith("_") and not args.all):
-                continue
-            names.add(fq)
-        for fq in sorted(names):
-            print(fq)
+        for fq in node_names(g.node):
+            if args.all or not is_hidden(fq):
+                print(fq)
     return 0
 
 
@@ -491,18 +493,11 @@ def node_info(args: argparse.Namespace) -> int:
         ns = ns or "/"
         # The endpoints come with the node's discovery data, after its name and one by
         # one on a loaded machine: answer once they have not changed for a second
-        # (within --timeout, as the graph's settle).
-        sections = _node_endpoints(g, name, ns)
-        deadline = time.monotonic() + args.timeout
-        stable_since = time.monotonic()
-        while time.monotonic() - stable_since < _NODE_INFO_QUIET_S \
-                and time.monotonic() < deadline:
-            g.spin(_SETTLE_STEP_S)
-            again = _node_endpoints(g, name, ns)
-            if again != sections:
-                sections, stable_since = again, time.monotonic()
+        # (within --timeout).
+        g.settle(_NODE_INFO_QUIET_S, args.timeout,
+                 signature=lambda: _node_endpoints(g, name, ns))
         print(fq)
-        for title, endpoints in sections:
+        for title, endpoints in _node_endpoints(g, name, ns):
             print(f"  {title}:")
             for topic, types in endpoints:
                 print(f"    {topic}: {', '.join(types)}")

@@ -235,10 +235,8 @@ def check_out_folder(spec: ExperimentSpec, out: Path) -> None:
     """ConfigError if ``out`` holds another experiment's results (its summary.json names
     it): running ``spec`` there would replace that one's runs, policies and summary, and
     break a spec that starts from its policies."""
-    try:
-        other = json.loads((out / "summary.json").read_text(encoding="utf-8"))["experiment"]
-    except (OSError, UnicodeDecodeError, ValueError, TypeError, KeyError):
-        return  # no summary (a new or unfinished folder), or none this runner wrote
+    # No summary ({}: a new or unfinished folder), or none this runner wrote: no name.
+    other = _summary(out).get("experiment")
     if isinstance(other, str) and other != spec.name:
         raise ConfigError(f"--out {out}: holds the results of experiment {other!r}, not "
                           f"{spec.name!r}; running {spec.name!r} there would replace them: "
@@ -356,30 +354,32 @@ def _read_checkpoint(path: Path, fp: str, cycles: int) -> tuple[int, str]:
     or it is of other settings (the run is then played again). One that is not what
     this runner writes (edited, or from another program) is a ConfigError naming it:
     ignored, the run it claims to check would go unchecked."""
-    try:
-        text = path.read_text(encoding="utf-8")
-    except FileNotFoundError:
+    def refuse(why: str) -> NoReturn:
+        raise ConfigError(f"{path}: not a checkpoint of this run ({why}); delete it to "
+                          f"play the run from its start")
+
+    if not path.exists():
         return 0, ""
-    except (OSError, UnicodeDecodeError) as exc:
-        text, problem = "", " ".join(str(exc).split())
-    else:
-        problem = ""
+    saved = _json_object(path, refuse)
+    if saved.get("fingerprint") != fp:
+        return 0, ""
+    done, digest = saved.get("done"), saved.get("digest")
+    if not (isinstance(done, int) and not isinstance(done, bool) and 0 < done < cycles
+            and isinstance(digest, str) and len(digest) == 64):
+        refuse(f"done must be a cycle in 1..{cycles - 1}, digest a SHA-256")
+    return done, digest
+
+
+def _json_object(path: Path, refuse: Callable[[str], NoReturn]) -> dict[str, Any]:
+    """The JSON object in file ``path``; ``refuse(why)`` if it is unreadable, not JSON
+    or not an object (the run records' and checkpoints' first check)."""
     try:
-        saved = json.loads(text) if not problem else None
-    except ValueError as exc:
-        saved, problem = None, " ".join(str(exc).split())
-    if isinstance(saved, dict):
-        if saved.get("fingerprint") != fp:
-            return 0, ""
-        done, digest = saved.get("done"), saved.get("digest")
-        if isinstance(done, int) and not isinstance(done, bool) and 0 < done < cycles \
-                and isinstance(digest, str) and len(digest) == 64:
-            return done, digest
-        problem = f"done must be a cycle in 1..{cycles - 1}, digest a SHA-256"
-    elif not problem:
-        problem = f"a JSON {type(saved).__name__}, not an object"
-    raise ConfigError(f"{path}: not a checkpoint of this run ({problem}); delete it to "
-                      f"play the run from its start")
+        data = json.loads(path.read_text(encoding="utf-8"))
+    except (OSError, UnicodeDecodeError, ValueError) as exc:
+        refuse(" ".join(str(exc).split()))
+    if not isinstance(data, dict):
+        refuse(f"a JSON {type(data).__name__}, not an object")
+    return data
 
 
 def save_result(out: Path, result: RunResult) -> Path:
@@ -496,12 +496,7 @@ def _run_record(path: Path) -> dict[str, Any]:
         raise ConfigError(f"{path}: not a finished run's record ({why}); delete it to play "
                           f"that run again")
 
-    try:
-        data = json.loads(path.read_text(encoding="utf-8"))
-    except (OSError, UnicodeDecodeError, json.JSONDecodeError) as exc:
-        refuse(" ".join(str(exc).split()))
-    if not isinstance(data, dict):
-        refuse(f"a JSON {type(data).__name__}, not an object")
+    data = _json_object(path, refuse)
     missing, extra = sorted(_RUN_FIELDS - set(data)), sorted(set(data) - _RUN_FIELDS)
     if missing or extra:
         refuse("; ".join([f"missing {', '.join(missing)}"] * bool(missing)

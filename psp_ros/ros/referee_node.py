@@ -266,7 +266,8 @@ class RefereeNode(PspNode):
         news = [k for k, n, seen in (("rejected", rejected, self._bad_seen[0]),
                                      ("clamped", clamped, self._bad_seen[1])) if n != seen]
         self._bad_seen = (rejected, clamped)
-        if any([self._time_to_say(k) for k in news]):
+        due = [k for k in news if self._time_to_say(k)]  # each kind's own clock
+        if due:
             self.get_logger().warning(
                 f"cycle {self._state.cycle - 1}: a command with a NaN or infinite value or "
                 f"an unknown kind is rejected (a no-op), an out-of-range power or angle "

@@ -18,7 +18,7 @@ import signal
 import sys
 import threading
 import time
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Iterator, Sequence
 from pathlib import Path
 
 import rclpy
@@ -474,7 +474,7 @@ def params_file_problems(argv: Sequence[str], node_names: Sequence[str]) -> list
     """One problem per ``--params-file`` of ``argv`` that has no section for any of
     ``node_names`` (fully qualified): rcl would apply none of it, silently, and the node
     run on its defaults (as player 1 of the non-planning team, say), so it is refused."""
-    warnings = []
+    problems = []
     for path in ros_arg_values(argv, ("--params-file",)):
         try:
             with open(path, encoding="utf-8") as f:
@@ -483,11 +483,11 @@ def params_file_problems(argv: Sequence[str], node_names: Sequence[str]) -> list
             continue  # rcl read it already; nothing better to say here
         if not sections or any(_section_matches(s, n) for s in sections for n in node_names):
             continue
-        warnings.append(
+        problems.append(
             f"params file {path} has no section for {', '.join(node_names)} (its sections: "
             f"{', '.join(sections)}), so none of it applies: name the node "
             f"('{node_names[0]}:') or use '/**:' for every node")
-    return warnings
+    return problems
 
 
 def run_nodes(prog: str, build: Callable[[], Sequence[PspNode]],
@@ -562,8 +562,7 @@ def run_nodes(prog: str, build: Callable[[], Sequence[PspNode]],
                 node.on_shutdown()
         # What the nodes leave (summary, final status, policy) is written: the rest is
         # the middleware's teardown, which once hung a player process in a loaded CI run.
-        guard = teardown_guard(prog, lambda: code)
-        try:
+        with teardown_guard(prog, lambda: code):
             for node in nodes:
                 with contextlib.suppress(Exception):
                     node.destroy_node()
@@ -571,24 +570,15 @@ def run_nodes(prog: str, build: Callable[[], Sequence[PspNode]],
                 with contextlib.suppress(Exception):
                     executor.shutdown()
             rclpy.try_shutdown()
-        finally:
-            guard.cancel()
     return code
 
 
-class _Guard:
-    def __init__(self, timer: threading.Timer) -> None:
-        self.timer = timer
-
-    def cancel(self) -> None:
-        self.timer.cancel()
-        faulthandler.cancel_dump_traceback_later()
-
-
-def teardown_guard(prog: str, code: Callable[[], int], seconds: float = TEARDOWN_S) -> _Guard:
-    """End the process with ``code()`` if the middleware's teardown has not returned
-    within ``seconds`` (it says so on stderr); if even that cannot run (the hang holds
-    the GIL), faulthandler prints every thread's stack and exits 1, ``seconds`` later."""
+@contextlib.contextmanager
+def teardown_guard(prog: str, code: Callable[[], int],
+                   seconds: float = TEARDOWN_S) -> Iterator[None]:
+    """Around a teardown: end the process with ``code()`` if it has not returned within
+    ``seconds`` (saying so on stderr); if even that cannot run (the hang holds the
+    GIL), faulthandler prints every thread's stack and exits 1, ``seconds`` later."""
     def give_up() -> None:
         sys.stderr.write(f"{prog}: the middleware's teardown still runs after {seconds:g} "
                          f"s: exiting without it\n")
@@ -599,7 +589,11 @@ def teardown_guard(prog: str, code: Callable[[], int], seconds: float = TEARDOWN
     timer.daemon = True
     timer.start()
     faulthandler.dump_traceback_later(2 * seconds, exit=True)
-    return _Guard(timer)
+    try:
+        yield
+    finally:
+        timer.cancel()
+        faulthandler.cancel_dump_traceback_later()
 
 
 def flush_seconds() -> float:

@@ -81,15 +81,25 @@ def test_a_killed_run_resumes_bit_for_bit(tmp_path, name, team, window_minutes,
     assert not ckpt.exists()
 
 
+def _checkpoint(spec: ExperimentSpec, out, content: dict | str = ""):
+    """Write the checkpoint of ``spec``'s first method, seed 1, into ``out``: its own
+    fingerprint at the first window and a digest no replay gives, with ``content``'s
+    fields over them (or ``content`` as the file's text). (path, the fields)."""
+    key = f"{spec.methods[0].name}_seed1"
+    ckpt = out / "checkpoints" / f"{key}.json"
+    ckpt.parent.mkdir(parents=True, exist_ok=True)
+    good = {"fingerprint": fingerprints(spec, out.parent)[key], "done": spec.window_cycles,
+            "digest": "0" * 64}
+    ckpt.write_text(content if isinstance(content, str) and content
+                    else json.dumps({**good, **(content or {})}))
+    return ckpt, good
+
+
 def test_a_checkpoint_the_replay_does_not_reach_is_refused(tmp_path):
     spec = _tiny("fig4")
     method = spec.methods[0]
     out = tmp_path / spec.name
-    ckpt = out / "checkpoints" / f"{method.name}_seed1.json"
-    ckpt.parent.mkdir(parents=True)
-    fp = fingerprints(spec, tmp_path)[f"{method.name}_seed1"]
-    ckpt.write_text(json.dumps({"fingerprint": fp, "done": spec.window_cycles,
-                                "digest": "0" * 64}))
+    _checkpoint(spec, out)
     with pytest.raises(ConfigError, match=r"the replay differs from the run checkpointed "
                                           r"at cycle 600 .*delete it"):
         run_one(spec, method, 1, out)
@@ -107,12 +117,7 @@ def test_a_checkpoint_this_runner_did_not_write_is_refused(tmp_path, content, wh
     spec = _tiny("fig4")
     method = spec.methods[0]
     out = tmp_path / spec.name
-    ckpt = out / "checkpoints" / f"{method.name}_seed1.json"
-    ckpt.parent.mkdir(parents=True)
-    fp = fingerprints(spec, tmp_path)[f"{method.name}_seed1"]
-    good = {"fingerprint": fp, "done": spec.window_cycles, "digest": "0" * 64}
-    ckpt.write_text(json.dumps({**good, **content}) if isinstance(content, dict)
-                    else content)
+    ckpt, good = _checkpoint(spec, out, content)
     with pytest.raises(ConfigError) as err:
         run_one(spec, method, 1, out)
     assert str(err.value).startswith(f"{ckpt}: not a checkpoint of this run (")
@@ -130,12 +135,7 @@ def test_a_checkpoint_refused_in_a_worker_is_one_line(tmp_path, capsys):
     spec_file.write_text("title: t\nopponent: opp_a\nhours: 0.02\nwindow_minutes: 0.3\n"
                          "seeds: [1]\nmethods:\n  - {name: n, team: non-planning}\n")
     out = tmp_path / "out"
-    spec = load_spec(spec_file)
-    ckpt = out / "checkpoints" / "n_seed1.json"
-    ckpt.parent.mkdir(parents=True)
-    fp = fingerprints(spec, tmp_path)["n_seed1"]
-    ckpt.write_text(json.dumps({"fingerprint": fp, "done": spec.window_cycles,
-                                "digest": "0" * 64}))
+    ckpt, _ = _checkpoint(load_spec(spec_file), out)
     assert main(["experiment", str(spec_file), "--out", str(out), "--jobs", "2",
                  "--quiet"]) == 2
     err = capsys.readouterr().err

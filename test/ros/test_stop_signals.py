@@ -163,18 +163,17 @@ _TEARDOWN_HANGS = """
 import sys, time
 from psp_ros.ros.runtime import teardown_guard
 
-guard = teardown_guard("psp-ros-player", lambda: 0, seconds=float(sys.argv[1]))
-print("ready", flush=True)
-while True:  # a destroy_node that never returns
-    time.sleep(0.05)
+with teardown_guard("psp-ros-player", lambda: 0, seconds=float(sys.argv[1])):
+    print("ready", flush=True)
+    while True:  # a destroy_node that never returns
+        time.sleep(0.05)
 """
 
 _TEARDOWN_RETURNS = """
 from psp_ros.ros.runtime import teardown_guard
 
-guard = teardown_guard("psp-ros-player", lambda: 3, seconds=0.5)
-print("ready", flush=True)
-guard.cancel()
+with teardown_guard("psp-ros-player", lambda: 3, seconds=0.5):
+    print("ready", flush=True)
 import time
 time.sleep(1.5)  # past both deadlines: cancelled, nothing fires
 print("done", flush=True)
