@@ -48,6 +48,10 @@ def starts() -> dict[str, list[WorldState]]:
             set_piece = state.play_mode in OUR_SET_PIECES
             if (cycle % 3 and not set_piece) or team.run is not None:
                 continue
+            # Only states where a team decides: a plan active on a loose ball, or at a
+            # shot chance (where the skills shoot), would not be started from them.
+            if not team.is_decision_point(state) or team.executor.shot_chance(state):
+                continue
             for i, _ in team.executor.active(state):
                 name = team.pool.plans[i].name
                 if len(found[name]) < TRIES:
