@@ -46,18 +46,28 @@ class OppA(DefensiveTeam):
     """Defends from the sides: wide and hard on the wings, thin in the centre.
 
     The full backs and the wide midfielders stand 18-28 m off the pitch's long axis
-    (y = 0) and press hard and fast on the wings (press_cycles 30, chase_power 90). The
-    centre has only the two centre backs, 9 m off the axis, and they step out briefly
-    (press_cycles_centre 8). Like OppB, the block holds a line at the edge of its
-    penalty area (``deepest`` -40). So wing attacks lose the ball, and the centre is
-    where plans pay: over whole matches, plans kept to the middle score more than the
-    individual skills' dribble at goal, which runs into a centre back (README, "Teams").
+    (y = 0) and press hard and fast on the wings: whoever is first to a ball out there
+    goes for it, however far (press_cycles 40, beyond the 32 cycles of the reach
+    prediction; chase_power 90). The centre has only the two centre backs, 9 m off the
+    axis, and they step out only briefly (press_cycles_centre 4). Like OppB, the block
+    holds a line at the edge of its penalty area (``deepest`` -40). So wing attacks lose
+    the ball, and the centre is where plans pay: over whole matches, plans kept to the
+    middle score more than the individual skills' dribble at goal, which runs into a
+    centre back (README, "Teams").
 
     An earlier shape left the centre empty (nobody within 15 m of the axis, no press
     there, no line) and pressed the wings softly (20 cycles, power 60). It conceded to
     almost any attack: nearly every plan led to a goal, and a dribble straight at goal
     scored as often as the best plans, so no plan choice could beat the individual
     skills.
+
+    The wing press and the centre's slack were then 30 and 8 cycles. Over 2-h matches
+    (seeds 11-12) a fixed centre theta scored only 1.16 times the better of individual
+    skills and a uniform choice of plans (3.75 against 3.23 and 3.20), while one hour
+    of one policy moves by about 0.15 goals per 100 s: PSP's last hour could not be told
+    apart from the baselines' with five seeds, however well it learned. With 40 and 4 it
+    is 1.20 times (4.02 against 3.30 and 3.34), and the uniform choice stays level with
+    individual skills (README, "Teams").
     """
 
     style = Style(
@@ -66,7 +76,7 @@ class OppA(DefensiveTeam):
             (-26.0, 28.0), (-24.0, 18.0), (-24.0, -18.0), (-26.0, -28.0),
             (-8.0, 24.0), (-8.0, -24.0),
         ),
-        shift_x=0.3, shift_y=0.05, press_cycles=30, press_cycles_centre=8,
+        shift_x=0.3, shift_y=0.05, press_cycles=40, press_cycles_centre=4,
         press_own_half=False, move_power=60.0, chase_power=90.0, deepest=-40.0,
     )
 
