@@ -22,7 +22,7 @@ startup_timeout: 60.0
 # simulated time it moves about three times as far); every other learner setting is
 # the file's. Six minutes are far too few to learn an opponent: the demo shows 11
 # learners learning in step, not what they learn. At seed 1 theta ends near
-# (+0.5, +8.9, -2.4), toward the right wing, where its first goals came from; the
+# (-2.8, +6.8, +1.0), toward the right wing (13-0 against opp_a); the
 # 20-hour runs of the experiments take it toward the centre against opp_a (README,
 # Learning results).
 learning:

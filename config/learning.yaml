@@ -21,18 +21,20 @@ trace_decay: decision
 # (exact mean over the first N cycles, then exponential with rate 1/N; 0 = none).
 # With trace_decay "decision" this charges each choice the goal rate for the time it
 # takes: the average-reward (semi-Markov) gradient, goals per second, not per plan.
-# 20000 cycles = 33 simulated minutes: 60-75 goals against opp_a, 20-30 against opp_b
-# (which concede about 3-3.7 and 1-1.5 goals per 100 s to psp, README).
+# 20000 cycles = 33 simulated minutes: 65-80 goals against opp_a, 20-30 against opp_b
+# (which concede about 3.3-3.9 and 1-1.5 goals per 100 s to psp, README).
 baseline_steps: 20000
 # K: steps of t between theta updates (0 or 1 = online, after every step): 3000 cycles
-# = 5 simulated minutes, about 9-11 goals against opp_a, 3-5 against opp_b.
+# = 5 simulated minutes, about 10-12 goals against opp_a, 3-5 against opp_b.
 update_every: 3000
 # alpha in theta <- theta + alpha * Delta (> 0). Delta is a mean over K cycles in which
-# a goal comes every 270-330 cycles (opp_a) or 650-1000 (opp_b), so each goal moves
+# a goal comes every 255-305 cycles (opp_a) or 650-1000 (opp_b), so each goal moves
 # theta by about (alpha / K) z: scale alpha with K. Measured with the trace and
-# baseline above (20 simulated h, fig5 from theta 0 on 3 seeds, fig7 on 5 from the
-# fig6 policies of commit 3472321, learned with the per-cycle trace, against the opp_b
-# of that commit, which pressed only |y| < 10; mean goals per 100 s over the last 5 h;
+# baseline above (20 simulated h, fig5 from theta 0 on 3 seeds against the opp_a
+# before commit cc6d6c9, which pressed its wings 30 cycles and its centre 8; fig7 on 5
+# from the fig6 policies of commit 3472321, learned with the per-cycle trace, against
+# the opp_b of that commit, which pressed only |y| < 10; mean goals per 100 s over the
+# last 5 h;
 # the README, Fig. 7, has how to rerun these trials):
 #   alpha  30000: fig5 2 seeds averaged 3.17-3.20 over 20 h (one went to the left
 #                 wing); fig7 1.73 +- 0.10
@@ -53,9 +55,9 @@ n_features: 3
 # 100 s against opp_b in fig7 for 20 h, its gradient vanishing since it never tried a
 # wing plan; with 10 it rose all through fig7 (0.74 to 1.32, with the per-cycle trace
 # of then), and with the present trace it passes planning without learning within an
-# hour (0.96 to 1.50 against the present opp_b, README). Against opp_a a fixed
-# theta of norm 11 (-8, -8, 0) scores within 2 % of one of norm 23 (-16, -16, 0):
-# 3.60-3.74 and 3.67-3.81 (psp-ros match --theta, README).
+# hour (0.82 to 1.56 against the present opp_b, README). Against opp_a a fixed
+# theta of norm 11 (-8, -8, 0) scores within 1 % of one of norm 23 (-16, -16, 0):
+# 3.81-4.08 and 3.89-4.00 (psp-ros match --theta, README).
 max_theta_norm: 10.0
 # Restart Delta's running average after each update (each update uses the last K
 # steps only). false averages from the start, so Delta goes stale as theta moves.
