@@ -3,7 +3,8 @@
     python docs/trials/opp_a_sweep.py                      # the variants of commit cc6d6c9
     python docs/trials/opp_a_sweep.py '{"press_cycles": 40, "press_cycles_centre": 4}'
 
-Each variant replaces fields of ``OppA.style`` and plays, against it, individual skills
+Each variant replaces fields of the present ``OppA.style`` (so each names both press
+ranges) and plays, against it, individual skills
 (non-planning) and pool30 with theta held at 0 (the uniform choice), the centre
 (-8, -8, 0) and the wings (8, 8, 0), 2 simulated hours x seeds 11-12, two matches at a
 time. It prints each team's mean goals per 100 s and centre / max(non-planning, uniform),
@@ -30,6 +31,9 @@ VARIANTS = (
     {"press_cycles": 40, "press_cycles_centre": 8},
     {"press_cycles": 30, "press_cycles_centre": 14},
     {"press_cycles": 30, "press_cycles_centre": 4},
+    {"press_cycles": 30, "press_cycles_centre": 8,  # the centre backs at ±5
+     "formation": [[-50, 0], [-38, 25], [-40, 5], [-40, -5], [-38, -25], [-26, 28],
+                   [-24, 18], [-24, -18], [-26, -28], [-8, 24], [-8, -24]]},
     {"press_cycles": 40, "press_cycles_centre": 0},
     {"press_cycles": 40, "press_cycles_centre": 4},
     {"press_cycles": 40, "press_cycles_centre": 4, "centre_half_width": 12.0},
