@@ -22,7 +22,7 @@ trace_decay: decision
 # With trace_decay "decision" this charges each choice the goal rate for the time it
 # takes: the average-reward (semi-Markov) gradient, goals per second, not per plan.
 # 20000 cycles = 33 simulated minutes: 65-80 goals against opp_a, 20-30 against opp_b
-# (which concede about 3.3-3.9 and 1-1.5 goals per 100 s to psp, README).
+# (which concede about 3.4-4.0 and 1-1.5 goals per 100 s to psp, README).
 baseline_steps: 20000
 # K: steps of t between theta updates (0 or 1 = online, after every step): 3000 cycles
 # = 5 simulated minutes, about 10-12 goals against opp_a, 3-5 against opp_b.
