@@ -36,7 +36,7 @@ def test_spec_errors_are_clear(tmp_path):
     bad.write_text("title: t\nopponent: opp_a\nmethods:\n  - {name: x, team: psp}\n")
     with pytest.raises(ConfigError, match="psp needs a pool"):
         load_spec(bad)
-    with pytest.raises(ConfigError, match="known specs: fig4, fig5, fig6, fig7"):
+    with pytest.raises(ConfigError, match="known specs: fig4, fig5, fig5_seeds6_10, fig6, fig7"):
         load_spec("fig9")
 
 

@@ -101,7 +101,7 @@ def test_a_spec_that_cannot_run_is_refused_before_the_header(tmp_path, capsys, t
     spec, err = _experiment(tmp_path, capsys, text)
     assert f"psp-ros experiment: error: {spec}: " in err and needle in err
     if "nothere" in needle:
-        assert "known specs: fig4, fig5, fig6, fig7" in err
+        assert "known specs: fig4, fig5, fig5_seeds6_10, fig6, fig7" in err
 
 
 def test_a_policy_from_another_spec_names_the_spec_its_results_record(tmp_path):
