@@ -4,7 +4,7 @@
     python docs/trials/hours_apart.py --together docs/results/fig5/curves.csv \
         docs/results/fig5_seeds6_10/curves.csv        # both seed sets as one
 
-For each hour of a fig5 ``curves.csv`` (four 15-minute windows per seed), the mean over
+For each hour of a fig5 ``curves.csv`` (the windows that end in it, per seed), the mean over
 seeds ± the 95 % t interval, as the runner's summary computes "start" and "end"; prints
 an x for each hour where psp's lower bound is above the upper bounds of both
 random-plans and non-planning, then each method's last hour (the summary's "end").
@@ -14,6 +14,7 @@ which hour ends the run. ``--together`` pools the seeds of all the files given.
 
 import collections
 import csv
+import math
 import sys
 
 import numpy as np
@@ -24,15 +25,19 @@ BASELINES = ("random-plans", "non-planning")
 
 
 def hourly(paths: list[str]) -> dict[str, list[list[float]]]:
-    """Per method, per seed, the hourly means of the 15-minute windows."""
-    windows: dict[tuple[str, str], list[float]] = collections.defaultdict(list)
+    """Per method, per run (a seed of one file), the mean of the windows ending in each
+    simulated hour."""
+    hours: dict[tuple[str, str, str], dict[int, list[float]]] = collections.defaultdict(
+        lambda: collections.defaultdict(list))
     for path in paths:
         with open(path, newline="") as f:
             for row in csv.DictReader(f):
-                windows[row["method"], row["seed"]].append(float(row["goals_per_100s"]))
+                hour = math.ceil(float(row["hours"]) - 1e-9)  # a window's hours is its end
+                hours[path, row["method"], row["seed"]][hour].append(
+                    float(row["goals_per_100s"]))
     out: dict[str, list[list[float]]] = collections.defaultdict(list)
-    for (method, _), rates in sorted(windows.items()):
-        out[method].append([sum(rates[i:i + 4]) / 4 for i in range(0, len(rates), 4)])
+    for (_, method, _), by_hour in sorted(hours.items()):
+        out[method].append([float(np.mean(by_hour[h])) for h in sorted(by_hour)])
     return out
 
 

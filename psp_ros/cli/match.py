@@ -5,7 +5,6 @@ from __future__ import annotations
 import argparse
 import math
 import sys
-from dataclasses import replace
 
 from tqdm import tqdm
 
@@ -225,7 +224,7 @@ def fixed_theta(args: argparse.Namespace, cycles: int) -> LearnerConfig:
     if not math.isfinite(2.0 * sum(abs(w) for w in args.theta) / base.temperature):
         raise ValueError(f"--theta {_fmt(args.theta)}: too large, theta . f would overflow "
                          f"(use weights far below 1e308)")
-    return replace(base, theta_init=args.theta, update_every=cycles + 1)
+    return base.held_at(args.theta, cycles)
 
 
 def format_plan_stats(team: PlanningTeam) -> str:

@@ -7,8 +7,8 @@ values (and the same seed), or their choices and theta drift apart.
 from __future__ import annotations
 
 import math
-from collections.abc import Mapping
-from dataclasses import dataclass
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
 
@@ -107,6 +107,13 @@ class LearnerConfig:
     def steps_per_update(self) -> int:
         """K with the "0 means online" convention resolved: always >= 1."""
         return max(1, self.update_every)
+
+    def held_at(self, theta: Sequence[float], steps: int) -> LearnerConfig:
+        """These settings with theta starting at ``theta`` and never updated in a run of
+        ``steps`` steps (the first update would come after it): one fixed policy, as
+        ``psp-ros match --theta`` plays it. Any finite theta, of any norm:
+        ``max_theta_norm`` caps learned updates only."""
+        return replace(self, theta_init=tuple(theta), update_every=steps + 1)
 
 
 def load_learner_config(source: str | Path | Mapping[str, Any],

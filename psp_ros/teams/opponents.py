@@ -61,12 +61,12 @@ class OppA(DefensiveTeam):
     scored as often as the best plans, so no plan choice could beat the individual
     skills.
 
-    The wing press and the centre's slack were then 30 and 8 cycles. Over 2-h matches
+    The shape that followed pressed its wings 30 cycles and its centre 8. Over 2-h matches
     (seeds 11-12) a fixed centre theta scored only 1.16 times the better of individual
-    skills and a uniform choice of plans (3.75 against 3.23 and 3.20), while one hour
+    skills and a uniform choice of plans (3.74 against 3.23 and 3.20), while one hour
     of one policy moves by about 0.15 goals per 100 s: PSP's last hour could not be told
     apart from the baselines' with five seeds, however well it learned. With 40 and 4 it
-    is 1.20 times (4.02 against 3.30 and 3.34), and the uniform choice stays level with
+    is 1.20 times (4.01 against 3.31 and 3.34), and the uniform choice stays level with
     individual skills (README, "Teams").
     """
 

@@ -233,9 +233,13 @@ class PlanningTeam(SkillTeam):
             end = self.executor.advance(self.run, shared)
             if end is not None:
                 self._finish(end, shared.cycle)
-        if self.run is None and shared.cycle >= self.next_decision \
-                and self.is_decision_point(shared) and not self.executor.shot_chance(shared):
+        if self.run is None and shared.cycle >= self.next_decision and self.may_decide(shared):
             self._decide(shared)
+
+    def may_decide(self, shared: WorldState) -> bool:
+        """Whether a team without a running plan chooses one in ``shared``: at a decision
+        point, unless one of ours is in shooting range (then the skills shoot)."""
+        return self.is_decision_point(shared) and not self.executor.shot_chance(shared)
 
     @staticmethod
     def is_decision_point(shared: WorldState) -> bool:

@@ -50,7 +50,7 @@ def starts() -> dict[str, list[WorldState]]:
                 continue
             # Only states where a team decides: a plan active on a loose ball, or at a
             # shot chance (where the skills shoot), would not be started from them.
-            if not team.is_decision_point(state) or team.executor.shot_chance(state):
+            if not team.may_decide(state):
                 continue
             for i, _ in team.executor.active(state):
                 name = team.pool.plans[i].name
