@@ -433,6 +433,30 @@ def hz_report(stamps: collections.deque[float]) -> str | None:
             f"std dev: {std:.5f}s window: {len(stamps)}")
 
 
+class HzWindow:
+    """The arrival times ``topic hz`` reports on, once a second.
+
+    A report with no message since the last one says "no new messages", as rostopic
+    did: repeating the last average would show a paused or finished match (or a dead
+    publisher) as a topic still running at full rate.
+    """
+
+    def __init__(self, window: int) -> None:
+        self.stamps: collections.deque[float] = collections.deque(maxlen=window + 1)
+        self._count = 0
+        self._reported = 0
+
+    def arrived(self, t: float) -> None:
+        self.stamps.append(t)
+        self._count += 1
+
+    def report(self) -> str:
+        fresh = self._count != self._reported
+        self._reported = self._count
+        text = hz_report(self.stamps) if fresh else None
+        return text if text else "no new messages"
+
+
 def topic_hz(args: argparse.Namespace) -> int:
     from rclpy.task import Future
 
@@ -444,11 +468,11 @@ def topic_hz(args: argparse.Namespace) -> int:
         if not types:
             print(f"psp-ros topic hz: topic {topic} not found", file=sys.stderr)
             return 1
-        stamps: collections.deque[float] = collections.deque(maxlen=args.window + 1)
+        window = HzWindow(args.window)
         first = Future()
 
         def on_msg(_data: bytes) -> None:
-            stamps.append(time.monotonic())
+            window.arrived(time.monotonic())
             if not first.done():
                 first.set_result(True)
 
@@ -463,12 +487,7 @@ def topic_hz(args: argparse.Namespace) -> int:
             return 1
 
         stop: Future = Future()
-
-        def report() -> None:
-            text = hz_report(stamps)
-            _write((text if text else "no new messages") + "\n", stop)
-
-        g.node.create_timer(1.0, report)
+        g.node.create_timer(1.0, lambda: _write(window.report() + "\n", stop))
         g.spin_until(stop, args.duration)
     return _reader_gone_check(stop)
 
