@@ -1,6 +1,7 @@
 """Makes test/'s shared helper modules (ros_domains) importable from every sub-folder,
 puts every test in a private ROS domain, and gives in-process rclpy tests an
-initialised context there."""
+initialised context there; after each test, what its killed nodes left in /dev/shm
+goes."""
 
 import os
 import sys
@@ -12,6 +13,8 @@ import pytest
 sys.path.insert(0, str(Path(__file__).parent))
 
 from ros_domains import reserve_domain_id
+
+from psp_ros.ros.shm import remove_leftovers
 
 
 @pytest.fixture(autouse=True)
@@ -30,6 +33,9 @@ def ros_env(monkeypatch: pytest.MonkeyPatch) -> Iterator[dict[str, str]]:
         for var in ("ROS_STATIC_PEERS", "ROS_LOCALHOST_ONLY", "PSP_ROS_PARENT_PID"):
             monkeypatch.delenv(var, raising=False)
         yield dict(os.environ)
+    # Over shared memory (LOCALHOST), a node the test killed leaves its Fast DDS files
+    # in /dev/shm: remove what no live process holds (psp_ros.ros.shm).
+    remove_leftovers()
 
 
 @pytest.fixture

@@ -485,6 +485,16 @@ class Launcher:
         if recorder is not None:
             stop_children([recorder], self.cfg.sigint_timeout, self.cfg.sigterm_timeout)
 
+    def remove_shm_leftovers(self) -> None:
+        """Remove the Fast DDS shared-memory files of processes that died (a crashed or
+        killed node's, this match's or an earlier one's: psp_ros.ros.shm); say how many."""
+        from psp_ros.ros.shm import SHM_DIR, remove_leftovers
+
+        removed = remove_leftovers()
+        if removed:
+            self.say(f"shared memory: removed {removed} files that processes which died "
+                     f"had left in {SHM_DIR}")
+
     # --- run -------------------------------------------------------------------------
     def say(self, text: str) -> None:
         self._clear_status()
@@ -522,6 +532,7 @@ class Launcher:
             monitor.destroy()
             monitor = None
             self.stop()  # a referee stopped early writes its summary as it exits
+            self.remove_shm_leftovers()
             summary = self.read_summary()
             if summary is not None:
                 self.say(format_summary(summary))
