@@ -4,7 +4,8 @@
 subscribes to at once, before the match has started; ``-a`` records every topic of the
 graph as it appears, and named topics are recorded once they appear. The bag is a new
 rosbag2 folder (MCAP by default) that ``ros2 bag``, Foxglove and ``rosbags`` read. It
-stops on Ctrl-C, SIGTERM or after ``--duration`` seconds, and always closes the bag.
+stops on Ctrl-C, SIGTERM or ``--duration`` seconds after its first message (``--wait``
+bounds the wait for that), and always closes the bag.
 """
 
 from __future__ import annotations
@@ -45,7 +46,12 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("-s", "--storage", choices=STORAGES, default="mcap",
                    help="storage format (default mcap, as rosbag2 on Kilted)")
     p.add_argument("--duration", type=positive_float, default=None, metavar="S",
-                   help="stop after S seconds (default: at Ctrl-C or SIGTERM)")
+                   help="stop S seconds after the first message (default: at Ctrl-C or "
+                        "SIGTERM); a recorder started beside a busy match can take "
+                        "seconds to be matched, and that wait is not recorded")
+    p.add_argument("--wait", type=positive_float, default=30.0, metavar="S",
+                   help="with --duration: stop if no message has come after S seconds "
+                        "(default 30)")
     p.add_argument("--sim-time", action="store_true",
                    help="stamp world states and commands with their cycle's simulated "
                         "time (0.1 s a cycle), the rest with the newest world state's, "
@@ -141,20 +147,28 @@ def bag_record(args: argparse.Namespace) -> int:
     known = {name: (kind, profile) for name, kind, profile in match_topics()}
     stop: Future = Future()
     hurry: Future = Future()  # a second signal: close now, backlog or not
+    begun: Future = Future()  # the first message came, or a signal: --duration counts
 
     def on_signal(signum: int, _frame: Any) -> None:
         # End the spin; the bag is closed after it (and after the backlog), never
         # in the middle of a write.
+        if not begun.done():
+            begun.set_result(signum)
         for future in (stop, hurry):
             if not future.done():
                 future.set_result(signum)
                 break
 
+    def on_first_message() -> None:
+        if not begun.done():
+            begun.set_result(0)
+
     previous = {s: signal.signal(s, on_signal) for s in (signal.SIGINT, signal.SIGTERM)}
     die_with_parent()  # a launcher's recorder: SIGTERM when the launcher dies
     try:
         with graph(0.0, node_name=topics.recorder_node(os.getpid())) as g:
-            recorder = Recorder(g.node, path, args.storage, args.sim_time)
+            recorder = Recorder(g.node, path, args.storage, args.sim_time,
+                                on_first_message=on_first_message)
             try:
                 # The match's own topics at once (their types and QoS are known):
                 # discovery would match them seconds into a match.
@@ -177,10 +191,13 @@ def bag_record(args: argparse.Namespace) -> int:
                         report.publish(String(data=startup_text(g.node.get_name(), text)))
 
                 g.node.create_timer(_STARTUP_REPORT_S, say_startup)
-                until = f" for {args.duration:g} s" if args.duration else \
-                    " (Ctrl-C to stop)"
+                until = f" for {args.duration:g} s from the first message (waiting up " \
+                        f"to {args.wait:g} s for it)" if args.duration else " (Ctrl-C to stop)"
                 print(f"recording {what} to {path}{until}", flush=True)
-                g.spin_until(stop, args.duration)
+                if args.duration is None:
+                    g.spin_until(stop, None)
+                elif g.spin_until(begun, args.wait) and not stop.done():
+                    g.spin_until(stop, args.duration)
                 if args.drain:
                     drain(g, recorder, hurry)
             finally:

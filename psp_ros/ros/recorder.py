@@ -21,7 +21,7 @@ from __future__ import annotations
 
 import sys
 import time
-from collections.abc import Iterable
+from collections.abc import Callable, Iterable
 from dataclasses import dataclass, field
 from functools import partial
 from pathlib import Path
@@ -166,6 +166,9 @@ class Recorder:
     storage: str = "mcap"
     sim_time: bool = False
     counts: dict[str, TopicCount] = field(default_factory=dict)
+    #: Called once, when the first message has been written (``bag record --duration``
+    #: counts from then).
+    on_first_message: Callable[[], None] | None = None
 
     def __post_init__(self) -> None:
         from rosbags.rosbag2 import StoragePlugin, Writer
@@ -236,6 +239,9 @@ class Recorder:
         self._writer.write(conn, stamp, data)
         self.counts[topic].messages += 1
         self.last_message_at = time.monotonic()
+        if self.on_first_message is not None:
+            first, self.on_first_message = self.on_first_message, None
+            first()
 
     def _cycle_of(self, topic: str, data: bytes) -> int | None:
         """The cycle a world state or command is of (None: another topic, or bytes that

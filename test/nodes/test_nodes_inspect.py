@@ -129,6 +129,16 @@ def test_inspector_sees_the_live_match(launch: Callable, ros_env: dict[str, str]
     with Reader(bag) as reader:
         assert reader.message_count > 0, made.stdout
         assert reader.duration <= 2_300_000_000, reader.duration
+    assert "for 2 s from the first message" in made.stdout
+    # --duration counts from the first message (discovery can take longer than 2 s
+    # here); a topic that stays silent ends the recording after --wait, and says so.
+    quiet = tmp_path / "silent"
+    made = cli(ros_env, "bag", "record", "/psp/launcher/swap_result", "--duration", "1",
+               "--wait", "2", "-o", str(quiet), timeout=90)
+    assert made.returncode == 0, made.stderr
+    assert "no message was recorded" in made.stderr, made.stderr
+    with Reader(quiet) as reader:
+        assert reader.message_count == 0
 
     # On the graph (the launcher's publisher) but silent: a clear exit 1, not a hang.
     silent = cli(ros_env, "topic", "hz", "/psp/launcher/swap_result", "--duration", "1",
