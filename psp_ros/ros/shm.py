@@ -65,13 +65,18 @@ def files_in_use(shm_dir: Path = SHM_DIR, proc_dir: Path = PROC_DIR) -> set[str]
 
 def leftover_files(shm_dir: Path = SHM_DIR, proc_dir: Path = PROC_DIR) -> list[Path]:
     """This user's Fast DDS files in ``shm_dir`` that no live process holds, sorted."""
+    uid = os.getuid()
     try:
-        uid = os.getuid()
-        candidates = [p for p in shm_dir.iterdir()
-                      if p.name.startswith(_PREFIXES) and p.is_file()
-                      and (p.stat().st_uid == uid)]
+        names = [p for p in shm_dir.iterdir() if p.name.startswith(_PREFIXES)]
     except OSError:
         return []
+    candidates = []
+    for p in names:
+        try:
+            if p.is_file() and p.stat().st_uid == uid:
+                candidates.append(p)
+        except OSError:
+            continue  # removed by its owner while we looked
     if not candidates:
         return []
     used = files_in_use(shm_dir, proc_dir)
