@@ -191,11 +191,19 @@ class WorldState:
         )
 
 
-def mirror_play_mode(mode: PlayMode) -> PlayMode:
-    """LEFT <-> RIGHT for side-specific play modes; others unchanged."""
+def _mirror_by_name(mode: PlayMode) -> PlayMode:
     name = mode.name
     if name.endswith("_LEFT"):
         return PlayMode[name[:-5] + "_RIGHT"]
     if name.endswith("_RIGHT"):
         return PlayMode[name[:-6] + "_LEFT"]
     return mode
+
+
+# The opponent node mirrors every cycle's state: a look-up, not string work each time.
+_MIRRORED_MODE = {mode: _mirror_by_name(mode) for mode in PlayMode}
+
+
+def mirror_play_mode(mode: PlayMode) -> PlayMode:
+    """LEFT <-> RIGHT for side-specific play modes; others unchanged."""
+    return _MIRRORED_MODE[mode]

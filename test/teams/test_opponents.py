@@ -61,3 +61,40 @@ def test_opp_a_is_slack_in_the_centre(y: float) -> None:
     reach, sent = chaser(team, (15.0, y))
     assert team.style.press_cycles_centre < reach <= team.style.press_cycles
     assert not sent
+
+
+def reference_clear_target(team: SkillTeam, view: TeamView) -> np.ndarray:
+    """The clearance as numpy computed it before the plain-float path for one forward."""
+    s = view.state
+    fwd = s.pos[8:11]
+    level = (fwd[:, 0] >= fwd[:, 0].max() - 1.0).nonzero()[0]
+    if level.size > 1:
+        d = s.pos[None, 11:] - fwd[level][:, None]
+        room = np.hypot(d[..., 0], d[..., 1]).min(axis=1)
+        level = level[room >= room.max() - 1e-6]
+    j = int(level[0] if level.size == 1 else level[team.rng.integers(level.size)])
+    return fwd[j] + np.array([4.0, 0.0])
+
+
+def test_clear_target_is_the_numpy_rule_bit_for_bit_with_the_same_draws() -> None:
+    from copy import deepcopy
+
+    from psp_ros.experiments.match import Match
+
+    match = Match("psp", "opp_a", CFG, 3)
+    team = match.away
+    ahead = ties = 0
+    for _ in range(1500):
+        view = TeamView.build(match.state.mirrored(), CFG)
+        twin = deepcopy(team)  # the same stream, drawn by the reference
+        got = team.clear_target(view)
+        want = reference_clear_target(twin, view)
+        assert got.tobytes() == want.tobytes()
+        assert team.rng.bit_generator.state == twin.rng.bit_generator.state
+        fx = view.state.pos[8:11, 0]
+        if ((fx >= fx.max() - 1.0).sum()) > 1:
+            ties += 1
+        else:
+            ahead += 1
+        match.step()
+    assert ahead > 0 and ties > 0  # both paths ran (the kick-offs give ties)
