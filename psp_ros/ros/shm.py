@@ -41,6 +41,7 @@ def files_in_use(shm_dir: Path = SHM_DIR, proc_dir: Path = PROC_DIR) -> set[str]
     (a process that exits during the scan, or that /proc does not show, holds none)."""
     uid = os.getuid()
     used: set[str] = set()
+    shm_dir = shm_dir.resolve()  # /proc names files by their real paths
     for entry in proc_dir.iterdir():
         if not entry.name.isdigit():
             continue

@@ -89,3 +89,10 @@ def test_when_the_holder_dies_everything_it_held_is_removed(
 def test_a_missing_folder_has_no_leftovers(tmp_path: Path) -> None:
     assert leftover_files(tmp_path / "absent") == []
     assert remove_leftovers(tmp_path / "absent") == 0
+
+
+def test_a_folder_reached_through_a_symlink_is_judged_by_its_real_files(
+        shm_dir: Path, holder: subprocess.Popen[str], tmp_path: Path) -> None:
+    link = tmp_path / "link"
+    link.symlink_to(shm_dir)  # /proc shows the real path of what the holder has open
+    assert names(leftover_files(link)) == names(leftover_files(shm_dir))
