@@ -443,17 +443,15 @@ class HzWindow:
 
     def __init__(self, window: int) -> None:
         self.stamps: collections.deque[float] = collections.deque(maxlen=window + 1)
-        self._count = 0
-        self._reported = 0
+        self._fresh = False  # a message came since the last report
 
     def arrived(self, t: float) -> None:
         self.stamps.append(t)
-        self._count += 1
+        self._fresh = True
 
     def report(self) -> str:
-        fresh = self._count != self._reported
-        self._reported = self._count
-        text = hz_report(self.stamps) if fresh else None
+        text = hz_report(self.stamps) if self._fresh else None
+        self._fresh = False
         return text if text else "no new messages"
 
 

@@ -4,8 +4,8 @@ With ``ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST`` (the tests, or a user's choice)
 DDS carries data through shared memory: each participant maps segments and ports,
 ``/dev/shm/fastdds_*`` and their semaphores ``/dev/shm/sem.fastdds_*``. A process that
 exits normally removes its own; one that is killed (SIGKILL, a crash: the respawn and
-orphan tests do both on purpose) leaves them behind, some 30 files and 1 MB a kill,
-in memory until the machine reboots. ``fastdds shm clean`` would remove part of them
+orphan tests do both on purpose) leaves them behind, some 50 files and 1-2 MB for a
+player, in memory until the machine reboots. ``fastdds shm clean`` would remove part of them
 (those with a free lock file; most ports have none), and the copy of it in the wheels
 does not start without psutil.
 

@@ -32,15 +32,6 @@ class DefensiveTeam(SkillTeam):
         # a draw from the team's own stream: an index rule sent every kick-off, and so
         # the play after each of our goals, down the same wing.
         fwd = s.pos[8:N_PER_TEAM]
-        # Asked every cycle (the keeper's clearance too): the usual case, one forward
-        # ahead of the others, in plain floats, with numpy's values (max, the same
-        # subtraction and comparisons; x + 4.0 and y + 0.0 as the array sum gives them).
-        xs = fwd[:, 0].tolist()
-        top = max(xs) - 1.0
-        ahead = [k for k, x in enumerate(xs) if x >= top]
-        if len(ahead) == 1:
-            j = ahead[0]
-            return np.array([xs[j] + 4.0, float(fwd[j, 1]) + 0.0])
         level = (fwd[:, 0] >= fwd[:, 0].max() - 1.0).nonzero()[0]
         if level.size > 1:
             d = s.pos[None, N_PER_TEAM:] - fwd[level][:, None]  # (level, 11, 2)
