@@ -4,8 +4,9 @@ import hashlib
 
 import numpy as np
 
-from psp_ros.experiments.match import Match, build_team
+from psp_ros.experiments.match import Match
 from psp_ros.sim.config import load_sim_config
+from psp_ros.teams import build_team
 
 cfg = load_sim_config()
 def world_hash(s):

@@ -21,8 +21,9 @@ from multiprocessing import get_context
 import numpy as np
 
 from psp_ros.config import config_dir
-from psp_ros.experiments.match import Match, build_team
+from psp_ros.experiments.match import Match
 from psp_ros.learning import load_learner_config
+from psp_ros.teams import build_team
 from psp_ros.teams.opponents import OppA
 
 HOURS = float(sys.argv[1]) if len(sys.argv) > 1 else 2.0

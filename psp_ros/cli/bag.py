@@ -20,7 +20,7 @@ from typing import Any
 
 import yaml
 
-from psp_ros.cli.args import positive_float
+from psp_ros.args import positive_float
 
 STORAGES = ("mcap", "sqlite3")  # (here, not from the recorder: no rclpy for --help)
 _DISCOVERY_S = 0.5  # -a and named topics: look for new topics this often

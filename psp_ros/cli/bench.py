@@ -8,8 +8,8 @@ import time
 
 import numpy as np
 
+from psp_ros.args import positive_float, seed
 from psp_ros.cli import bench_distributed
-from psp_ros.cli.args import positive_float, seed
 from psp_ros.experiments.match import CYCLES_PER_SECOND, Match
 from psp_ros.sim.config import load_sim_config
 from psp_ros.sim.referee import Referee

@@ -25,7 +25,7 @@ import tempfile
 from pathlib import Path
 from typing import Any
 
-from psp_ros.cli.args import given_path, seed
+from psp_ros.args import given_path, seed
 
 
 def add_arguments(p: argparse.ArgumentParser) -> None:

@@ -12,7 +12,7 @@ from typing import TextIO
 
 from tqdm import tqdm
 
-from psp_ros.cli.args import given_path, output_file, positive_float, positive_int
+from psp_ros.args import given_path, output_file, positive_float, positive_int
 from psp_ros.config import ConfigError, plural
 from psp_ros.experiments.metrics import CYCLES_PER_SECOND
 from psp_ros.experiments.report import write_report

@@ -44,7 +44,7 @@ from typing import Any, TextIO
 
 import yaml
 
-from psp_ros.cli.args import given_path
+from psp_ros.args import given_path
 from psp_ros.config import ConfigError, from_mapping, load_yaml, require
 from psp_ros.ros import topics
 from psp_ros.ros.scheduling import SCHED_ENV
@@ -157,7 +157,7 @@ class MatchLaunchConfig:
         require(not self.reset_trace or self.policy_in is not None,
                 "reset_trace needs a policy_in")
         if self.pool is not None or self.learning is not None:
-            from psp_ros.ros.brain import PLANNING_TEAMS
+            from psp_ros.teams.factory import PLANNING_TEAMS
 
             require(self.home in PLANNING_TEAMS, f"pool and learning apply to a planning "
                     f"home team ({', '.join(PLANNING_TEAMS)}), not to {self.home!r}")
@@ -188,7 +188,7 @@ def load_match_config(path: str | Path | None, **overrides: Any) -> MatchLaunchC
         where = f"{where} with {options}"
     cfg = from_mapping(MatchLaunchConfig, {**data, **given}, where)
     if cfg.pool:
-        from psp_ros.cli.args import user_path
+        from psp_ros.args import user_path
 
         cfg = dataclasses.replace(cfg, pool=str(user_path(cfg.pool)))
     return cfg
@@ -1223,7 +1223,7 @@ def check_config(cfg: MatchLaunchConfig) -> None:
     if cfg.policy_in and not Path(cfg.policy_in).is_file():
         raise ConfigError(f"policy_in: no such file {cfg.policy_in!r}")
     settings = cfg.learner_settings()
-    from psp_ros.ros.brain import PLANNING_TEAMS
+    from psp_ros.teams.factory import PLANNING_TEAMS
 
     if cfg.home in PLANNING_TEAMS:
         check_home_team(cfg, settings)
@@ -1233,10 +1233,10 @@ def check_home_team(cfg: MatchLaunchConfig, settings: dict[str, Any] | None) -> 
     """Build the planning home team once, as every player node will: a plan pool that
     does not parse, or a saved policy that does not fit it, is one error now, not 11
     player processes failing (and being respawned) while the referee waits for them."""
-    from psp_ros.experiments.match import build_team
     from psp_ros.learning import load_learner_config
     from psp_ros.ros.brain import HOME_STREAM, team_stream
     from psp_ros.sim.config import load_sim_config
+    from psp_ros.teams import build_team
 
     try:
         build_team(cfg.home, load_sim_config(cfg.sim_config),

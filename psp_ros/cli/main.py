@@ -9,7 +9,7 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
-from psp_ros.cli.args import OneLineParser
+from psp_ros.args import OneLineParser
 from psp_ros.config import ConfigError
 
 
@@ -47,8 +47,18 @@ class _Subcommands(argparse._SubParsersAction):
 
 
 def build_parser() -> argparse.ArgumentParser:
-    from psp_ros.cli import bag, bench, experiment, launch, match, param, plan_values, team, topic
-    from psp_ros.plans import cli as plans
+    from psp_ros.cli import (
+        bag,
+        bench,
+        experiment,
+        launch,
+        match,
+        param,
+        plan_values,
+        plans,
+        team,
+        topic,
+    )
 
     parser = CommandParser(
         prog="psp-ros",

@@ -8,7 +8,7 @@ import sys
 
 from tqdm import tqdm
 
-from psp_ros.cli.args import (
+from psp_ros.args import (
     given_path,
     output_problem,
     positive_float,
@@ -17,14 +17,14 @@ from psp_ros.cli.args import (
     weights,
 )
 from psp_ros.config import config_dir, did_you_mean
-from psp_ros.experiments.match import CYCLES_PER_SECOND, Match, MatchResult, build_team
+from psp_ros.experiments.match import CYCLES_PER_SECOND, Match, MatchResult
 from psp_ros.experiments.metrics import WindowedRate
-from psp_ros.experiments.render import render_gif, render_png
 from psp_ros.learning import LearnerConfig, PSPLearner, load_learner_config
-from psp_ros.ros.brain import PLANNING_TEAMS
 from psp_ros.sim.config import load_sim_config
+from psp_ros.sim.render import render_gif, render_png
 from psp_ros.sim.state import Side, WorldState
-from psp_ros.teams import team_names
+from psp_ros.teams import build_team, team_names
+from psp_ros.teams.factory import PLANNING_TEAMS
 from psp_ros.teams.planning import FeatureCountError, PlanningTeam
 
 

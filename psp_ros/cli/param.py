@@ -22,7 +22,7 @@ from typing import Any
 
 import yaml
 
-from psp_ros.cli.args import nonneg_float, positive_float
+from psp_ros.args import nonneg_float, positive_float
 from psp_ros.cli.topic import (
     DEFAULT_SPIN_TIME,
     Graph,

@@ -20,7 +20,7 @@ from typing import Any
 import numpy as np
 from tqdm import tqdm
 
-from psp_ros.cli.args import (
+from psp_ros.args import (
     given_path,
     nonneg_float,
     positive_float,

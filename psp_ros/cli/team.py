@@ -16,7 +16,7 @@ import sys
 import time
 from typing import Any
 
-from psp_ros.cli.args import positive_float
+from psp_ros.args import positive_float
 from psp_ros.ros.status import ALL_UNUMS, Agreement, StatusBoard, short, theta_text
 
 DEFAULT_TIMEOUT = 10.0

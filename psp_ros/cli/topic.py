@@ -23,7 +23,7 @@ import time
 from collections.abc import Callable, Iterator
 from typing import Any
 
-from psp_ros.cli.args import nonneg_float, positive_int
+from psp_ros.args import nonneg_float, positive_int
 
 DEFAULT_SPIN_TIME = 1.0
 # A list is given once discovery has changed nothing for _SETTLE_QUIET_S. One second

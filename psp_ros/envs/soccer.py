@@ -269,7 +269,7 @@ class SoccerParallelEnv(ParallelEnv[str, np.ndarray, dict[str, Any]]):
         # matplotlib is only imported when a picture is asked for.
         from matplotlib import image
 
-        from psp_ros.experiments.render import render_png
+        from psp_ros.sim.render import render_png
 
         with tempfile.TemporaryDirectory() as tmp:
             path = render_png(self._state, Path(tmp) / "frame.png", self.cfg.pitch,

@@ -8,18 +8,15 @@ the same way plays the same match.
 from __future__ import annotations
 
 from collections.abc import Callable
-from dataclasses import dataclass, field, replace
-from pathlib import Path
+from dataclasses import dataclass, field
 
 import numpy as np
 
 from psp_ros.experiments.metrics import CYCLES_PER_SECOND, goals_per_100s
-from psp_ros.learning import LearnerConfig, load_learner_config
 from psp_ros.sim.config import SimConfig
 from psp_ros.sim.referee import Referee, derive_streams
 from psp_ros.sim.state import N_PER_TEAM, N_PLAYERS, Commands, Side, WorldState
 from psp_ros.teams import Team, make_team
-from psp_ros.teams.planning import PSPTeam, RandomPlansTeam, load_planning_config
 
 
 @dataclass(slots=True)
@@ -52,26 +49,6 @@ def _team(spec: TeamSpec, config: SimConfig, rng: np.random.Generator) -> Team:
     if isinstance(spec, str):
         return make_team(spec, config, rng)
     return spec(rng)
-
-
-def build_team(name: str, config: SimConfig, rng: np.random.Generator, *,
-               pool: str | Path | None = None, policy: str | Path | None = None,
-               reset_trace: bool = False,
-               learning: str | Path | LearnerConfig | None = None) -> Team:
-    """A team by name, with the planning options (pool, saved policy, learner settings)."""
-    if name in ("psp", "random-plans"):
-        planning = load_planning_config()
-        if pool is not None:
-            planning = replace(planning, pool=str(Path(pool).resolve()))
-        learner = learning if isinstance(learning, LearnerConfig) or learning is None \
-            else load_learner_config(learning)
-        cls = PSPTeam if name == "psp" else RandomPlansTeam
-        return cls(config, rng, planning=planning, learner=learner, policy=policy,
-                   reset_trace=reset_trace)
-    if pool is not None or policy is not None or learning is not None:
-        raise ValueError(f"--pool, --policy-in and --learning apply to psp and random-plans, "
-                         f"not to {name!r}")
-    return make_team(name, config, rng)
 
 
 class Match:

@@ -39,10 +39,11 @@ from typing import Any
 
 import numpy as np
 
-from psp_ros.experiments.match import Match, build_team
+from psp_ros.experiments.match import Match
 from psp_ros.experiments.stats import mean_ci
 from psp_ros.plans import features_of
 from psp_ros.sim.config import SimConfig
+from psp_ros.teams import build_team
 from psp_ros.teams.planning import PlanningTeam, RandomChooser
 
 #: Theta grid for the best fixed theta (per weight; 3 weights -> 125 points).

@@ -33,7 +33,7 @@ from pathlib import Path
 from typing import Any, NoReturn
 
 from psp_ros.config import ConfigError, config_dir, did_you_mean
-from psp_ros.experiments.match import Match, build_team
+from psp_ros.experiments.match import Match
 from psp_ros.experiments.metrics import WindowedRate
 from psp_ros.experiments.provenance import config_digest, match_code_digest
 from psp_ros.experiments.spec import (
@@ -46,9 +46,9 @@ from psp_ros.experiments.spec import (
 from psp_ros.learning import check_checkpoint
 from psp_ros.plans import load_pool
 from psp_ros.plans.features import FEATURE_DEFINITION, feature_count_problem
-from psp_ros.ros.summary import state_digest
 from psp_ros.sim.config import load_sim_config
-from psp_ros.teams import team_names
+from psp_ros.sim.summary import state_digest
+from psp_ros.teams import build_team, team_names
 from psp_ros.teams.planning import PlanningTeam
 
 PROGRESS_EVERY = 3000  # cycles between progress messages from a worker

@@ -20,7 +20,8 @@ import numpy as np
 from psp_ros.sim.config import SimConfig
 from psp_ros.sim.referee import derive_streams
 from psp_ros.sim.state import WorldState
-from psp_ros.teams import Team, make_team
+from psp_ros.teams import Team, build_team, make_team
+from psp_ros.teams.factory import PLANNING_TEAMS
 
 IDLE = "idle"  # the team that answers NONE at once (psp_ros.teams.idle): benchmarks
 HOME_STREAM, AWAY_STREAM = 1, 2  # indices into derive_streams(seed, 3), as in Match
@@ -82,16 +83,13 @@ def team_stream(seed: int, stream: int) -> np.random.Generator:
     return derive_streams(seed, 3)[stream]
 
 
-PLANNING_TEAMS = ("psp", "random-plans")  # the teams that take a pool and learner settings
-
-
 def make_home_team(name: str, config: SimConfig, seed: int, pool: str = "",
                    learning: str = "", policy: str = "", reset_trace: bool = False) -> Team:
     """The left team exactly as the headless ``Match(name, ..., seed)`` builds it.
 
     ``pool`` (a plan pool), ``learning`` (a learner YAML) and ``policy`` (a saved
     legacy policy, with ``reset_trace``) apply to the planning teams only, as
-    ``psp_ros.experiments.match.build_team`` takes them; empty: the defaults of
+    ``psp_ros.teams.build_team`` takes them; empty: the defaults of
     config/planning.yaml and config/learning.yaml, and a fresh policy.
     """
     rng = team_stream(seed, HOME_STREAM)
@@ -100,8 +98,6 @@ def make_home_team(name: str, config: SimConfig, seed: int, pool: str = "",
     if name not in PLANNING_TEAMS:
         raise ValueError(f"pool, learning and policy apply to {' and '.join(PLANNING_TEAMS)}, "
                          f"not to team {name!r}")
-    from psp_ros.experiments.match import build_team
-
     return build_team(name, config, rng, pool=pool or None, learning=learning or None,
                       policy=policy or None, reset_trace=reset_trace)
 

@@ -65,10 +65,10 @@ from psp_ros.ros.params import (
 )
 from psp_ros.ros.recorder import parse_startup, startup_needs
 from psp_ros.ros.runtime import PspNode, node_parser, run_node_program
-from psp_ros.ros.summary import match_fields
 from psp_ros.sim.config import SimConfig, load_sim_config
 from psp_ros.sim.referee import Referee, derive_streams, load_kernels
 from psp_ros.sim.state import MAX_CYCLES, N_PER_TEAM, N_PLAYERS, Commands, Side, WorldState
+from psp_ros.sim.summary import match_fields
 
 LOCKSTEP, REALTIME = "lockstep", "realtime"
 _SIDE_LEFT, _SIDE_RIGHT = int(Side.LEFT), int(Side.RIGHT)

@@ -262,7 +262,7 @@ def die_with_parent() -> None:
 def node_parser(prog: str, description: str, epilog: str) -> argparse.ArgumentParser:
     """The argument parser of a node program: its own options go here, ROS arguments
     after ``--ros-args``; ``epilog`` lists its parameters (``params_help``)."""
-    from psp_ros.cli.args import OneLineParser
+    from psp_ros.args import OneLineParser
 
     return OneLineParser(prog=prog, description=description, epilog=epilog,
                          formatter_class=argparse.RawDescriptionHelpFormatter)

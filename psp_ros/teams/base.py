@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import abc
-import difflib
 from collections.abc import Callable
 from typing import ClassVar
 
@@ -61,27 +60,3 @@ def register(name: str) -> Callable[[type[Team]], type[Team]]:
         return cls
 
     return wrap
-
-
-def team_names() -> list[str]:
-    _load_builtin()
-    return sorted(TEAMS)
-
-
-def make_team(name: str, config: SimConfig, rng: np.random.Generator) -> Team:
-    """Build a registered team; an unknown name lists the valid ones."""
-    _load_builtin()
-    try:
-        factory = TEAMS[name]
-    except KeyError:
-        close = difflib.get_close_matches(name, list(TEAMS), n=1)
-        hint = f" (did you mean {close[0]!r}?)" if close else ""
-        raise ValueError(
-            f"unknown team {name!r}{hint}; valid teams: {', '.join(sorted(TEAMS))}"
-        ) from None
-    return factory(config, rng)
-
-
-def _load_builtin() -> None:
-    # Imported for their @register side effect; late, so base stays import-cycle free.
-    from psp_ros.teams import idle, non_planning, opponents, planning  # noqa: F401

@@ -1,4 +1,4 @@
-"""``output_file``/``output_problem`` (psp_ros.cli.args): an output a command could not
+"""``output_file``/``output_problem`` (psp_ros.args): an output a command could not
 write is refused before the work, as ``match --render`` does."""
 
 from __future__ import annotations
@@ -8,7 +8,7 @@ from pathlib import Path
 
 import pytest
 
-from psp_ros.cli.args import output_file, output_problem
+from psp_ros.args import output_file, output_problem
 
 
 def test_a_writable_output_is_taken(tmp_path: Path) -> None:

@@ -187,7 +187,7 @@ def test_the_status_line_names_the_opponent_and_its_rate_since_a_swap(tmp_path):
 
 
 def test_a_pool_is_found_from_the_working_directory_or_under_config(tmp_path, monkeypatch):
-    from psp_ros.cli.args import user_path
+    from psp_ros.args import user_path
     from psp_ros.cli.launch import load_match_config
     from psp_ros.config import config_dir
 

@@ -115,8 +115,8 @@ def learning_psp(cfg: Any) -> Callable[[Any], Any]:
     """A factory of the headless psp team with ``LEARNING``, for ``Match``: the team the
     launcher's player nodes run a copy of when given ``home: psp, learning: LEARNING``."""
     from psp_ros.config import config_dir, load_yaml
-    from psp_ros.experiments.match import build_team
     from psp_ros.learning import load_learner_config
+    from psp_ros.teams import build_team
 
     learner = load_learner_config({**load_yaml(config_dir() / "learning.yaml"), **LEARNING})
     return lambda rng: build_team("psp", cfg, rng, learning=learner)

@@ -8,8 +8,8 @@ import pytest
 from nodes_harness import read_summary
 
 from psp_ros.experiments.match import Match
-from psp_ros.ros.summary import COMPARED_KEYS, headless_summary
 from psp_ros.sim.config import load_sim_config
+from psp_ros.sim.summary import COMPARED_KEYS, headless_summary
 
 CYCLES = 3000
 

@@ -15,9 +15,9 @@ from nodes_harness import python_module
 
 from psp_ros.experiments.match import Match
 from psp_ros.ros.brain import make_home_team
-from psp_ros.ros.summary import COMPARED_KEYS, headless_summary
 from psp_ros.sim.config import SimConfig, load_sim_config
 from psp_ros.sim.state import Commands, WorldState
+from psp_ros.sim.summary import COMPARED_KEYS, headless_summary
 from psp_ros.teams import Team
 
 PEER = str(Path(__file__).with_name("garbage_peer.py"))

@@ -25,8 +25,8 @@ from nodes_harness import (
 from psp_ros.config import load_yaml
 from psp_ros.experiments.match import Match
 from psp_ros.ros.status import read_final_statuses
-from psp_ros.ros.summary import COMPARED_KEYS, headless_summary
 from psp_ros.sim.config import load_sim_config
+from psp_ros.sim.summary import COMPARED_KEYS, headless_summary
 
 CYCLES = 3000
 SEED = 1

@@ -10,8 +10,8 @@ import pytest
 from nodes_harness import children_of, read_summary, wait_for
 
 from psp_ros.experiments.match import Match
-from psp_ros.ros.summary import COMPARED_KEYS, headless_summary
 from psp_ros.sim.config import load_sim_config
+from psp_ros.sim.summary import COMPARED_KEYS, headless_summary
 
 CYCLES = 1500
 

@@ -32,9 +32,9 @@ from nodes_harness import (
 from psp_ros.experiments.match import Match
 from psp_ros.ros.brain import make_away_team
 from psp_ros.ros.status import read_final_statuses
-from psp_ros.ros.summary import COMPARED_KEYS, headless_summary
 from psp_ros.sim.config import load_sim_config
 from psp_ros.sim.state import N_PER_TEAM, Commands, WorldState
+from psp_ros.sim.summary import COMPARED_KEYS, headless_summary
 from psp_ros.teams import Team
 
 SEED = 1

@@ -14,8 +14,8 @@ from nodes_harness import python_module, read_summary, wait_for
 
 from psp_ros.cli.launch import _ANOTHER_MATCH_WINDOW_S as ANOTHER_MATCH_WINDOW_S
 from psp_ros.experiments.match import Match
-from psp_ros.ros.summary import COMPARED_KEYS, headless_summary
 from psp_ros.sim.config import load_sim_config
+from psp_ros.sim.summary import COMPARED_KEYS, headless_summary
 
 # The first match has no cycle limit and is stopped by hand (SIGINT) once the second
 # launcher has given up, so it is running whenever the second looks, at any machine

@@ -7,7 +7,7 @@ from pathlib import Path
 
 import pytest
 
-from psp_ros.plans.cli import check_command, register, show_command
+from psp_ros.cli.plans import check_command, register, show_command
 
 EXAMPLES = Path(__file__).resolve().parents[2] / "config" / "plans" / "examples"
 GOOD = """(define (good) (:plan_precondition (ball_owner ours))
@@ -95,7 +95,7 @@ def test_show_examples_and_a_bad_file(tmp_path: Path,
 
 
 def test_standalone_main(capsys: pytest.CaptureFixture[str]) -> None:
-    from psp_ros.plans.cli import main
+    from psp_ros.cli.plans import main
 
     assert main(["plans", "check", str(EXAMPLES)]) == 0
     assert capsys.readouterr().out.startswith("ok: ")

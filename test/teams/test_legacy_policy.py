@@ -11,9 +11,10 @@ import pytest
 import yaml
 
 from psp_ros.config import config_dir
-from psp_ros.experiments.match import Match, build_team
+from psp_ros.experiments.match import Match
 from psp_ros.learning import load_learner_config
 from psp_ros.sim.config import load_sim_config
+from psp_ros.teams import build_team
 
 CFG = load_sim_config()
 DEFAULT = load_learner_config(config_dir() / "learning.yaml")

@@ -2,7 +2,7 @@
 
 ``register(subparsers)`` adds the ``plans`` command to the main ``psp-ros`` parser;
 each verb is a function of the parsed arguments returning the exit code (``func``
-default). ``python -m psp_ros.plans.cli plans check DIR`` runs them standalone.
+default). ``python -m psp_ros.cli.plans plans check DIR`` runs them standalone.
 """
 
 from __future__ import annotations
@@ -10,7 +10,7 @@ from __future__ import annotations
 import argparse
 import sys
 
-from psp_ros.cli.args import user_path
+from psp_ros.args import user_path
 from psp_ros.config import plural
 from psp_ros.plans.errors import PlanError
 from psp_ros.plans.loader import load_plan_file, load_pool, plan_files
