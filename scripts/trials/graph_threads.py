@@ -1,4 +1,4 @@
-"""CPU a lockstep cycle by process role and thread (session 15).
+"""Every thread's CPU a lockstep cycle in a running graph, by process role (docs/performance.md).
 
     python graph_threads.py HOME AWAY PPP CYCLES
 

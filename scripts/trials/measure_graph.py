@@ -1,5 +1,7 @@
-"""One distributed lockstep match, its rate:
-python measure_graph.py CYCLES HOME AWAY PLAYERS_PER_PROCESS RUN_DIR."""
+"""One launched lockstep graph's rate, for A/B runs (docs/performance.md; ab_trees.py, shm_ab.sh).
+
+    python measure_graph.py CYCLES HOME AWAY PLAYERS_PER_PROCESS RUN_DIR
+"""
 import sys
 from pathlib import Path
 

@@ -1,5 +1,7 @@
-"""What an idle gap between cycles costs on this VM: CPU time of a headless match cycle
-(the referee's step and both teams' act), with and without a sleep after each cycle.
+"""What a wait costs on this VM: a cycle's CPU with and without a sleep (docs/performance.md).
+
+CPU time of a headless match cycle (the referee's step and both teams' act), with and
+without a sleep after each cycle.
 
 python idle_penalty.py [CYCLES] [NAP_MS ...]     (default 4000 cycles, naps 0 and 0.7 ms)
 

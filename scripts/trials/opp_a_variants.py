@@ -1,6 +1,6 @@
-"""Screen variants of opp_a's defence (sessions 16 and 18):
+"""What a plan choice could gain against variants of opp_a's defence (docs/experiments.md, Teams).
 
-    python docs/trials/opp_a_variants.py [HOURS] [VARIANT ...]
+    python scripts/trials/opp_a_variants.py [HOURS] [VARIANT ...]
 
 For each variant of OppA.style (default: all of VARIANTS), plays HOURS (default 2) on
 seeds 11 and 12 of: non-planning, and psp with theta held at uniform (0, 0, 0), centre
@@ -10,9 +10,9 @@ choice: how much a plan choice could gain against that defence, before any learn
 
 Every variant names both press ranges, since it replaces fields of the present style.
 ``before_cc6d6c9`` is opp_a as it was until commit cc6d6c9 (wing press 30 cycles,
-centre 8), ``opp_a`` the present one (40 and 4); the rest are what was tried from the
-first (session 16 screened 1 h with a centre theta of (-16, -16, 0), which scores within
-1 % of (-8, -8, 0), README's fixed-theta table).
+centre 8), ``opp_a`` the present one (40 and 4); the rest are the other variants tried
+(a centre theta of (-16, -16, 0) scores within 1 % of (-8, -8, 0): docs/experiments.md,
+the fixed-theta table).
 """
 import sys
 from dataclasses import replace
@@ -43,13 +43,13 @@ def centre_backs(y: float) -> tuple[tuple[float, float], ...]:
 VARIANTS = {
     "before_cc6d6c9": OLD,
     "opp_a": {"press_cycles": 40, "press_cycles_centre": 4},
-    # session 18, from before_cc6d6c9
+    # the wing and centre presses varied from before_cc6d6c9
     "wing40": {**OLD, "press_cycles": 40},
     "pcc4": {**OLD, "press_cycles_centre": 4},
     "wing40_pcc0": {"press_cycles": 40, "press_cycles_centre": 0},
     "opp_a_channel12": {"press_cycles": 40, "press_cycles_centre": 4,
                         "centre_half_width": 12.0},
-    # session 16, from the same shape
+    # longer presses and closer centre backs, from the same shape
     "cb_press20": {**OLD, "press_cycles_centre": 20},
     "wing_press50": {**OLD, "press_cycles": 50},
     "pcc11": {**OLD, "press_cycles_centre": 11},

@@ -1,4 +1,6 @@
-"""A monitor that stalls, beside a fast match (session 15): python monitor_stall.py DOMAIN_ID
+"""Why the world-state writer keeps 50 samples: a stalled monitor beside a match (docs/ros.md).
+
+    python monitor_stall.py DOMAIN_ID
 
 Launches a (c) match (players in one process, default teams), then two watchers of
 /psp/world_state (test/nodes/nodes_harness.py's WorldWatcher, reliable, depth 1000);

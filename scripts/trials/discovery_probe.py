@@ -1,5 +1,10 @@
-"""Seconds until a new participant sees a running match's /psp/referee (run it a few
-times while a match runs in the same ROS_DOMAIN_ID): python discovery_probe.py"""
+"""How long a new participant takes to see a running match (docs/ros.md, the launcher's look).
+
+    python discovery_probe.py
+
+Prints the seconds until it sees /psp/referee; run it a few times while a match runs in
+the same ROS_DOMAIN_ID.
+"""
 import os
 import time
 

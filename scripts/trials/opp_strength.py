@@ -1,4 +1,6 @@
-"""What the opponents' defending costs (session 13): python opp_strength.py
+"""What the opponents' defending costs, against opp_a, opp_b and idle (docs/experiments.md, Teams).
+
+    python opp_strength.py
 
 Goals per 100 s of non-planning and random-plans against opp_a, opp_b and 11 players
 standing still (idle), and the goals the away team scored; 1 simulated hour x 3 seeds each.

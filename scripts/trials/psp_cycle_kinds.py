@@ -1,4 +1,6 @@
-"""A player brain's time by kind of cycle, warm (session 14): python psp_cycle_kinds.py [UNUM]
+"""A player brain's warm time by kind of cycle, and the opponent's (docs/performance.md).
+
+    python psp_cycle_kinds.py [UNUM]
 
 Plays a 3,000-cycle psp match against opp_a, then times player UNUM's brain (psp and
 non-planning) over its states, best of 5 passes per cycle. A psp cycle is "decide"

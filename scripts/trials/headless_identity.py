@@ -1,5 +1,10 @@
-"""Five headless matches as digests (score, world SHA-256, learner digest, theta hex);
-diff two checkouts."""
+"""Five headless matches as digests, equal before and after a speed change (docs/performance.md).
+
+    python headless_identity.py > digests.txt      (in each checkout, then diff)
+
+Each line: the score, the goals, a SHA-256 of the final world and, for a learning team,
+its learner digest and theta in float.hex.
+"""
 import hashlib
 
 import numpy as np

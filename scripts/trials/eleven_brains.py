@@ -1,4 +1,6 @@
-"""Eleven player brains in one loop, warm (session 15): python eleven_brains.py [time|prof] [TREE]
+"""The 11 composed player brains of graph (c), warm, a cycle (docs/performance.md).
+
+    python eleven_brains.py [time|prof] [TREE]
 
 Plays a 3,000-cycle psp match against opp_a, then asks 11 copies of the home team
 (psp, then non-planning), one per player, for their rows on every state, as the 11

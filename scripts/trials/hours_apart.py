@@ -1,14 +1,14 @@
-"""In which simulated hours PSP's interval is above both baselines' (session 18).
+"""In which simulated hours PSP's interval is above both baselines' (docs/experiments.md, Fig. 5).
 
-    python docs/trials/hours_apart.py docs/results/fig5/curves.csv
-    python docs/trials/hours_apart.py --together docs/results/fig5/curves.csv \
+    python scripts/trials/hours_apart.py docs/results/fig5/curves.csv
+    python scripts/trials/hours_apart.py --together docs/results/fig5/curves.csv \
         docs/results/fig5_seeds6_10/curves.csv        # both seed sets as one
 
 For each hour of a fig5 ``curves.csv`` (the windows that end in it, per seed), the mean over
 seeds ± the 95 % t interval, as the runner's summary computes "start" and "end"; prints
 an x for each hour where psp's lower bound is above the upper bounds of both
 random-plans and non-planning, then each method's last hour (the summary's "end").
-One hour is what the README's "end" is: this says how much that verdict depends on
+One hour is what docs/experiments.md's "end" is: this says how much that verdict depends on
 which hour ends the run. ``--together`` pools the seeds of all the files given.
 """
 

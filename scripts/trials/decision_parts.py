@@ -1,4 +1,6 @@
-"""What a PSP decision costs, warm (session 12): python decision_parts.py [TREE]
+"""What a PSP decision costs, warm, part by part (docs/performance.md).
+
+    python decision_parts.py [TREE]
 
 Records the states at which a psp player decides in a 3,000-cycle match against opp_a,
 then times over them (best of the passes): the active plans (screens, role maps, bound

@@ -1,11 +1,13 @@
-"""How long a busy loop on an idle machine is held up, and when: python spin_probe.py [SECONDS].
+"""The VM's stalls: how long a busy loop on an idle machine is held up (docs/performance.md).
+
+    python spin_probe.py [SECONDS]
 
 The loop reads the clock without ever waiting; every gap over 2 ms between two reads is
 time the loop did not get. Prints each gap's start (ms from the start) and length, then
-the total. Session 11 found gaps of 10-42 ms every ~500 ms here, on an idle machine.
+the total. On the 2-core VM of these docs: gaps of 10-42 ms every ~500 ms, idle machine.
 That is the period of this VM's kdamond (DAMON) sampling (sample_us = 500000 under
 /sys/kernel/mm/damon/admin/kdamonds/0/contexts/0/monitoring_attrs/intervals), but
-kdamond was not switched off to check: it is the machine's, not ours (docs/ros.md).
+kdamond was not switched off to check: it is the machine's, not ours.
 """
 import sys
 import time

@@ -1,4 +1,4 @@
-"""(c) or (b) of two checkouts, interleaved.
+"""A change's effect on the distributed rate: two checkouts, interleaved (docs/performance.md).
 
     python ab_trees.py BASE NEW CYCLES HOME PPP ROUNDS RUN_DIR
 
@@ -21,7 +21,7 @@ for r in range(rounds):
     order = (("new", new), ("base", base)) if r % 2 == 0 else (("base", base), ("new", new))
     for name, tree in order:
         out = subprocess.run(
-            [str(tree / ".venv/bin/python"), "docs/trials/measure_graph.py", cycles, home,
+            [str(tree / ".venv/bin/python"), "scripts/trials/measure_graph.py", cycles, home,
              "opp_a", ppp, str(run_dir / name)],
             cwd=tree, capture_output=True, text=True, check=True).stdout
         rates[name].append(float(out.split()[-1]))
