@@ -10,10 +10,10 @@ import numpy as np
 
 from psp_ros.args import positive_float, seed
 from psp_ros.cli import bench_distributed
-from psp_ros.experiments.match import CYCLES_PER_SECOND, Match
+from psp_ros.experiments.match import Match
 from psp_ros.sim.config import load_sim_config
 from psp_ros.sim.referee import Referee
-from psp_ros.sim.state import N_PLAYERS, Commands
+from psp_ros.sim.state import CYCLES_PER_SECOND, N_PLAYERS, Commands
 
 
 def register(sub: argparse._SubParsersAction) -> None:

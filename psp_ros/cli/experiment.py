@@ -14,7 +14,6 @@ from tqdm import tqdm
 
 from psp_ros.args import given_path, output_file, positive_float, positive_int
 from psp_ros.config import ConfigError, plural
-from psp_ros.experiments.metrics import CYCLES_PER_SECOND
 from psp_ros.experiments.report import write_report
 from psp_ros.experiments.runner import (
     RunResult,
@@ -31,6 +30,7 @@ from psp_ros.experiments.spec import (
 )
 from psp_ros.experiments.stats import hours_text, write_outputs
 from psp_ros.plans.errors import PlanError
+from psp_ros.sim.state import CYCLES_PER_SECOND
 
 
 def register(sub: argparse._SubParsersAction) -> None:

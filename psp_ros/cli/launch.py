@@ -49,9 +49,8 @@ from psp_ros.config import ConfigError, from_mapping, load_yaml, require
 from psp_ros.ros import topics
 from psp_ros.ros.scheduling import SCHED_ENV
 from psp_ros.ros.transport import DOMAIN_ID_MAX, use_default_transport
-from psp_ros.sim.state import MAX_CYCLES
+from psp_ros.sim.state import CYCLE_SECONDS, CYCLES_PER_SECOND, MAX_CYCLES, UNUMS
 
-CYCLES_PER_SECOND = 10
 _POLL_S = 0.25
 _ANOTHER_MATCH_WINDOW_S = 15.0  # a launcher looks for another match this long after start
 # Before starting anything, how long a launcher looks for a running match. A new
@@ -82,9 +81,9 @@ class MatchLaunchConfig:
     # Seconds to wait before kick-off for every node to answer once.
     startup_timeout: float = 60.0
     # Realtime mode: seconds per cycle.
-    cycle_period: float = 0.1
+    cycle_period: float = CYCLE_SECONDS
     # Uniform numbers that get a player node (the others stand still, uncounted).
-    players: tuple[int, ...] = tuple(range(1, 12))
+    players: tuple[int, ...] = tuple(UNUMS)
     # 1: one process per player; 11: all player nodes in one process.
     players_per_process: int = 1
     # Whether an opponent node runs (false: the right team stands still).

@@ -3,8 +3,11 @@
 from __future__ import annotations
 
 import argparse
+import json
 import math
 import sys
+import time
+from typing import Any
 
 from tqdm import tqdm
 
@@ -17,12 +20,13 @@ from psp_ros.args import (
     weights,
 )
 from psp_ros.config import config_dir, did_you_mean
-from psp_ros.experiments.match import CYCLES_PER_SECOND, Match, MatchResult
+from psp_ros.experiments.match import Match
 from psp_ros.experiments.metrics import WindowedRate
 from psp_ros.learning import LearnerConfig, PSPLearner, load_learner_config
 from psp_ros.sim.config import load_sim_config
 from psp_ros.sim.render import render_gif, render_png
-from psp_ros.sim.state import Side, WorldState
+from psp_ros.sim.state import CYCLES_PER_SECOND, WorldState
+from psp_ros.sim.summary import headless_summary, summary_line, summary_text
 from psp_ros.teams import build_team, team_names
 from psp_ros.teams.factory import PLANNING_TEAMS
 from psp_ros.teams.planning import FeatureCountError, PlanningTeam
@@ -73,6 +77,12 @@ def register(sub: argparse._SubParsersAction) -> None:
                    help="save an animation of the last --replay-seconds of the match")
     p.add_argument("--replay-seconds", type=positive_float, default=20.0,
                    help="length of the --replay animation (default 20 s)")
+    p.add_argument("--json", action="store_true",
+                   help="end with the summary as one JSON line (the record psp-ros launch "
+                        "gives, without the list of goals)")
+    p.add_argument("--summary-out", type=given_path, metavar="JSON",
+                   help="write the full summary record (every goal) to this file, as a "
+                        "launched match's summary.json")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.set_defaults(func=run)
 
@@ -85,6 +95,7 @@ def check_outputs(args: argparse.Namespace) -> None:
     """Refuse an output the match could not write before playing it, not after (a long
     learning match would lose its policy to a typo in a folder name)."""
     for option, path, suffixes in (("--policy-out", args.policy_out, (".yaml", ".yml")),
+                                   ("--summary-out", args.summary_out, (".json",)),
                                    ("--render", args.render, PICTURE_SUFFIXES),
                                    ("--replay", args.replay, ANIMATION_SUFFIXES)):
         problem = None if path is None else output_problem(path, suffixes)
@@ -147,6 +158,7 @@ def run(args: argparse.Namespace) -> int:
     bar = tqdm(total=cycles, unit="cyc", disable=args.quiet or None, file=sys.stderr,
                desc=f"{args.home} vs {args.away}", leave=False)
     step = max(1, cycles // 200)
+    started = time.perf_counter()
     for k in range(cycles):
         state = match.step()
         rate = window.update(state.score[0])
@@ -163,13 +175,19 @@ def run(args: argparse.Namespace) -> int:
             bar.update(step)
             bar.set_postfix_str(f"{state.score[0]}-{state.score[1]}")
     bar.close()
-    print(format_result(match.result()))
+    summary = headless_summary(match, time.perf_counter() - started)
+    if team is not None:
+        summary["learner"] = learner_fields(team)
+    print(summary_text(summary, args.home, args.away))
     if team is not None:
         st = team.stats
         theta = "" if learner is None else f", theta {_fmt(learner.theta)}"
         print(f"plans: {sum(st.chosen.values())} started ({st.choices} chosen among several)"
               f"{theta}; endings: "
               + ", ".join(f"{k} {v}" for k, v in sorted(st.endings.items())))
+        learned = summary["learner"]
+        print(f"learner: decision {learned['decision_index']}, digest "
+              f"{learned['digest'][:12]} (a launched match's players agree on these)")
         note = no_choice_note(team, cycles)
         if note:
             print(f"note: {note}")
@@ -184,7 +202,23 @@ def run(args: argparse.Namespace) -> int:
     if args.replay:
         render_gif(frames, args.replay, cfg.pitch, args.home, args.away, fps=5)
         print(f"replay: {args.replay} ({len(frames)} frames)")
+    if args.summary_out:
+        args.summary_out.write_text(json.dumps(summary) + "\n")
+        print(f"summary: {args.summary_out}")
+    if args.json:
+        print(summary_line(summary))
     return 0
+
+
+def learner_fields(team: PlanningTeam) -> dict[str, Any]:
+    """The planning team's learner at the end, as the players' final statuses give it
+    in a launched match: its decision count, theta (exact, in hex) and digest."""
+    chooser = team.chooser
+    fields: dict[str, Any] = {"decision_index": chooser.decisions,
+                              "digest": chooser.state_digest()}
+    if isinstance(chooser, PSPLearner):
+        fields["theta_hex"] = [float(w).hex() for w in chooser.theta]
+    return fields
 
 
 def no_choice_note(team: PlanningTeam, cycles: int) -> str | None:
@@ -245,15 +279,3 @@ def _fmt(theta) -> str:
     """``[+1.000, -2.500, +0.000]``; a weight of a million or more in ``+1.000e+06``
     form (a fixed --theta may be any finite number)."""
     return "[" + ", ".join(f"{w:+.3f}" if abs(w) < 1e6 else f"{w:+.3e}" for w in theta) + "]"
-
-
-def format_result(r: MatchResult) -> str:
-    lines = [
-        f"{r.home} {r.score[0]} - {r.score[1]} {r.away}   "
-        f"({r.seconds:.0f} s simulated, seed {r.seed})",
-        f"goals per 100 s: {r.home} {r.rate(Side.LEFT):.2f}, {r.away} {r.rate(Side.RIGHT):.2f}",
-        "restarts: " + ", ".join(f"{k.replace('_', ' ')} {v}" for k, v in r.restarts.items()),
-        "commands: " + ", ".join(f"{k.replace('_', ' ')} {v}"
-                                 for k, v in r.command_stats.items()),
-    ]
-    return "\n".join(lines)

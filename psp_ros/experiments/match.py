@@ -12,10 +12,10 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from psp_ros.experiments.metrics import CYCLES_PER_SECOND, goals_per_100s
+from psp_ros.experiments.metrics import goals_per_100s
 from psp_ros.sim.config import SimConfig
 from psp_ros.sim.referee import Referee, derive_streams
-from psp_ros.sim.state import N_PER_TEAM, N_PLAYERS, Commands, Side, WorldState
+from psp_ros.sim.state import CYCLES_PER_SECOND, N_PER_TEAM, N_PLAYERS, Commands, Side, WorldState
 from psp_ros.teams import Team, make_team
 
 

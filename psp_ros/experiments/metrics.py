@@ -5,7 +5,7 @@ from __future__ import annotations
 import bisect
 from dataclasses import dataclass, field
 
-CYCLES_PER_SECOND = 10
+from psp_ros.sim.state import CYCLES_PER_SECOND
 
 
 def goals_per_100s(goals: int, cycles: int) -> float:

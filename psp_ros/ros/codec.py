@@ -24,15 +24,14 @@ from typing import NamedTuple
 import numpy as np
 from psp_ros_msgs.msg import PlayerCommand, TeamCommand, WorldState
 
-from psp_ros.sim.state import N_PER_TEAM, N_PLAYERS, Commands, PlayMode
+from psp_ros.sim.state import CYCLES_PER_SECOND, N_PER_TEAM, N_PLAYERS, UNUMS, Commands, PlayMode
 from psp_ros.sim.state import WorldState as DomainWorldState
 
-CYCLES_PER_SECOND = 10
 _NANOSECONDS_PER_CYCLE = 1_000_000_000 // CYCLES_PER_SECOND
 
 # (side, unum) of each player index 0..21: index = side * 11 + unum - 1.
 _SIDE_UNUM = tuple((i // N_PER_TEAM, i % N_PER_TEAM + 1) for i in range(N_PLAYERS))
-_UNUMS = tuple(range(1, N_PER_TEAM + 1))
+_UNUMS = tuple(UNUMS)
 
 _player_values = attrgetter("x", "y", "vx", "vy", "heading")
 _command_values = attrgetter("kind", "power", "direction")

@@ -68,7 +68,7 @@ from psp_ros.ros.runtime import PspNode, node_parser, run_node_program
 from psp_ros.sim.config import SimConfig, load_sim_config
 from psp_ros.sim.referee import Referee, derive_streams, load_kernels
 from psp_ros.sim.state import MAX_CYCLES, N_PER_TEAM, N_PLAYERS, Commands, Side, WorldState
-from psp_ros.sim.summary import match_fields
+from psp_ros.sim.summary import summary_record
 
 LOCKSTEP, REALTIME = "lockstep", "realtime"
 _SIDE_LEFT, _SIDE_RIGHT = int(Side.LEFT), int(Side.RIGHT)
@@ -498,13 +498,11 @@ class RefereeNode(PspNode):
         return wall, (cycles / wall if wall > 0 else 0.0)
 
     def summary(self) -> dict[str, Any]:
-        wall, rate = self._rate()
-        return {
-            "event": "match_summary", "mode": self.p["mode"], "seed": self.p["seed"],
-            "time_over": self.referee.finished, **match_fields(self.referee),
-            **self.counters(), "wall_seconds": round(wall, 3),
-            "cycles_per_second": round(rate, 1),
-        }
+        wall, _ = self._rate()
+        return summary_record(self.referee, mode=self.p["mode"], seed=self.p["seed"],
+                              wall_seconds=wall,
+                              cycles_played=self.referee.cycle - self._started_cycle,
+                              **self.counters())
 
     def _world_state_publishers(self) -> int:
         """Publishers of the world state on the graph: 1 (this referee) unless another

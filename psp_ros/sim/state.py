@@ -20,6 +20,9 @@ import numpy as np
 
 N_PER_TEAM = 11
 N_PLAYERS = 2 * N_PER_TEAM
+UNUMS = range(1, N_PER_TEAM + 1)  # the uniform numbers of a team: 1..11
+CYCLE_SECONDS = 0.1  # simulated time of one cycle, as in rcssserver
+CYCLES_PER_SECOND = 10  # 1 / CYCLE_SECONDS, as a whole number
 # The longest match a referee plays (its max_cycles), about 3 simulated years.
 MAX_CYCLES = 1_000_000_000
 _SWAP = np.r_[N_PER_TEAM:N_PLAYERS, 0:N_PER_TEAM]  # the other team first
@@ -165,7 +168,7 @@ class WorldState:
     @property
     def sim_time(self) -> float:
         """Simulated seconds since kick-off of the match (0.1 s per cycle)."""
-        return self.cycle * 0.1
+        return self.cycle * CYCLE_SECONDS
 
     def copy(self) -> WorldState:
         return WorldState(

@@ -19,7 +19,7 @@ def test_match_prints_the_score_and_rates(capsys, tmp_path):
     match.run(300)  # 30 s
     left, right = match.referee.score
     lines = out.splitlines()
-    assert lines[0] == f"non-planning {left} - {right} opp_a   (30 s simulated, seed 2)"
+    assert lines[0] == f"non-planning {left} - {right} opp_a   (30 s simulated, seed 2, headless)"
     assert lines[1] == (f"goals per 100 s: non-planning {left * 100 / 30:.2f}, "
                         f"opp_a {right * 100 / 30:.2f}")
     assert png.stat().st_size > 10_000 and png.read_bytes()[:4] == b"\x89PNG"
