@@ -18,7 +18,7 @@ from gymnasium import spaces
 from pettingzoo import ParallelEnv
 
 from psp_ros.sim.config import SimConfig, load_sim_config
-from psp_ros.sim.referee import Referee, derive_streams
+from psp_ros.sim.referee import Referee, match_streams
 from psp_ros.sim.state import (
     N_PER_TEAM,
     N_PLAYERS,
@@ -191,7 +191,7 @@ class SoccerParallelEnv(ParallelEnv[str, np.ndarray, dict[str, Any]]):
             self.episode_seed = int(seed)
         else:
             self.episode_seed = int(self._seeds.integers(2**63))
-        physics_rng, left_rng, right_rng = derive_streams(self.episode_seed, 3)
+        physics_rng, left_rng, right_rng = match_streams(self.episode_seed)
         self._referee = Referee(self.cfg, physics_rng)
         self._left_brain = (make_team(TEAMMATE_BRAIN, self.cfg, left_rng)
                             if self.controlled < N_PER_TEAM else None)

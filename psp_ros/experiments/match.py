@@ -14,7 +14,7 @@ import numpy as np
 
 from psp_ros.experiments.metrics import goals_per_100s
 from psp_ros.sim.config import SimConfig
-from psp_ros.sim.referee import Referee, derive_streams
+from psp_ros.sim.referee import Referee, match_streams
 from psp_ros.sim.state import CYCLES_PER_SECOND, N_PER_TEAM, N_PLAYERS, Commands, Side, WorldState
 from psp_ros.teams import Team, make_team
 
@@ -59,7 +59,7 @@ class Match:
     """
 
     def __init__(self, home: TeamSpec, away: TeamSpec, config: SimConfig, seed: int) -> None:
-        physics_rng, home_rng, away_rng = derive_streams(seed, 3)
+        physics_rng, home_rng, away_rng = match_streams(seed)
         self.cfg = config
         self.seed = seed
         self.referee = Referee(config, physics_rng)

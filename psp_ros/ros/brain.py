@@ -18,13 +18,12 @@ from typing import Any, Protocol, runtime_checkable
 import numpy as np
 
 from psp_ros.sim.config import SimConfig
-from psp_ros.sim.referee import derive_streams
-from psp_ros.sim.state import WorldState
+from psp_ros.sim.referee import AWAY_STREAM, HOME_STREAM, match_streams
+from psp_ros.sim.state import UNUMS, WorldState
 from psp_ros.teams import Team, build_team, make_team
 from psp_ros.teams.factory import PLANNING_TEAMS
 
 IDLE = "idle"  # the team that answers NONE at once (psp_ros.teams.idle): benchmarks
-HOME_STREAM, AWAY_STREAM = 1, 2  # indices into derive_streams(seed, 3), as in Match
 
 
 @runtime_checkable
@@ -49,8 +48,8 @@ class TeamBrain:
     """One player's view of a team brain: the team decides, this player gives its row."""
 
     def __init__(self, team: Team, unum: int) -> None:
-        if not 1 <= unum <= 11:
-            raise ValueError(f"uniform number {unum} out of range 1..11")
+        if unum not in UNUMS:
+            raise ValueError(f"uniform number {unum} out of range {UNUMS[0]}..{UNUMS[-1]}")
         self.team = team
         self.unum = unum
         self._i = unum - 1
@@ -80,7 +79,7 @@ class TeamBrain:
 
 def team_stream(seed: int, stream: int) -> np.random.Generator:
     """The generator ``Match`` gives the home (1) or away (2) team for ``seed``."""
-    return derive_streams(seed, 3)[stream]
+    return match_streams(seed)[stream]
 
 
 def make_home_team(name: str, config: SimConfig, seed: int, pool: str = "",

@@ -26,6 +26,7 @@ import sys
 from psp_ros.ros.params import params_help
 from psp_ros.ros.player_node import PARAMS, PlayerNode
 from psp_ros.ros.runtime import StateFanOut, node_name_remap, node_parser, run_node_program
+from psp_ros.sim.state import UNUMS
 
 
 def parse_unums(text: str) -> list[int]:
@@ -42,8 +43,9 @@ def parse_unums(text: str) -> list[int]:
     except ValueError:
         raise argparse.ArgumentTypeError(f"expected uniform numbers like 1-11, got {text!r}")\
             from None
-    if not unums or any(not 1 <= u <= 11 for u in unums) or len(set(unums)) != len(unums):
-        raise argparse.ArgumentTypeError(f"expected distinct uniform numbers 1..11, got {text!r}")
+    if not unums or any(u not in UNUMS for u in unums) or len(set(unums)) != len(unums):
+        raise argparse.ArgumentTypeError(f"expected distinct uniform numbers "
+                                         f"{UNUMS[0]}..{UNUMS[-1]}, got {text!r}")
     return unums
 
 
@@ -52,7 +54,7 @@ def main(args: list[str] | None = None) -> int:
         "psp-ros-players", __doc__.splitlines()[0],
         params_help(PARAMS, "config/nodes/player.yaml") + "\n(for every node; --unums "
         "sets each one's unum)")
-    parser.add_argument("--unums", type=parse_unums, default=list(range(1, 12)),
+    parser.add_argument("--unums", type=parse_unums, default=list(UNUMS),
                         help="the players this process runs, e.g. 1-11 or 2,5,9 "
                              "(default: all 11)")
     parser.add_argument("--fan-out", action=argparse.BooleanOptionalAction, default=True,

@@ -35,10 +35,10 @@ from psp_ros.ros.codec import (
     team_command_from_serialized,
     world_state_from_serialized,
 )
-from psp_ros.sim.state import N_PER_TEAM
+from psp_ros.sim.state import UNUMS
 
 # The command topics of the left team's players, and their unums.
-_COMMAND_UNUMS = {topics.player_command(u): u for u in range(1, N_PER_TEAM + 1)}
+_COMMAND_UNUMS = {topics.player_command(u): u for u in UNUMS}
 STARTUP_WORLD_STATE, STARTUP_OPPONENT = "world_state", "opponent"  # startup_report's words
 # A recorder's own queue: it must not drop what it has been sent while it writes.
 READER_DEPTH = 1000
@@ -61,7 +61,7 @@ def match_topics() -> list[tuple[str, str, QoSProfile]]:
            (topics.MARKERS, "visualization_msgs/msg/MarkerArray", qos.MARKERS_QOS),
            (topics.SWAP_REQUEST, "std_msgs/msg/String", qos.CONTROL_QOS),
            (topics.SWAP_RESULT, "std_msgs/msg/String", qos.CONTROL_QOS)]
-    for unum in range(1, N_PER_TEAM + 1):
+    for unum in UNUMS:
         out.append((topics.player_command(unum), "psp_ros_msgs/msg/PlayerCommand",
                     qos.COMMAND_PUB_QOS))
         out.append((topics.player_status(unum), "psp_ros_msgs/msg/PlanStatus",

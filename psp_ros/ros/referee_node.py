@@ -66,8 +66,8 @@ from psp_ros.ros.params import (
 from psp_ros.ros.recorder import parse_startup, startup_needs
 from psp_ros.ros.runtime import PspNode, node_parser, run_node_program
 from psp_ros.sim.config import SimConfig, load_sim_config
-from psp_ros.sim.referee import Referee, derive_streams, load_kernels
-from psp_ros.sim.state import MAX_CYCLES, N_PER_TEAM, N_PLAYERS, Commands, Side, WorldState
+from psp_ros.sim.referee import PHYSICS_STREAM, Referee, load_kernels, match_streams
+from psp_ros.sim.state import MAX_CYCLES, N_PER_TEAM, N_PLAYERS, UNUMS, Commands, Side, WorldState
 from psp_ros.sim.summary import summary_record
 
 LOCKSTEP, REALTIME = "lockstep", "realtime"
@@ -152,7 +152,7 @@ class RefereeNode(PspNode):
             raise NodeConfigError(f"parameter summary_path: {problem}")
         config = match_config(p["sim_config"], p["max_cycles"])
         load_kernels(config)  # before kick-off, not in the first (timed) cycle
-        self.referee = Referee(config, derive_streams(p["seed"], 3)[0])
+        self.referee = Referee(config, match_streams(p["seed"])[PHYSICS_STREAM])
         self.lockstep = p["mode"] == LOCKSTEP
         self._controlled = np.zeros(N_PER_TEAM, dtype=bool)
         self._controlled[[u - 1 for u in p["left_unums"]]] = True
@@ -189,7 +189,7 @@ class RefereeNode(PspNode):
                                                qos.DIAGNOSTICS_QOS)
         # Commands arrive raw (CDR bytes) and are decoded with struct: rclpy would build
         # a message object (12 nested ones for a TeamCommand) per command.
-        for unum in range(1, N_PER_TEAM + 1):
+        for unum in UNUMS:
             self.create_subscription(PlayerCommand, topics.player_command(unum),
                                      partial(self._on_player_command, unum), qos.COMMAND_QOS,
                                      raw=True)

@@ -45,6 +45,17 @@ def derive_streams(seed: int, n: int) -> list[np.random.Generator]:
     return [np.random.default_rng(s) for s in np.random.SeedSequence(seed).spawn(n)]
 
 
+# A match seed spawns MATCH_STREAMS generators: the physics (the referee's), the home
+# (left) team's and the away team's, at these indices, wherever the match is played.
+PHYSICS_STREAM, HOME_STREAM, AWAY_STREAM = 0, 1, 2
+MATCH_STREAMS = 3
+
+
+def match_streams(seed: int) -> list[np.random.Generator]:
+    """The physics, home and away generators of a match seed, in that order."""
+    return derive_streams(seed, MATCH_STREAMS)
+
+
 def load_kernels(config: SimConfig) -> None:
     """Load (or, after a change to them, compile) the numba kernels of a step now.
 
