@@ -1,4 +1,4 @@
-"""The README's topic table states the QoS the nodes use (``psp_ros.ros.qos``).
+"""docs/ros.md's topic table states the QoS the nodes use (``psp_ros.ros.qos``).
 
 A user sets up a subscriber (``ros2 topic echo --qos-...``, a recorder, their own node)
 from that table; a profile changed in the code and not in the table would leave them
@@ -14,7 +14,7 @@ from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPo
 
 from psp_ros.ros import qos, topics
 
-README = Path(__file__).resolve().parents[2] / "README.md"
+DOC = Path(__file__).resolve().parents[2] / "docs" / "ros.md"
 
 # What each topic's subscribers use (the writers of the lockstep topics keep more,
 # which the sentence under the table says).
@@ -39,10 +39,10 @@ def described(profile: QoSProfile) -> str:
     return f"{reliability}, {durability}, keep last {profile.depth}"
 
 
-def readme_rows() -> dict[str, list[str]]:
-    """The topic table under 'The distributed team': topic -> its cells."""
-    text = README.read_text(encoding="utf-8")
-    section = text[text.index("## The distributed team"):]
+def doc_rows() -> dict[str, list[str]]:
+    """The topic table under 'Topics': topic -> its cells."""
+    text = DOC.read_text(encoding="utf-8")
+    section = text[text.index("## Topics"):]
     rows = {}
     for line in section.splitlines():
         if not line.startswith("| `/"):
@@ -55,17 +55,17 @@ def readme_rows() -> dict[str, list[str]]:
 
 
 def test_the_table_has_a_qos_column_and_every_topic() -> None:
-    text = README.read_text(encoding="utf-8")
+    text = DOC.read_text(encoding="utf-8")
     assert "| topic | type | from | QoS | rate |" in text
-    assert set(readme_rows()) == set(PROFILES)
+    assert set(doc_rows()) == set(PROFILES)
 
 
 @pytest.mark.parametrize("topic", sorted(PROFILES))
 def test_each_topic_s_qos_is_the_code_s(topic: str) -> None:
-    assert readme_rows()[topic][3] == described(PROFILES[topic])
+    assert doc_rows()[topic][3] == described(PROFILES[topic])
 
 
 def test_the_writers_depth_is_the_one_the_table_gives() -> None:
     assert qos.WORLD_STATE_PUB_QOS.depth == qos.COMMAND_PUB_QOS.depth == qos.WRITER_DEPTH
     assert f"lockstep writers keep {qos.WRITER_DEPTH} samples" in \
-        " ".join(README.read_text(encoding="utf-8").split())
+        " ".join(DOC.read_text(encoding="utf-8").split())
