@@ -80,3 +80,28 @@ def test_config_files_count_by_content_not_comments(monkeypatch, tmp_path: Path)
     assert runner.fingerprint(spec, psp, 1, tmp_path) == before
     learning.write_text(learning.read_text().replace("gamma: 0.95", "gamma: 0.9"))
     assert runner.fingerprint(spec, psp, 1, tmp_path) != before
+
+
+def test_a_pool_counts_with_the_pools_it_includes(monkeypatch, tmp_path: Path) -> None:
+    """pool45 includes pool30: a changed pool30 plan replays the pool45 runs too, a
+    reworded comment in it replays nothing."""
+    shutil.copytree(config_dir(), tmp_path / "config")
+    monkeypatch.setattr(runner, "config_dir", lambda: tmp_path / "config")
+    spec = ExperimentSpec("f", "t", "opp_a", (Method("p30", "psp", "plans/pool30"),
+                                              Method("p45", "psp", "plans/pool45")))
+    before = [runner.fingerprint(spec, m, 1, tmp_path) for m in spec.methods]
+    centre = tmp_path / "config" / "plans" / "pool30" / "centre.plan"
+    text = centre.read_text()
+    centre.write_text("; a reworded note\n" + text)
+    assert [runner.fingerprint(spec, m, 1, tmp_path) for m in spec.methods] == before
+    assert "(< (dist striker opp_goal) 20)" in text
+    centre.write_text(text.replace("(< (dist striker opp_goal) 20)",
+                                   "(< (dist striker opp_goal) 21)", 1))
+    after = [runner.fingerprint(spec, m, 1, tmp_path) for m in spec.methods]
+    assert all(a != b for a, b in zip(after, before, strict=True))
+    # pool45's own plans count as before
+    extra = tmp_path / "config" / "plans" / "pool45" / "extra_wing.plan"
+    extra.write_text(extra.read_text().replace("(define (left_wing_early_cross)",
+                                               "(define (left_wing_earlier_cross)"))
+    assert runner.fingerprint(spec, spec.methods[1], 1, tmp_path) != after[1]
+    assert runner.fingerprint(spec, spec.methods[0], 1, tmp_path) == after[0]

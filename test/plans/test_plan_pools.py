@@ -1,8 +1,9 @@
-"""The two plan pools of the paper: config/plans/pool30 (30 plans) and pool45 (the same
-30 plans, in the same order, plus 15). Checks their shape (sizes, order, names, that no
-stage can get stuck), that the mirrored left/right plans really mirror, that the
-features cover both wings and the goal, and that several plans, wing and centre, are
-active in typical midfield possession against both opponents."""
+"""The two plan pools of the paper: config/plans/pool30 (30 plans) and pool45 (pool30's
+30 plans, in the same order, plus its own 15; its pool.yaml includes pool30). Checks
+their shape (sizes, order, names, that no stage can get stuck), that the mirrored
+left/right plans really mirror, that the features cover both wings and the goal, and
+that several plans, wing and centre, are active in typical midfield possession against
+both opponents."""
 
 from __future__ import annotations
 
@@ -47,7 +48,7 @@ def nodes_in(node: object) -> Iterator[object]:
 
 
 def kind(plan: n.Plan) -> str:
-    """'wing' or 'centre' from the plan's file (left_wing.plan, zz_extra_centre.plan...)."""
+    """'wing' or 'centre' from the plan's file (left_wing.plan, extra_centre.plan...)."""
     stem = Path(plan.loc.file).stem
     return "wing" if stem.endswith("wing") else "centre" if stem.endswith("centre") else stem
 
@@ -78,12 +79,9 @@ def test_pool45_starts_with_pool30_in_order() -> None:
     assert list(POOL45.plans[:30]) == list(POOL30.plans)        # equal ignoring locations
     assert [format_plan(p) for p in POOL45.plans[:30]] == [format_plan(p) for p in POOL30]
     assert not set(POOL45.names[30:]) & set(POOL30.names)
-    # The shared files are identical copies and the extra files sort after them.
-    shared = [Path(f).name for f in POOL30.files]
-    assert [Path(f).name for f in POOL45.files[:len(shared)]] == shared
-    for name in shared:
-        assert (PLANS / "pool45" / name).read_bytes() == (PLANS / "pool30" / name).read_bytes()
-    assert all(Path(f).name > shared[-1] for f in POOL45.files[len(shared):])
+    # pool30's plans are read from pool30's own files (pool45 includes them, no copies).
+    assert POOL45.files[:len(POOL30.files)] == POOL30.files
+    assert {Path(f).parent.name for f in POOL45.files[len(POOL30.files):]} == {"pool45"}
 
 
 @pytest.mark.parametrize("pool", POOLS)
