@@ -1,7 +1,8 @@
 # Planning teams (psp_ros/teams/planning.py: PlanningConfig). The learner's settings
 # are in learning.yaml. Every player of the team must load the same values.
 
-# Plan pool: a directory of .plan files (or one file); relative paths are from config/.
+# Plan pool: a directory of .plan files (and the pools its pool.yaml includes) or one
+# .plan file; relative paths are from config/.
 pool: plans/pool30
 # learn = PSP (Boltzmann policy + GPOMDP); random = planning without learning.
 chooser: learn

@@ -62,8 +62,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     verbs = plans.add_subparsers(dest="plans_verb", metavar="VERB", required=True)
     check = verbs.add_parser(
         "check", help="parse and check plan files; exit 1 if any is bad",
-        description="Load the files (a directory means its *.plan files) as one pool "
-                    "and print each error as file:line:column: message. Paths are found "
+        description="Load the files (a directory means its *.plan files and the pools "
+                    "its pool.yaml includes) as one pool and print each error as "
+                    "file:line:column: message. Paths are found "
                     "from the working directory, else under config/ (plans/pool30).",
     )
     check.add_argument("paths", nargs="+", metavar="FILE_OR_DIR")
