@@ -23,8 +23,8 @@ startup_timeout: 60.0
 # the file's. Six minutes are far too few to learn an opponent: the demo shows 11
 # learners learning in step, not what they learn. At seed 1 theta ends near
 # (-2.8, +6.8, +1.0), toward the right wing (13-0 against opp_a); the
-# 20-hour runs of the experiments take it toward the centre against opp_a (README,
-# Learning results).
+# 20-hour runs of the experiments take it toward the centre against opp_a (docs/experiments.md,
+# Results).
 learning:
   update_every: 300
   step_size: 3000.0

@@ -22,7 +22,7 @@ trace_decay: decision
 # With trace_decay "decision" this charges each choice the goal rate for the time it
 # takes: the average-reward (semi-Markov) gradient, goals per second, not per plan.
 # 20000 cycles = 33 simulated minutes: 65-80 goals against opp_a, 20-30 against opp_b
-# (which concede about 3.4-4.0 and 1-1.5 goals per 100 s to psp, README).
+# (which concede about 3.4-4.0 and 1-1.5 goals per 100 s to psp, docs/experiments.md).
 baseline_steps: 20000
 # K: steps of t between theta updates (0 or 1 = online, after every step): 3000 cycles
 # = 5 simulated minutes, about 10-12 goals against opp_a, 3-5 against opp_b.
@@ -35,7 +35,7 @@ update_every: 3000
 # from the fig6 policies of commit 3472321, learned with the per-cycle trace, against
 # the opp_b of that commit, which pressed only |y| < 10; mean goals per 100 s over the
 # last 5 h;
-# the README, Fig. 7, has how to rerun these trials):
+# docs/learning.md, Options, has how to rerun these trials):
 #   alpha  30000: fig5 2 seeds averaged 3.17-3.20 over 20 h (one went to the left
 #                 wing); fig7 1.73 +- 0.10
 #   alpha  10000: fig5 3.66 +- 0.31; fig7 1.78 +- 0.10
@@ -55,9 +55,9 @@ n_features: 3
 # 100 s against opp_b in fig7 for 20 h, its gradient vanishing since it never tried a
 # wing plan; with 10 it rose all through fig7 (0.74 to 1.32, with the per-cycle trace
 # of then), and with the present trace it passes planning without learning within an
-# hour (0.82 to 1.56 against the present opp_b, README). Against opp_a a fixed
+# hour (0.82 to 1.56 against the present opp_b, docs/experiments.md). Against opp_a a fixed
 # theta of norm 11 (-8, -8, 0) scores within 1 % of one of norm 23 (-16, -16, 0):
-# 3.81-4.08 and 3.89-4.00 (psp-ros match --theta, README).
+# 3.81-4.08 and 3.89-4.00 (psp-ros match --theta, docs/experiments.md).
 max_theta_norm: 10.0
 # Restart Delta's running average after each update (each update uses the last K
 # steps only). false averages from the start, so Delta goes stale as theta moves.

@@ -1,7 +1,8 @@
 # Fig. 5 again on seeds 6-10: how much of fig5's verdict is its seeds. Saves its own
-# policies (fig6 and fig7 read fig5's). Session 18: the last 5 h apart as in fig5, the
+# policies (fig6 and fig7 read fig5's). At full budget: the last 5 h apart as in fig5, the
 # last hour not (PSP 3.89 +- 0.31 against random-plans 3.46 +- 0.21), PSP's hourly
-# interval above both baselines' in 16 of the 20 hours (docs/trials/hours_apart.py).
+# interval above both baselines' in 16 of the 20 hours (scripts/trials/hours_apart.py;
+# docs/experiments.md, Fig. 5).
 title: "Fig. 5, seeds 6-10: PSP vs planning without learning vs individual skills (OppA, 30 plans)"
 opponent: opp_a
 hours: 20

@@ -172,7 +172,7 @@ def test_a_misspelt_team_gets_a_suggestion(capsys, extra, message):
 
 def test_a_fixed_theta_above_max_theta_norm_is_played_and_printed_compactly(capsys):
     # max_theta_norm (config/learning.yaml, 10) caps learned updates; a fixed theta of any
-    # finite norm is played, as the README's fixed-theta table does (norms up to 35).
+    # finite norm is played, as docs/experiments.md's fixed-theta table does (norms up to 35).
     assert main(["match", "--home", "psp", "--seconds", "2", "--quiet",
                  "--theta=1e300,2,3"]) == 0
     out = capsys.readouterr().out

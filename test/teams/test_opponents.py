@@ -1,5 +1,5 @@
 """Where the opponents press: what makes OppA a defence of the sides and OppB one of the
-centre (README, "Teams"). Checked on hand-built states, both teams in formation around
+centre (docs/experiments.md, "Teams"). Checked on hand-built states, both teams in formation around
 our ball carrier, by whether the opponent sends its player first at the ball."""
 
 from __future__ import annotations
