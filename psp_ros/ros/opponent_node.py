@@ -23,19 +23,13 @@ from psp_ros_msgs.msg import TeamCommand
 from psp_ros.ros import qos, topics
 from psp_ros.ros.brain import IDLE, make_away_team
 from psp_ros.ros.codec import team_commands_to_serialized
-from psp_ros.ros.params import SEED_MAX, ParamSpec, declare_all, params_help
+from psp_ros.ros.node_params import OpponentParams, params_help
+from psp_ros.ros.params import declare_all
 from psp_ros.ros.runtime import LockstepResponder, node_parser, run_node_program
 from psp_ros.sim.config import load_sim_config
 from psp_ros.sim.state import N_PER_TEAM, Commands, Side, WorldState
-from psp_ros.teams import team_names
 
-PARAMS = (
-    ParamSpec("team", "opp_a", "team brain of the right team", choices=team_names),
-    ParamSpec("seed", 1, "match seed (the away team's stream is derived from it)",
-              range=(0, SEED_MAX)),
-    ParamSpec("sim_config", "", "simulator YAML file; empty for config/sim.yaml"),
-    ParamSpec("exit_on_time_over", True, "end the node when the referee reports TIME_OVER"),
-)
+PARAMS = OpponentParams.specs()  # names, defaults, ranges: psp_ros.ros.node_params
 
 
 class OpponentNode(LockstepResponder):

@@ -1,21 +1,22 @@
 """Declaring node parameters with a default, a descriptor and a range, checked at start-up.
 
-Every node lists its parameters as ``ParamSpec`` values and calls ``declare_all``:
-each is declared with a ``ParameterDescriptor`` (description, IntegerRange or
-FloatingPointRange, the allowed choices of a string in ``additional_constraints``),
-so rclpy itself refuses an out-of-range value from ``-p`` or ``--params-file``, and
-``declare_all`` turns every refusal into one ``NodeConfigError`` line that the node's
-``main`` prints before exiting with code 2. A whole number given for a decimal
-parameter (``-p lockstep_timeout:=5``) is taken as that number, and a parameter the
-node does not have (a misspelt name) is refused with the list of those it has: rclpy
-would ignore it and the node would run with the default. Every parameter is read-only
-once declared: the nodes read them at start-up only.
+Every node's parameters are a record of psp_ros.ros.node_params (no ROS there: the
+launcher reads the same ranges and defaults), and the node calls ``declare_all`` with
+the record's ``ParamSpec`` list: each is declared with a ``ParameterDescriptor``
+(description, IntegerRange or FloatingPointRange, the allowed choices of a string in
+``additional_constraints``), so rclpy itself refuses an out-of-range value from ``-p``
+or ``--params-file``, and ``declare_all`` turns every refusal into one
+``NodeConfigError`` line that the node's ``main`` prints before exiting with code 2.
+A whole number given for a decimal parameter (``-p lockstep_timeout:=5``) is taken as
+that number, and a parameter the node does not have (a misspelt name) is refused with
+the list of those it has: rclpy would ignore it and the node would run with the
+default. Every parameter is read-only once declared: the nodes read them at start-up
+only.
 """
 
 from __future__ import annotations
 
-from collections.abc import Callable, Sequence
-from dataclasses import dataclass
+from collections.abc import Sequence
 from typing import Any
 
 from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescriptor
@@ -27,71 +28,29 @@ from rclpy.exceptions import (
 from rclpy.node import Node
 from rclpy.parameter import Parameter
 
-SEED_MAX = 2**32 - 1
+from psp_ros.ros.node_params import NodeConfigError, ParamSpec
+
+__all__ = ["NodeConfigError", "ParamSpec", "declare_all", "descriptor"]
 
 
-class NodeConfigError(ValueError):
-    """A parameter value a node refuses; the message names the parameter and the fix."""
-
-
-@dataclass(frozen=True, slots=True)
-class ParamSpec:
-    """One parameter: name, default (its type is the parameter's type) and constraints."""
-
-    name: str
-    default: Any
-    description: str
-    range: tuple[float, float] | None = None  # inclusive; int or float by default's type
-    choices: Sequence[str] | Callable[[], Sequence[str]] | None = None
-    check: Callable[[Any], str | None] | None = None  # returns an error message or None
-
-    def descriptor(self) -> ParameterDescriptor:
-        # read_only: a node reads its parameters once, at start-up; a set at run time
-        # (ros2 param set) would be acknowledged and change nothing, so rclpy refuses it.
-        d = ParameterDescriptor(description=self.description, read_only=True)
-        if self.range is not None:
-            lo, hi = self.range
-            if isinstance(self.default, bool):
-                raise TypeError(f"{self.name}: a bool parameter has no range")
-            if isinstance(self.default, int):
-                d.integer_range = [IntegerRange(from_value=int(lo), to_value=int(hi), step=1)]
-            else:
-                d.floating_point_range = [FloatingPointRange(from_value=float(lo),
-                                                             to_value=float(hi), step=0.0)]
-        choices = self._choices()
-        if choices:
-            d.additional_constraints = "one of: " + ", ".join(choices)
-        return d
-
-    def _choices(self) -> list[str]:
-        if self.choices is None:
-            return []
-        return list(self.choices() if callable(self.choices) else self.choices)
-
-    def validate(self, value: Any) -> None:
-        choices = self._choices()
-        if choices and value not in choices:
-            raise NodeConfigError(
-                f"parameter {self.name}: {value!r} is not one of {', '.join(choices)}")
-        if self.check is not None:
-            problem = self.check(value)
-            if problem:
-                raise NodeConfigError(f"parameter {self.name}: {problem}")
-
-
-def params_help(specs: Sequence[ParamSpec], example: str) -> str:
-    """The parameters of a node for its ``--help``: name, default, range or choices."""
-    lines = [f"ROS parameters (--ros-args -p NAME:=VALUE, or --params-file FILE as in "
-             f"{example}):"]
-    for spec in specs:
-        default = spec.default
-        shown = ("true" if default else "false") if isinstance(default, bool) \
-            else repr(default) if isinstance(default, str) else str(default)
-        limits = f", {spec.range[0]}..{spec.range[1]}" if spec.range is not None else ""
-        if spec.choices is not None:
-            limits += ", one of " + " ".join(spec._choices())
-        lines.append(f"  {spec.name} ({shown}{limits}): {spec.description}")
-    return "\n".join(lines)
+def descriptor(spec: ParamSpec) -> ParameterDescriptor:
+    """The rclpy descriptor of ``spec``: description, range, choices; read-only."""
+    # read_only: a node reads its parameters once, at start-up; a set at run time
+    # (ros2 param set) would be acknowledged and change nothing, so rclpy refuses it.
+    d = ParameterDescriptor(description=spec.description, read_only=True)
+    if spec.range is not None:
+        lo, hi = spec.range
+        if isinstance(spec.default, bool):
+            raise TypeError(f"{spec.name}: a bool parameter has no range")
+        if isinstance(spec.default, int):
+            d.integer_range = [IntegerRange(from_value=int(lo), to_value=int(hi), step=1)]
+        else:
+            d.floating_point_range = [FloatingPointRange(from_value=float(lo),
+                                                         to_value=float(hi), step=0.0)]
+    choices = spec.choice_list()
+    if choices:
+        d.additional_constraints = "one of: " + ", ".join(choices)
+    return d
 
 
 def declare_all(node: Node, specs: Sequence[ParamSpec]) -> dict[str, Any]:
@@ -105,7 +64,7 @@ def declare_all(node: Node, specs: Sequence[ParamSpec]) -> dict[str, Any]:
             overrides[spec.name] = Parameter(spec.name, Parameter.Type.DOUBLE,
                                              float(given.value))
         try:
-            param = node.declare_parameter(spec.name, spec.default, spec.descriptor())
+            param = node.declare_parameter(spec.name, spec.default, descriptor(spec))
         except InvalidParameterTypeException:
             given = node._parameter_overrides.get(spec.name)
             shown = f" {given.value!r} ({given.type_.name.lower()})" if given is not None else ""
@@ -153,14 +112,3 @@ def _range_text(spec: ParamSpec, exc: Exception, given: Any) -> str:
         return f"{value} out of range [{lo}, {hi}]"
     return str(exc)
 
-
-def unums_check(value: Any) -> str | None:
-    """Check for a list of distinct uniform numbers 1..11."""
-    unums = list(value)
-    if not unums:
-        return "needs at least one uniform number (1..11)"
-    if any(not isinstance(u, int) or not 1 <= u <= 11 for u in unums):
-        return f"uniform numbers must be integers 1..11, got {unums}"
-    if len(set(unums)) != len(unums):
-        return f"uniform numbers must be distinct, got {unums}"
-    return None

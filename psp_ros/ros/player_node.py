@@ -36,38 +36,14 @@ from psp_ros_msgs.msg import PlanStatus, PlayerCommand
 from psp_ros.ros import qos, topics
 from psp_ros.ros.brain import PlayerBrain, make_player_brain
 from psp_ros.ros.codec import player_command_to_serialized, sim_time
-from psp_ros.ros.params import (
-    SEED_MAX,
-    NodeConfigError,
-    ParamSpec,
-    declare_all,
-    params_help,
-)
+from psp_ros.ros.node_params import NodeConfigError, PlayerParams, params_help
+from psp_ros.ros.params import declare_all
 from psp_ros.ros.runtime import LockstepResponder, node_parser, run_node_program
 from psp_ros.ros.status import final_status_record, write_final_status
 from psp_ros.sim.config import SimConfig, load_sim_config
 from psp_ros.sim.state import Side, WorldState
-from psp_ros.teams import team_names
 
-PARAMS = (
-    ParamSpec("unum", 1, "uniform number of this player (left team)", range=(1, 11)),
-    ParamSpec("team", "non-planning", "team brain this player runs its copy of",
-              choices=team_names),
-    ParamSpec("seed", 1, "match seed (the home team's stream is derived from it)",
-              range=(0, SEED_MAX)),
-    ParamSpec("sim_config", "", "simulator YAML file; empty for config/sim.yaml"),
-    ParamSpec("pool", "", "plan pool (folder or .plan file) of a planning team; empty for "
-              "config/planning.yaml's"),
-    ParamSpec("learning", "", "learner YAML of a planning team; empty for "
-              "config/learning.yaml"),
-    ParamSpec("policy_in", "", "legacy policy YAML a psp team starts from; empty: a fresh "
-              "policy (theta 0)"),
-    ParamSpec("reset_trace", False, "with policy_in: keep theta, restart the trace, the "
-              "gradient estimate and the reward baseline"),
-    ParamSpec("final_status_dir", "", "folder for final_status_player_N.json and, for a "
-              "learning team, policy_player_N.yaml at TIME_OVER; empty: none"),
-    ParamSpec("exit_on_time_over", True, "end the node when the referee reports TIME_OVER"),
-)
+PARAMS = PlayerParams.specs()  # names, defaults, ranges: psp_ros.ros.node_params
 
 
 @functools.lru_cache(maxsize=8)
@@ -193,7 +169,7 @@ def unum_from_parameters() -> int | None:
     finally:
         probe.destroy_node()
     if given is None:  # not given: the parameter's default, which names the node too
-        return next(spec.default for spec in PARAMS if spec.name == "unum")
+        return PlayerParams.spec("unum").default
     value = given.value
     return value if isinstance(value, int) and not isinstance(value, bool) else None
 

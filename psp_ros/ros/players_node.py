@@ -23,7 +23,7 @@ if __name__ == "__main__":  # before the imports below: a stop while they run is
 import argparse
 import sys
 
-from psp_ros.ros.params import params_help
+from psp_ros.ros.node_params import params_help
 from psp_ros.ros.player_node import PARAMS, PlayerNode
 from psp_ros.ros.runtime import StateFanOut, node_name_remap, node_parser, run_node_program
 from psp_ros.sim.state import UNUMS

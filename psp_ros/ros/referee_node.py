@@ -55,22 +55,20 @@ from psp_ros.ros.codec import (
     team_command_from_serialized,
 )
 from psp_ros.ros.markers import MatchMarkers
-from psp_ros.ros.params import (
-    SEED_MAX,
+from psp_ros.ros.node_params import (
+    LOCKSTEP,
     NodeConfigError,
-    ParamSpec,
-    declare_all,
+    RefereeParams,
     params_help,
-    unums_check,
 )
+from psp_ros.ros.params import declare_all
 from psp_ros.ros.recorder import parse_startup, startup_needs
 from psp_ros.ros.runtime import PspNode, node_parser, run_node_program
 from psp_ros.sim.config import SimConfig, load_sim_config
 from psp_ros.sim.referee import PHYSICS_STREAM, Referee, load_kernels, match_streams
-from psp_ros.sim.state import MAX_CYCLES, N_PER_TEAM, N_PLAYERS, UNUMS, Commands, Side, WorldState
+from psp_ros.sim.state import N_PER_TEAM, N_PLAYERS, UNUMS, Commands, Side, WorldState
 from psp_ros.sim.summary import summary_record
 
-LOCKSTEP, REALTIME = "lockstep", "realtime"
 _SIDE_LEFT, _SIDE_RIGHT = int(Side.LEFT), int(Side.RIGHT)
 _TICK_S = 0.25  # before kick-off: republish cycle 0 this often
 _REPUBLISH_S = 0.5  # in the match: an open lockstep cycle older than this is published again
@@ -79,42 +77,9 @@ _DROP_KEYS = ("wrong_side", "unknown_unum", "not_controlled", "stale_cycle", "fu
               "duplicate", "malformed")
 _MALFORMED_LOG_S = 5.0  # a stream of undecodable commands is logged once per this period
 _BAD_COMMAND_LOG_S = 5.0  # so are dropped, rejected and clamped commands
-_PLAYER_TOPICS = ("", *(topics.player_command(u) for u in range(1, N_PER_TEAM + 1)))
+_PLAYER_TOPICS = ("", *(topics.player_command(u) for u in UNUMS))
 
-PARAMS = (
-    ParamSpec("seed", 1, "match seed: spawns the physics, home and away streams",
-              range=(0, SEED_MAX)),
-    ParamSpec("sim_config", "", "simulator YAML file; empty for config/sim.yaml"),
-    ParamSpec("mode", LOCKSTEP, "lockstep (step when all commands are in) or realtime",
-              choices=(LOCKSTEP, REALTIME)),
-    ParamSpec("max_cycles", 0, "end the match (TIME_OVER) after this many cycles; 0: never",
-              range=(0, MAX_CYCLES)),
-    ParamSpec("lockstep_timeout", 1.0,
-              "seconds to wait for a cycle's commands before no-ops are used and misses "
-              "counted", range=(0.001, 600.0)),
-    ParamSpec("startup_timeout", 60.0,
-              "seconds to wait before kick-off for every controlled node to answer once",
-              range=(0.0, 3600.0)),
-    ParamSpec("cycle_period", 0.1, "realtime mode: wall-clock seconds per cycle",
-              range=(0.001, 10.0)),
-    ParamSpec("left_unums", list(range(1, N_PER_TEAM + 1)),
-              "uniform numbers of the left team that have a player node (others: no-op)",
-              check=unums_check),
-    ParamSpec("expect_opponent", True, "whether an opponent node drives the right team"),
-    ParamSpec("diagnostics_period", 1.0, "seconds between /diagnostics messages",
-              range=(0.05, 3600.0)),
-    ParamSpec("wait_for_recorder", "", "before kick-off, also wait (startup_timeout at "
-              "most) until this bag recorder (the node name of a psp-ros bag record, or "
-              "'any') says it has cycle 0 from every node, so that it records the match "
-              "from cycle 0; empty: do not wait"),
-    ParamSpec("markers_period", 0.1, "wall-clock seconds between /psp/markers messages, "
-              "sent only while subscribed; 0: no markers", range=(0.0, 3600.0),
-              check=lambda v: None if v == 0 or v >= 0.01 else
-              "0 (no markers) or at least 0.01 s (a message costs about 0.8 ms to send)"),
-    ParamSpec("summary_path", "", "also write the end-of-match summary JSON to this file"),
-    ParamSpec("linger", 0.5, "seconds to stay up after TIME_OVER so the last state is "
-              "delivered", range=(0.0, 60.0)),
-)
+PARAMS = RefereeParams.specs()  # names, defaults, ranges: psp_ros.ros.node_params
 
 
 def match_config(path: str, max_cycles: int) -> SimConfig:
