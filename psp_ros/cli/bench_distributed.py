@@ -65,7 +65,8 @@ def transport_in_use(env: dict[str, str] | None = None) -> str:
 
 def measure(name: str, run_dir: Path, **cfg: Any) -> dict[str, Any]:
     """Launch one match quietly and return the referee's summary."""
-    from psp_ros.cli.launch import Launcher, load_match_config
+    from psp_ros.launch.config import load_match_config
+    from psp_ros.launch.supervisor import Launcher
 
     launcher = Launcher(load_match_config(None, **cfg), run_dir / name, out=io.StringIO(),
                         status_stream=None)
@@ -90,7 +91,7 @@ def run(args: argparse.Namespace) -> int:
         "players_in_one_process": {**common, "home": args.home, "away": args.away,
                                    "players_per_process": 11},
     }
-    from psp_ros.cli.launch import check_config, load_match_config
+    from psp_ros.launch.config import check_config, load_match_config
 
     for cfg in cases.values():  # a bad team name is one error now, not after a graph ran
         check_config(load_match_config(None, **cfg))

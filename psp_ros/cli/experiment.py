@@ -215,7 +215,7 @@ def run(args: argparse.Namespace) -> int:
 
     if args.mode == "distributed":
         bar.close()
-        from psp_ros.experiments.distributed import run_experiment_distributed
+        from psp_ros.launch.experiment import run_experiment_distributed
 
         def on_start(method, seed: int, index: int, count: int) -> None:
             print(f"  run {index}/{count}: {method.name} seed {seed}, distributed "

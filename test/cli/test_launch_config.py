@@ -17,6 +17,8 @@ from psp_ros.cli.main import main
     ({"players": []}, "players must list at least one uniform number (1..11)"),
     ({"respawn": -1}, "respawn must be >= 0 (0: never), got -1"),
     ({"players_per_process": 4}, "players_per_process must be 1 or 11"),
+    ({"lockstep_timeout": 0}, "lockstep_timeout must be in [0.001, 600] s, got 0"),
+    ({"mode": "fast"}, "mode must be lockstep or realtime, got 'fast'"),
     ({"ros_domain_id": 300}, "ros_domain_id must be in 0..232"),
     ({"home": "non-planning", "policy_in": "p.yaml"}, "policy_in and reset_trace apply to "
                                                      "a psp home team"),
@@ -53,7 +55,8 @@ def test_a_bad_option_is_not_blamed_on_the_file(tmp_path, capsys):
 
 @pytest.mark.parametrize("policy", ["batch", "normal"])
 def test_only_the_nodes_the_referee_wakes_get_the_batch_policy(tmp_path, monkeypatch, policy):
-    from psp_ros.cli.launch import Launcher, load_match_config
+    from psp_ros.launch.config import load_match_config
+    from psp_ros.launch.supervisor import Launcher
     from psp_ros.ros.scheduling import SCHED_ENV
 
     monkeypatch.setenv(SCHED_ENV, "batch")  # inherited from the shell: not for the referee
@@ -95,7 +98,9 @@ def test_a_node_that_refused_its_config_is_not_started_again(tmp_path):
     import subprocess
     import sys
 
-    from psp_ros.cli.launch import Child, Launcher, last_words, load_match_config
+    from psp_ros.launch.config import load_match_config
+    from psp_ros.launch.processes import Child, last_words
+    from psp_ros.launch.supervisor import Launcher
 
     launcher = Launcher(load_match_config(None, respawn=2), tmp_path, status_stream=None)
     log = tmp_path / "player_3.log"
@@ -121,7 +126,10 @@ def test_a_node_that_refused_its_config_stops_the_match(tmp_path):
 
     from rclpy.task import Future
 
-    from psp_ros.cli.launch import Child, Launcher, _Monitor, exit_text, load_match_config
+    from psp_ros.launch.config import load_match_config
+    from psp_ros.launch.monitor import Monitor
+    from psp_ros.launch.processes import Child, exit_text
+    from psp_ros.launch.supervisor import Launcher
 
     out = io.StringIO()
     launcher = Launcher(load_match_config(None), tmp_path, out=out, status_stream=None)
@@ -131,7 +139,7 @@ def test_a_node_that_refused_its_config_stops_the_match(tmp_path):
     proc.wait()
     launcher.children["player_3"] = Child("player_3", proc, log, [sys.executable])
     monitor = SimpleNamespace(launcher=launcher, done=Future(), code=0)
-    _Monitor._tick(monitor)
+    Monitor._tick(monitor)
     assert monitor.done.done() and monitor.code == 2
     assert out.getvalue() == (
         f"error: player_3 refused its configuration: psp-ros-player: error: parameter "
@@ -165,7 +173,9 @@ def test_a_run_folder_of_an_earlier_run_is_refused(tmp_path, capsys, mark):
 def test_the_status_line_names_the_opponent_and_its_rate_since_a_swap(tmp_path):
     from types import SimpleNamespace
 
-    from psp_ros.cli.launch import Launcher, _Monitor, load_match_config
+    from psp_ros.launch.config import load_match_config
+    from psp_ros.launch.monitor import Monitor
+    from psp_ros.launch.supervisor import Launcher
     from psp_ros.ros.status import StatusBoard
 
     launcher = Launcher(load_match_config(None, home="psp", players=[1]), tmp_path,
@@ -176,20 +186,20 @@ def test_the_status_line_names_the_opponent_and_its_rate_since_a_swap(tmp_path):
     diag = {"cycle": "2000", "score_left": "4", "score_right": "1", "play_mode": "play_on",
             "misses_total": "0", "cycles_per_second": "500.0"}
     monitor = SimpleNamespace(_diag=diag, launcher=launcher, board=board, _since_swap=None)
-    line = _Monitor.status_line(monitor)
+    line = Monitor.status_line(monitor)
     assert "score 4-1 v opp_a  goals/100s 2.00-0.50  theta@40 [" in line, line
     # After a swap at cycle 1000 with the score 3-1: the new opponent, and the rate
     # against it alone.
     launcher.swaps.append((1000, "opp_b"))
     monitor._since_swap = (1000, 3, 1)
-    line = _Monitor.status_line(monitor)
+    line = Monitor.status_line(monitor)
     assert "score 4-1 v opp_b  goals/100s since the swap 1.00-0.00" in line, line
 
 
 def test_a_pool_is_found_from_the_working_directory_or_under_config(tmp_path, monkeypatch):
     from psp_ros.args import user_path
-    from psp_ros.cli.launch import load_match_config
     from psp_ros.config import config_dir
+    from psp_ros.launch.config import load_match_config
 
     monkeypatch.chdir(tmp_path)
     assert user_path("plans/pool30") == config_dir() / "plans" / "pool30"
@@ -232,7 +242,9 @@ def _status(unum, decision, digest, cycle=100):
 def test_an_interrupted_match_is_judged_at_the_last_decision_all_reported(tmp_path):
     """Ctrl-C stops the players a cycle apart; their final digests differ because the
     learner moves every cycle. What they published at a common decision must agree."""
-    from psp_ros.cli.launch import Launcher, load_match_config
+    from psp_ros.launch.config import load_match_config
+    from psp_ros.launch.report import final_agreement
+    from psp_ros.launch.supervisor import Launcher
     from psp_ros.ros.status import (
         StatusBoard,
         final_status_record,
@@ -251,7 +263,7 @@ def test_an_interrupted_match_is_judged_at_the_last_decision_all_reported(tmp_pa
         write_final_status(tmp_path, final_status_record(u, cycle, False,
                                                          _status(u, 8, f"final{cycle}")))
     launcher._board = board
-    agreement = launcher.final_agreement()
+    agreement = final_agreement(launcher)
     assert agreement.agree and agreement.decision_index == 7 and agreement.digest == "aaaa"
     assert "the players at cycles 1207-1208" in out.getvalue()
 
@@ -260,7 +272,7 @@ def test_an_interrupted_match_is_judged_at_the_last_decision_all_reported(tmp_pa
     for u in range(1, 12):
         write_final_status(tmp_path, final_status_record(
             u, 1300, True, _status(u, 9, "odd" if u == 5 else "cccc")))
-    agreement = launcher.final_agreement()
+    agreement = final_agreement(launcher)
     assert not agreement.agree and agreement.differ == (5,)
 
 
@@ -270,7 +282,9 @@ def test_an_interrupted_match_is_judged_at_the_last_decision_all_reported(tmp_pa
 ])
 def test_the_final_report_says_when_theta_is_and_only_for_a_learner(tmp_path, home,
                                                                    theta_line):
-    from psp_ros.cli.launch import Launcher, load_match_config
+    from psp_ros.launch.config import load_match_config
+    from psp_ros.launch.report import report_learners
+    from psp_ros.launch.supervisor import Launcher
     from psp_ros.ros.status import final_status_record, write_final_status
 
     out = io.StringIO()
@@ -279,14 +293,14 @@ def test_the_final_report_says_when_theta_is_and_only_for_a_learner(tmp_path, ho
     for u in range(1, 12):
         write_final_status(tmp_path, final_status_record(u, 3600, True,
                                                          _status(u, 72, "abcd")))
-    assert launcher.report_learners({"time_over": True})
+    assert report_learners(launcher, {"time_over": True})
     lines = out.getvalue().splitlines()
     assert lines[-1] == "11/11 players agree at decision 72: digest abcd"
     assert lines[:-1] == ([theta_line] if theta_line else [])
 
 
 def test_a_long_matchs_goals_line_names_the_first_and_last_goals():
-    from psp_ros.cli.launch import goals_text
+    from psp_ros.launch.report import goals_text
 
     assert goals_text([]) == "goals: none"
     assert goals_text([[354, "left"], [569, "right"]]) == "goals: 354 left, 569 right (2)"
@@ -295,3 +309,25 @@ def test_a_long_matchs_goals_line_names_the_first_and_last_goals():
         "goals: 100 left, 200 left, 300 left, 400 left, 500 left, 600 left, ... 18 more "
         "(summary.json) ..., 2500 left, 2600 left, 2700 left, 2800 left, 2900 left, "
         "3000 left (30)")
+
+
+@pytest.mark.parametrize("key", ["seed", "max_cycles", "lockstep_timeout", "startup_timeout",
+                                 "cycle_period"])
+def test_the_launcher_takes_the_referees_range_and_default(key):
+    # One source: the match file refuses what the referee node would, and no more.
+    import re
+
+    from psp_ros.config import ConfigError
+    from psp_ros.launch.config import MatchLaunchConfig, load_match_config
+    from psp_ros.ros.node_params import RefereeParams
+
+    spec = RefereeParams.spec(key)
+    lo, hi = spec.range
+    for value in (lo, hi):
+        assert getattr(load_match_config(None, **{key: value}), key) == value
+    step = 1 if isinstance(spec.default, int) else 0.0005
+    for value in (lo - step, hi + step):
+        with pytest.raises(ConfigError, match=re.escape(f"{key} must be in {spec.limits_text()}")):
+            load_match_config(None, **{key: value})
+    if key != "max_cycles":  # the launcher plays 3000 cycles, the referee has no limit
+        assert getattr(MatchLaunchConfig(), key) == spec.default

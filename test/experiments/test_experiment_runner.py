@@ -336,8 +336,8 @@ def test_runs_played_under_changed_settings_are_refused_not_mixed():
 def test_distributed_runs_under_changed_settings_are_refused_too(tmp_path, monkeypatch):
     # The distributed runner plays its runs one after another; one started after
     # config/ changed must not be averaged with the earlier ones either.
-    from psp_ros.experiments import distributed
     from psp_ros.experiments.runner import RunResult
+    from psp_ros.launch import experiment as distributed
 
     spec = ExperimentSpec("f", "t", "opp_a", (Method("random", "random-plans", "plans/pool30"),),
                           seeds=(1, 2))

@@ -6,14 +6,10 @@ from pathlib import Path
 
 import pytest
 
-from psp_ros.cli.launch import (
-    goal_rate_windows,
-    load_match_config,
-    plot_goal_rate,
-    swap_cycles,
-)
 from psp_ros.cli.team import format_table
 from psp_ros.config import ConfigError
+from psp_ros.launch.config import load_match_config
+from psp_ros.launch.report import goal_rate_windows, plot_goal_rate, swap_cycles
 from psp_ros.ros.status import (
     Agreement,
     StatusBoard,

@@ -12,8 +12,8 @@ from pathlib import Path
 import pytest
 from nodes_harness import python_module, read_summary, wait_for
 
-from psp_ros.cli.launch import _ANOTHER_MATCH_WINDOW_S as ANOTHER_MATCH_WINDOW_S
 from psp_ros.experiments.match import Match
+from psp_ros.launch.monitor import ANOTHER_MATCH_WINDOW_S
 from psp_ros.sim.config import load_sim_config
 from psp_ros.sim.summary import COMPARED_KEYS, headless_summary
 

@@ -37,6 +37,9 @@ from psp_ros.experiments.runner import (
     start_policy,
 )
 from psp_ros.experiments.spec import DEFAULT_PLAYERS_PER_PROCESS, ExperimentSpec, Method
+from psp_ros.launch.config import MatchLaunchConfig, check_config
+from psp_ros.launch.report import final_agreement
+from psp_ros.launch.supervisor import Launcher
 
 # A lockstep miss would change the match; the wait only matters if a node stalls.
 LOCKSTEP_TIMEOUT_S = 10.0
@@ -48,10 +51,8 @@ class DistributedRunError(RuntimeError):
 
 def launch_config(spec: ExperimentSpec, method: Method, seed: int, results_root: Path,
                   players_per_process: int = DEFAULT_PLAYERS_PER_PROCESS,
-                  ros_domain_id: int | None = None):
+                  ros_domain_id: int | None = None) -> MatchLaunchConfig:
     """The launcher's match config for one run of ``spec`` (as the headless run builds it)."""
-    from psp_ros.cli.launch import MatchLaunchConfig
-
     policy = start_policy(method, seed, results_root)
     return MatchLaunchConfig(
         seed=seed, home=method.team, away=spec.opponent, max_cycles=spec.cycles,
@@ -70,7 +71,6 @@ def run_one_distributed(spec: ExperimentSpec, method: Method, seed: int, out: Pa
                         ros_domain_id: int | None = None,
                         status_stream: TextIO | None = sys.stderr) -> RunResult:
     """Play one run as a distributed match; its RunResult (also written to ``runs/``)."""
-    from psp_ros.cli.launch import Launcher, check_config
     from psp_ros.ros.player_node import policy_path as player_policy_path
 
     key = run_key(method.name, seed)
@@ -100,7 +100,7 @@ def run_one_distributed(spec: ExperimentSpec, method: Method, seed: int, out: Pa
     goals = [c for c, side in summary["goals"] if side == "left"]
     rates = rates_from_goals(goals, spec.cycles, spec.window_cycles)
     theta = decisions = None
-    agreement = launcher.final_agreement()
+    agreement = final_agreement(launcher)
     if agreement is not None:
         if not agreement.agree:
             raise DistributedRunError(f"{key}: the players' learners disagree at the end "

@@ -1,0 +1,295 @@
+"""The launcher's own ROS node: the status line, swap requests, child supervision, and
+the guard against another match in the same ROS domain.
+
+The status line comes from the referee's ``/diagnostics`` (1 Hz) and the players'
+PlanStatus (theta, and whether the 11 learners agree). Each tick (``POLL_S``) the
+monitor also looks at the children: a node that refused its configuration stops the
+match; one that crashed is started again (``respawn``); the referee's exit ends it.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import os
+import signal
+import time
+from typing import TYPE_CHECKING, Any
+
+from psp_ros.launch.processes import exit_text, last_words
+from psp_ros.ros import topics
+from psp_ros.sim.state import CYCLES_PER_SECOND
+
+if TYPE_CHECKING:
+    from psp_ros.launch.supervisor import Launcher
+
+POLL_S = 0.25
+ANOTHER_MATCH_WINDOW_S = 15.0  # a launcher looks for another match this long after start
+# Before starting anything, how long a launcher looks for a running match. A new
+# participant usually hears the others within half a second, but if its first
+# announcements go unanswered it hears them at their next periodic announcement, 3 s
+# apart in Fast DDS (measured here: 0.35-2.98 s over eight probes of a running match).
+DISCOVERY_S = 3.5
+
+
+def world_state_publishers(node: Any) -> int:
+    """How many publishers of /psp/world_state ``node`` sees (one per match): another
+    match's referee, whatever its node name, or a bag replayed into this domain."""
+    return node.count_publishers(topics.WORLD_STATE)
+
+
+def another_match_text(env: dict[str, str], found: str) -> str:
+    """The launcher's one line when another match holds its ROS domain."""
+    from psp_ros.ros.transport import domain_shown
+
+    return (f"error: another psp_ros match, or another publisher of the world state such "
+            f"as a bag replay, is running in ROS_DOMAIN_ID {domain_shown(env)} ({found}): "
+            f"stop it, or "
+            f"give this match its own domain (ros_domain_id in the launch config, or "
+            f"ROS_DOMAIN_ID)")
+
+
+def another_match_before_start(launcher: Launcher, context: Any) -> bool:
+    """Is a match already running in our domain? Then say so and start nothing.
+
+    A newcomer's nodes would hear the other match's world states and answer them,
+    racing that match's own players; refusing before any child starts leaves the
+    other match alone. It costs every launch ``DISCOVERY_S`` when no other match is
+    there. Matches started at the same moment are still caught by the monitor's
+    check in the first ``ANOTHER_MATCH_WINDOW_S`` seconds (both stop).
+    """
+    import rclpy
+
+    node = rclpy.create_node(f"psp_launch_probe_{os.getpid()}", context=context,
+                             start_parameter_services=False, enable_rosout=False)
+    try:
+        deadline = time.monotonic() + DISCOVERY_S
+        while time.monotonic() < deadline:
+            if world_state_publishers(node):
+                launcher.say(another_match_text(
+                    launcher.env, f"a node publishes {topics.WORLD_STATE}; nothing was "
+                                  f"started"))
+                return True
+            time.sleep(0.05)
+        return False
+    finally:
+        node.destroy_node()
+
+
+class Monitor:
+    """The launcher's own node: status line, swap requests, child supervision."""
+
+    def __init__(self, launcher: Launcher, context: Any) -> None:
+        from diagnostic_msgs.msg import DiagnosticArray
+        from psp_ros_msgs.msg import PlanStatus
+        from rclpy.node import Node
+        from rclpy.task import Future
+        from std_msgs.msg import String
+
+        from psp_ros.ros import qos
+        from psp_ros.ros.runtime import make_executor
+        from psp_ros.ros.status import StatusBoard
+
+        self.launcher = launcher
+        self.node = Node(topics.LAUNCHER_NODE, namespace=topics.NAMESPACE, context=context)
+        self.executor = make_executor(context=context)
+        self.executor.add_node(self.node)
+        self.done = Future()
+        self.code = 0
+        self._diag: dict[str, str] = {}
+        self._since_swap: tuple[int, int, int] | None = None  # (cycle, score) at the last
+        self._String = String
+        self.board = StatusBoard(launcher.cfg.players)
+        launcher._board = self.board
+        for unum in launcher.cfg.players:
+            self.node.create_subscription(PlanStatus, topics.player_status(unum),
+                                          self._on_status, qos.STATUS_SUB_QOS)
+        # The status line comes from /diagnostics (1 Hz), not from /psp/world_state: a
+        # reader of the per-cycle stream costs the referee one more send every cycle
+        # and this process a wake-up per cycle, on a machine whose cores the match needs.
+        self.node.create_subscription(DiagnosticArray, topics.DIAGNOSTICS, self._on_diag,
+                                      qos.DIAGNOSTICS_QOS)
+        self.node.create_subscription(String, topics.SWAP_REQUEST, self._on_swap,
+                                      qos.CONTROL_QOS)
+        self._swap_result = self.node.create_publisher(String, topics.SWAP_RESULT,
+                                                       qos.CONTROL_QOS)
+        self._started = time.monotonic()
+        self._last_graph_check = 0.0
+        self._status_every = 0.5 if (launcher.status_stream is not None
+                                     and launcher.status_stream.isatty()) else 5.0
+        self._last_status = 0.0
+        self._warned_publishers = False
+        self.node.create_timer(POLL_S, self._tick)
+
+    def _on_status(self, msg: Any) -> None:
+        from psp_ros.ros.status import status_from_msg
+
+        self.board.add(status_from_msg(msg))
+
+    def _on_diag(self, msg: Any) -> None:
+        for status in msg.status:
+            if status.name == "psp_ros: referee":
+                self._diag = {kv.key: kv.value for kv in status.values}
+
+    def _on_swap(self, msg: Any) -> None:
+        try:
+            cycle: int | None = int(self._diag["cycle"])
+        except (KeyError, ValueError):
+            cycle = None  # before the referee's first /diagnostics
+        result = self.launcher.swap_opponent(msg.data.strip(), at_cycle=cycle)
+        if result.startswith("ok") and cycle is not None:
+            with contextlib.suppress(KeyError, ValueError):
+                self._since_swap = (cycle, int(self._diag["score_left"]),
+                                    int(self._diag["score_right"]))
+        self._swap_result.publish(self._String(data=result))
+
+    def _tick(self) -> None:
+        launcher = self.launcher
+        if launcher._stop_signal is not None:
+            launcher.say(f"stopping (signal {signal.Signals(launcher._stop_signal).name})")
+            self.code = 128 + launcher._stop_signal
+            self.done.set_result(True)
+            return
+        from psp_ros.ros.runtime import EXIT_CONFIG
+
+        referee = launcher.children.get("referee")
+        for child in launcher.children.values():
+            if not child.running() and not child.reported and child is not referee:
+                child.reported = True
+                code = child.proc.returncode
+                if code == EXIT_CONFIG:
+                    # It refused its parameters, and would again: without it the match
+                    # would only play on with no-ops, a lockstep timeout a cycle.
+                    launcher.say(f"error: {child.name} refused its configuration"
+                                 f"{last_words(child.log_path)}; stopping the match (see "
+                                 f"{child.log_path})")
+                    self.code = EXIT_CONFIG
+                    self.done.set_result(True)
+                    return
+                if code != 0:
+                    launcher.say(f"{child.name} {exit_text(code, child.log_path)}; see "
+                                 f"{child.log_path}")
+                    if launcher.respawn(child):
+                        launcher.say(f"{child.name} started again ({child.respawns} of "
+                                     f"{launcher.cfg.respawn})")
+        if self._recorder_gone_before_kick_off():
+            self.code = 1
+            self.done.set_result(True)
+            return
+        if referee is not None and not referee.running():
+            self.code = referee.proc.returncode
+            if self.code != 0:
+                launcher.say(f"referee {exit_text(self.code, referee.log_path)}; see "
+                             f"{referee.log_path}")
+            self.done.set_result(True)
+            return
+        now = time.monotonic()
+        if now - self._started < ANOTHER_MATCH_WINDOW_S \
+                and now - self._last_graph_check >= 1.0:
+            self._last_graph_check = now
+            if self._another_match():
+                self.code = 1
+                self.done.set_result(True)
+                return
+        self._warn_other_publishers()
+        if now - self._last_status >= self._status_every:
+            self._last_status = now
+            line = self.status_line()
+            if line:
+                launcher.show_status(line)
+
+    def _recorder_gone_before_kick_off(self) -> bool:
+        """Whether the recorder has ended while the referee still waits for it to kick
+        off: it would wait ``startup_timeout`` for nothing, then play a match whose
+        recording was asked for and will not be made. (A recorder that ends after the
+        kick-off leaves the match to go on: the launch then exits 1, saying why.)"""
+        recorder = self.launcher.children.get("recorder")
+        if recorder is None or recorder.running() or self._diag.get("cycle", "0") != "0":
+            return False
+        self.launcher.say(f"error: the recorder ended before the kick-off (exit code "
+                          f"{recorder.proc.returncode}), so the match cannot be recorded "
+                          f"from cycle 0: stopping (`--no-record` plays without a recording)")
+        return True
+
+    def _warn_other_publishers(self) -> None:
+        """Once, when the referee reports that another node publishes the world state
+        (after our first seconds a match goes on, but the players follow whichever
+        cycle is newest)."""
+        try:
+            publishers = int(self._diag.get("world_state_publishers", "1"))
+        except ValueError:
+            return
+        if publishers > 1 and not self._warned_publishers:
+            self._warned_publishers = True
+            from psp_ros.ros.transport import domain_shown
+
+            self.launcher.say(
+                f"warning: {publishers} publishers of {topics.WORLD_STATE}: another "
+                f"referee or a bag replay is in ROS_DOMAIN_ID "
+                f"{domain_shown(self.launcher.env)}; {topics.RIVAL_WORLD_STATE}")
+
+    def _another_match(self) -> bool:
+        """In our first seconds: does a second node publish the world state (another
+        match here)?
+
+        Two matches in one ROS domain hear each other's topics, and the one starting
+        stalls; it stops with a message instead. Only a launcher in its first
+        ``ANOTHER_MATCH_WINDOW_S`` seconds looks (discovery takes a second or two), so
+        a match that has been running longer never stops for a newcomer. (Waiting for
+        our own kick-off instead was not enough: the newcomer's players can answer, and
+        its referee kick off, before the other referee has been discovered.)
+        """
+        publishers = world_state_publishers(self.node)
+        if publishers < 2:
+            return False
+        self.launcher.say(another_match_text(
+            self.launcher.env, f"{publishers} publishers of {topics.WORLD_STATE}"))
+        return True
+
+    def status_line(self) -> str | None:
+        """The live status line, from the referee's last /diagnostics (None before it)."""
+        d = self._diag
+        try:
+            cycle, left, right = (int(d[k]) for k in ("cycle", "score_left", "score_right"))
+        except (KeyError, ValueError):
+            return None
+        from psp_ros.experiments.match import goals_per_100s
+
+        swaps = self.launcher.swaps
+        opponent = swaps[-1][1] if swaps else self.launcher.cfg.away
+        parts = [
+            f"cycle {cycle} ({cycle / CYCLES_PER_SECOND:.0f} s)",
+            d.get("play_mode", "?"),
+            f"score {left}-{right} v {opponent}",
+        ]
+        since = self._since_swap
+        if since is None or cycle <= since[0]:
+            parts.append(f"goals/100s {goals_per_100s(left, cycle):.2f}-"
+                         f"{goals_per_100s(right, cycle):.2f}")
+        else:  # the rate against the opponent now on, not both together
+            c0, l0, r0 = since
+            parts.append(f"goals/100s since the swap {goals_per_100s(left - l0, cycle - c0):.2f}"
+                         f"-{goals_per_100s(right - r0, cycle - c0):.2f}")
+        latest = self.board.latest
+        if latest is not None:
+            from psp_ros.ros.status import theta_text
+
+            if self.launcher.learns:  # random-plans reports decisions, but learns nothing
+                # as of the last decision (PlanStatus): the summary's is the final one
+                parts.append(f"theta@{latest['decision_index']} "
+                             f"{theta_text(latest['theta'], 3)}")
+            parts.append(self.board.agreement().brief())
+        parts.append(f"misses {d.get('misses_total', '?')}")
+        parts.append(f"{d.get('cycles_per_second', '?')} cycles/s")
+        return "  ".join(parts)
+
+    def spin(self) -> int:
+        from psp_ros.ros.runtime import spin_until
+
+        spin_until(self.executor, self.done)
+        return self.code
+
+    def destroy(self) -> None:
+        with contextlib.suppress(Exception):
+            self.executor.shutdown()
+        with contextlib.suppress(Exception):
+            self.node.destroy_node()

@@ -1,0 +1,254 @@
+"""What a launched match says when it is over: the referee's summary for a human, the
+final theta and the agreement of the players' learners, the goal-rate plot
+(RUN_DIR/goal_rate.png), the recorder's account of its bag, and the summary's JSON line.
+"""
+
+from __future__ import annotations
+
+import itertools
+import json
+import math
+from collections.abc import Sequence
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+from psp_ros.launch.processes import last_words
+from psp_ros.sim.state import CYCLES_PER_SECOND
+
+if TYPE_CHECKING:
+    from psp_ros.launch.supervisor import Launcher
+
+GOALS_SHOWN = 12  # a long match's goals line names the first and last few
+
+
+def report_match(launcher: Launcher, summary: dict[str, Any], code: int) -> int:
+    """Print the end of a match whose referee left ``summary``; the launch's exit code
+    (``code``, or 1 where the learners disagree or an asked-for bag is missing)."""
+    launcher.say(format_summary(summary))
+    for (cycle, team), (asked, _) in zip(swap_cycles(summary, launcher.swaps),
+                                         launcher.swaps, strict=True):
+        # The swap line gave the cycle it was asked near; this is the first the new
+        # opponent answered, where the plot marks it (known when the opponents'
+        # answers had a gap: not when the lockstep wait covered the new one's start).
+        if cycle != (asked or 0):
+            launcher.say(f"opponent {team} played from cycle {cycle}")
+    if not report_learners(launcher, summary) and code == 0:
+        code = 1
+    report_plot(launcher, summary)
+    if not report_bag(launcher) and code == 0:
+        code = 1  # asked for a recording, and there is none to read
+    print(json.dumps(summary), file=launcher.out, flush=True)
+    return code
+
+
+def final_agreement(launcher: Launcher) -> Any:
+    """The Agreement of the players' final statuses (files), else of the live board."""
+    from psp_ros.ros.status import Agreement, read_final_statuses
+
+    finals = read_final_statuses(launcher.run_dir, launcher.cfg.players)
+    board = launcher._board
+    live = board is not None and board.latest is not None
+    if finals:
+        cycles = sorted({int(r.get("cycle", -1)) for r in finals.values()})
+        if len(cycles) > 1 and live:
+            # Stopped mid-match: a player's learner state moves every cycle, so
+            # players that stopped a cycle apart differ; compare what each
+            # published at the last decision they all reached.
+            launcher.say(f"stopped before the end, the players at cycles {cycles[0]}-"
+                         f"{cycles[-1]}: checking the last decision all of them reported")
+            return board.agreement()
+        return Agreement(tuple(launcher.cfg.players), finals)
+    if live:
+        return board.agreement()
+    return None
+
+
+def report_learners(launcher: Launcher, summary: dict[str, Any]) -> bool:
+    """Print the final theta and whether the learners agree; False if they do not.
+
+    Nothing to say (True) when the home team has no learner status. A match that
+    reached TIME_OVER must end with every player at the same decision and digest.
+    """
+    agreement = final_agreement(launcher)
+    if agreement is None:
+        return True
+    from psp_ros.ros.status import theta_text
+
+    if launcher.learns:
+        # theta moves every update_every cycles, the live line's at each decision:
+        # say which moment this one is (the end, or the last decision all reported).
+        records = agreement.statuses.values()
+        cycles = {int(r.get("cycle", -1)) for r in records}
+        when = (f"at the end (cycle {cycles.pop()})"
+                if len(cycles) == 1 and all("time_over" in r for r in records)
+                else f"at decision {agreement.decision_index}")
+        theta = agreement.theta()
+        launcher.say(f"theta {when}: {theta_text(theta, 6) if theta is not None else '?'}")
+    launcher.say(agreement.text())
+    run_dir = launcher.run_dir
+    policies = sorted(run_dir.glob("policy_player_*.yaml"))
+    if policies:
+        when = "" if summary.get("time_over", False) else \
+            ", each at its player's last cycle (stopped before TIME_OVER)"
+        launcher.say(f"policies: {run_dir / 'policy_player_N.yaml'} ({len(policies)} "
+                     f"files{when}); psp-ros match --policy-in or policy_in: reads one")
+    return agreement.agree or not summary.get("time_over", False)
+
+
+def report_plot(launcher: Launcher, summary: dict[str, Any]) -> None:
+    cfg = launcher.cfg
+    if cfg.plot_window <= 0 or not summary.get("cycles"):
+        return
+    try:
+        plot_goal_rate(summary, launcher.plot_path, cfg.plot_window, (cfg.home, cfg.away),
+                       swaps=launcher.swaps)
+    except Exception as exc:  # a plot must never cost the match's result
+        launcher.say(f"goal-rate plot not written: {type(exc).__name__}: {exc}")
+        return
+    launcher.say(f"goal-rate plot: {launcher.plot_path}")
+
+
+def report_bag(launcher: Launcher) -> bool:
+    """The recorder's own account of the bag (it has stopped by now), if recording;
+    False when it ended without closing one (a killed recorder leaves no readable
+    bag: rosbags writes the bag's index and metadata.yaml when it closes)."""
+    recorder = launcher.children.get("recorder")
+    if recorder is None:
+        return True
+    bag = launcher.bag_path
+    text = recorder.log_path.read_text(errors="replace")
+    at = text.rfind("bag: ")
+    if at < 0 or not (bag / "metadata.yaml").is_file():
+        launcher.say(f"error: the recorder ended without closing its bag (exit code "
+                     f"{recorder.proc.returncode}{last_words(recorder.log_path)}): "
+                     f"{bag} is not readable; see {recorder.log_path}")
+        return False
+    launcher.say(text[at:].rstrip() + f"\n  (psp-ros bag info {bag})")
+    return True
+
+
+def goals_text(goals: list[list[Any]]) -> str:
+    """``goals: 354 left, 569 left, ...`` (cycle and scorer); a long list is cut in the
+    middle, with the count (every goal is in summary.json)."""
+    named = [f"{c} {side}" for c, side in goals]
+    if len(named) > GOALS_SHOWN:
+        half = GOALS_SHOWN // 2
+        named = [*named[:half], f"... {len(goals) - GOALS_SHOWN} more (summary.json) ...",
+                 *named[-half:]]
+    return f"goals: {', '.join(named) or 'none'}" + (f" ({len(goals)})" if goals else "")
+
+
+def format_summary(s: dict[str, Any]) -> str:
+    """The referee's summary for a human (the JSON line follows it)."""
+    cycles = s.get("cycles", 0)
+    score = s.get("score", [0, 0])
+    rate = [100.0 * g / (cycles / CYCLES_PER_SECOND) if cycles else 0.0 for g in score]
+    misses = s.get("misses", {})
+    dropped = {k: v for k, v in s.get("dropped", {}).items() if v}
+    lines = [
+        f"final: {score[0]} - {score[1]} after {cycles} cycles "
+        f"({cycles / CYCLES_PER_SECOND:.0f} s simulated, seed {s.get('seed')}, "
+        f"{s.get('mode')}); goals per 100 s {rate[0]:.2f} - {rate[1]:.2f}",
+        goals_text(s.get("goals", [])),
+        f"misses: {misses.get('total', 0)} in {misses.get('cycles', 0)} cycles; dropped "
+        f"messages: {', '.join(f'{k} {v}' for k, v in dropped.items()) or 'none'}; "
+        f"answers to republished cycles: {s.get('repeats', 0)} (late answers to a cycle "
+        f"the referee sent again, not errors)",
+        "commands: " + ", ".join(f"{k} {v}" for k, v in s.get("command_stats", {}).items()),
+        f"speed: {s.get('cycles_per_second', 0)} cycles/s over {s.get('wall_seconds', 0)} s",
+    ]
+    return "\n".join(lines)
+
+
+def goal_rate_windows(summary: dict[str, Any], window_s: float
+                      ) -> tuple[list[float], list[float], list[float]]:
+    """(window edges in simulated minutes, left rates, right rates): goals per 100 s.
+
+    Windows of ``window_s`` simulated seconds from kick-off; the rest of the match
+    is a last, shorter window (merged into the one before if under half a window),
+    its rate taken over its own length. A goal counts in the window of the cycle it
+    was scored (start < cycle <= end).
+    """
+    from psp_ros.experiments.metrics import goals_in_windows, goals_per_100s
+
+    cycles = int(summary.get("cycles", 0))
+    if cycles <= 0:
+        return [0.0], [], []
+    width = max(1, round(window_s * CYCLES_PER_SECOND))
+    edges = [*range(0, cycles, width), cycles]
+    if len(edges) > 2 and edges[-1] - edges[-2] < width / 2:
+        del edges[-2]
+    goals = summary.get("goals", [])
+    rates = {}
+    for side in ("left", "right"):
+        counts = goals_in_windows([c for c, s in goals if s == side], edges)
+        rates[side] = [goals_per_100s(n, hi - lo)
+                       for n, (lo, hi) in zip(counts, itertools.pairwise(edges), strict=True)]
+    minutes = [e / CYCLES_PER_SECOND / 60.0 for e in edges]
+    return minutes, rates["left"], rates["right"]
+
+
+def swap_cycles(summary: dict[str, Any], swaps: Sequence[tuple[int | None, str]]
+                ) -> list[tuple[int, str]]:
+    """(cycle, team) of each swap: the first cycle the new opponent answered, i.e. the
+    end of the first gap in the opponent's answers (the referee's ``right_gaps``) that
+    ends at or after the cycle the swap was asked at and begins before the next swap
+    was asked; the asked-at cycle itself (0 if unknown) when no such gap is there (a
+    lockstep wait long enough to cover the new opponent's start leaves none)."""
+    gaps = summary.get("misses", {}).get("right_gaps", [])
+    asked = [0 if cycle is None else cycle for cycle, _ in swaps]
+    out, used = [], 0
+    for i, (_, team) in enumerate(swaps):
+        until = asked[i + 1] if i + 1 < len(swaps) else math.inf
+        k = next((k for k in range(used, len(gaps))
+                  if gaps[k][1] >= asked[i] and gaps[k][0] < until), None)
+        if k is None:
+            out.append((asked[i], team))
+        else:
+            out.append((int(gaps[k][1]) + 1, team))
+            used = k + 1
+    return out
+
+
+def plot_goal_rate(summary: dict[str, Any], path: Path, window_s: float = 30.0,
+                   names: tuple[str, str] = ("left", "right"),
+                   swaps: Sequence[tuple[int | None, str]] = ()) -> Path:
+    """Write the goal rate over the match (both teams) as a PNG; matplotlib, Agg.
+
+    ``swaps`` (the launcher's: asked-at cycle, new team) are marked where each new
+    opponent took over, and the right side's label names every opponent in turn."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    minutes, left, right = goal_rate_windows(summary, window_s)
+    score = summary.get("score", [0, 0])
+    marks = swap_cycles(summary, swaps)
+    away = " → ".join([names[1], *(team for _, team in marks)])
+    fig, ax = plt.subplots(figsize=(8, 4), dpi=100)
+    try:
+        for rates, name, side, goals in ((left, names[0], "left", score[0]),
+                                         (right, away, "right", score[1])):
+            ax.stairs(rates, minutes, linewidth=2,
+                      label=f"{name} ({side}): {goals} goal{'' if goals == 1 else 's'}")
+        for cycle, team in marks:
+            x = cycle / CYCLES_PER_SECOND / 60
+            ax.axvline(x, color="grey", linestyle="--", linewidth=1)
+            ax.annotate(f" {team}", (x, 0.01), xycoords=("data", "axes fraction"),
+                        va="bottom", fontsize=8, color="grey")  # the legend is at the top
+        ax.set_xlabel("simulated time (minutes)")
+        ax.set_ylabel(f"goals per 100 s (windows of {window_s:g} s)")
+        ax.set_title(f"goal rate, seed {summary.get('seed')}, {summary.get('mode')}: "
+                     f"{score[0]} - {score[1]} after {summary.get('cycles', 0)} cycles")
+        ax.set_xlim(minutes[0], minutes[-1])
+        ax.set_ylim(0, 1.3 * max([*left, *right, 1.0]))  # headroom for the legend
+        ax.grid(alpha=0.3)
+        ax.legend(loc="upper left", ncols=2)
+        fig.tight_layout()
+        tmp = path.with_name(path.stem + ".tmp.png")
+        fig.savefig(tmp)
+        tmp.replace(path)
+    finally:
+        plt.close(fig)
+    return path
