@@ -34,6 +34,11 @@ COMPARED_KEYS = ("cycles", "score", "goals", "command_stats", "restarts", "state
 """The fields that must agree between a distributed and a headless match of one seed."""
 
 
+def compared(summary: Mapping[str, Any]) -> dict[str, Any]:
+    """The ``COMPARED_KEYS`` of a summary: equal for two runs of the same match."""
+    return {k: summary[k] for k in COMPARED_KEYS}
+
+
 def state_digest(state: WorldState) -> str:
     """SHA-256 over cycle, score, owner and the raw float64 bytes of the world's arrays."""
     h = hashlib.sha256()

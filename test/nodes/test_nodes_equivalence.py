@@ -9,7 +9,7 @@ from nodes_harness import read_summary
 
 from psp_ros.experiments.match import Match
 from psp_ros.sim.config import load_sim_config
-from psp_ros.sim.summary import COMPARED_KEYS, headless_summary
+from psp_ros.sim.summary import compared, headless_summary
 
 CYCLES = 3000
 
@@ -31,9 +31,9 @@ def test_distributed_match_equals_headless(launch: Callable, players_per_process
 
     match = Match("non-planning", away, load_sim_config(), seed)
     match.run(CYCLES)
-    expected = headless_summary(match)
+    expected = compared(headless_summary(match))
 
     assert summary["time_over"] is True
     assert summary["misses"]["total"] == 0, summary["misses"]
-    assert {k: summary[k] for k in COMPARED_KEYS} == expected
+    assert compared(summary) == expected
     assert summary["goals"], "a match with no goal proves little: pick another seed"

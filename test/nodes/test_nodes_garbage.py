@@ -17,7 +17,7 @@ from psp_ros.experiments.match import Match
 from psp_ros.ros.brain import make_home_team
 from psp_ros.sim.config import SimConfig, load_sim_config
 from psp_ros.sim.state import Commands, WorldState
-from psp_ros.sim.summary import COMPARED_KEYS, headless_summary
+from psp_ros.sim.summary import compared, headless_summary
 from psp_ros.teams import Team
 
 PEER = str(Path(__file__).with_name("garbage_peer.py"))
@@ -66,7 +66,7 @@ def test_garbage_is_counted_and_changes_nothing_else(spawn: Callable, tmp_path: 
     cfg = load_sim_config()
     match = Match(GarbageLast(cfg, SEED), "opp_a", cfg, SEED)
     match.run(CYCLES)
-    expected = headless_summary(match)
+    expected = compared(headless_summary(match))
 
     assert summary["time_over"] is True
     assert summary["misses"]["total"] == 0, summary["misses"]
@@ -75,7 +75,7 @@ def test_garbage_is_counted_and_changes_nothing_else(spawn: Callable, tmp_path: 
     stats = summary["command_stats"]
     assert stats["rejected"] >= CYCLES * 3 // 4 - 1
     assert stats["clamped"] >= CYCLES // 4 - 1
-    assert {k: summary[k] for k in COMPARED_KEYS} == expected
+    assert compared(summary) == expected
     # Wrong cycle, unknown unum, the other team's side, undecodable bytes: dropped before
     # use, counted.
     dropped = summary["dropped"]

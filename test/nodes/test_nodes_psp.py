@@ -26,7 +26,7 @@ from psp_ros.config import load_yaml
 from psp_ros.experiments.match import Match
 from psp_ros.ros.status import read_final_statuses
 from psp_ros.sim.config import load_sim_config
-from psp_ros.sim.summary import COMPARED_KEYS, headless_summary
+from psp_ros.sim.summary import compared, headless_summary
 
 CYCLES = 3000
 SEED = 1
@@ -69,7 +69,7 @@ def test_distributed_psp_equals_headless(launch: Callable, ros_env: dict[str, st
 
     assert summary["time_over"] is True
     assert summary["misses"]["total"] == 0, summary["misses"]
-    assert {k: summary[k] for k in COMPARED_KEYS} == headless_summary(match)
+    assert compared(summary) == compared(headless_summary(match))
     assert summary["goals"], "a match with no goal proves little: pick another seed"
 
     finals = read_final_statuses(run_dir)

@@ -11,7 +11,7 @@ from nodes_harness import children_of, read_summary, wait_for
 
 from psp_ros.experiments.match import Match
 from psp_ros.sim.config import load_sim_config
-from psp_ros.sim.summary import COMPARED_KEYS, headless_summary
+from psp_ros.sim.summary import compared, headless_summary
 
 CYCLES = 1500
 
@@ -37,4 +37,4 @@ def test_crashed_player_is_respawned_and_the_match_is_unchanged(launch: Callable
     assert summary["misses"]["total"] == 0, summary["misses"]
     match = Match("non-planning", "opp_a", load_sim_config(), 1)
     match.run(CYCLES)
-    assert {k: summary[k] for k in COMPARED_KEYS} == headless_summary(match)
+    assert compared(summary) == compared(headless_summary(match))

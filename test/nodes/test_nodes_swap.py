@@ -34,7 +34,7 @@ from psp_ros.ros.brain import make_away_team
 from psp_ros.ros.status import read_final_statuses
 from psp_ros.sim.config import load_sim_config
 from psp_ros.sim.state import N_PER_TEAM, Commands, WorldState
-from psp_ros.sim.summary import COMPARED_KEYS, headless_summary
+from psp_ros.sim.summary import compared, headless_summary
 from psp_ros.teams import Team
 
 SEED = 1
@@ -135,7 +135,7 @@ def test_swap_opponent_mid_match(launch: Callable, ros_env: dict[str, str]) -> N
 
     # The replay: every cycle was played, by the players and their learners, once.
     match, theta_at_swap = replay(from_cycle, gaps)
-    assert {k: summary[k] for k in COMPARED_KEYS} == headless_summary(match)
+    assert compared(summary) == compared(headless_summary(match))
     learner = match.home.chooser
     theta = [float(w) for w in learner.theta]
     assert theta != theta_at_swap, "theta did not move after the swap: a weak check"

@@ -15,7 +15,7 @@ from nodes_harness import python_module, read_summary, wait_for
 from psp_ros.experiments.match import Match
 from psp_ros.launch.monitor import ANOTHER_MATCH_WINDOW_S
 from psp_ros.sim.config import load_sim_config
-from psp_ros.sim.summary import COMPARED_KEYS, headless_summary
+from psp_ros.sim.summary import compared, headless_summary
 
 # The first match has no cycle limit and is stopped by hand (SIGINT) once the second
 # launcher has given up, so it is running whenever the second looks, at any machine
@@ -57,7 +57,7 @@ def test_a_second_match_in_the_same_domain_is_refused(launch: Callable) -> None:
     assert {k: v for k, v in summary["dropped"].items() if v} == {}
     match = Match("non-planning", "opp_a", load_sim_config(), 1)
     match.run(summary["cycles"])
-    assert {k: summary[k] for k in COMPARED_KEYS} == headless_summary(match)
+    assert compared(summary) == compared(headless_summary(match))
 
 
 @pytest.mark.ros
