@@ -44,6 +44,10 @@ def register(sub: argparse._SubParsersAction) -> None:
                    help="override the home team (e.g. psp: the learning team)")
     p.add_argument("--away", default=None, help="override the opponent team")
     p.add_argument("--quiet", action="store_true", help="no live status line")
+    p.add_argument("--json", action="store_true",
+                   help="end with the summary as one JSON line (the record psp-ros match "
+                        "--json gives, without the list of goals; the full record is "
+                        "RUN_DIR/summary.json)")
     p.add_argument("--record", action=argparse.BooleanOptionalAction, default=None,
                    help="record the match's topics to RUN_DIR/bag (rosbag2, MCAP) from "
                         "cycle 0; --no-record: not, whatever the match YAML's record says")
@@ -74,7 +78,8 @@ def run_launch(args: argparse.Namespace) -> int:
     if args.run_dir is not None:
         check_run_dir(args.run_dir)
     launcher = Launcher(cfg, args.run_dir or default_run_dir(),
-                        status_stream=None if args.quiet else sys.stderr)
+                        status_stream=None if args.quiet else sys.stderr,
+                        json_line=args.json)
     code, _ = launcher.run()
     return code
 

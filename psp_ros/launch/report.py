@@ -6,7 +6,6 @@ final theta and the agreement of the players' learners, the goal-rate plot
 from __future__ import annotations
 
 import itertools
-import json
 import math
 from collections.abc import Sequence
 from pathlib import Path
@@ -14,17 +13,16 @@ from typing import TYPE_CHECKING, Any
 
 from psp_ros.launch.processes import last_words
 from psp_ros.sim.state import CYCLES_PER_SECOND
+from psp_ros.sim.summary import summary_line, summary_text
 
 if TYPE_CHECKING:
     from psp_ros.launch.supervisor import Launcher
 
-GOALS_SHOWN = 12  # a long match's goals line names the first and last few
-
-
 def report_match(launcher: Launcher, summary: dict[str, Any], code: int) -> int:
     """Print the end of a match whose referee left ``summary``; the launch's exit code
     (``code``, or 1 where the learners disagree or an asked-for bag is missing)."""
-    launcher.say(format_summary(summary))
+    cfg = launcher.cfg
+    launcher.say(summary_text(summary, cfg.home, cfg.away))
     for (cycle, team), (asked, _) in zip(swap_cycles(summary, launcher.swaps),
                                          launcher.swaps, strict=True):
         # The swap line gave the cycle it was asked near; this is the first the new
@@ -32,13 +30,33 @@ def report_match(launcher: Launcher, summary: dict[str, Any], code: int) -> int:
         # answers had a gap: not when the lockstep wait covered the new one's start).
         if cycle != (asked or 0):
             launcher.say(f"opponent {team} played from cycle {cycle}")
-    if not report_learners(launcher, summary) and code == 0:
+    agreement = final_agreement(launcher)
+    if not report_learners(launcher, summary, agreement) and code == 0:
         code = 1
     report_plot(launcher, summary)
     if not report_bag(launcher) and code == 0:
         code = 1  # asked for a recording, and there is none to read
-    print(json.dumps(summary), file=launcher.out, flush=True)
+    if launcher.json_line:
+        record = dict(summary)
+        learner = learner_fields(agreement, launcher.learns)
+        if learner is not None:
+            record["learner"] = learner
+        print(summary_line(record), file=launcher.out, flush=True)
     return code
+
+
+def learner_fields(agreement: Any, learns: bool) -> dict[str, Any] | None:
+    """The learners' decision count, theta (hex, if they ``learn``) and digest, as
+    ``psp-ros match --json`` gives its team's; None without a learner status or where
+    the players disagree."""
+    if agreement is None or not agreement.agree or not agreement.statuses:
+        return None
+    record = agreement.statuses[min(agreement.statuses)]
+    fields: dict[str, Any] = {"decision_index": int(record["decision_index"]),
+                              "digest": str(record["digest"])}
+    if learns:
+        fields["theta_hex"] = [float(w).hex() for w in record.get("theta", ())]
+    return fields
 
 
 def final_agreement(launcher: Launcher) -> Any:
@@ -63,13 +81,12 @@ def final_agreement(launcher: Launcher) -> Any:
     return None
 
 
-def report_learners(launcher: Launcher, summary: dict[str, Any]) -> bool:
+def report_learners(launcher: Launcher, summary: dict[str, Any], agreement: Any) -> bool:
     """Print the final theta and whether the learners agree; False if they do not.
 
     Nothing to say (True) when the home team has no learner status. A match that
     reached TIME_OVER must end with every player at the same decision and digest.
     """
-    agreement = final_agreement(launcher)
     if agreement is None:
         return True
     from psp_ros.ros.status import theta_text
@@ -125,39 +142,6 @@ def report_bag(launcher: Launcher) -> bool:
         return False
     launcher.say(text[at:].rstrip() + f"\n  (psp-ros bag info {bag})")
     return True
-
-
-def goals_text(goals: list[list[Any]]) -> str:
-    """``goals: 354 left, 569 left, ...`` (cycle and scorer); a long list is cut in the
-    middle, with the count (every goal is in summary.json)."""
-    named = [f"{c} {side}" for c, side in goals]
-    if len(named) > GOALS_SHOWN:
-        half = GOALS_SHOWN // 2
-        named = [*named[:half], f"... {len(goals) - GOALS_SHOWN} more (summary.json) ...",
-                 *named[-half:]]
-    return f"goals: {', '.join(named) or 'none'}" + (f" ({len(goals)})" if goals else "")
-
-
-def format_summary(s: dict[str, Any]) -> str:
-    """The referee's summary for a human (the JSON line follows it)."""
-    cycles = s.get("cycles", 0)
-    score = s.get("score", [0, 0])
-    rate = [100.0 * g / (cycles / CYCLES_PER_SECOND) if cycles else 0.0 for g in score]
-    misses = s.get("misses", {})
-    dropped = {k: v for k, v in s.get("dropped", {}).items() if v}
-    lines = [
-        f"final: {score[0]} - {score[1]} after {cycles} cycles "
-        f"({cycles / CYCLES_PER_SECOND:.0f} s simulated, seed {s.get('seed')}, "
-        f"{s.get('mode')}); goals per 100 s {rate[0]:.2f} - {rate[1]:.2f}",
-        goals_text(s.get("goals", [])),
-        f"misses: {misses.get('total', 0)} in {misses.get('cycles', 0)} cycles; dropped "
-        f"messages: {', '.join(f'{k} {v}' for k, v in dropped.items()) or 'none'}; "
-        f"answers to republished cycles: {s.get('repeats', 0)} (late answers to a cycle "
-        f"the referee sent again, not errors)",
-        "commands: " + ", ".join(f"{k} {v}" for k, v in s.get("command_stats", {}).items()),
-        f"speed: {s.get('cycles_per_second', 0)} cycles/s over {s.get('wall_seconds', 0)} s",
-    ]
-    return "\n".join(lines)
 
 
 def goal_rate_windows(summary: dict[str, Any], window_s: float

@@ -55,6 +55,7 @@ class Launcher:
     run_dir: Path
     out: TextIO = sys.stdout
     status_stream: TextIO | None = sys.stderr  # None: no status line
+    json_line: bool = False  # end with the summary as one JSON line (--json)
     children: dict[str, Child] = field(default_factory=dict)
     opponents_started: int = 0
 

@@ -283,7 +283,7 @@ def test_an_interrupted_match_is_judged_at_the_last_decision_all_reported(tmp_pa
 def test_the_final_report_says_when_theta_is_and_only_for_a_learner(tmp_path, home,
                                                                    theta_line):
     from psp_ros.launch.config import load_match_config
-    from psp_ros.launch.report import report_learners
+    from psp_ros.launch.report import final_agreement, report_learners
     from psp_ros.launch.supervisor import Launcher
     from psp_ros.ros.status import final_status_record, write_final_status
 
@@ -293,14 +293,14 @@ def test_the_final_report_says_when_theta_is_and_only_for_a_learner(tmp_path, ho
     for u in range(1, 12):
         write_final_status(tmp_path, final_status_record(u, 3600, True,
                                                          _status(u, 72, "abcd")))
-    assert report_learners(launcher, {"time_over": True})
+    assert report_learners(launcher, {"time_over": True}, final_agreement(launcher))
     lines = out.getvalue().splitlines()
     assert lines[-1] == "11/11 players agree at decision 72: digest abcd"
     assert lines[:-1] == ([theta_line] if theta_line else [])
 
 
 def test_a_long_matchs_goals_line_names_the_first_and_last_goals():
-    from psp_ros.launch.report import goals_text
+    from psp_ros.sim.summary import goals_text
 
     assert goals_text([]) == "goals: none"
     assert goals_text([[354, "left"], [569, "right"]]) == "goals: 354 left, 569 right (2)"

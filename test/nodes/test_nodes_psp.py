@@ -8,6 +8,7 @@ learner's. While it runs, ``psp-ros team status`` sees the 11 learners agree.
 
 from __future__ import annotations
 
+import json
 import signal
 import subprocess
 from collections.abc import Callable
@@ -26,7 +27,7 @@ from psp_ros.config import load_yaml
 from psp_ros.experiments.match import Match
 from psp_ros.ros.status import read_final_statuses
 from psp_ros.sim.config import load_sim_config
-from psp_ros.sim.summary import compared, headless_summary
+from psp_ros.sim.summary import compared, headless_summary, summary_brief
 
 CYCLES = 3000
 SEED = 1
@@ -48,9 +49,9 @@ def headless_match(cycles: int = CYCLES) -> Match:
 @pytest.mark.ros
 def test_distributed_psp_equals_headless(launch: Callable, ros_env: dict[str, str]) -> None:
     # A generous lockstep time-out: any miss would (rightly) change the match.
-    launcher, run_dir = launch(home="psp", away="opp_a", seed=SEED, max_cycles=CYCLES,
-                               players_per_process=11, lockstep_timeout=10.0,
-                               learning=LEARNING)
+    launcher, run_dir = launch("launcher", "--json", home="psp", away="opp_a", seed=SEED,
+                               max_cycles=CYCLES, players_per_process=11,
+                               lockstep_timeout=10.0, learning=LEARNING)
     referee_log = run_dir / "referee.log"
     wait_for(lambda: referee_log.exists() and "kick-off" in referee_log.read_text(), 90,
              what="kick-off")
@@ -93,6 +94,13 @@ def test_distributed_psp_equals_headless(launch: Callable, ros_env: dict[str, st
     png = run_dir / "goal_rate.png"
     assert f"goal-rate plot: {png}" in out
     assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+    # --json: the last line is the record psp-ros match --json prints, the same match
+    line = json.loads(out.strip().splitlines()[-1])
+    assert line == summary_brief({**summary, "learner": line["learner"]})
+    assert line["learner"] == {"decision_index": learner.decisions,
+                               "digest": learner.state_digest(), "theta_hex": theta_hex}
+    assert f"state digest: {summary['state_digest'][:16]} " in out
 
 
 @pytest.mark.ros
