@@ -33,12 +33,10 @@ import dataclasses
 import json
 import sys
 import time
-from collections import deque
 from functools import partial
 from pathlib import Path
 from typing import Any
 
-import numpy as np
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from psp_ros_msgs.msg import PlayerCommand, TeamCommand
 from psp_ros_msgs.msg import WorldState as WorldStateMsg
@@ -54,6 +52,7 @@ from psp_ros.ros.codec import (
     sim_time,
     team_command_from_serialized,
 )
+from psp_ros.ros.lockstep import Lockstep, Receipt, Tick
 from psp_ros.ros.markers import MatchMarkers
 from psp_ros.ros.node_params import (
     LOCKSTEP,
@@ -66,15 +65,11 @@ from psp_ros.ros.recorder import parse_startup, startup_needs
 from psp_ros.ros.runtime import PspNode, node_parser, run_node_program
 from psp_ros.sim.config import SimConfig, load_sim_config
 from psp_ros.sim.referee import PHYSICS_STREAM, Referee, load_kernels, match_streams
-from psp_ros.sim.state import N_PER_TEAM, N_PLAYERS, UNUMS, Commands, Side, WorldState
+from psp_ros.sim.state import UNUMS, WorldState
 from psp_ros.sim.summary import summary_record
 
-_SIDE_LEFT, _SIDE_RIGHT = int(Side.LEFT), int(Side.RIGHT)
 _TICK_S = 0.25  # before kick-off: republish cycle 0 this often
 _REPUBLISH_S = 0.5  # in the match: an open lockstep cycle older than this is published again
-_REPUBLISHED_KEPT = 16  # the last republished cycles: late repeats of older ones are drops
-_DROP_KEYS = ("wrong_side", "unknown_unum", "not_controlled", "stale_cycle", "future_cycle",
-              "duplicate", "malformed")
 _MALFORMED_LOG_S = 5.0  # a stream of undecodable commands is logged once per this period
 _BAD_COMMAND_LOG_S = 5.0  # so are dropped, rejected and clamped commands
 _PLAYER_TOPICS = ("", *(topics.player_command(u) for u in UNUMS))
@@ -119,27 +114,14 @@ class RefereeNode(PspNode):
         load_kernels(config)  # before kick-off, not in the first (timed) cycle
         self.referee = Referee(config, match_streams(p["seed"])[PHYSICS_STREAM])
         self.lockstep = p["mode"] == LOCKSTEP
-        self._controlled = np.zeros(N_PER_TEAM, dtype=bool)
-        self._controlled[[u - 1 for u in p["left_unums"]]] = True
         self._expect_right = bool(p["expect_opponent"])
-        # Per cycle: what we still wait for, and the commands held so far (22 rows).
-        self._cmd = Commands.idle(N_PLAYERS)
-        self._held = np.zeros(N_PER_TEAM, dtype=bool)
-        self._held_right = False
-        self._missing = 0
-        self._waiting = False
-        self._deadline_at = 0.0
-        # Counters (never silent): misses per left unum and for the right team, drops.
-        self.misses_left = np.zeros(N_PER_TEAM, dtype=np.int64)
-        # [first, last] cycles of each run of cycles the opponent missed: a swap (or a
-        # crash) shows as one, which the launcher's goal-rate plot marks.
-        self.right_gaps: list[list[int]] = []
-        self.missed_cycles = 0
-        self.dropped = dict.fromkeys(_DROP_KEYS, 0)
+        # The protocol: when to step, what to republish, what is a miss, a drop, a repeat.
+        self.protocol = Lockstep(p["left_unums"], self._expect_right,
+                                 timeout=p["lockstep_timeout"], republish_after=_REPUBLISH_S,
+                                 startup_timeout=p["startup_timeout"], now=time.monotonic(),
+                                 lockstep=self.lockstep)
         self._bad_seen = (0, 0)  # physics stats (rejected, clamped) last looked at
         self._said_at: dict[str, float] = {}  # kind of bad command: when last logged
-        self.repeats = 0  # answers to a republished cycle: the protocol, not a fault
-        self._republished: deque[int] = deque(maxlen=_REPUBLISHED_KEPT)
         self._started_at: float | None = None
         self._started_cycle = 0
         self._ended_at: float | None = None
@@ -167,12 +149,10 @@ class RefereeNode(PspNode):
             self._pub_markers = self.create_publisher(MarkerArray, topics.MARKERS,
                                                       qos.MARKERS_QOS)
             self.create_wall_timer(p["markers_period"], self._publish_markers)
-        self._startup_deadline = time.monotonic() + p["startup_timeout"]
         self.create_wall_timer(_TICK_S, self._on_tick)
         self._step_timer = self.create_wall_timer(
             p["lockstep_timeout"] if self.lockstep else p["cycle_period"], self._on_step_timer)
         self._step_timer.cancel()
-        self._startup = True
         self._recorder_has: set[str] | None = None
         if p["wait_for_recorder"]:
             self.create_subscription(String, topics.RECORDER_STARTUP,
@@ -186,36 +166,22 @@ class RefereeNode(PspNode):
     # --- the cycle --------------------------------------------------------------------
     def _open_cycle(self) -> None:
         """Publish the current state and start waiting for its commands."""
-        cmd = self._cmd
-        cmd.kind[:] = 0
-        cmd.power[:] = 0.0
-        cmd.direction[:] = 0.0
-        self._held[:] = ~self._controlled
-        self._held_right = not self._expect_right
-        self._missing = int(np.count_nonzero(self._controlled)) + int(self._expect_right)
-        self._waiting = True
+        self.protocol.open(self._state.cycle, time.monotonic())
         self._publish_state(self._state)
-        self._opened_at = time.monotonic()
-        if self.lockstep and not self._startup:
-            self._deadline_at = time.monotonic() + self.p["lockstep_timeout"]
+        if self.lockstep and not self.protocol.starting:
             self._step_timer.reset()
-            if self._missing == 0:
+            if self.protocol.due:
                 self._advance()
 
     def _advance(self) -> None:
         """Step the Referee with the held commands; a missing node gets a no-op, counted."""
-        if not self._waiting:
+        if not self.protocol.waiting:
             return
-        self._waiting = False
-        if self._missing:
-            self.missed_cycles += 1
-            self.misses_left += ~self._held
-            if not self._held_right:
-                self._note_right_gap(self._state.cycle)
+        commands = self.protocol.close()
         if self._started_at is None:
             self._started_at = time.perf_counter()
             self._started_cycle = self.referee.cycle
-        self._state = self.referee.step(self._cmd)
+        self._state = self.referee.step(commands)
         stats = self.referee.physics.stats
         if stats.rejected != self._bad_seen[0] or stats.clamped != self._bad_seen[1]:
             self._say_sanitised(stats.rejected, stats.clamped)
@@ -248,30 +214,25 @@ class RefereeNode(PspNode):
     def _on_step_timer(self) -> None:
         if not self.lockstep:
             self._advance()
-        elif self._waiting and time.monotonic() >= self._deadline_at - 1e-3:
+        elif self.protocol.deadline(time.monotonic()):
             # (A timer event queued before the last reset is stale: the check skips it.)
             self._advance()
 
     def _on_tick(self) -> None:
         """Republish the open cycle for nodes that joined (or restarted) since."""
-        now = time.monotonic()
-        if self._startup:
-            if (self._missing == 0 and self._recorder_ready()) \
-                    or now >= self._startup_deadline:
-                if self._missing:
-                    self.get_logger().warning(
-                        f"kick-off without {self._missing_names()} after "
-                        f"{self.p['startup_timeout']} s")
-                if not self._recorder_ready():
-                    self.get_logger().warning(
-                        f"kick-off without the recorder after {self.p['startup_timeout']} s: "
-                        f"it records from when it joins")
-                self._kick_off()
-            else:
-                self._republish()
-        elif self.lockstep and self._waiting and now - self._opened_at >= _REPUBLISH_S:
-            self._republish()
-            self._opened_at = now
+        action = self.protocol.tick(time.monotonic(), ready=self._recorder_ready())
+        if action is Tick.REPUBLISH:
+            self._publish_state(self._state)
+        elif action is Tick.KICK_OFF:
+            if self.protocol.missing:
+                self.get_logger().warning(
+                    f"kick-off without {', '.join(self.protocol.missing_names())} after "
+                    f"{self.p['startup_timeout']} s")
+            if not self._recorder_ready():
+                self.get_logger().warning(
+                    f"kick-off without the recorder after {self.p['startup_timeout']} s: "
+                    f"it records from when it joins")
+            self._kick_off()
 
     def _recorder_ready(self) -> bool:
         """With wait_for_recorder: whether the recorder has said it holds cycle 0's world
@@ -284,8 +245,9 @@ class RefereeNode(PspNode):
             return False  # not heard from the recorder (a recorder by hand does not count)
         # What the nodes that answered sent (at kick-off that is every node, unless
         # startup_timeout ran out; then a node that never answered is its own warning).
-        answered = np.flatnonzero(self._held & self._controlled) + 1
-        return startup_needs(answered.tolist(), self._expect_right and self._held_right) \
+        protocol = self.protocol
+        return startup_needs(protocol.answered_unums(),
+                             self._expect_right and protocol.held_right) \
             <= self._recorder_has
 
     def _on_recorder_startup(self, msg: Any) -> None:
@@ -296,15 +258,9 @@ class RefereeNode(PspNode):
             self.get_logger().info(f"recorder {name} is listening")
         self._recorder_has = has
 
-    def _republish(self) -> None:
-        cycle = self._state.cycle
-        if not self._republished or self._republished[-1] != cycle:
-            self._republished.append(cycle)
-        self._publish_state(self._state)
-
     def _kick_off(self) -> None:
-        self._startup = False
-        if self._missing == 0:
+        self.protocol.kick_off()
+        if not self.protocol.missing:
             self.get_logger().info("all nodes answered: kick-off")
         if self.lockstep:
             self._advance()
@@ -312,50 +268,19 @@ class RefereeNode(PspNode):
             self._step_timer.reset()
 
     # --- receiving ------------------------------------------------------------------------
-    def _accept(self, cycle: int, topic: str) -> bool:
-        if not self._waiting or cycle != self._state.cycle:
-            if cycle in self._republished and cycle <= self._state.cycle:
-                self.repeats += 1  # a late repeat of a republished cycle
-                return False
-            key = "stale_cycle" if cycle < self._state.cycle or not self._waiting \
-                else "future_cycle"
-            self._drop(key, topic)
-            return False
-        return True
-
     def _malformed(self, topic: str, exc: ValueError) -> None:
-        self.dropped["malformed"] += 1
+        self.protocol.malformed()
         self.get_logger().warning(f"undecodable message on {topic} dropped: {exc}",
                                   throttle_duration_sec=_MALFORMED_LOG_S)
 
     def _on_player_command(self, unum: int, data: bytes) -> None:
-        topic = _PLAYER_TOPICS[unum]
         try:
             cycle, side, msg_unum, kind, power, direction = player_command_from_serialized(data)
         except ValueError as exc:
-            self._malformed(topic, exc)
+            self._malformed(_PLAYER_TOPICS[unum], exc)
             return
-        if side != _SIDE_LEFT:
-            self._drop("wrong_side", topic)
-            return
-        if msg_unum != unum:
-            self._drop("unknown_unum", topic)
-            return
-        i = unum - 1
-        if not self._controlled[i]:
-            self._drop("not_controlled", topic)
-            return
-        if not self._accept(cycle, topic):
-            return
-        if self._held[i]:
-            self._duplicate(topic)
-            return
-        cmd = self._cmd
-        cmd.kind[i] = kind if kind < 128 else -1  # > 127: unknown, rejected
-        cmd.power[i] = power
-        cmd.direction[i] = direction
-        self._held[i] = True
-        self._got_one()
+        self._received(self.protocol.player_command(unum, side, msg_unum, cycle, kind, power,
+                                                    direction), _PLAYER_TOPICS[unum])
 
     def _on_team_command(self, data: bytes) -> None:
         try:
@@ -363,37 +288,24 @@ class RefereeNode(PspNode):
         except ValueError as exc:
             self._malformed(topics.RIGHT_COMMAND, exc)
             return
-        if side != _SIDE_RIGHT:
-            self._drop("wrong_side", topics.RIGHT_COMMAND)
-            return
-        if not self._expect_right:
-            self._drop("not_controlled", topics.RIGHT_COMMAND)
-            return
-        if not self._accept(cycle, topics.RIGHT_COMMAND):
-            return
-        if self._held_right:
-            self._duplicate(topics.RIGHT_COMMAND)
-            return
-        cmd = self._cmd
-        for i, (_, _, _, kind, power, direction) in enumerate(commands, start=N_PER_TEAM):
-            cmd.kind[i] = kind if kind < 128 else -1
-            cmd.power[i] = power
-            cmd.direction[i] = direction
-        self._held_right = True
-        self._got_one()
+        self._received(self.protocol.team_command(side, cycle, commands),
+                       topics.RIGHT_COMMAND)
 
-    def _duplicate(self, topic: str) -> None:
-        if self._republished and self._republished[-1] == self._state.cycle:
-            self.repeats += 1  # the node answers the republished cycle again
-        else:
-            self._drop("duplicate", topic)
+    def _received(self, receipt: Receipt, topic: str) -> None:
+        if receipt is Receipt.ACCEPTED:
+            if self.protocol.complete and self.lockstep:
+                if not self.protocol.starting:
+                    self._advance()
+                elif self._recorder_ready():
+                    self._kick_off()  # else at a tick, once the recorder has cycle 0
+        elif receipt is Receipt.DROPPED:
+            self._say_drop(self.protocol.last_drop, topic)
 
-    def _drop(self, key: str, topic: str) -> None:
-        """Count a command dropped for reason ``key`` and say so (every kind counted so
-        far, at most once per _BAD_COMMAND_LOG_S: a flood does not flood the log)."""
-        self.dropped[key] += 1
+    def _say_drop(self, key: str, topic: str) -> None:
+        """Say that a command was dropped for reason ``key`` (every kind counted so far,
+        at most once per _BAD_COMMAND_LOG_S: a flood does not flood the log)."""
         if self._time_to_say(key):
-            counts = ", ".join(f"{k} {n}" for k, n in self.dropped.items() if n)
+            counts = ", ".join(f"{k} {n}" for k, n in self.protocol.dropped.items() if n)
             self.get_logger().warning(
                 f"command on {topic} dropped ({key}); dropped so far: {counts}")
 
@@ -407,15 +319,6 @@ class RefereeNode(PspNode):
         self._said_at[kind] = now
         return True
 
-    def _got_one(self) -> None:
-        self._missing -= 1
-        if self._missing == 0 and self.lockstep:
-            if self._startup:
-                if self._recorder_ready():
-                    self._kick_off()  # else at a tick, once the recorder has cycle 0
-            else:
-                self._advance()
-
     # --- publishing -------------------------------------------------------------------------
     def _publish_state(self, state: WorldState) -> None:
         # Ready CDR bytes: the same message as world_state_to_msg would give (tested),
@@ -423,36 +326,8 @@ class RefereeNode(PspNode):
         self._pub_state.publish(self._encoder.encode(state))
         self._pub_clock.publish(clock_to_serialized(state.cycle))
 
-    def _missing_names(self) -> str:
-        names = [f"player_{i + 1}" for i in np.flatnonzero(~self._held)]
-        if not self._held_right:
-            names.append("opponent")
-        return ", ".join(names)
-
-    def _note_right_gap(self, cycle: int) -> None:
-        gaps = self.right_gaps
-        if gaps and gaps[-1][1] == cycle - 1:
-            gaps[-1][1] = cycle
-        else:
-            gaps.append([cycle, cycle])
-
-    @property
-    def misses_right(self) -> int:
-        """Cycles the opponent missed (the lengths of its gaps)."""
-        return sum(last - first + 1 for first, last in self.right_gaps)
-
     def counters(self) -> dict[str, Any]:
-        return {
-            "misses": {
-                "total": int(self.misses_left.sum()) + self.misses_right,
-                "cycles": self.missed_cycles,
-                "left": {str(u): int(m) for u, m in enumerate(self.misses_left, start=1)},
-                "right": self.misses_right,
-                "right_gaps": [list(g) for g in self.right_gaps],
-            },
-            "dropped": dict(self.dropped),
-            "repeats": self.repeats,
-        }
+        return self.protocol.counters()
 
     def _rate(self) -> tuple[float, float]:
         if self._started_at is None:

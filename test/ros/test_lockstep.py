@@ -1,0 +1,184 @@
+"""The referee's lockstep protocol, with a fake clock and no ROS graph.
+
+Each rule of psp_ros/ros/lockstep.py: when a cycle is complete, what a deadline does,
+what is republished and when, what counts as a repeat, a drop (by reason) or a miss.
+"""
+
+from __future__ import annotations
+
+import pytest
+
+from psp_ros.ros.lockstep import DROP_REASONS, Lockstep, Receipt, Tick
+from psp_ros.sim.state import CommandKind, Side
+
+LEFT, RIGHT = int(Side.LEFT), int(Side.RIGHT)
+DASH = int(CommandKind.DASH)
+
+
+def protocol(unums=(1, 2), opponent: bool = True, **kw) -> Lockstep:
+    options = {"timeout": 1.0, "republish_after": 0.5, "startup_timeout": 10.0, "now": 0.0}
+    return Lockstep(unums, opponent, **{**options, **kw})
+
+
+def started(unums=(1, 2), opponent: bool = True, **kw) -> Lockstep:
+    """A protocol past its kick-off, cycle 1 open at time 0."""
+    p = protocol(unums, opponent, **kw)
+    p.open(0, 0.0)
+    for unum in unums:
+        p.player_command(unum, LEFT, unum, 0, DASH, 1.0, 0.0)
+    if opponent:
+        p.team_command(RIGHT, 0, team_rows())
+    p.kick_off()
+    p.close()
+    p.open(1, 0.0)
+    return p
+
+
+def team_rows(power: float = 30.0) -> list[tuple]:
+    return [(0, RIGHT, u, DASH, power, 0.5) for u in range(1, 12)]
+
+
+def test_the_cycle_is_due_once_every_expected_node_has_answered():
+    p = started()
+    assert not p.due and p.missing == 3
+    assert p.player_command(1, LEFT, 1, 1, DASH, 50.0, 0.25) is Receipt.ACCEPTED
+    assert p.team_command(RIGHT, 1, team_rows()) is Receipt.ACCEPTED
+    assert not p.due and p.missing_names() == ["player_2"]
+    assert p.player_command(2, LEFT, 2, 1, DASH, 10.0, 0.0) is Receipt.ACCEPTED
+    assert p.due
+    commands = p.close()
+    assert (commands.kind[0], commands.power[0], commands.direction[0]) == (DASH, 50.0, 0.25)
+    assert commands.kind[2] == 0  # player 3 is not controlled: a no-op
+    assert list(commands.power[11:]) == [30.0] * 11
+    assert p.counters()["misses"]["total"] == 0 and p.missed_cycles == 0
+
+
+def test_a_deadline_closes_the_cycle_with_a_miss_for_each_missing_node():
+    p = started()
+    p.player_command(1, LEFT, 1, 1, DASH, 50.0, 0.0)
+    assert not p.deadline(0.5)  # not yet
+    assert p.deadline(1.0 - 1e-4)  # a timer a hair early still ends the wait
+    commands = p.close()
+    assert commands.kind[1] == 0  # the missing player stands still
+    misses = p.counters()["misses"]
+    assert misses["left"]["2"] == 1 and misses["left"]["1"] == 0
+    assert misses["right"] == 1 and misses["right_gaps"] == [[1, 1]]
+    assert misses["total"] == 2 and misses["cycles"] == 1
+    assert not p.deadline(5.0)  # closed: a stale timer event does nothing
+
+
+def test_the_opponents_missed_cycles_are_gaps_of_consecutive_cycles():
+    p = started(unums=(1,))
+    for cycle in (1, 2, 3, 5):
+        p.open(cycle, 0.0)
+        p.player_command(1, LEFT, 1, cycle, DASH, 1.0, 0.0)
+        p.close()
+    assert p.right_gaps == [[1, 3], [5, 5]]
+    assert p.counters()["misses"]["right"] == 4 and p.missed_cycles == 4
+
+
+def test_start_up_republishes_cycle_0_until_every_node_answered_or_the_time_is_out():
+    p = protocol()
+    p.open(0, 0.0)
+    assert p.tick(0.25) is Tick.REPUBLISH
+    p.player_command(1, LEFT, 1, 0, DASH, 1.0, 0.0)
+    p.player_command(2, LEFT, 2, 0, DASH, 1.0, 0.0)
+    p.team_command(RIGHT, 0, team_rows())
+    assert p.complete and not p.due  # complete, but the node decides the kick-off
+    assert p.tick(0.5, ready=False) is Tick.REPUBLISH  # e.g. the recorder is not there yet
+    assert p.tick(0.75) is Tick.KICK_OFF
+    late = protocol()
+    late.open(0, 0.0)
+    assert late.tick(9.9) is Tick.REPUBLISH
+    assert late.tick(10.0) is Tick.KICK_OFF and late.missing == 3
+
+
+def test_an_open_cycle_is_republished_every_republish_after_seconds():
+    p = started()
+    assert p.tick(0.4) is Tick.NOTHING
+    assert p.tick(0.5) is Tick.REPUBLISH
+    assert p.tick(0.7) is Tick.NOTHING  # counted from the last republish
+    assert p.tick(1.0) is Tick.REPUBLISH
+    p.close()
+    assert p.tick(5.0) is Tick.NOTHING  # nothing open
+
+
+def test_answers_to_a_republished_cycle_are_repeats_not_drops():
+    p = protocol(unums=(1, 2), opponent=False)
+    p.open(0, 0.0)
+    p.player_command(1, LEFT, 1, 0, DASH, 1.0, 0.0)
+    assert p.tick(0.25) is Tick.REPUBLISH
+    assert p.player_command(1, LEFT, 1, 0, DASH, 1.0, 0.0) is Receipt.REPEAT  # again
+    p.player_command(2, LEFT, 2, 0, DASH, 1.0, 0.0)
+    p.kick_off()
+    p.close()
+    p.open(1, 0.0)
+    assert p.player_command(1, LEFT, 1, 0, DASH, 1.0, 0.0) is Receipt.REPEAT  # late
+    p.player_command(1, LEFT, 1, 1, DASH, 1.0, 0.0)
+    assert p.player_command(1, LEFT, 1, 1, DASH, 1.0, 0.0) is Receipt.DROPPED
+    assert p.last_drop == "duplicate"  # cycle 1 was never republished
+    p.player_command(2, LEFT, 2, 1, DASH, 1.0, 0.0)
+    p.close()
+    p.open(2, 0.0)
+    assert p.player_command(2, LEFT, 2, 1, DASH, 1.0, 0.0) is Receipt.DROPPED
+    assert p.last_drop == "stale_cycle"
+    assert p.repeats == 2
+    assert {k: v for k, v in p.dropped.items() if v} == {"duplicate": 1, "stale_cycle": 1}
+
+
+@pytest.mark.parametrize(("args", "reason"), [
+    ((1, RIGHT, 1, 1), "wrong_side"),
+    ((1, LEFT, 2, 1), "unknown_unum"),  # player 2's number on player 1's topic
+    ((3, LEFT, 3, 1), "not_controlled"),
+    ((1, LEFT, 1, 0), "stale_cycle"),
+    ((1, LEFT, 1, 2), "future_cycle"),
+])
+def test_a_command_from_the_wrong_place_is_dropped_by_reason(args, reason):
+    p = started()
+    assert p.player_command(*args, DASH, 1.0, 0.0) is Receipt.DROPPED
+    assert p.last_drop == reason and p.dropped[reason] == 1
+    assert sum(p.dropped.values()) == 1 and p.missing == 3  # nothing held
+
+
+def test_team_commands_from_the_wrong_side_or_unexpected_are_dropped():
+    p = started()
+    assert p.team_command(LEFT, 1, team_rows()) is Receipt.DROPPED
+    assert p.last_drop == "wrong_side"
+    none = started(opponent=False)
+    assert none.team_command(RIGHT, 1, team_rows()) is Receipt.DROPPED
+    assert none.last_drop == "not_controlled"
+    p.team_command(RIGHT, 1, team_rows())
+    assert p.team_command(RIGHT, 1, team_rows()) is Receipt.DROPPED
+    assert p.last_drop == "duplicate"
+
+
+def test_an_unknown_kind_byte_is_kept_as_a_kind_the_step_rejects():
+    p = started()
+    p.player_command(1, LEFT, 1, 1, 200, 1.0, 0.0)
+    assert p.commands.kind[0] == -1
+
+
+def test_malformed_messages_are_counted():
+    p = started()
+    assert p.malformed() is Receipt.DROPPED
+    assert p.dropped["malformed"] == 1 and set(p.dropped) == set(DROP_REASONS)
+
+
+def test_real_time_mode_never_asks_for_a_step():
+    p = started(lockstep=False)
+    for unum in (1, 2):
+        p.player_command(unum, LEFT, unum, 1, DASH, 1.0, 0.0)
+    p.team_command(RIGHT, 1, team_rows())
+    assert p.complete and not p.due and not p.deadline(100.0)
+    assert p.tick(100.0) is Tick.NOTHING
+
+
+@pytest.mark.parametrize(("kw", "message"), [
+    ({"unums": (0, 1)}, "uniform numbers [0] are not in 1..11"),
+    ({"timeout": 0.0}, "timeout must be > 0 s"),
+    ({"startup_timeout": -1.0}, "startup_timeout must be > 0 s"),
+])
+def test_bad_settings_are_refused_with_their_name(kw, message):
+    unums = kw.pop("unums", (1,))
+    with pytest.raises(ValueError, match=message.replace("[", r"\[").replace("]", r"\]")):
+        protocol(unums, **kw)
