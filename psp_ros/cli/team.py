@@ -14,10 +14,17 @@ from __future__ import annotations
 import argparse
 import sys
 import time
-from typing import Any
+from collections.abc import Mapping
 
 from psp_ros.args import positive_float
-from psp_ros.ros.status import ALL_UNUMS, Agreement, StatusBoard, short, theta_text
+from psp_ros.ros.status import (
+    ALL_UNUMS,
+    Agreement,
+    PlayerStatus,
+    StatusBoard,
+    short,
+    theta_text,
+)
 
 DEFAULT_TIMEOUT = 10.0
 _SETTLE_S = 1.0  # after all have reported: time to let one decision's 11 messages land
@@ -46,13 +53,12 @@ def collect(timeout: float, unums: tuple[int, ...] = ALL_UNUMS) -> StatusBoard:
 
     from psp_ros.cli.topic import graph
     from psp_ros.ros import qos, topics
-    from psp_ros.ros.status import status_from_msg
 
     board = StatusBoard(unums)
     with graph(0.0) as g:
         for u in unums:
             g.node.create_subscription(PlanStatus, topics.player_status(u),
-                                       lambda m: board.add(status_from_msg(m)),
+                                       lambda m: board.add(PlayerStatus.from_msg(m)),
                                        qos.STATUS_SUB_QOS)
         done: Future = Future()
         deadline = time.monotonic() + timeout
@@ -76,7 +82,7 @@ def collect(timeout: float, unums: tuple[int, ...] = ALL_UNUMS) -> StatusBoard:
     return board
 
 
-def format_table(statuses: dict[int, dict[str, Any]], agreement: Agreement) -> str:
+def format_table(statuses: Mapping[int, PlayerStatus], agreement: Agreement) -> str:
     rows = [("unum", "decision", "plan", "stage", "theta", "digest")]
     for u in agreement.expected:
         s = statuses.get(u)
@@ -84,9 +90,9 @@ def format_table(statuses: dict[int, dict[str, Any]], agreement: Agreement) -> s
             rows.append((str(u), "-", "(no status)", "-", "-", "-"))
             continue
         mark = " *" if u in agreement.differ else ""
-        rows.append((str(u), str(s["decision_index"]), s["plan_name"] or "(none)",
-                     str(s["stage"]) if s["stage"] >= 0 else "-",
-                     theta_text(s["theta"]), short(str(s["digest"])) + mark))
+        rows.append((str(u), str(s.decision_index), s.plan_name or "(none)",
+                     str(s.stage) if s.stage >= 0 else "-",
+                     theta_text(s.theta), short(s.digest) + mark))
     widths = [max(len(r[i]) for r in rows) for i in range(len(rows[0]))]
     right = {0, 1, 3}
     lines = []

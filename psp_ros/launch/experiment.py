@@ -106,10 +106,10 @@ def run_one_distributed(spec: ExperimentSpec, method: Method, seed: int, out: Pa
             raise DistributedRunError(f"{key}: the players' learners disagree at the end "
                                       f"({agreement.text()}); see {run_dir}")
         first = min(agreement.statuses)
-        record = agreement.statuses[first]
-        decisions = int(record["decision_index"])
+        status = agreement.statuses[first]
+        decisions = status.decision_index
         if method.team == "psp":
-            theta = [float.fromhex(h) for h in record["theta_hex"]]
+            theta = list(status.theta)  # exact: a final status reads theta_hex
             saved = player_policy_path(run_dir, first)
             if not saved.exists():
                 raise DistributedRunError(f"{key}: player {first} left no policy ({saved})")

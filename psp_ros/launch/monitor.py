@@ -121,9 +121,9 @@ class Monitor:
         self.node.create_timer(POLL_S, self._tick)
 
     def _on_status(self, msg: Any) -> None:
-        from psp_ros.ros.status import status_from_msg
+        from psp_ros.ros.status import PlayerStatus
 
-        self.board.add(status_from_msg(msg))
+        self.board.add(PlayerStatus.from_msg(msg))
 
     def _on_diag(self, msg: Any) -> None:
         for status in msg.status:
@@ -275,8 +275,8 @@ class Monitor:
 
             if self.launcher.learns:  # random-plans reports decisions, but learns nothing
                 # as of the last decision (PlanStatus): the summary's is the final one
-                parts.append(f"theta@{latest['decision_index']} "
-                             f"{theta_text(latest['theta'], 3)}")
+                parts.append(f"theta@{latest.decision_index} "
+                             f"{theta_text(latest.theta, 3)}")
             parts.append(self.board.agreement().brief())
         parts.append(f"misses {d.get('misses_total', '?')}")
         parts.append(f"{d.get('cycles_per_second', '?')} cycles/s")

@@ -17,6 +17,7 @@ from psp_ros.sim.summary import summary_line, summary_text
 
 if TYPE_CHECKING:
     from psp_ros.launch.supervisor import Launcher
+    from psp_ros.ros.status import Agreement
 
 def report_match(launcher: Launcher, summary: dict[str, Any], code: int) -> int:
     """Print the end of a match whose referee left ``summary``; the launch's exit code
@@ -45,21 +46,21 @@ def report_match(launcher: Launcher, summary: dict[str, Any], code: int) -> int:
     return code
 
 
-def learner_fields(agreement: Any, learns: bool) -> dict[str, Any] | None:
+def learner_fields(agreement: Agreement | None, learns: bool) -> dict[str, Any] | None:
     """The learners' decision count, theta (hex, if they ``learn``) and digest, as
     ``psp-ros match --json`` gives its team's; None without a learner status or where
     the players disagree."""
     if agreement is None or not agreement.agree or not agreement.statuses:
         return None
-    record = agreement.statuses[min(agreement.statuses)]
-    fields: dict[str, Any] = {"decision_index": int(record["decision_index"]),
-                              "digest": str(record["digest"])}
+    status = agreement.statuses[min(agreement.statuses)]
+    fields: dict[str, Any] = {"decision_index": status.decision_index,
+                              "digest": status.digest}
     if learns:
-        fields["theta_hex"] = [float(w).hex() for w in record.get("theta", ())]
+        fields["theta_hex"] = [float(w).hex() for w in status.theta]
     return fields
 
 
-def final_agreement(launcher: Launcher) -> Any:
+def final_agreement(launcher: Launcher) -> Agreement | None:
     """The Agreement of the players' final statuses (files), else of the live board."""
     from psp_ros.ros.status import Agreement, read_final_statuses
 
@@ -67,7 +68,7 @@ def final_agreement(launcher: Launcher) -> Any:
     board = launcher._board
     live = board is not None and board.latest is not None
     if finals:
-        cycles = sorted({int(r.get("cycle", -1)) for r in finals.values()})
+        cycles = sorted({s.cycle for s in finals.values()})
         if len(cycles) > 1 and live:
             # Stopped mid-match: a player's learner state moves every cycle, so
             # players that stopped a cycle apart differ; compare what each
@@ -81,7 +82,8 @@ def final_agreement(launcher: Launcher) -> Any:
     return None
 
 
-def report_learners(launcher: Launcher, summary: dict[str, Any], agreement: Any) -> bool:
+def report_learners(launcher: Launcher, summary: dict[str, Any],
+                    agreement: Agreement | None) -> bool:
     """Print the final theta and whether the learners agree; False if they do not.
 
     Nothing to say (True) when the home team has no learner status. A match that
@@ -94,10 +96,10 @@ def report_learners(launcher: Launcher, summary: dict[str, Any], agreement: Any)
     if launcher.learns:
         # theta moves every update_every cycles, the live line's at each decision:
         # say which moment this one is (the end, or the last decision all reported).
-        records = agreement.statuses.values()
-        cycles = {int(r.get("cycle", -1)) for r in records}
-        when = (f"at the end (cycle {cycles.pop()})"
-                if len(cycles) == 1 and all("time_over" in r for r in records)
+        statuses = agreement.statuses.values()
+        cycles = {s.cycle for s in statuses}
+        when = (f"at the end (cycle {cycles.pop()})"  # final statuses, all of one cycle
+                if len(cycles) == 1 and all(s.time_over is not None for s in statuses)
                 else f"at decision {agreement.decision_index}")
         theta = agreement.theta()
         launcher.say(f"theta {when}: {theta_text(theta, 6) if theta is not None else '?'}")

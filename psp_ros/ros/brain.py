@@ -7,13 +7,14 @@ headless ``Match`` gives the home team, reads the whole state and gives this pla
 command (``Team.act_for``: the row ``act`` would give it, computing only what that
 row needs, while the team's decisions and learning run in full), so 11 player
 processes reproduce the headless match exactly.
-A team that has a ``status()`` method (the PSP team: decision index, plan, theta
-digest) gets it published as PlanStatus; others publish none.
+A team that has a ``status()`` method (the planning teams: a ``PlanningStatus``, with
+the decision index, plan, theta and learner digest) gets it published as PlanStatus;
+others publish none.
 """
 
 from __future__ import annotations
 
-from typing import Any, Protocol, runtime_checkable
+from typing import Protocol, runtime_checkable
 
 import numpy as np
 
@@ -22,6 +23,7 @@ from psp_ros.sim.referee import AWAY_STREAM, HOME_STREAM, match_streams
 from psp_ros.sim.state import UNUMS, WorldState
 from psp_ros.teams import Team, build_team, make_team
 from psp_ros.teams.factory import PLANNING_TEAMS
+from psp_ros.teams.planning import PlanningStatus
 
 IDLE = "idle"  # the team that answers NONE at once (psp_ros.teams.idle): benchmarks
 
@@ -33,8 +35,8 @@ class PlayerBrain(Protocol):
     def act(self, state: WorldState) -> tuple[int, float, float]:
         """The ``(kind, power, direction)`` of this player for ``state`` (world frame)."""
 
-    def status(self) -> dict[str, Any] | None:
-        """The learner's status for PlanStatus (keys as the message's fields), or None."""
+    def status(self) -> PlanningStatus | None:
+        """The learner's status for PlanStatus (its fields as the message's), or None."""
 
     def decision_index(self) -> int | None:
         """The status's ``decision_index``, cheaply (asked every cycle; the full status,
@@ -59,7 +61,7 @@ class TeamBrain:
     def act(self, state: WorldState) -> tuple[int, float, float]:
         return self.team.act_for(state, self._i)
 
-    def status(self) -> dict[str, Any] | None:
+    def status(self) -> PlanningStatus | None:
         return self._status() if self._status is not None else None
 
     def decision_index(self) -> int | None:

@@ -39,9 +39,10 @@ from psp_ros.ros.codec import player_command_to_serialized, sim_time
 from psp_ros.ros.node_params import NodeConfigError, PlayerParams, params_help
 from psp_ros.ros.params import declare_all
 from psp_ros.ros.runtime import LockstepResponder, node_parser, run_node_program
-from psp_ros.ros.status import final_status_record, write_final_status
+from psp_ros.ros.status import PlayerStatus, write_final_status
 from psp_ros.sim.config import SimConfig, load_sim_config
 from psp_ros.sim.state import Side, WorldState
+from psp_ros.teams.planning import PlanningStatus
 
 PARAMS = PlayerParams.specs()  # names, defaults, ranges: psp_ros.ros.node_params
 
@@ -124,7 +125,8 @@ class PlayerNode(LockstepResponder):
         if status is None:
             return
         self._final_written = True
-        write_final_status(folder, final_status_record(self.unum, cycle, time_over, status))
+        write_final_status(folder, PlayerStatus.from_planning(self.unum, cycle, status,
+                                                              time_over=time_over))
         self.brain.save_policy(str(policy_path(folder, self.unum)))
 
     def on_shutdown(self) -> None:
@@ -132,17 +134,17 @@ class PlayerNode(LockstepResponder):
         # the policy learned so far (a long learning run stopped by hand keeps it).
         self.write_final_status(max(self.last_cycle, 0), time_over=False)
 
-    def _status_msg(self, cycle: int, status: dict[str, Any]) -> PlanStatus:
+    def _status_msg(self, cycle: int, status: PlanningStatus) -> PlanStatus:
         m = PlanStatus()
         m.header.stamp.sec, m.header.stamp.nanosec = sim_time(cycle)
         m.side = int(Side.LEFT)
         m.unum = self.unum
-        m.decision_index = int(status.get("decision_index", 0))
-        m.plan_id = int(status.get("plan_id", -1))
-        m.plan_name = str(status.get("plan_name", ""))
-        m.stage = int(status.get("stage", -1))
-        m.theta = array.array("d", [float(v) for v in status.get("theta", ())])
-        m.digest = str(status.get("digest", ""))
+        m.decision_index = status.decision_index
+        m.plan_id = status.plan_id
+        m.plan_name = status.plan_name
+        m.stage = status.stage
+        m.theta = array.array("d", status.theta)
+        m.digest = status.digest
         return m
 
 

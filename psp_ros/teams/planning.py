@@ -130,6 +130,20 @@ class RandomChooser:
         return f"random:{self.seed}:{self._decisions}"
 
 
+@dataclass(frozen=True, slots=True)
+class PlanningStatus:
+    """Where a planning team's learner stands after its latest decision: what a player
+    publishes on PlanStatus, for monitoring that the 11 copies agree (nothing learns
+    from it)."""
+
+    decision_index: int  # decisions taken so far by the chooser
+    plan_id: int  # index of the running plan in the plan pool, -1 when none runs
+    plan_name: str  # name of the running plan, "" when none runs
+    stage: int  # index of the running stage of that plan, -1 when none runs
+    theta: tuple[float, ...]  # the policy weights, one per plan feature (dimensionless)
+    digest: str  # hex digest of the learner state (theta, decision index, running plan)
+
+
 @dataclass(slots=True)
 class PlanStats:
     """What the planner did, for summaries and tests."""
@@ -312,18 +326,17 @@ class PlanningTeam(SkillTeam):
             self.executor.command(self.run, view, orders, only)
         return view, orders
 
-    def status(self) -> dict[str, Any]:
-        """The digest a player publishes on PlanStatus (monitoring only: nothing learns
-        from it)."""
+    def status(self) -> PlanningStatus:
+        """What a player publishes on PlanStatus (monitoring only: nothing learns from it)."""
         run = self.run
-        return {
-            "decision_index": self.chooser.decisions,
-            "plan_id": -1 if run is None else run.index,
-            "plan_name": "" if run is None else run.name,
-            "stage": -1 if run is None else run.stage,
-            "theta": [float(w) for w in self.chooser.theta],
-            "digest": self.chooser.state_digest(),
-        }
+        return PlanningStatus(
+            decision_index=int(self.chooser.decisions),
+            plan_id=-1 if run is None else int(run.index),
+            plan_name="" if run is None else str(run.name),
+            stage=-1 if run is None else int(run.stage),
+            theta=tuple(float(w) for w in self.chooser.theta),
+            digest=self.chooser.state_digest(),
+        )
 
     def reset(self) -> None:
         self.run = None

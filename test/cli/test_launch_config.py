@@ -176,13 +176,13 @@ def test_the_status_line_names_the_opponent_and_its_rate_since_a_swap(tmp_path):
     from psp_ros.launch.config import load_match_config
     from psp_ros.launch.monitor import Monitor
     from psp_ros.launch.supervisor import Launcher
-    from psp_ros.ros.status import StatusBoard
+    from psp_ros.ros.status import PlayerStatus, StatusBoard
 
     launcher = Launcher(load_match_config(None, home="psp", players=[1]), tmp_path,
                         status_stream=None)
     board = StatusBoard([1])
-    board.add({"unum": 1, "decision_index": 40, "plan_id": 2, "plan_name": "p", "stage": 0,
-               "theta": [1.0, -2.0, 0.5], "digest": "ab", "cycle": 1990})
+    board.add(PlayerStatus(unum=1, decision_index=40, plan_id=2, plan_name="p", stage=0,
+                           theta=(1.0, -2.0, 0.5), digest="ab", cycle=1990))
     diag = {"cycle": "2000", "score_left": "4", "score_right": "1", "play_mode": "play_on",
             "misses_total": "0", "cycles_per_second": "500.0"}
     monitor = SimpleNamespace(_diag=diag, launcher=launcher, board=board, _since_swap=None)
@@ -234,9 +234,12 @@ def test_launch_home_overrides_the_match_file(tmp_path, monkeypatch):
     assert seen["home"] == "psp"
 
 
-def _status(unum, decision, digest, cycle=100):
-    return {"unum": unum, "decision_index": decision, "plan_id": 3, "plan_name": "centre",
-            "stage": 1, "theta": [0.5, -0.25, 0.0], "digest": digest, "cycle": cycle}
+def _status(unum, decision, digest, cycle=100, time_over=None):
+    from psp_ros.ros.status import PlayerStatus
+
+    return PlayerStatus(unum=unum, decision_index=decision, plan_id=3, plan_name="centre",
+                        stage=1, theta=(0.5, -0.25, 0.0), digest=digest, cycle=cycle,
+                        time_over=time_over)
 
 
 def test_an_interrupted_match_is_judged_at_the_last_decision_all_reported(tmp_path):
@@ -245,11 +248,7 @@ def test_an_interrupted_match_is_judged_at_the_last_decision_all_reported(tmp_pa
     from psp_ros.launch.config import load_match_config
     from psp_ros.launch.report import final_agreement
     from psp_ros.launch.supervisor import Launcher
-    from psp_ros.ros.status import (
-        StatusBoard,
-        final_status_record,
-        write_final_status,
-    )
+    from psp_ros.ros.status import StatusBoard, write_final_status
 
     out = io.StringIO()
     launcher = Launcher(load_match_config(None, home="psp"), tmp_path, out=out,
@@ -260,8 +259,7 @@ def test_an_interrupted_match_is_judged_at_the_last_decision_all_reported(tmp_pa
         if u != 4:  # player 4 was stopped before its 8th decision
             board.add(_status(u, 8, "bbbb"))
         cycle = 1208 if u % 2 else 1207
-        write_final_status(tmp_path, final_status_record(u, cycle, False,
-                                                         _status(u, 8, f"final{cycle}")))
+        write_final_status(tmp_path, _status(u, 8, f"final{cycle}", cycle, time_over=False))
     launcher._board = board
     agreement = final_agreement(launcher)
     assert agreement.agree and agreement.decision_index == 7 and agreement.digest == "aaaa"
@@ -270,8 +268,8 @@ def test_an_interrupted_match_is_judged_at_the_last_decision_all_reported(tmp_pa
     # Finals of one cycle (TIME_OVER, or every player stopped at once) are compared as
     # they are: a digest that differs there is a real disagreement.
     for u in range(1, 12):
-        write_final_status(tmp_path, final_status_record(
-            u, 1300, True, _status(u, 9, "odd" if u == 5 else "cccc")))
+        write_final_status(tmp_path, _status(u, 9, "odd" if u == 5 else "cccc", 1300,
+                                             time_over=True))
     agreement = final_agreement(launcher)
     assert not agreement.agree and agreement.differ == (5,)
 
@@ -285,14 +283,13 @@ def test_the_final_report_says_when_theta_is_and_only_for_a_learner(tmp_path, ho
     from psp_ros.launch.config import load_match_config
     from psp_ros.launch.report import final_agreement, report_learners
     from psp_ros.launch.supervisor import Launcher
-    from psp_ros.ros.status import final_status_record, write_final_status
+    from psp_ros.ros.status import write_final_status
 
     out = io.StringIO()
     launcher = Launcher(load_match_config(None, home=home), tmp_path, out=out,
                         status_stream=None)
     for u in range(1, 12):
-        write_final_status(tmp_path, final_status_record(u, 3600, True,
-                                                         _status(u, 72, "abcd")))
+        write_final_status(tmp_path, _status(u, 72, "abcd", 3600, time_over=True))
     assert report_learners(launcher, {"time_over": True}, final_agreement(launcher))
     lines = out.getvalue().splitlines()
     assert lines[-1] == "11/11 players agree at decision 72: digest abcd"

@@ -78,10 +78,10 @@ def test_distributed_psp_equals_headless(launch: Callable, ros_env: dict[str, st
     theta_hex = [float(w).hex() for w in learner.theta]
     assert any(float(w) != 0.0 for w in learner.theta), "theta never moved: a weak check"
     for unum, final in finals.items():
-        assert final["time_over"] is True and final["cycle"] == CYCLES, unum
-        assert final["decision_index"] == learner.decisions, unum
-        assert final["theta_hex"] == theta_hex, unum
-        assert final["digest"] == learner.state_digest(), unum
+        assert final.time_over is True and final.cycle == CYCLES, unum
+        assert final.decision_index == learner.decisions, unum
+        assert [w.hex() for w in final.theta] == theta_hex, unum
+        assert final.digest == learner.state_digest(), unum
 
     out = launcher.output()
     assert f"11/11 players agree at decision {learner.decisions}: digest " \
@@ -123,10 +123,10 @@ def test_a_learning_match_stopped_by_hand_leaves_its_policies(
     decided = headless_match(STOP_AFTER).home.chooser.decisions
     assert decided > 0
     for unum, final in finals.items():
-        assert final["time_over"] is False
-        assert final["cycle"] >= STOP_AFTER and final["decision_index"] >= decided, final
+        assert final.time_over is False
+        assert final.cycle >= STOP_AFTER and final.decision_index >= decided, final
         saved = load_yaml(run_dir / f"policy_player_{unum}.yaml")
-        assert saved["state_digest"] == final["digest"], unum  # the learner as it stopped
+        assert saved["state_digest"] == final.digest, unum  # the learner as it stopped
     assert "(11 files, each at its player's last cycle (stopped before TIME_OVER))" \
         in launcher.output()
 

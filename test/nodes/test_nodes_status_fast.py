@@ -2,6 +2,9 @@
 
 from __future__ import annotations
 
+import json
+import math
+from dataclasses import replace
 from pathlib import Path
 
 import pytest
@@ -12,16 +15,18 @@ from psp_ros.launch.config import load_match_config
 from psp_ros.launch.report import goal_rate_windows, plot_goal_rate, swap_cycles
 from psp_ros.ros.status import (
     Agreement,
+    PlayerStatus,
     StatusBoard,
-    final_status_record,
+    final_status_path,
     read_final_statuses,
     write_final_status,
 )
 
 
-def status(unum: int, index: int, digest: str = "d" * 64, theta=(0.5, -0.25, 0.0)) -> dict:
-    return {"unum": unum, "decision_index": index, "plan_id": 3, "plan_name": "centre_3",
-            "stage": 1, "theta": list(theta), "digest": digest, "cycle": 10 * index}
+def status(unum: int, index: int, digest: str = "d" * 64, theta=(0.5, -0.25, 0.0)
+           ) -> PlayerStatus:
+    return PlayerStatus(unum=unum, decision_index=index, plan_id=3, plan_name="centre_3",
+                        stage=1, theta=tuple(theta), digest=digest, cycle=10 * index)
 
 
 def test_all_agree() -> None:
@@ -53,18 +58,90 @@ def test_board_snapshot_is_the_latest_common_decision() -> None:
     assert board.common_index() == 5
     assert board.agreement().agree
     assert board.agreement().decision_index == 5
-    assert board.latest["decision_index"] == 6
+    assert board.latest.decision_index == 6
 
 
 def test_final_status_files_round_trip(tmp_path: Path) -> None:
     theta = (0.1, -1 / 3, 2.0**-40)
     for u in range(1, 12):
-        write_final_status(tmp_path, final_status_record(u, 3000, True, status(u, 9,
-                                                                            theta=theta)))
+        write_final_status(tmp_path, replace(status(u, 9, theta=theta), cycle=3000,
+                                             time_over=True))
     finals = read_final_statuses(tmp_path)
     assert sorted(finals) == list(range(1, 12))
-    assert [float.fromhex(h) for h in finals[3]["theta_hex"]] == list(theta)
+    assert list(finals[3].theta) == list(theta)  # read from theta_hex
     assert Agreement(tuple(range(1, 12)), finals).agree
+
+
+def test_a_final_status_round_trips_exactly(tmp_path: Path) -> None:
+    # Values whose decimal form is a trap: 0.1, a third, a subnormal, -0.0, infinity.
+    theta = (0.1, -1 / 3, 5e-324, -0.0, 1e300, -math.inf, 2.0**-40)
+    final = PlayerStatus(unum=4, cycle=36000, decision_index=2**40 + 3, plan_id=-1,
+                         plan_name="", stage=-1, theta=theta, digest="f" * 64,
+                         time_over=False)
+    record = final.to_record()
+    assert PlayerStatus.from_record(record) == final
+    write_final_status(tmp_path, final)
+    read = read_final_statuses(tmp_path)[4]
+    assert read == final
+    assert [w.hex() for w in read.theta] == [w.hex() for w in theta]  # every bit, -0.0's sign
+    assert json.loads(final_status_path(tmp_path, 4).read_text()) == json.loads(
+        json.dumps(record))
+    live = replace(final, time_over=None)  # a PlanStatus: no time_over in its record
+    assert "time_over" not in live.to_record()
+    assert PlayerStatus.from_record(live.to_record()) == live
+    with pytest.raises(ValueError, match="time_over"):
+        write_final_status(tmp_path, live)
+
+
+# A final status file as the player nodes have always written it, byte for byte.
+TODAYS_FILE = (
+    '{"unum":3,"cycle":3000,"time_over":true,"decision_index":9,"plan_id":3,'
+    '"plan_name":"centre_3","stage":1,"theta":[0.1,-0.3333333333333333,'
+    '9.094947017729282e-13],"theta_hex":["0x1.999999999999ap-4","-0x1.5555555555555p-2",'
+    '"0x1.0000000000000p-40"],"digest":"' + "d" * 64 + '"}\n')
+
+
+def test_a_final_status_file_of_todays_format_reads_and_is_written_alike(
+        tmp_path: Path) -> None:
+    final_status_path(tmp_path, 3).write_text(TODAYS_FILE)
+    expected = replace(status(3, 9, theta=(0.1, -1 / 3, 2.0**-40)), cycle=3000,
+                       time_over=True)
+    assert read_final_statuses(tmp_path) == {3: expected}
+    out = tmp_path / "again"
+    out.mkdir()
+    write_final_status(out, expected)
+    assert final_status_path(out, 3).read_text() == TODAYS_FILE
+
+
+@pytest.mark.parametrize(("text", "why"), [
+    ("[1, 2]", "a JSON object, not list"),
+    (TODAYS_FILE.replace('"digest":', '"digets":'), "no 'digest'"),
+    (TODAYS_FILE.replace('"unum":3', '"unum":"3"'), "unum is '3', not int"),
+    (TODAYS_FILE.replace('"stage":1', '"stage":true'), "stage is True, not int"),
+    (TODAYS_FILE.replace('"time_over":true', '"time_over":1'), "time_over is 1, not bool"),
+    (TODAYS_FILE.replace('"unum":3', '"unum":12'), "unum 12 is not in 1..11"),
+    (TODAYS_FILE.replace('"cycle":3000', '"cycle":-1'), "cycle -1 is negative"),
+    (TODAYS_FILE.replace("0x1.999999999999ap-4", "0x1.9zp-4"), "no float.hex"),
+    (TODAYS_FILE.replace("[0.1,", "[0.2,"), "is not theta_hex"),
+    (TODAYS_FILE.replace('"theta":[', '"theta":["x",'), "not a list of numbers"),
+])
+def test_a_malformed_final_status_is_refused_and_left_out(tmp_path: Path, text: str,
+                                                         why: str) -> None:
+    with pytest.raises(ValueError, match=why):
+        PlayerStatus.from_record(json.loads(text))
+    final_status_path(tmp_path, 3).write_text(text)
+    final_status_path(tmp_path, 5).write_text(TODAYS_FILE)  # player 3's status, not 5's
+    final_status_path(tmp_path, 6).write_text(TODAYS_FILE[:40])  # cut short: not JSON
+    assert read_final_statuses(tmp_path) == {}
+
+
+def test_a_final_status_without_theta_hex_takes_theta() -> None:
+    record = json.loads(TODAYS_FILE)
+    del record["theta_hex"]
+    assert PlayerStatus.from_record(record).theta == (0.1, -1 / 3, 2.0**-40)
+    del record["theta"]
+    with pytest.raises(ValueError, match="neither 'theta_hex' nor 'theta'"):
+        PlayerStatus.from_record(record)
 
 
 def test_goal_rate_windows() -> None:

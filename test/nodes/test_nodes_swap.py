@@ -142,10 +142,10 @@ def test_swap_opponent_mid_match(launch: Callable, ros_env: dict[str, str]) -> N
     finals = read_final_statuses(run_dir)
     assert sorted(finals) == list(range(1, 12))
     for unum, final in finals.items():
-        assert final["time_over"] is True and final["cycle"] == MAX_CYCLES, unum
-        assert final["decision_index"] == learner.decisions, unum
-        assert final["theta_hex"] == [w.hex() for w in theta], unum
-        assert final["digest"] == learner.state_digest(), unum
+        assert final.time_over is True and final.cycle == MAX_CYCLES, unum
+        assert final.decision_index == learner.decisions, unum
+        assert [w.hex() for w in final.theta] == [w.hex() for w in theta], unum
+        assert final.digest == learner.state_digest(), unum
 
     # On the wire, to a monitor: the cycles in order, and the open cycle republished
     # while the referee waited for the new opponent (repeats come back to back). A

@@ -15,7 +15,7 @@ def test_decision_index_is_the_status_decision_index_every_cycle():
         state = match.step()
         brain.act(state)
         index = brain.decision_index()
-        assert index == brain.status()["decision_index"]
+        assert index == brain.status().decision_index
         changes += index != last
         last = index
     assert changes > 5  # decisions were taken: the index moved
@@ -34,3 +34,27 @@ def test_the_player_nodes_of_a_process_share_one_sim_config():
 
     assert sim_config("") is sim_config("")
     assert sim_config("") == load_sim_config()
+
+
+def test_the_status_a_player_publishes_reads_back_as_it_was():
+    # PlanningStatus -> PlanStatus (the player node's message) -> PlayerStatus: nothing
+    # lost, the stamp giving back the cycle.
+    from types import SimpleNamespace
+
+    from psp_ros.ros.player_node import PlayerNode
+    from psp_ros.ros.status import PlayerStatus
+
+    cfg = load_sim_config()
+    match = Match("psp", "opp_a", cfg, 2)
+    brain = make_player_brain("psp", cfg, 2, 7)
+    for _ in range(3000):  # to a decision with a plan running
+        state = match.step()
+        brain.act(state)
+        if brain.decision_index() and brain.status().plan_id >= 0:
+            break
+    status = brain.status()
+    assert status.decision_index > 0 and status.plan_id >= 0
+    cycle = state.cycle
+    msg = PlayerNode._status_msg(SimpleNamespace(unum=7), cycle, status)
+    assert PlayerStatus.from_msg(msg) == PlayerStatus.from_planning(7, cycle, status)
+    assert PlayerStatus.from_msg(msg).plan_name == status.plan_name != ""
