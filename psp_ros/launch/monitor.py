@@ -118,6 +118,7 @@ class Monitor:
                                      and launcher.status_stream.isatty()) else 5.0
         self._last_status = 0.0
         self._warned_publishers = False
+        self._foreign_said: set[str] = set()
         self.node.create_timer(POLL_S, self._tick)
 
     def _on_status(self, msg: Any) -> None:
@@ -191,6 +192,7 @@ class Monitor:
                 self.done.set_result(True)
                 return
         self._warn_other_publishers()
+        self._warn_foreign_publishers()
         if now - self._last_status >= self._status_every:
             self._last_status = now
             line = self.status_line()
@@ -210,10 +212,21 @@ class Monitor:
                           f"from cycle 0: stopping (`--no-record` plays without a recording)")
         return True
 
+    def _warn_foreign_publishers(self) -> None:
+        """Once per node: the referee ignores commands that a node not of this match
+        publishes on a command topic (its /diagnostics name them)."""
+        for entry in filter(None, self._diag.get("foreign_publishers", "").split("; ")):
+            who = entry.rsplit(" (", 1)[0]  # "NODE on TOPIC", without the count
+            if who not in self._foreign_said:
+                self._foreign_said.add(who)
+                self.launcher.say(f"error: {who} is not a node of this match: the referee "
+                                  f"ignores its commands (stop it, or run it in another "
+                                  f"ROS_DOMAIN_ID)")
+
     def _warn_other_publishers(self) -> None:
         """Once, when the referee reports that another node publishes the world state
-        (after our first seconds a match goes on, but the players follow whichever
-        cycle is newest)."""
+        (after our first seconds a match goes on: its players follow its own referee
+        only, but the other publisher is a mistake to say)."""
         try:
             publishers = int(self._diag.get("world_state_publishers", "1"))
         except ValueError:

@@ -25,6 +25,9 @@ The rules:
   ``timeout`` seconds have passed since the cycle opened: each node still missing
   gets a no-op for the cycle and a miss (``close``). Misses are never silent: per
   player, per opponent gap ([first, last] cycles), and the count of cycles missed.
+- **Who may answer** is decided before any of this (psp_ros/ros/senders.py): a
+  command from a publisher that is not the match's node for its topic is ``foreign``.
+  A node may be replaced (respawned, swapped) only while it is ``stalled``.
 - **Kick-off.** Before it the referee republishes cycle 0 every tick until every
   expected node has answered once, or until ``startup_timeout``; ``tick`` says when.
 """
@@ -41,7 +44,8 @@ import numpy as np
 from psp_ros.sim.state import N_PER_TEAM, N_PLAYERS, UNUMS, Commands, Side
 
 DROP_REASONS = ("wrong_side", "unknown_unum", "not_controlled", "stale_cycle",
-                "future_cycle", "duplicate", "malformed")
+                "future_cycle", "duplicate", "malformed", "foreign")
+OPPONENT = 0  # the key of the right team's command topic, beside the players' 1..11
 REPUBLISHED_KEPT = 16  # the last republished cycles: a late repeat of an older one is a drop
 _UNKNOWN_KIND = -1  # a kind byte above 127 is no command kind: the step rejects it
 _DEADLINE_SLACK_S = 1e-3  # a timer that fires a hair early still ends the wait
@@ -225,6 +229,23 @@ class Lockstep:
     def malformed(self) -> Receipt:
         """A message that could not be decoded."""
         return self._drop("malformed")
+
+    def foreign(self) -> Receipt:
+        """A message from a publisher that is not the match's node for its topic
+        (psp_ros.ros.senders): ignored, counted."""
+        return self._drop("foreign")
+
+    def answered(self, key: int) -> bool:
+        """Whether the node of ``key`` (a player's uniform number, or OPPONENT) has
+        answered the open cycle."""
+        return self.waiting and bool(self.held_right if key == OPPONENT else self.held[key - 1])
+
+    def stalled(self, key: int) -> bool:
+        """Whether the node of ``key`` is holding up the match: the open cycle went out
+        again (``republish_after`` passed, or before the kick-off) and its answer is not
+        in. Only then may another publisher of that node's name take its place."""
+        return self.waiting and bool(self._republished) and \
+            self._republished[-1] == self.cycle and not self.answered(key)
 
     def _check_cycle(self, cycle: int) -> Receipt | None:
         """None if ``cycle`` is the open one; else a repeat or a drop."""

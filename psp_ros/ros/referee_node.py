@@ -52,7 +52,7 @@ from psp_ros.ros.codec import (
     sim_time,
     team_command_from_serialized,
 )
-from psp_ros.ros.lockstep import Lockstep, Receipt, Tick
+from psp_ros.ros.lockstep import OPPONENT, Lockstep, Receipt, Tick
 from psp_ros.ros.markers import MatchMarkers
 from psp_ros.ros.node_params import (
     LOCKSTEP,
@@ -62,7 +62,14 @@ from psp_ros.ros.node_params import (
 )
 from psp_ros.ros.params import declare_all
 from psp_ros.ros.recorder import parse_startup, startup_needs
-from psp_ros.ros.runtime import PspNode, node_parser, run_node_program
+from psp_ros.ros.runtime import (
+    PspNode,
+    node_parser,
+    publisher_names,
+    run_node_program,
+    subscribe_with_sender,
+)
+from psp_ros.ros.senders import Sender, SenderBinding, node_fqn
 from psp_ros.sim.config import SimConfig, load_sim_config
 from psp_ros.sim.referee import PHYSICS_STREAM, Referee, load_kernels, match_streams
 from psp_ros.sim.state import UNUMS, WorldState
@@ -98,6 +105,11 @@ def output_file_problem(path: str) -> str | None:
     if not target.parent.is_dir():
         return f"no such folder {str(target.parent)!r} (create it first)"
     return None
+
+
+def foreign_text(foreign: list[dict[str, Any]]) -> str:
+    """``/psp/stray on /psp/left/player_3/command (902); ...``: the foreign publishers."""
+    return "; ".join(f"{f['node']} on {f['topic']} ({f['samples']})" for f in foreign)
 
 
 class RefereeNode(PspNode):
@@ -136,12 +148,18 @@ class RefereeNode(PspNode):
                                                qos.DIAGNOSTICS_QOS)
         # Commands arrive raw (CDR bytes) and are decoded with struct: rclpy would build
         # a message object (12 nested ones for a TeamCommand) per command.
+        # Each command topic listens to one publisher: the node the match expects there.
+        ns = self.get_namespace()
+        self._bindings = {u: SenderBinding(_PLAYER_TOPICS[u], node_fqn(ns, topics.player_node(u)))
+                          for u in UNUMS}
+        self._bindings[OPPONENT] = SenderBinding(topics.RIGHT_COMMAND,
+                                                 node_fqn(ns, topics.OPPONENT_NODE))
+        self._names = publisher_names(self)
         for unum in UNUMS:
-            self.create_subscription(PlayerCommand, topics.player_command(unum),
-                                     partial(self._on_player_command, unum), qos.COMMAND_QOS,
-                                     raw=True)
-        self.create_subscription(TeamCommand, topics.RIGHT_COMMAND, self._on_team_command,
-                                 qos.COMMAND_QOS, raw=True)
+            subscribe_with_sender(self, PlayerCommand, topics.player_command(unum),
+                                  partial(self._on_player_command, unum), qos.COMMAND_QOS)
+        subscribe_with_sender(self, TeamCommand, topics.RIGHT_COMMAND, self._on_team_command,
+                              qos.COMMAND_QOS)
         self.create_wall_timer(p["diagnostics_period"], self._publish_diagnostics)
         self._markers: MatchMarkers | None = None
         if p["markers_period"] > 0:
@@ -273,7 +291,37 @@ class RefereeNode(PspNode):
         self.get_logger().warning(f"undecodable message on {topic} dropped: {exc}",
                                   throttle_duration_sec=_MALFORMED_LOG_S)
 
-    def _on_player_command(self, unum: int, data: bytes) -> None:
+    def _from_the_match(self, key: int, gid: bytes) -> bool:
+        """Whether a command of publisher ``gid`` on topic ``key`` (a uniform number, or
+        OPPONENT) is the match's node's; a foreign one is counted and named."""
+        binding = self._bindings[key]
+        if gid == binding.bound:  # the usual case: one comparison
+            return True
+        protocol = self.protocol
+        verdict = binding.judge(gid, self._names.name(binding.topic, gid),
+                                stalled=protocol.stalled(key), answered=protocol.answered(key))
+        if verdict is Sender.BOUND:
+            if binding.binds > 1:
+                self.get_logger().info(f"{binding.topic}: now from {binding.bound_name} "
+                                       f"(a new publisher of the node, which had stalled)")
+            return True
+        if verdict is Sender.FOREIGN:
+            protocol.foreign()
+            for name in binding.new_foreign():
+                self.get_logger().error(
+                    f"{name} publishes on {binding.topic} and is not this match's "
+                    f"{binding.expected}: its commands are ignored")
+            self._say_drop("foreign", binding.topic)
+        return False
+
+    def foreign_publishers(self) -> list[dict[str, Any]]:
+        """Every foreign publisher heard, by topic and node, with its samples ignored."""
+        return [{"topic": b.topic, "node": name, "samples": n}
+                for b in self._bindings.values() for name, n in sorted(b.foreign.items())]
+
+    def _on_player_command(self, unum: int, data: bytes, gid: bytes) -> None:
+        if gid != self._bindings[unum].bound and not self._from_the_match(unum, gid):
+            return
         try:
             cycle, side, msg_unum, kind, power, direction = player_command_from_serialized(data)
         except ValueError as exc:
@@ -282,7 +330,9 @@ class RefereeNode(PspNode):
         self._received(self.protocol.player_command(unum, side, msg_unum, cycle, kind, power,
                                                     direction), _PLAYER_TOPICS[unum])
 
-    def _on_team_command(self, data: bytes) -> None:
+    def _on_team_command(self, data: bytes, gid: bytes) -> None:
+        if gid != self._bindings[OPPONENT].bound and not self._from_the_match(OPPONENT, gid):
+            return
         try:
             cycle, side, commands = team_command_from_serialized(data)
         except ValueError as exc:
@@ -327,7 +377,7 @@ class RefereeNode(PspNode):
         self._pub_clock.publish(clock_to_serialized(state.cycle))
 
     def counters(self) -> dict[str, Any]:
-        return self.protocol.counters()
+        return {**self.protocol.counters(), "foreign_publishers": self.foreign_publishers()}
 
     def _rate(self) -> tuple[float, float]:
         if self._started_at is None:
@@ -362,13 +412,15 @@ class RefereeNode(PspNode):
         _, rate = self._rate()
         score = self.referee.score
         publishers = self._world_state_publishers()
-        level = DiagnosticStatus.ERROR if publishers > 1 else \
+        foreign = c["foreign_publishers"]
+        level = DiagnosticStatus.ERROR if publishers > 1 or foreign else \
             DiagnosticStatus.WARN if c["misses"]["total"] else DiagnosticStatus.OK
         status = DiagnosticStatus(
             level=level, name="psp_ros: referee", hardware_id="psp_ros",
             message=f"cycle {self.referee.cycle}, score {score[0]}-{score[1]}, "
                     f"misses {c['misses']['total']}"
-                    + (f", {publishers} world-state publishers" if publishers > 1 else ""),
+                    + (f", {publishers} world-state publishers" if publishers > 1 else "")
+                    + (f", ignored commands of {foreign_text(foreign)}" if foreign else ""),
         )
         values = {
             "cycle": self.referee.cycle, "score_left": score[0], "score_right": score[1],
@@ -380,6 +432,7 @@ class RefereeNode(PspNode):
         values.update({f"dropped_{k}": v for k, v in c["dropped"].items()})
         values["repeats"] = c["repeats"]
         values["world_state_publishers"] = publishers
+        values["foreign_publishers"] = foreign_text(foreign)
         values.update({f"commands_{k}": v
                        for k, v in self.referee.stats.commands.as_dict().items()})
         status.values = [KeyValue(key=k, value=str(v)) for k, v in values.items()]

@@ -12,6 +12,7 @@ import argparse
 import contextlib
 import ctypes
 import faulthandler
+import inspect
 import os
 import re
 import signal
@@ -38,6 +39,7 @@ from psp_ros.ros import qos, topics
 from psp_ros.ros.codec import world_state_from_serialized
 from psp_ros.ros.params import NodeConfigError
 from psp_ros.ros.scheduling import apply_scheduling
+from psp_ros.ros.senders import GidNames, Sender, SenderBinding, gid_key, node_fqn
 from psp_ros.ros.transport import domain_id_problem, use_default_transport
 from psp_ros.sim.state import PlayMode, WorldState
 
@@ -162,6 +164,54 @@ class LockstepResponder(PspNode):
             self.send(answer)
 
 
+class _WithSender:
+    """A subscription callback ``callback(data, publisher_gid)`` that rclpy runs with
+    the sample's message info, under every executor.
+
+    rclpy picks "with message info" for a callback that takes two arguments. The
+    SingleThreadedExecutor then passes (message, info); rclpy 9.1's EventsExecutor
+    passes the (message, info) tuple as one argument. This callable declares two
+    parameters and takes either form.
+    """
+
+    __signature__ = inspect.Signature([
+        inspect.Parameter("msg", inspect.Parameter.POSITIONAL_ONLY),
+        inspect.Parameter("info", inspect.Parameter.POSITIONAL_ONLY)])
+
+    def __init__(self, callback: Callable[[bytes, bytes], None]) -> None:
+        self.callback = callback
+
+    def __call__(self, *args: object) -> None:
+        data, info = args if len(args) == 2 else args[0]
+        self.callback(data, gid_key(info["publisher_gid"]["data"]))
+
+
+def subscribe_with_sender(node: Node, msg_type: type, topic: str,
+                          callback: Callable[[bytes, bytes], None], qos_profile):
+    """A raw subscription whose callback gets each sample's bytes and its publisher's
+    GID (16 bytes, as the graph's endpoint info gives it: ``senders.gid_key``)."""
+    return node.create_subscription(msg_type, topic, _WithSender(callback), qos_profile,
+                                    raw=True)
+
+
+_UNKNOWN_NAME = "_NODE_NAME_UNKNOWN_"  # rmw's name of an endpoint whose node it has not met
+
+
+def publisher_names(node: Node) -> GidNames:
+    """The node names of each topic's publishers by GID, from ``node``'s graph. An
+    endpoint is discovered before its node's name arrives: until then it has rmw's
+    placeholder name, and is left out (asked again later), not taken as a node."""
+    def lookup(topic: str) -> list[tuple[bytes, str]]:
+        return [(gid_key(info.endpoint_gid), node_fqn(info.node_namespace, info.node_name))
+                for info in node.get_publishers_info_by_topic(topic)
+                if info.node_name != _UNKNOWN_NAME]
+
+    return GidNames(lookup, time.monotonic)
+
+
+REFEREE_SILENT_S = 2.0  # a bound referee silent this long may be replaced by a new one
+
+
 class StateFanOut:
     """One world-state subscription for the lockstep responders of one process (for a
     responder alone, its own).
@@ -188,10 +238,42 @@ class StateFanOut:
             raise ValueError("a fan-out needs at least one responder")
         self.responders = tuple(responders)
         self.send_together = send_together
-        self.subscription = host.create_subscription(
-            WorldStateMsg, topics.WORLD_STATE, self._on_state, qos.WORLD_STATE_QOS, raw=True)
+        self.host = host
+        # Only the match's referee drives the responders: a second publisher of the world
+        # state (another match, a bag replayed into this domain) is ignored and named.
+        self.referee = SenderBinding(topics.WORLD_STATE,
+                                     node_fqn(host.get_namespace(), topics.REFEREE_NODE))
+        self._names = publisher_names(host)
+        self._heard_at = 0.0
+        self.subscription = subscribe_with_sender(host, WorldStateMsg, topics.WORLD_STATE,
+                                                  self._on_state, qos.WORLD_STATE_QOS)
 
-    def _on_state(self, data: bytes) -> None:
+    def _from_referee(self, gid: bytes) -> bool:
+        """Whether a world state of publisher ``gid`` is the match's referee's."""
+        binding = self.referee
+        if gid == binding.bound:  # the usual case: no clock, no look-up
+            return True
+        now = time.monotonic()
+        silent = now - self._heard_at >= REFEREE_SILENT_S
+        verdict = binding.judge(gid, self._names.name(topics.WORLD_STATE, gid),
+                                stalled=silent, answered=not silent)
+        if verdict is Sender.BOUND:
+            self._heard_at = now
+            if binding.binds > 1:
+                self.host.get_logger().warning(
+                    f"following a new referee on {topics.WORLD_STATE}: {binding.bound_name}")
+            return True
+        for name in binding.new_foreign():
+            self.host.get_logger().error(
+                f"{name} publishes on {topics.WORLD_STATE} and is not this match's referee "
+                f"({binding.expected}): its world states are ignored (another match or a "
+                f"replay in this ROS domain?)")
+        return False
+
+    def _on_state(self, data: bytes, gid: bytes) -> None:
+        if gid != self.referee.bound and not self._from_referee(gid):
+            return
+        self._heard_at = time.monotonic()
         try:
             state = world_state_from_serialized(data)
         except ValueError as exc:

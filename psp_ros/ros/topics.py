@@ -20,8 +20,8 @@ NAMESPACE = "/psp"
 WORLD_STATE = "/psp/world_state"
 # What a second publisher of the world state does, and the fix (the referee's log and the
 # launcher's warning end with it).
-RIVAL_WORLD_STATE = ("the players answer the newest cycle they hear, so this match may "
-                     "stall: stop it, or replay into another ROS_DOMAIN_ID")
+RIVAL_WORLD_STATE = ("the players ignore it and follow this match's referee only; stop "
+                     "it, or replay into another ROS_DOMAIN_ID")
 CLOCK = "/clock"
 RIGHT_COMMAND = "/psp/right/command"
 DIAGNOSTICS = "/diagnostics"

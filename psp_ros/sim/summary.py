@@ -126,6 +126,10 @@ def summary_text(s: Mapping[str, Any], home: str = "left", away: str = "right") 
             f"dropped messages: {_counts(dropped) or 'none'}; answers to republished "
             f"cycles: {s.get('repeats', 0)} (late answers to a cycle the referee sent "
             f"again, not errors)")
+    if s.get("foreign_publishers"):
+        lines.append("ignored, not of this match: " + "; ".join(
+            f"{f['node']} on {f['topic']} ({f['samples']} messages)"
+            for f in s["foreign_publishers"]))
     lines.append(f"state digest: {str(s.get('state_digest', ''))[:DIGEST_SHOWN]} "
                  f"(equal digests, the same final state bit for bit; in full with --json)")
     if "cycles_per_second" in s:

@@ -2,16 +2,15 @@
 
     python garbage_peer.py UNUM
 
-It plays the left team's player UNUM, answering every cycle with a bad command
+It is the left team's player UNUM (its node is ``/psp/player_UNUM``, so the referee
+binds its command topic to it), answering every cycle with a bad command
 (``garbage_row``: NaN, inf, power out of range, an unknown kind), and with each
-answer it also sends messages the referee must drop: a wrong cycle on its own
-topic, an unknown uniform number (12) on player 5's topic, a command with the
-right team's side on player 6's topic, a TeamCommand with the left side on the
-opponent's topic, and bytes that are no command at all (``MALFORMED``) on player 7's
-and on the opponent's topics. Every ``BAD_STATE_EVERY`` cycles it also publishes world
-states no referee sends, which every player and the opponent must drop: the next cycle
-with the ball at NaN, and bytes that are no WorldState. It ends on TIME_OVER (and is
-bounded: at most ``--timeout`` s).
+answer it also sends, on its own topic, messages the referee must drop: a wrong cycle,
+an unknown uniform number (12), the right team's side, and bytes that are no command
+at all (``MALFORMED``). Every ``BAD_STATE_EVERY`` cycles it also publishes world
+states no referee sends (the next cycle with the ball at NaN, and bytes that are no
+WorldState), which every player and the opponent must ignore: it is not the match's
+referee. It ends on TIME_OVER (and is bounded: at most ``--timeout`` s).
 """
 
 from __future__ import annotations
@@ -22,7 +21,7 @@ import sys
 import time
 
 import rclpy
-from psp_ros_msgs.msg import PlayerCommand, TeamCommand, WorldState
+from psp_ros_msgs.msg import PlayerCommand, WorldState
 
 from psp_ros.ros import qos, topics
 from psp_ros.ros.codec import (
@@ -58,12 +57,8 @@ def main(argv: list[str] | None = None) -> int:
     args = parser.parse_args(argv)
     unum = args.unum
     rclpy.init()
-    node = rclpy.create_node("garbage_peer", namespace="/psp")
+    node = rclpy.create_node(topics.player_node(unum), namespace=topics.NAMESPACE)
     own = node.create_publisher(PlayerCommand, topics.player_command(unum), qos.COMMAND_QOS)
-    other5 = node.create_publisher(PlayerCommand, topics.player_command(5), qos.COMMAND_QOS)
-    other6 = node.create_publisher(PlayerCommand, topics.player_command(6), qos.COMMAND_QOS)
-    other7 = node.create_publisher(PlayerCommand, topics.player_command(7), qos.COMMAND_QOS)
-    right = node.create_publisher(TeamCommand, topics.RIGHT_COMMAND, qos.COMMAND_QOS)
     states = node.create_publisher(WorldState, topics.WORLD_STATE, qos.WORLD_STATE_PUB_QOS)
     encoder = WorldStateEncoder()
     state = {"last": -1, "sent": 0, "done": False, "bad_states": 0}
@@ -85,16 +80,11 @@ def main(argv: list[str] | None = None) -> int:
             state["sent"] += 1
             own.publish(player_command_to_msg(ws.cycle + WRONG_CYCLE_OFFSET, Side.LEFT, unum,
                                               CommandKind.DASH, 50.0))
-            other5.publish(player_command_to_msg(ws.cycle, Side.LEFT, 12, CommandKind.DASH,
-                                                 50.0))
-            other6.publish(player_command_to_msg(ws.cycle, Side.RIGHT, 6, CommandKind.DASH,
-                                                 50.0))
-            team = TeamCommand(cycle=ws.cycle, side=int(Side.LEFT))
-            for i, c in enumerate(team.commands):
-                c.cycle, c.side, c.unum, c.kind, c.power = ws.cycle, 0, i + 1, 1, 100.0
-            right.publish(team)
-            other7.publish(MALFORMED)  # bytes are sent as they are (publish_raw)
-            right.publish(MALFORMED)
+            own.publish(player_command_to_msg(ws.cycle, Side.LEFT, 12, CommandKind.DASH,
+                                              50.0))
+            own.publish(player_command_to_msg(ws.cycle, Side.RIGHT, unum, CommandKind.DASH,
+                                              50.0))
+            own.publish(MALFORMED)  # bytes are sent as they are (publish_raw)
             if ws.cycle % BAD_STATE_EVERY == 1:
                 fake = ws.copy()
                 fake.cycle += 1

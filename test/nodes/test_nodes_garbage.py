@@ -76,14 +76,15 @@ def test_garbage_is_counted_and_changes_nothing_else(spawn: Callable, tmp_path: 
     assert stats["rejected"] >= CYCLES * 3 // 4 - 1
     assert stats["clamped"] >= CYCLES // 4 - 1
     assert compared(summary) == expected
-    # Wrong cycle, unknown unum, the other team's side, undecodable bytes: dropped before
-    # use, counted.
+    # Wrong cycle, unknown unum, the other team's side, undecodable bytes, all from the
+    # bound player 11: dropped before use, counted.
     dropped = summary["dropped"]
     answered = CYCLES  # the peer answers cycles 0 .. CYCLES-1
     assert answered - 2 <= dropped["future_cycle"] <= answered
     assert answered - 2 <= dropped["unknown_unum"] <= answered
-    assert 2 * (answered - 2) <= dropped["wrong_side"] <= 2 * answered
-    assert 2 * (answered - 2) <= dropped["malformed"] <= 2 * answered
+    assert answered - 2 <= dropped["wrong_side"] <= answered
+    assert answered - 2 <= dropped["malformed"] <= answered
+    assert dropped["foreign"] == 0 and summary["foreign_publishers"] == []
     assert f"answered {answered} cycles" in peer.output()
     # ... and said in the referee's log, with every kind counted so far (at most every
     # 5 s: a flood of garbage does not flood the log).
@@ -94,17 +95,14 @@ def test_garbage_is_counted_and_changes_nothing_else(spawn: Callable, tmp_path: 
     assert {"future_cycle", "unknown_unum", "wrong_side"} <= set(last.split()[::2]), last
     assert " rejected, " in log and " clamped" in log and "so far " in log
     assert "Traceback" not in log
-    # The world states no referee sends: dropped by every player and the opponent, and
-    # said so in their logs, while the match above stayed the headless one.
+    # The world states no referee sends: ignored by every player and the opponent (the
+    # peer is not the match's referee), and said so once in their logs, while the match
+    # above stayed the headless one.
+    sent = int(peer.output().split("sent ")[1].split()[0])
+    assert sent >= 2, peer.output()
     for name in ("players", "opponent"):
         assert spawned[name].wait(timeout=30) == 0  # they end on TIME_OVER
         log = spawned[name].output()
-        assert "so far): WorldState with a value that is NaN" in log, name
-        assert "so far): undecodable WorldState" in log, name
-        assert "Traceback" not in log, name
-        dropped = [int(line.split("]: ")[-1].split()[0]) for line in log.splitlines()
-                   if line.endswith("bad world states dropped in all")]
-        sent = int(peer.output().split("sent ")[1].split()[0])
-        # every node counts them; the players process's ten nodes, one line each
-        assert dropped and all(2 <= n <= sent for n in dropped), (dropped, sent)
-        assert len(dropped) == (10 if name == "players" else 1), dropped
+        assert log.count(f"/psp/player_{GARBAGE_UNUM} publishes on /psp/world_state and "
+                         f"is not this match's referee") == 1, name
+        assert "bad world state" not in log and "Traceback" not in log, name

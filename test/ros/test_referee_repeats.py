@@ -31,8 +31,10 @@ def referee(context: rclpy.Context) -> Iterator[RefereeNode]:
 
 
 def answer(referee: RefereeNode, unum: int, cycle: int) -> None:
+    gid = bytes([unum]) * 16  # as if player_N's publisher had been bound (no graph here)
+    referee._bindings[unum].bound = gid
     referee._on_player_command(unum, player_command_to_serialized(
-        cycle, Side.LEFT, unum, CommandKind.NONE))
+        cycle, Side.LEFT, unum, CommandKind.NONE), gid)
 
 
 @pytest.mark.ros
