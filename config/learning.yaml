@@ -56,8 +56,8 @@ n_features: 3
 # wing plan; with 10 it rose all through fig7 (0.74 to 1.32, with the per-cycle trace
 # of then), and with the present trace it passes planning without learning within an
 # hour (0.82 to 1.56 against the present opp_b, docs/experiments.md). Against opp_a a fixed
-# theta of norm 11 (-8, -8, 0) scores within 1 % of one of norm 23 (-16, -16, 0):
-# 3.81-4.08 and 3.89-4.00 (psp-ros match --theta, docs/experiments.md).
+# theta of norm 11 (-8, -8, 0) scores within about 1 % of one of norm 23 (-16, -16, 0):
+# 3.84-3.97 and 3.89-4.00 (psp-ros match --theta, docs/experiments.md).
 max_theta_norm: 10.0
 # Restart Delta's running average after each update (each update uses the last K
 # steps only). false averages from the start, so Delta goes stale as theta moves.
