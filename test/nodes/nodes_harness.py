@@ -126,6 +126,23 @@ def python_module(module: str, *args: str) -> list[str]:
     return [sys.executable, "-m", module, *args]
 
 
+def hand_started_match(seed: int, cycles: int, summary_path: Path, unums: str = "1-11"
+                       ) -> dict[str, list[str]]:
+    """The command lines of a lockstep match started by hand, as a user may, without
+    the launcher: the referee (a generous lockstep wait, its summary to
+    ``summary_path``), the players ``unums`` in one process, opp_a."""
+    return {
+        "referee": python_module(
+            "psp_ros.ros.referee_node", "--ros-args", "-p", f"seed:={seed}",
+            "-p", f"max_cycles:={cycles}", "-p", "lockstep_timeout:=10.0",
+            "-p", f"summary_path:={summary_path}"),
+        "players": python_module("psp_ros.ros.players_node", "--unums", unums,
+                                 "--ros-args", "-p", f"seed:={seed}"),
+        "opponent": python_module("psp_ros.ros.opponent_node", "--ros-args",
+                                  "-p", f"seed:={seed}", "-p", "team:=opp_a"),
+    }
+
+
 class WorldWatcher:
     """Records the cycle of every /psp/world_state message, in a background thread."""
 

@@ -11,7 +11,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 from garbage_peer import garbage_row
-from nodes_harness import python_module
+from nodes_harness import hand_started_match
 
 from psp_ros.experiments.match import Match
 from psp_ros.ros.brain import make_home_team
@@ -47,15 +47,11 @@ class GarbageLast(Team):
 @pytest.mark.ros
 def test_garbage_is_counted_and_changes_nothing_else(spawn: Callable, tmp_path: Path) -> None:
     summary_path = tmp_path / "summary.json"
-    referee = spawn("referee", python_module(
-        "psp_ros.ros.referee_node", "--ros-args", "-p", f"seed:={SEED}",
-        "-p", f"max_cycles:={CYCLES}", "-p", "lockstep_timeout:=10.0",
-        "-p", f"summary_path:={summary_path}"))
+    argv = hand_started_match(SEED, CYCLES, summary_path, unums="1-10")
+    referee = spawn("referee", argv["referee"])
     spawned = {
-        "players": spawn("players", python_module("psp_ros.ros.players_node", "--unums",
-                                                  "1-10", "--ros-args", "-p", f"seed:={SEED}")),
-        "opponent": spawn("opponent", python_module("psp_ros.ros.opponent_node", "--ros-args",
-                                                    "-p", f"seed:={SEED}", "-p", "team:=opp_a")),
+        "players": spawn("players", argv["players"]),
+        "opponent": spawn("opponent", argv["opponent"]),
     }
     peer = spawn("garbage", [sys.executable, PEER, str(GARBAGE_UNUM)])
 

@@ -15,7 +15,7 @@ from collections.abc import Callable
 from pathlib import Path
 
 import pytest
-from nodes_harness import python_module, read_summary, wait_for
+from nodes_harness import hand_started_match, read_summary, wait_for
 from stray_peer import STRAY_NODE, STRAY_UNUM
 
 from psp_ros.experiments.match import Match
@@ -88,17 +88,13 @@ def test_players_follow_only_their_referee(spawn: Callable, tmp_path: Path) -> N
     # No launcher: its guard would (rightly) refuse to start beside another publisher
     # of the world state. The nodes started by hand, as a user may.
     summary_path = tmp_path / "summary.json"
-    referee = spawn("referee", python_module(
-        "psp_ros.ros.referee_node", "--ros-args", "-p", f"seed:={SEED}",
-        "-p", f"max_cycles:={CYCLES}", "-p", "lockstep_timeout:=10.0",
-        "-p", f"summary_path:={summary_path}"))
+    argv = hand_started_match(SEED, CYCLES, summary_path)
+    referee = spawn("referee", argv["referee"])
     stray = spawn("stray", [sys.executable, PEER, "--replay", "--commands"])
     # The match's other nodes once the stray is in the match's first cycle.
     wait_for(lambda: "stray heard cycle 0" in stray.output(), 60, what="the stray's cycle 0")
-    players = spawn("players", python_module("psp_ros.ros.players_node", "--ros-args",
-                                             "-p", f"seed:={SEED}"))
-    opponent = spawn("opponent", python_module("psp_ros.ros.opponent_node", "--ros-args",
-                                               "-p", f"seed:={SEED}", "-p", "team:=opp_a"))
+    players = spawn("players", argv["players"])
+    opponent = spawn("opponent", argv["opponent"])
 
     assert referee.wait(timeout=180) == 0, referee.output()[-3000:]
     assert stray.wait(timeout=30) == 0, stray.output()
