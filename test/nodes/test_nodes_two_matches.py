@@ -47,8 +47,8 @@ def test_a_second_match_in_the_same_domain_is_refused(launch: Callable) -> None:
     assert not second_dir.exists()  # and no empty run folder left behind
 
     # The first match never stopped for the newcomer, and its result is unchanged: the
-    # newcomer sent it nothing (before session 9 its players answered the first match's
-    # world states for a few seconds, racing its own players).
+    # newcomer sent it nothing (its players would otherwise answer the first match's
+    # world states, racing its own players).
     first.proc.send_signal(signal.SIGINT)
     assert first.wait(timeout=60) == 128 + signal.SIGINT, first.output()[-3000:]
     summary = read_summary(first_dir)
