@@ -37,7 +37,7 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
                         "are then the medians")
     p.add_argument("--node-scheduling", choices=("batch", "normal"), default="batch",
                    help="policy of the player and opponent processes (default batch; "
-                        "docs/ros.md, Speed)")
+                        "docs/performance.md)")
     p.add_argument("--seed", type=seed, default=1)
     p.add_argument("--home", default="psp",
                    help="team of the player nodes in (b) and (c) (default psp: the "

@@ -253,8 +253,9 @@ def fixed_theta(args: argparse.Namespace, cycles: int) -> LearnerConfig:
         raise ValueError(f"--theta needs {base.n_features} weights (left sideline, right "
                          f"sideline, goal), got {len(args.theta)}")
     # Not held to max_theta_norm: that caps where learning goes, and comparing fixed
-    # policies beyond it is what --theta is for (README: the fixed-theta table). The
-    # features are in [0, 1.05] (psp_ros/plans/features.py): theta . f / T must stay finite.
+    # policies beyond it is what --theta is for (docs/experiments.md, "What a fixed theta
+    # scores"). The features are in [0, 1.05] (psp_ros/plans/features.py): theta . f / T
+    # must stay finite.
     if not math.isfinite(2.0 * sum(abs(w) for w in args.theta) / base.temperature):
         raise ValueError(f"--theta {_fmt(args.theta)}: too large, theta . f would overflow "
                          f"(use weights far below 1e308)")

@@ -23,9 +23,10 @@ What this measures is the worth of *one* decision, with every later one uniform,
 decision, and with them where the play goes and which plans are active at the next
 decision, which one branched decision does not show. Against the opp_b that holds a
 line, the held-out gain here was within noise of zero while a fixed wing-leaning theta
-scored about a third more than the uniform choice over whole matches (README, "What the
-plan choice is worth"). A large gain here means the choice matters; a small one does
-not mean it does not: compare fixed thetas over whole matches before concluding that.
+scored about two fifths more than the uniform choice over whole matches
+(docs/experiments.md, "What a fixed theta scores"). A large gain here means the choice
+matters; a small one does not mean it does not: compare fixed thetas over whole matches
+before concluding that.
 """
 
 from __future__ import annotations

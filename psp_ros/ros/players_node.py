@@ -8,7 +8,7 @@ its own brain (its own team copy and learner), as separate processes do. They sh
 one executor and, unless ``--no-fan-out``, one world-state subscription: a
 ``StateFanOut`` on the first node receives and decodes each world state once and
 hands it to every node (11 subscriptions of the same bytes cost the process, and the
-referee, far more than the brains do; see docs/ros.md). Unless ``--no-send-together``,
+referee, far more than the brains do; see docs/performance.md). Unless ``--no-send-together``,
 the nodes' commands leave together once all have answered the cycle (each on its own
 node's topic; see ``StateFanOut``).
 """

@@ -229,7 +229,7 @@ class StateFanOut:
     one after another. Sent as each is computed, every command wakes the referee in
     the middle of the process's work, and on 2 cores those wake-ups preempt the nodes
     still computing; the referee cannot step before the last command anyway. Measured
-    in docs/ros.md (Speed): about a fifth more lockstep cycles a second for 11 nodes.
+    in docs/performance.md: about a fifth more lockstep cycles a second for 11 nodes.
     """
 
     def __init__(self, host: PspNode, responders: Sequence[LockstepResponder],

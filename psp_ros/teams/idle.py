@@ -1,7 +1,7 @@
 """``idle``: eleven players who never move or kick.
 
 A reference: what an opponent's defending costs is our goal rate against it beside our
-rate against nobody in the way (README, Teams). The player and opponent nodes answer
+rate against nobody in the way (docs/experiments.md, "Teams"). The player and opponent nodes answer
 for it at once, without a world model (the benchmarks' transport ceiling).
 """
 

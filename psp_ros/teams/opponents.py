@@ -53,7 +53,7 @@ class OppA(DefensiveTeam):
     holds a line at the edge of its penalty area (``deepest`` -40). So wing attacks lose
     the ball, and the centre is where plans pay: over whole matches, plans kept to the
     middle score more than the individual skills' dribble at goal, which runs into a
-    centre back (README, "Teams").
+    centre back (docs/experiments.md, "Teams").
 
     An earlier shape left the centre empty (nobody within 15 m of the axis, no press
     there, no line) and pressed the wings softly (20 cycles, power 60). It conceded to
@@ -66,8 +66,8 @@ class OppA(DefensiveTeam):
     skills and a uniform choice of plans (3.74 against 3.23 and 3.20), while one hour
     of one policy moves by about 0.15 goals per 100 s: PSP's last hour could not be told
     apart from the baselines' with five seeds, however well it learned. With 40 and 4 it
-    is 1.20 times (4.01 against 3.31 and 3.34), and the uniform choice stays level with
-    individual skills (README, "Teams").
+    is 1.19 times (4.01 against 3.31 and 3.38), and the uniform choice stays level with
+    individual skills (docs/experiments.md, "Teams").
     """
 
     style = Style(
@@ -99,7 +99,7 @@ class OppB(DefensiveTeam):
     3-h matches the best fixed theta scored only 1.3 times the uniform choice (1.9 vs
     1.47 goals per 100 s), too little for the choice to be worth learning much. With
     the channel as wide as the block, the wing attacks score 1.4 times the uniform
-    choice (README, "Teams").
+    choice (docs/experiments.md, "Teams").
 
     An earlier shape held no line, so as the ball came near its formation (shifted
     0.3 x ball_x) dropped onto the goal line and stood across the whole goal mouth, and
