@@ -24,6 +24,14 @@ from psp_ros.sim.config import load_sim_config
 CYCLES = 300
 SEED = 2
 
+REFEREE_GID = bytes(range(16))  # the match's referee, as if bound from the graph
+
+
+def feed(fan: StateFanOut, data: bytes) -> None:
+    """Hand ``data`` to ``fan`` as a world state from the match's referee."""
+    fan.referee.bound = REFEREE_GID
+    fan._on_state(data, REFEREE_GID)
+
 
 class Recorder:
     """Stands in for a node's command publisher: keeps what would have been sent (and,
@@ -67,7 +75,7 @@ def test_fan_out_gives_every_node_its_own_commands(context: rclpy.Context, team:
     fanned = players(context, team)
     fan = StateFanOut(fanned[0], fanned)
     for d in data:
-        fan._on_state(d)
+        feed(fan, d)
     fanned_sent = [n._answer_pub.sent for n in fanned]
     fanned_teams = [n.brain.team for n in fanned]
     for n in fanned:
@@ -77,7 +85,7 @@ def test_fan_out_gives_every_node_its_own_commands(context: rclpy.Context, team:
     own = [StateFanOut(n, [n]) for n in alone]  # as a node that subscribes itself
     for d in data:
         for f in own:
-            f._on_state(d)
+            feed(f, d)
     alone_sent = [n._answer_pub.sent for n in alone]
 
     assert all(len(s) == len(data) for s in fanned_sent)
@@ -95,7 +103,7 @@ def test_fan_out_subscribes_once_and_counts_bad_states(context: rclpy.Context) -
     nodes = players(context, "idle")
     fan = StateFanOut(nodes[0], nodes)
     assert [len(list(n.subscriptions)) for n in nodes] == [1] + [0] * 10
-    fan._on_state(b"\x00\x01\x00\x00" + bytes(20))  # too short for its layout
+    feed(fan, b"\x00\x01\x00\x00" + bytes(20))  # too short for its layout
     assert [n.bad_states for n in nodes] == [1] * 11
     assert all(n._answer_pub.sent == [] for n in nodes)
     for n in nodes:
@@ -127,12 +135,12 @@ def test_fan_out_sends_the_commands_once_every_node_has_answered(
     events: list[tuple[str, int]] = []
     nodes = logged_players(context, events)
     fan = StateFanOut(nodes[0], nodes)
-    fan._on_state(data[1])
+    feed(fan, data[1])
     unums = range(1, 12)
     assert events == [("answer", u) for u in unums] + [("send", u) for u in unums]
 
     events.clear()  # the referee republishes a cycle: the same answers, no brain asked
-    fan._on_state(data[1])
+    feed(fan, data[1])
     assert events == [("send", u) for u in unums]
     assert all(n._answer_pub.sent[0] == n._answer_pub.sent[1] for n in nodes)
     for n in nodes:
@@ -140,7 +148,7 @@ def test_fan_out_sends_the_commands_once_every_node_has_answered(
 
     events.clear()  # apart: each node sends as soon as it has answered
     nodes = logged_players(context, events)
-    StateFanOut(nodes[0], nodes, send_together=False)._on_state(data[1])
+    feed(StateFanOut(nodes[0], nodes, send_together=False), data[1])
     assert events == [e for u in unums for e in (("answer", u), ("send", u))]
     for n in nodes:
         n.destroy_node()
@@ -154,7 +162,7 @@ def test_a_failing_node_does_not_hold_back_the_answers_before_it(
     nodes = logged_players(context, events, fail_unum=5)
     fan = StateFanOut(nodes[0], nodes)
     with pytest.raises(RuntimeError, match="a brain failed"):
-        fan._on_state(data[1])
+        feed(fan, data[1])
     assert events == [("answer", u) for u in range(1, 6)] + [("send", u) for u in range(1, 5)]
     for n in nodes:
         n.destroy_node()
