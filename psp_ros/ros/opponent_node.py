@@ -24,7 +24,7 @@ from psp_ros.ros import qos, topics
 from psp_ros.ros.brain import IDLE, make_away_team
 from psp_ros.ros.codec import team_commands_to_serialized
 from psp_ros.ros.node_params import OpponentParams, params_help
-from psp_ros.ros.params import declare_all
+from psp_ros.ros.params import declare_record
 from psp_ros.ros.runtime import LockstepResponder, node_parser, run_node_program
 from psp_ros.sim.config import load_sim_config
 from psp_ros.sim.state import N_PER_TEAM, Commands, Side, WorldState
@@ -37,14 +37,14 @@ class OpponentNode(LockstepResponder):
 
     def __init__(self, **kwargs: Any) -> None:
         super().__init__(topics.OPPONENT_NODE, **kwargs)
-        p = declare_all(self, PARAMS)
+        p = declare_record(self, OpponentParams)
         self.p = p
-        self.team = None if p["team"] == IDLE else make_away_team(
-            p["team"], load_sim_config(p["sim_config"] or None), p["seed"])
+        self.team = None if p.team == IDLE else make_away_team(
+            p.team, load_sim_config(p.sim_config or None), p.seed)
         self._idle = Commands.idle(N_PER_TEAM)
         self.respond_on(self.create_publisher(TeamCommand, topics.RIGHT_COMMAND,
-                                              qos.COMMAND_PUB_QOS), p["exit_on_time_over"])
-        self.get_logger().info(f"opponent {p['team']} ready")
+                                              qos.COMMAND_PUB_QOS), p.exit_on_time_over)
+        self.get_logger().info(f"opponent {p.team} ready")
         self.first_cycle: int | None = None
 
     def answer(self, state: WorldState) -> bytes:
@@ -54,7 +54,7 @@ class OpponentNode(LockstepResponder):
             # Where a swapped-in opponent took over: its brain's first cycle (its
             # command for it may still come too late and count as a miss).
             self.first_cycle = state.cycle
-            self.get_logger().info(f"opponent {self.p['team']} plays from cycle {state.cycle}")
+            self.get_logger().info(f"opponent {self.p.team} plays from cycle {state.cycle}")
         commands = self._idle if self.team is None else self.team.act(state.mirrored())
         return team_commands_to_serialized(state.cycle, Side.RIGHT, commands)
 

@@ -17,7 +17,7 @@ only.
 from __future__ import annotations
 
 from collections.abc import Sequence
-from typing import Any
+from typing import Any, TypeVar
 
 from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescriptor
 from rclpy.exceptions import (
@@ -28,7 +28,7 @@ from rclpy.exceptions import (
 from rclpy.node import Node
 from rclpy.parameter import Parameter
 
-from psp_ros.ros.node_params import NodeConfigError, ParamSpec
+from psp_ros.ros.node_params import NodeConfigError, NodeParams, ParamSpec
 
 __all__ = ["NodeConfigError", "ParamSpec", "declare_all", "descriptor"]
 
@@ -89,6 +89,15 @@ def declare_all(node: Node, specs: Sequence[ParamSpec]) -> dict[str, Any]:
             f"unknown parameter{'s' if len(unknown) > 1 else ''} {', '.join(unknown)} for "
             f"node {node.get_name()}; its parameters: {', '.join(s.name for s in specs)}")
     return values
+
+
+R = TypeVar("R", bound=NodeParams)
+
+
+def declare_record(node: Node, record: type[R]) -> R:
+    """Declare the parameters of ``record`` (a node's NodeParams) on ``node``; their
+    values as that typed record. NodeConfigError if one is bad."""
+    return record(**declare_all(node, record.specs()))
 
 
 def _type_name(default: Any) -> str:

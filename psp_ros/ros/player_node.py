@@ -37,7 +37,7 @@ from psp_ros.ros import qos, topics
 from psp_ros.ros.brain import PlayerBrain, make_player_brain
 from psp_ros.ros.codec import player_command_to_serialized, sim_time
 from psp_ros.ros.node_params import NodeConfigError, PlayerParams, params_help
-from psp_ros.ros.params import declare_all
+from psp_ros.ros.params import declare_record
 from psp_ros.ros.runtime import LockstepResponder, node_parser, run_node_program
 from psp_ros.ros.status import PlayerStatus, write_final_status
 from psp_ros.sim.config import SimConfig, load_sim_config
@@ -76,21 +76,21 @@ class PlayerNode(LockstepResponder):
             overrides.append(Parameter("unum", value=int(unum)))
             kwargs["parameter_overrides"] = overrides
         super().__init__(name, **kwargs)
-        p = declare_all(self, PARAMS)
+        p = declare_record(self, PlayerParams)
         self.p = p
-        self.unum = int(p["unum"])
+        self.unum = int(p.unum)
         if brain is None:
-            if p["final_status_dir"] and not Path(p["final_status_dir"]).is_dir():
+            if p.final_status_dir and not Path(p.final_status_dir).is_dir():
                 raise NodeConfigError(f"parameter final_status_dir: no such folder "
-                                      f"{p['final_status_dir']!r}")
-            if p["reset_trace"] and not p["policy_in"]:
+                                      f"{p.final_status_dir!r}")
+            if p.reset_trace and not p.policy_in:
                 raise NodeConfigError("parameter reset_trace: needs policy_in (it keeps a "
                                       "saved policy's theta and restarts its trace)")
-            if p["policy_in"] and not Path(p["policy_in"]).is_file():
-                raise NodeConfigError(f"parameter policy_in: no such file {p['policy_in']!r}")
-            brain = make_player_brain(p["team"], sim_config(p["sim_config"]),
-                                      p["seed"], self.unum, p["pool"], p["learning"],
-                                      p["policy_in"], p["reset_trace"])
+            if p.policy_in and not Path(p.policy_in).is_file():
+                raise NodeConfigError(f"parameter policy_in: no such file {p.policy_in!r}")
+            brain = make_player_brain(p.team, sim_config(p.sim_config),
+                                      p.seed, self.unum, p.pool, p.learning,
+                                      p.policy_in, p.reset_trace)
         self.brain = brain
         self._last_decision: Any = None
         self._pub = self.create_publisher(PlayerCommand, topics.player_command(self.unum),
@@ -98,8 +98,8 @@ class PlayerNode(LockstepResponder):
         self._pub_status = self.create_publisher(PlanStatus, topics.player_status(self.unum),
                                                  qos.STATUS_QOS)
         self._final_written = False
-        self.respond_on(self._pub, p["exit_on_time_over"], subscribe=subscribe)
-        self.get_logger().info(f"player {self.unum} ready ({p['team']})")
+        self.respond_on(self._pub, p.exit_on_time_over, subscribe=subscribe)
+        self.get_logger().info(f"player {self.unum} ready ({p.team})")
 
     def answer(self, state: WorldState) -> bytes:
         """This player's PlayerCommand for ``state``, as ready CDR bytes (the same message
@@ -118,7 +118,7 @@ class PlayerNode(LockstepResponder):
     def write_final_status(self, cycle: int, time_over: bool) -> None:
         """The learner's status at the end, and a learning team's policy, to
         ``final_status_dir`` (once; if asked)."""
-        folder = self.p["final_status_dir"]
+        folder = self.p.final_status_dir
         if self._final_written or not folder:
             return
         status = self.brain.status()

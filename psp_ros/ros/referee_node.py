@@ -60,7 +60,7 @@ from psp_ros.ros.node_params import (
     RefereeParams,
     params_help,
 )
-from psp_ros.ros.params import declare_all
+from psp_ros.ros.params import declare_record
 from psp_ros.ros.recorder import parse_startup, startup_needs
 from psp_ros.ros.runtime import (
     PspNode,
@@ -117,20 +117,20 @@ class RefereeNode(PspNode):
 
     def __init__(self, **kwargs: Any) -> None:
         super().__init__(topics.REFEREE_NODE, **kwargs)
-        p = declare_all(self, PARAMS)
+        p = declare_record(self, RefereeParams)
         self.p = p
-        problem = output_file_problem(p["summary_path"])
+        problem = output_file_problem(p.summary_path)
         if problem:  # found now, not when the match is over and its summary is due
             raise NodeConfigError(f"parameter summary_path: {problem}")
-        config = match_config(p["sim_config"], p["max_cycles"])
+        config = match_config(p.sim_config, p.max_cycles)
         load_kernels(config)  # before kick-off, not in the first (timed) cycle
-        self.referee = Referee(config, match_streams(p["seed"])[PHYSICS_STREAM])
-        self.lockstep = p["mode"] == LOCKSTEP
-        self._expect_right = bool(p["expect_opponent"])
+        self.referee = Referee(config, match_streams(p.seed)[PHYSICS_STREAM])
+        self.lockstep = p.mode == LOCKSTEP
+        self._expect_right = bool(p.expect_opponent)
         # The protocol: when to step, what to republish, what is a miss, a drop, a repeat.
-        self.protocol = Lockstep(p["left_unums"], self._expect_right,
-                                 timeout=p["lockstep_timeout"], republish_after=_REPUBLISH_S,
-                                 startup_timeout=p["startup_timeout"], now=time.monotonic(),
+        self.protocol = Lockstep(p.left_unums, self._expect_right,
+                                 timeout=p.lockstep_timeout, republish_after=_REPUBLISH_S,
+                                 startup_timeout=p.startup_timeout, now=time.monotonic(),
                                  lockstep=self.lockstep)
         self._bad_seen = (0, 0)  # physics stats (rejected, clamped) last looked at
         self._said_at: dict[str, float] = {}  # kind of bad command: when last logged
@@ -160,26 +160,26 @@ class RefereeNode(PspNode):
                                   partial(self._on_player_command, unum), qos.COMMAND_QOS)
         subscribe_with_sender(self, TeamCommand, topics.RIGHT_COMMAND, self._on_team_command,
                               qos.COMMAND_QOS)
-        self.create_wall_timer(p["diagnostics_period"], self._publish_diagnostics)
+        self.create_wall_timer(p.diagnostics_period, self._publish_diagnostics)
         self._markers: MatchMarkers | None = None
-        if p["markers_period"] > 0:
+        if p.markers_period > 0:
             self._markers = MatchMarkers(config)
             self._pub_markers = self.create_publisher(MarkerArray, topics.MARKERS,
                                                       qos.MARKERS_QOS)
-            self.create_wall_timer(p["markers_period"], self._publish_markers)
+            self.create_wall_timer(p.markers_period, self._publish_markers)
         self.create_wall_timer(_TICK_S, self._on_tick)
         self._step_timer = self.create_wall_timer(
-            p["lockstep_timeout"] if self.lockstep else p["cycle_period"], self._on_step_timer)
+            p.lockstep_timeout if self.lockstep else p.cycle_period, self._on_step_timer)
         self._step_timer.cancel()
         self._recorder_has: set[str] | None = None
-        if p["wait_for_recorder"]:
+        if p.wait_for_recorder:
             self.create_subscription(String, topics.RECORDER_STARTUP,
                                      self._on_recorder_startup, qos.CONTROL_QOS)
         self._next_publishers_warning = 0.0
         self._open_cycle()
         self.get_logger().info(
-            f"{p['mode']} match, seed {p['seed']}, max_cycles {p['max_cycles']}, "
-            f"players {sorted(p['left_unums'])}, opponent {self._expect_right}")
+            f"{p.mode} match, seed {p.seed}, max_cycles {p.max_cycles}, "
+            f"players {sorted(p.left_unums)}, opponent {self._expect_right}")
 
     # --- the cycle --------------------------------------------------------------------
     def _open_cycle(self) -> None:
@@ -245,10 +245,10 @@ class RefereeNode(PspNode):
             if self.protocol.missing:
                 self.get_logger().warning(
                     f"kick-off without {', '.join(self.protocol.missing_names())} after "
-                    f"{self.p['startup_timeout']} s")
+                    f"{self.p.startup_timeout} s")
             if not self._recorder_ready():
                 self.get_logger().warning(
-                    f"kick-off without the recorder after {self.p['startup_timeout']} s: "
+                    f"kick-off without the recorder after {self.p.startup_timeout} s: "
                     f"it records from when it joins")
             self._kick_off()
 
@@ -257,7 +257,7 @@ class RefereeNode(PspNode):
         state and the cycle-0 command of every node this referee waits for. (That the
         recorder's reader shows on the graph is not enough: in a loaded CI run it
         then still missed the first 68 cycles, its side of the match not made yet.)"""
-        if not self.p["wait_for_recorder"]:
+        if not self.p.wait_for_recorder:
             return True
         if self._recorder_has is None:
             return False  # not heard from the recorder (a recorder by hand does not count)
@@ -270,7 +270,7 @@ class RefereeNode(PspNode):
 
     def _on_recorder_startup(self, msg: Any) -> None:
         name, has = parse_startup(msg.data)
-        if self.p["wait_for_recorder"] not in ("any", name):
+        if self.p.wait_for_recorder not in ("any", name):
             return  # another recorder, e.g. one started by hand beside this match
         if self._recorder_has is None:
             self.get_logger().info(f"recorder {name} is listening")
@@ -389,7 +389,7 @@ class RefereeNode(PspNode):
 
     def summary(self) -> dict[str, Any]:
         wall, _ = self._rate()
-        return summary_record(self.referee, mode=self.p["mode"], seed=self.p["seed"],
+        return summary_record(self.referee, mode=self.p.mode, seed=self.p.seed,
                               wall_seconds=wall,
                               cycles_played=self.referee.cycle - self._started_cycle,
                               **self.counters())
@@ -424,7 +424,7 @@ class RefereeNode(PspNode):
         )
         values = {
             "cycle": self.referee.cycle, "score_left": score[0], "score_right": score[1],
-            "play_mode": self.referee.play_mode.name.lower(), "mode": self.p["mode"],
+            "play_mode": self.referee.play_mode.name.lower(), "mode": self.p.mode,
             "misses_total": c["misses"]["total"], "missed_cycles": c["misses"]["cycles"],
             "misses_right": c["misses"]["right"], "cycles_per_second": round(rate, 1),
         }
@@ -446,7 +446,7 @@ class RefereeNode(PspNode):
         self.write_summary()
         self.get_logger().info("time over: match ended")
         self._publish_diagnostics()
-        self.create_wall_timer(max(self.p["linger"], 0.001), lambda: self.finish())
+        self.create_wall_timer(max(self.p.linger, 0.001), lambda: self.finish())
 
     def write_summary(self) -> None:
         """Print the summary as one JSON line (and to ``summary_path``); once."""
@@ -455,8 +455,8 @@ class RefereeNode(PspNode):
         self._summary_done = True
         line = json.dumps(self.summary(), separators=(",", ":"))
         print(line, flush=True)
-        if self.p["summary_path"]:
-            path = Path(self.p["summary_path"])
+        if self.p.summary_path:
+            path = Path(self.p.summary_path)
             tmp = path.with_name(path.name + ".tmp")
             tmp.write_text(line + "\n")
             tmp.replace(path)
