@@ -85,10 +85,11 @@ class Lockstep:
         bad = [u for u in unums if u not in UNUMS]
         if bad:
             raise ValueError(f"uniform numbers {bad} are not in {UNUMS[0]}..{UNUMS[-1]}")
-        for name, value in (("timeout", timeout), ("republish_after", republish_after),
-                            ("startup_timeout", startup_timeout)):
+        for name, value in (("timeout", timeout), ("republish_after", republish_after)):
             if not value > 0:
                 raise ValueError(f"{name} must be > 0 s, got {value}")
+        if not startup_timeout >= 0:  # 0: kick off at the first tick, whoever answered
+            raise ValueError(f"startup_timeout must be >= 0 s, got {startup_timeout}")
         self.lockstep = lockstep
         self.timeout = timeout
         self.republish_after = republish_after

@@ -176,7 +176,8 @@ def test_real_time_mode_never_asks_for_a_step():
 @pytest.mark.parametrize(("kw", "message"), [
     ({"unums": (0, 1)}, "uniform numbers [0] are not in 1..11"),
     ({"timeout": 0.0}, "timeout must be > 0 s"),
-    ({"startup_timeout": -1.0}, "startup_timeout must be > 0 s"),
+    ({"startup_timeout": -1.0}, "startup_timeout must be >= 0 s"),
+    ({"republish_after": 0.0}, "republish_after must be > 0 s"),
 ])
 def test_bad_settings_are_refused_with_their_name(kw, message):
     unums = kw.pop("unums", (1,))
