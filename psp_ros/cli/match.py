@@ -26,7 +26,7 @@ from psp_ros.learning import LearnerConfig, PSPLearner, load_learner_config
 from psp_ros.sim.config import load_sim_config
 from psp_ros.sim.render import render_gif, render_png
 from psp_ros.sim.state import CYCLES_PER_SECOND, WorldState
-from psp_ros.sim.summary import headless_summary, summary_line, summary_text
+from psp_ros.sim.summary import headless_summary, learner_record, summary_line, summary_text
 from psp_ros.teams import build_team, team_names
 from psp_ros.teams.factory import PLANNING_TEAMS
 from psp_ros.teams.planning import FeatureCountError, PlanningTeam
@@ -214,11 +214,8 @@ def learner_fields(team: PlanningTeam) -> dict[str, Any]:
     """The planning team's learner at the end, as the players' final statuses give it
     in a launched match: its decision count, theta (exact, in hex) and digest."""
     chooser = team.chooser
-    fields: dict[str, Any] = {"decision_index": chooser.decisions,
-                              "digest": chooser.state_digest()}
-    if isinstance(chooser, PSPLearner):
-        fields["theta_hex"] = [float(w).hex() for w in chooser.theta]
-    return fields
+    return learner_record(chooser.decisions, chooser.state_digest(),
+                          chooser.theta if isinstance(chooser, PSPLearner) else None)
 
 
 def no_choice_note(team: PlanningTeam, cycles: int) -> str | None:

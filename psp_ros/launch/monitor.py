@@ -215,9 +215,8 @@ class Monitor:
     def _warn_foreign_publishers(self) -> None:
         """Once per node: the referee ignores commands that a node not of this match
         publishes on a command topic (its /diagnostics name them)."""
-        for entry in filter(None, self._diag.get("foreign_publishers", "").split("; ")):
-            who = entry.rsplit(" (", 1)[0]  # "NODE on TOPIC", without the count
-            if who not in self._foreign_said:
+        for who in filter(None, self._diag.get("foreign_publishers", "").split("; ")):
+            if who not in self._foreign_said:  # "NODE on TOPIC"
                 self._foreign_said.add(who)
                 self.launcher.say(f"error: {who} is not a node of this match: the referee "
                                   f"ignores its commands (stop it, or run it in another "

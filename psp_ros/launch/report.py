@@ -13,7 +13,7 @@ from typing import TYPE_CHECKING, Any
 
 from psp_ros.launch.processes import last_words
 from psp_ros.sim.state import CYCLES_PER_SECOND
-from psp_ros.sim.summary import summary_line, summary_text
+from psp_ros.sim.summary import learner_record, summary_line, summary_text
 
 if TYPE_CHECKING:
     from psp_ros.launch.supervisor import Launcher
@@ -53,11 +53,8 @@ def learner_fields(agreement: Agreement | None, learns: bool) -> dict[str, Any] 
     if agreement is None or not agreement.agree or not agreement.statuses:
         return None
     status = agreement.statuses[min(agreement.statuses)]
-    fields: dict[str, Any] = {"decision_index": status.decision_index,
-                              "digest": status.digest}
-    if learns:
-        fields["theta_hex"] = [float(w).hex() for w in status.theta]
-    return fields
+    return learner_record(status.decision_index, status.digest,
+                          status.theta if learns else None)
 
 
 def final_agreement(launcher: Launcher) -> Agreement | None:

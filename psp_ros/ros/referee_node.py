@@ -108,8 +108,9 @@ def output_file_problem(path: str) -> str | None:
 
 
 def foreign_text(foreign: list[dict[str, Any]]) -> str:
-    """``/psp/stray on /psp/left/player_3/command (902); ...``: the foreign publishers."""
-    return "; ".join(f"{f['node']} on {f['topic']} ({f['samples']})" for f in foreign)
+    """``/psp/stray on /psp/left/player_3/command; ...``: the foreign publishers (their
+    messages are counted in ``dropped_foreign``)."""
+    return "; ".join(f"{f['node']} on {f['topic']}" for f in foreign)
 
 
 class RefereeNode(PspNode):
@@ -292,11 +293,10 @@ class RefereeNode(PspNode):
                                   throttle_duration_sec=_MALFORMED_LOG_S)
 
     def _from_the_match(self, key: int, gid: bytes) -> bool:
-        """Whether a command of publisher ``gid`` on topic ``key`` (a uniform number, or
-        OPPONENT) is the match's node's; a foreign one is counted and named."""
+        """Whether a command of publisher ``gid``, not the bound one (the callbacks compare
+        that first), on topic ``key`` (a uniform number, or OPPONENT) is the match's
+        node's; a foreign one is counted and named."""
         binding = self._bindings[key]
-        if gid == binding.bound:  # the usual case: one comparison
-            return True
         protocol = self.protocol
         verdict = binding.judge(gid, self._names.name(binding.topic, gid),
                                 stalled=protocol.stalled(key), answered=protocol.answered(key))

@@ -249,10 +249,9 @@ class StateFanOut:
                                                   self._on_state, qos.WORLD_STATE_QOS)
 
     def _from_referee(self, gid: bytes) -> bool:
-        """Whether a world state of publisher ``gid`` is the match's referee's."""
+        """Whether a world state of publisher ``gid``, not the bound one (``_on_state``
+        compares that first), is the match's referee's."""
         binding = self.referee
-        if gid == binding.bound:  # the usual case: no clock, no look-up
-            return True
         now = time.monotonic()
         silent = now - self._heard_at >= REFEREE_SILENT_S
         verdict = binding.judge(gid, self._names.name(topics.WORLD_STATE, gid),

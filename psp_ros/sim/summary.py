@@ -17,7 +17,7 @@ from __future__ import annotations
 
 import hashlib
 import json
-from collections.abc import Mapping
+from collections.abc import Iterable, Mapping
 from typing import Any
 
 import numpy as np
@@ -78,6 +78,17 @@ def summary_record(referee: Referee, *, mode: str, seed: int,
         record["wall_seconds"] = round(wall_seconds, 3)
         record["cycles_per_second"] = round(played / wall_seconds, 1) if wall_seconds > 0 \
             else 0.0
+    return record
+
+
+def learner_record(decision_index: int, digest: str,
+                   theta: Iterable[float] | None = None) -> dict[str, Any]:
+    """The learners' part of a summary (``learner``): decision count, digest and, for a
+    learning team, theta exact in hex; the same for a headless team and for the agreed
+    final status of a launched match's players."""
+    record: dict[str, Any] = {"decision_index": int(decision_index), "digest": str(digest)}
+    if theta is not None:
+        record["theta_hex"] = [float(w).hex() for w in theta]
     return record
 
 
