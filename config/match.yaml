@@ -19,3 +19,4 @@ plot_window: 30.0        # RUN_DIR/goal_rate.png: simulated seconds per window; 
 respawn: 2               # restart a crashed player/opponent node up to this many times (0: never)
 node_scheduling: batch   # players and opponent under SCHED_BATCH (they do not preempt the referee); normal: SCHED_OTHER
 record: false            # true (or launch --record): the match's topics to RUN_DIR/bag (rosbag2, MCAP) from cycle 0
+nodes: [referee, players, opponent]  # the parts this launcher starts (launch --nodes); the rest run on another host

@@ -43,6 +43,10 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--home", default=None,
                    help="override the home team (e.g. psp: the learning team)")
     p.add_argument("--away", default=None, help="override the opponent team")
+    p.add_argument("--nodes", type=node_parts, default=None, metavar="PARTS",
+                   help="start only these parts of the match, comma-separated: referee, "
+                        "players, opponent (default: all); run the others elsewhere with "
+                        "the same match file (docs/ros.md, Several hosts)")
     p.add_argument("--quiet", action="store_true", help="no live status line")
     p.add_argument("--json", action="store_true",
                    help="end with the summary as one JSON line (the record psp-ros match "
@@ -62,6 +66,18 @@ def register(sub: argparse._SubParsersAction) -> None:
     s.set_defaults(func=run_swap)
 
 
+def node_parts(text: str) -> tuple[str, ...]:
+    """``referee,opponent`` as the launch config's ``nodes``."""
+    from psp_ros.launch.config import NODE_PARTS
+
+    parts = tuple(p.strip() for p in text.split(",") if p.strip())
+    unknown = [p for p in parts if p not in NODE_PARTS]
+    if unknown or not parts:
+        raise argparse.ArgumentTypeError(
+            f"expected some of {', '.join(NODE_PARTS)} (comma-separated), got {text!r}")
+    return parts
+
+
 def run_launch(args: argparse.Namespace) -> int:
     from psp_ros.config import config_dir
 
@@ -70,7 +86,8 @@ def run_launch(args: argparse.Namespace) -> int:
         path = config_dir() / path  # demo.yaml is config/demo.yaml, as pools and specs
     cfg = load_match_config(path, players_per_process=args.players_per_process,
                             seed=args.seed, max_cycles=args.max_cycles, home=args.home,
-                            away=args.away, record=args.record)
+                            away=args.away, record=args.record,
+                            nodes=args.nodes)
     try:
         check_config(cfg)
     except ConfigError as exc:  # the pool, policy or learner settings the file names

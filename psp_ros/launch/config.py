@@ -25,6 +25,7 @@ from psp_ros.ros.node_params import (
 from psp_ros.ros.transport import DOMAIN_ID_MAX
 
 _REFEREE, _PLAYER, _OPPONENT = RefereeParams(), PlayerParams(), OpponentParams()  # defaults
+NODE_PARTS = ("referee", "players", "opponent")  # what ``nodes`` may list
 
 
 @dataclass(frozen=True, slots=True)
@@ -86,8 +87,17 @@ class MatchLaunchConfig:
     # Record the match's topics to a bag (RUN_DIR/bag, MCAP; psp-ros bag info reads it),
     # from cycle 0: the referee waits for the recorder before kick-off.
     record: bool = False
+    # The parts of the match this launcher starts (the others run elsewhere, e.g. on
+    # another host with the same match file): referee, players, opponent.
+    nodes: tuple[str, ...] = NODE_PARTS
 
     def __post_init__(self) -> None:
+        unknown = [n for n in self.nodes if n not in NODE_PARTS]
+        require(not unknown and bool(self.nodes),
+                f"nodes must list some of {', '.join(NODE_PARTS)}, got "
+                f"{', '.join(map(str, self.nodes)) or 'none'}")
+        require(not self.record or "referee" in self.nodes,
+                "record needs the referee among the nodes (the recorder runs beside it)")
         require_in_range(self.seed, RefereeParams.spec("seed"))
         for key, spec in (("home", PlayerParams.spec("team")),
                           ("away", OpponentParams.spec("team"))):
@@ -125,6 +135,10 @@ class MatchLaunchConfig:
             require(self.home in PLANNING_TEAMS, f"pool and learning apply to a planning "
                     f"home team ({', '.join(PLANNING_TEAMS)}), not to {self.home!r}")
         require(self.plot_window >= 0, "plot_window must be >= 0 (0: no plot)")
+
+    def runs(self, part: str) -> bool:
+        """Whether this launcher starts ``part`` (one of NODE_PARTS) of the match."""
+        return part in self.nodes
 
     def learner_settings(self) -> dict[str, Any] | None:
         """``learning`` as a full learner mapping (None: the defaults); checked."""

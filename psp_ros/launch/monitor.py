@@ -176,6 +176,14 @@ class Monitor:
             self.code = 1
             self.done.set_result(True)
             return
+        if referee is None and not launcher.cfg.runs("referee") and all(
+                not c.running() and c.reported for c in launcher.children.values()):
+            # Part of a match (``nodes``) whose referee runs elsewhere: over when every
+            # node here has ended (the players at TIME_OVER) and none is to be restarted.
+            codes = [c.proc.returncode for c in launcher.children.values()]
+            self.code = next((c for c in codes if c), 0)
+            self.done.set_result(True)
+            return
         if referee is not None and not referee.running():
             self.code = referee.proc.returncode
             if self.code != 0:

@@ -6,6 +6,7 @@ final theta and the agreement of the players' learners, the goal-rate plot
 from __future__ import annotations
 
 import itertools
+import json
 import math
 from collections.abc import Sequence
 from pathlib import Path
@@ -43,6 +44,34 @@ def report_match(launcher: Launcher, summary: dict[str, Any], code: int) -> int:
         if learner is not None:
             record["learner"] = learner
         print(summary_line(record), file=launcher.out, flush=True)
+    return code
+
+
+def report_part(launcher: Launcher, code: int) -> int:
+    """Print the end of a launch that ran part of a match without its referee (``nodes``):
+    the learners' final theta and agreement, and with ``--json`` one line with them; the
+    exit code (``code``, or 1 where the learners disagree or none reached TIME_OVER)."""
+    cfg = launcher.cfg
+    parts = ", ".join(cfg.nodes)
+    agreement = final_agreement(launcher) if cfg.runs("players") else None
+    time_over = agreement is not None and bool(agreement.statuses) and all(
+        s.time_over for s in agreement.statuses.values())
+    launcher.say(f"{parts} ended (the match's summary is the referee's host's)")
+    if agreement is not None and not report_learners(
+            launcher, {"time_over": time_over}, agreement) and code == 0:
+        code = 1
+    if cfg.runs("players") and agreement is not None and not time_over and code == 0:
+        launcher.say("error: the players stopped before TIME_OVER")
+        code = 1
+    if launcher.json_line:
+        record: dict[str, Any] = {"nodes": list(cfg.nodes), "exit_code": code}
+        if agreement is not None:
+            record["agree"] = agreement.agree
+            record["time_over"] = time_over
+            learner = learner_fields(agreement, launcher.learns)
+            if learner is not None:
+                record["learner"] = learner
+        print(json.dumps(record), file=launcher.out, flush=True)
     return code
 
 

@@ -40,7 +40,7 @@ import yaml
 from psp_ros.launch.config import MatchLaunchConfig, unknown_team_text
 from psp_ros.launch.monitor import Monitor, another_match_before_start
 from psp_ros.launch.processes import Child, signal_group, stop_children
-from psp_ros.launch.report import report_match
+from psp_ros.launch.report import report_match, report_part
 from psp_ros.ros import topics
 from psp_ros.ros.node_params import NodeParams, OpponentParams, PlayerParams, RefereeParams
 from psp_ros.ros.scheduling import SCHED_ENV
@@ -180,14 +180,22 @@ class Launcher:
         tmp.replace(self.run_dir / "children.json")
 
     def start(self) -> None:
-        """Start every node: referee first (it waits for the others before kick-off);
-        with ``record``, the recorder before it."""
+        """Start every node this launcher runs (``nodes``): referee first (it waits for
+        the others before kick-off); with ``record``, the recorder before it."""
         c = self.cfg
         self.summary_path.unlink(missing_ok=True)
-        # The referee waits for this recorder (its node is named after its pid), not for
-        # any other one that may run beside the match.
-        recorder = topics.recorder_node(self.start_recorder().pid) if c.record else ""
-        self.spawn("referee", "psp_ros.ros.referee_node", self.referee_params(recorder))
+        if c.runs("referee"):
+            # The referee waits for this recorder (its node is named after its pid), not
+            # for any other one that may run beside the match.
+            recorder = topics.recorder_node(self.start_recorder().pid) if c.record else ""
+            self.spawn("referee", "psp_ros.ros.referee_node", self.referee_params(recorder))
+        if c.runs("players"):
+            self.start_players()
+        if c.opponent and c.runs("opponent"):
+            self.start_opponent(c.away)
+
+    def start_players(self) -> None:
+        c = self.cfg
         for pattern in ("final_status_player_*.json", "policy_player_*.yaml"):
             for old in self.run_dir.glob(pattern):
                 old.unlink()
@@ -200,8 +208,6 @@ class Launcher:
             for u in c.players:
                 self.spawn(f"player_{u}", "psp_ros.ros.player_node",
                            dataclasses.replace(player, unum=u), ["--unum", str(u)])
-        if c.opponent:
-            self.start_opponent(c.away)
 
     @property
     def bag_path(self) -> Path:
@@ -290,7 +296,8 @@ class Launcher:
                    signal_handler_options=SignalHandlerOptions.NO)
         monitor = None
         try:
-            if another_match_before_start(self, context):
+            # (Without the referee here, the match's own referee may already be up.)
+            if self.cfg.runs("referee") and another_match_before_start(self, context):
                 if self._made_run_dir:  # nothing was started: leave no empty run folder
                     with contextlib.suppress(OSError):
                         self.run_dir.rmdir()
@@ -303,6 +310,8 @@ class Launcher:
             monitor = None
             self.stop()  # a referee stopped early writes its summary as it exits
             self.remove_shm_leftovers()
+            if not self.cfg.runs("referee"):  # its summary is the referee's host's
+                return report_part(self, code), None
             summary = self.read_summary()
             if summary is not None:
                 code = report_match(self, summary, code)

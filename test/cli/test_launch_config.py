@@ -328,3 +328,39 @@ def test_the_launcher_takes_the_referees_range_and_default(key):
             load_match_config(None, **{key: value})
     if key != "max_cycles":  # the launcher plays 3000 cycles, the referee has no limit
         assert getattr(MatchLaunchConfig(), key) == spec.default
+
+
+@pytest.mark.parametrize(("nodes", "started"), [
+    ("referee,opponent", ["referee", "opponent"]),
+    ("players", [f"player_{u}" for u in range(1, 12)]),
+    ("opponent", ["opponent"]),
+])
+def test_nodes_starts_only_the_parts_asked_for(tmp_path, monkeypatch, nodes, started):
+    from psp_ros.cli.launch import node_parts
+    from psp_ros.launch.config import load_match_config
+    from psp_ros.launch.supervisor import Launcher
+
+    spawned: list[str] = []
+    launcher = Launcher(load_match_config(None, nodes=node_parts(nodes)), tmp_path,
+                        status_stream=None)
+    monkeypatch.setattr(launcher, "spawn", lambda name, *a, **k: spawned.append(name))
+    launcher.start()
+    assert spawned == started
+
+
+@pytest.mark.parametrize(("option", "needle"), [
+    ("referee,coach", "--nodes: expected some of referee, players, opponent"),
+    (",", "--nodes: expected some of referee, players, opponent"),
+])
+def test_bad_nodes_option_is_one_line(capsys, option, needle):
+    with pytest.raises(SystemExit) as exc:
+        main(["launch", "--nodes", option, "--quiet"])
+    assert exc.value.code == 2
+    assert needle in capsys.readouterr().err
+
+
+def test_a_recording_needs_the_referee_here(tmp_path, capsys):
+    cfg = tmp_path / "match.yaml"
+    cfg.write_text(yaml.safe_dump({"record": True, "nodes": ["players"]}))
+    assert main(["launch", str(cfg), "--quiet"]) == 2
+    assert "record needs the referee among the nodes" in capsys.readouterr().err
