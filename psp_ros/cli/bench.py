@@ -29,6 +29,11 @@ def register(sub: argparse._SubParsersAction) -> None:
     d = which.add_parser("distributed", help="lockstep cycles/s of the distributed match: "
                          "transport ceiling, 13 processes, players in one process")
     bench_distributed.add_arguments(d)
+    from psp_ros.cli import bench_soak
+
+    s = which.add_parser("soak", help="RSS and open fds of every node process of a long "
+                         "distributed PSP match: growth from a fifth of the match to its end")
+    bench_soak.add_arguments(s)
 
 
 def _rate(fn, cycles: int) -> float:
