@@ -7,8 +7,9 @@ It launches one distributed PSP match (home psp, away opp_a, lockstep; by defaul
 heap and not mapped files or shared memory) and its open file descriptors
 (/proc/PID/fd). A node that is started again has a new pid: it is followed by name.
 
-The samples are taken at the launcher's status ticks (every 5 s), each with the
-referee's cycle of that tick (its /diagnostics ``cycle``), so the 20 % mark is chosen
+The samples are taken at the launcher's status ticks (every ``--sample-every`` seconds,
+5 by default), each with the referee's cycle of that tick (its /diagnostics ``cycle``,
+published every second), so the 20 % mark is chosen
 by cycle: the first sample at or after 20 % of the cycles; the end is the last sample
 followed by a higher cycle (every node still played then, none was closing down). The
 growth of each process is (end - mark) / mark in percent; the goal is under 5 % for
@@ -38,6 +39,7 @@ from psp_ros.args import given_path, positive_float, seed
 MARK_FRACTION = 0.2
 GOAL_PCT = 5.0
 MIN_CYCLES = 1000
+TICK_S = 0.5  # the launcher's status tick with a terminal (psp_ros.launch.monitor)
 LOCKSTEP_TIMEOUT_S = 5.0  # as psp-ros bench distributed: a miss is a real stall
 LAUNCHER = "launcher"  # the sampled launcher process (reported, not in the goal)
 
@@ -49,6 +51,9 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--seed", type=seed, default=1)
     p.add_argument("--players-per-process", type=int, choices=(1, 11), default=1,
                    help="1: 13 node processes (default); 11: the players in one process")
+    p.add_argument("--sample-every", type=positive_float, default=5.0,
+                   help="seconds between samples (default 5; at least 0.5, the launcher's "
+                        "status tick)")
     p.add_argument("--progress-every", type=positive_float, default=30.0,
                    help="seconds between progress lines on stderr (default 30)")
     p.add_argument("--run-dir", type=given_path, default=None,
@@ -137,21 +142,22 @@ def end_index(samples: Sequence[Sample]) -> int:
 
 
 def soak_figures(samples: Sequence[Sample], cycles: int, fraction: float = MARK_FRACTION,
-                 goal_pct: float = GOAL_PCT, exclude: Sequence[str] = (LAUNCHER,)
-                 ) -> dict[str, Any]:
+                 goal_pct: float = GOAL_PCT, exclude: Sequence[str] = (LAUNCHER,),
+                 end: int | None = None) -> dict[str, Any]:
     """Each process's RSS and fds at the mark (``fraction`` of ``cycles``, by cycle) and at
-    the end (``end_index``), their growth in percent, the largest, and whether every
-    process but ``exclude`` grew less than ``goal_pct``. A process started again after
-    the mark has another pid at the end: it is flagged ``restarted``."""
-    i, j = mark_index(samples, cycles, fraction), end_index(samples)
+    the end (``end_index``, or sample index ``end``), their growth in percent, the
+    largest, and whether every process but ``exclude`` grew less than ``goal_pct``. A
+    process started again after the mark has another pid at the end: ``restarted``."""
+    i = mark_index(samples, cycles, fraction)
+    j = end_index(samples) if end is None else range(len(samples))[end]
     if j <= i:
         raise ValueError(f"no sample of the running match after the {fraction:.0%} mark "
                          f"(cycle {samples[i].cycle}): nothing to compare it with")
-    mark, end = samples[i], samples[j]
+    first, last = samples[i], samples[j]
     after = samples[i:j + 1]
     procs: dict[str, dict[str, Any]] = {}
-    for name in sorted(set(mark.procs) & set(end.procs), key=_process_order):
-        a, b = mark.procs[name], end.procs[name]
+    for name in sorted(set(first.procs) & set(last.procs), key=_process_order):
+        a, b = first.procs[name], last.procs[name]
         peak = max(s.procs[name].rss_kb for s in after if name in s.procs)
         procs[name] = {
             "rss_kb_mark": a.rss_kb, "rss_kb_end": b.rss_kb, "rss_kb_peak": peak,
@@ -166,14 +172,14 @@ def soak_figures(samples: Sequence[Sample], cycles: int, fraction: float = MARK_
     max_fds = max((p["fd_growth_pct"] for p in goal.values()), default=0.0)
     return {
         "mark_by": "cycle", "mark_fraction": fraction,
-        "mark_cycle": mark.cycle, "end_cycle": end.cycle,
-        "mark_t_s": round(mark.t, 1), "end_t_s": round(end.t, 1),
+        "mark_cycle": first.cycle, "end_cycle": last.cycle,
+        "mark_t_s": round(first.t, 1), "end_t_s": round(last.t, 1),
         "samples_after_mark": len(after), "processes": procs,
         "max_rss_growth_pct": max_rss, "max_fd_growth_pct": max_fds,
         "max_growth_pct": max(max_rss, max_fds),
         "goal_pct": goal_pct,
         "all_under_goal": bool(goal) and max(max_rss, max_fds) < goal_pct,
-        "missing": sorted((set(mark.procs) ^ set(end.procs)) - set(exclude)),
+        "missing": sorted((set(first.procs) ^ set(last.procs)) - set(exclude)),
     }
 
 
@@ -190,8 +196,10 @@ class Sampler:
     """Takes a sample of the launcher's processes at each of its status ticks."""
 
     def __init__(self, cycles: int, samples_path: Path, progress: TextIO,
-                 progress_every: float, clock: Callable[[], float] = time.monotonic) -> None:
+                 progress_every: float, sample_every: float = 5.0,
+                 clock: Callable[[], float] = time.monotonic) -> None:
         self.cycles = cycles
+        self.sample_every = sample_every
         self.samples: list[Sample] = []
         self.misses: int | None = None
         self.rate: float | None = None
@@ -201,7 +209,16 @@ class Sampler:
         self._clock = clock
         self._start = clock()
         self._last_line = self._start
+        self._last_sample: float | None = None
         self._pids: dict[str, int] = {}
+
+    def tick(self, status_line: str, pids: dict[str, int]) -> Sample | None:
+        """At a status tick: a sample (``take``) if ``sample_every`` has passed."""
+        now = self._clock()
+        if self._last_sample is not None and now - self._last_sample < self.sample_every:
+            return None
+        self._last_sample = now
+        return self.take(status_line, pids)
 
     def take(self, status_line: str, pids: dict[str, int]) -> Sample:
         """Sample ``pids`` (name -> pid) now, at the cycle the status line reports."""
@@ -235,7 +252,7 @@ class Sampler:
                  f"RSS {rss_mb:,.0f} MB in {len(nodes)} processes",
                  f"fds {sum(p.fds for p in nodes.values())}"]
         try:
-            fig = soak_figures(self.samples, self.cycles)
+            fig = soak_figures(self.samples, self.cycles, end=-1)  # the match runs on
         except ValueError:
             pass  # before the mark
         else:
@@ -273,9 +290,17 @@ def _launcher_class() -> type:
             if self.sampler is not None:
                 pids = {n: c.pid for n, c in self.children.items() if c.running()}
                 pids[LAUNCHER] = os.getpid()
-                self.sampler.take(text, pids)
+                self.sampler.tick(text, pids)
 
     return SampledLauncher
+
+
+class _Ticks(io.StringIO):
+    """The launcher's status stream: a terminal to the monitor, so that it ticks every
+    TICK_S (not every 5 s); nothing is written to it (show_status samples instead)."""
+
+    def isatty(self) -> bool:
+        return True
 
 
 def run(args: argparse.Namespace) -> int:
@@ -284,14 +309,16 @@ def run(args: argparse.Namespace) -> int:
     from psp_ros.ros.transport import domain_id_problem
 
     if args.cycles < MIN_CYCLES:
-        raise ValueError(f"--cycles must be >= {MIN_CYCLES} (the samples are 5 s apart), "
-                         f"got {args.cycles}")
+        raise ValueError(f"--cycles must be >= {MIN_CYCLES}, got {args.cycles}")
     problem = domain_id_problem()
     if problem:
         raise ValueError(problem)
     if args.run_dir is not None and args.run_dir.exists() and (
             not args.run_dir.is_dir() or any(args.run_dir.iterdir())):
         raise ValueError(f"--run-dir {args.run_dir}: not a new or empty folder")
+    if args.sample_every < TICK_S:
+        raise ValueError(f"--sample-every must be >= {TICK_S} (the launcher's status tick), "
+                         f"got {args.sample_every}")
     cfg = load_match_config(None, seed=args.seed, max_cycles=args.cycles, home="psp",
                             away="opp_a", mode="lockstep",
                             players_per_process=args.players_per_process,
@@ -300,9 +327,9 @@ def run(args: argparse.Namespace) -> int:
     run_dir = args.run_dir or Path(tempfile.mkdtemp(prefix="psp_soak_"))
     run_dir.mkdir(parents=True, exist_ok=True)
     sampler = Sampler(args.cycles, run_dir / "soak_samples.jsonl", sys.stderr,
-                      args.progress_every)
+                      args.progress_every, args.sample_every)
     out = io.StringIO()
-    launcher = _launcher_class()(cfg, run_dir, out=out, status_stream=None)
+    launcher = _launcher_class()(cfg, run_dir, out=out, status_stream=_Ticks())
     launcher.sampler = sampler
     print(f"soak: {args.cycles:,} cycles of psp v opp_a (seed {args.seed}, "
           f"{13 if args.players_per_process == 1 else 3} processes), run folder {run_dir}",
@@ -325,7 +352,7 @@ def run(args: argparse.Namespace) -> int:
     result: dict[str, Any] = {
         "bench": "soak", "cycles": int(summary["cycles"]), "seed": args.seed,
         "home": "psp", "away": "opp_a", "players_per_process": args.players_per_process,
-        "lockstep_timeout_s": LOCKSTEP_TIMEOUT_S, "sample_every_s": 5.0,
+        "lockstep_timeout_s": LOCKSTEP_TIMEOUT_S, "sample_every_s": args.sample_every,
         "samples": len(sampler.samples), **figures,
         "misses": misses, "misses_goal": 0,
         "ok": figures["all_under_goal"] and misses == 0,
