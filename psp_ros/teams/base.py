@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import abc
+import pickle
 from collections.abc import Callable
 from typing import ClassVar
 
@@ -26,6 +27,29 @@ class Team(abc.ABC):
     def __init__(self, config: SimConfig, rng: np.random.Generator) -> None:
         self.cfg = config
         self.rng = rng
+
+    #: Attributes a copy of the team rebuilds from its configuration (a plan pool, say):
+    #: left out of ``save_state``, kept by ``load_state``.
+    REBUILT: ClassVar[tuple[str, ...]] = ()
+
+    def save_state(self) -> bytes:
+        """Everything the team carries from one cycle to the next (its stream, a plan in
+        progress, a learner), as bytes for a checkpoint file; what ``REBUILT`` names is
+        not in it. ``load_state`` on a copy built the same way (same config, same seed)
+        makes that copy this team, bit for bit."""
+        state = dict(self.__getstate__())
+        for name in self.REBUILT:
+            state.pop(name, None)
+        return pickle.dumps(state, protocol=pickle.HIGHEST_PROTOCOL)
+
+    def load_state(self, data: bytes) -> None:
+        """Continue from ``save_state``'s bytes (this team's own checkpoint)."""
+        state = pickle.loads(data)  # a node's own checkpoint file
+        kept = {name: getattr(self, name) for name in self.REBUILT}
+        self.__setstate__({**state, **kept})
+
+    def __setstate__(self, state: dict) -> None:
+        self.__dict__.update(state)
 
     def reset(self) -> None:  # noqa: B027 - optional hook, most teams keep no state
         """Forget any state kept between cycles (a new match starts)."""
