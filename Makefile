@@ -12,7 +12,7 @@ export ROS_AUTOMATIC_DISCOVERY_RANGE ?= LOCALHOST
 DEPS_STAMP := $(VENV)/.deps-stamp
 MSGS_STAMP := $(VENV)/.msgs-stamp
 PKG_STAMP  := $(VENV)/.pkg-stamp
-MSG_SRC    := $(wildcard msg_schemas/msg/*.msg) msg_schemas/CMakeLists.txt msg_schemas/package.xml
+MSG_SRC    := $(wildcard msg_schemas/msg/*.msg msg_schemas/srv/*.srv) msg_schemas/CMakeLists.txt msg_schemas/package.xml
 
 .PHONY: setup demo test lint bench experiments clean
 

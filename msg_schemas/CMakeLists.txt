@@ -33,6 +33,7 @@ rosidl_generate_interfaces(${PROJECT_NAME}
   "msg/PlayerCommand.msg"
   "msg/TeamCommand.msg"
   "msg/PlanStatus.msg"
+  "srv/History.srv"
   DEPENDENCIES builtin_interfaces std_msgs
 )
 
