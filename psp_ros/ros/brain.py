@@ -45,6 +45,12 @@ class PlayerBrain(Protocol):
     def save_policy(self, path: str) -> bool:
         """Write the learned policy (a legacy policy YAML); False if there is none."""
 
+    def save_state(self) -> bytes:
+        """The brain's state between cycles, for the node's checkpoint."""
+
+    def load_state(self, data: bytes) -> None:
+        """Continue from ``save_state``'s bytes."""
+
 
 class TeamBrain:
     """One player's view of a team brain: the team decides, this player gives its row."""
@@ -68,6 +74,12 @@ class TeamBrain:
         if self._status is None or self._chooser is None:
             return None
         return self._chooser.decisions
+
+    def save_state(self) -> bytes:
+        return self.team.save_state()
+
+    def load_state(self, data: bytes) -> None:
+        self.team.load_state(data)
 
     def save_policy(self, path: str) -> bool:
         """Write the team's learned policy (a legacy policy YAML); False if it has none."""

@@ -25,11 +25,20 @@ The rules:
   ``timeout`` seconds have passed since the cycle opened: each node still missing
   gets a no-op for the cycle and a miss (``close``). Misses are never silent: per
   player, per opponent gap ([first, last] cycles), and the count of cycles missed.
+- **Never step without a node that may still answer.** ``timeout`` is long (30 s by
+  default): long enough for a crashed node to be restarted and catch up from its
+  checkpoint (psp_ros.ros.checkpoints), so that the match goes on exactly as if it had
+  not crashed, and for lost messages to be sent again. A node that lets the timeout
+  pass is **absent**: it gets a no-op and a miss every cycle, without a wait, until it
+  answers a cycle again. A node the open cycle has waited for ``silent_after`` seconds
+  or more is **silent** (``silent``): named on /diagnostics, and restarted by the
+  launcher after its ``restart_silent``.
 - **Who may answer** is decided before any of this (psp_ros/ros/senders.py): a
   command from a publisher that is not the match's node for its topic is ``foreign``.
   A node may be replaced (respawned, swapped) only while it is ``stalled``.
 - **Kick-off.** Before it the referee republishes cycle 0 every tick until every
   expected node has answered once, or until ``startup_timeout``; ``tick`` says when.
+  A node that has not answered by then is absent from the kick-off on.
 """
 
 from __future__ import annotations
@@ -102,6 +111,9 @@ class Lockstep:
         self.starting = True  # before the kick-off
         self.held = np.zeros(N_PER_TEAM, dtype=bool)
         self.held_right = False
+        self.absent = np.zeros(N_PER_TEAM, dtype=bool)  # not waited for (see above)
+        self.absent_right = False
+        self.open_since = now  # when the open cycle was first published
         self.missing = 0
         self.opened_at = now
         self.deadline_at = now
@@ -125,9 +137,11 @@ class Lockstep:
         self.cycle = cycle
         self.held[:] = ~self.controlled
         self.held_right = not self.expect_opponent
-        self.missing = int(np.count_nonzero(self.controlled)) + int(self.expect_opponent)
+        self.missing = int(np.count_nonzero(self.controlled & ~self.absent)) + \
+            int(self.expect_opponent and not self.absent_right)
         self.waiting = True
         self.opened_at = now
+        self.open_since = now
         self.deadline_at = now + self.timeout
 
     @property
@@ -144,11 +158,14 @@ class Lockstep:
         """End the wait for the open cycle (to step it): the held commands, with a no-op
         and a miss for each expected node that has not answered."""
         self.waiting = False
-        if self.missing:
+        unanswered = ~self.held
+        if unanswered.any() or not self.held_right:
             self.missed_cycles += 1
-            self.misses_left += ~self.held
+            self.misses_left += unanswered
+            self.absent |= unanswered
             if not self.held_right:
                 self._note_right_gap(self.cycle)
+                self.absent_right = True
         return self.commands
 
     def deadline(self, now: float) -> bool:
@@ -178,8 +195,13 @@ class Lockstep:
             self._republished.append(self.cycle)
 
     def kick_off(self) -> None:
-        """End the start-up. In lockstep the node then steps cycle 0 (``close``)."""
+        """End the start-up. In lockstep the node then steps cycle 0 (``close``); the
+        nodes that have not answered are absent from now on (no wait for them)."""
         self.starting = False
+        if self.waiting:
+            self.absent |= ~self.held
+            self.absent_right = self.absent_right or not self.held_right
+            self.missing = 0
 
     # --- receiving ---------------------------------------------------------------------
     def player_command(self, topic_unum: int, side: int, unum: int, cycle: int, kind: int,
@@ -202,7 +224,10 @@ class Lockstep:
         cmd.power[i] = power
         cmd.direction[i] = direction
         self.held[i] = True
-        self.missing -= 1
+        if self.absent[i]:
+            self.absent[i] = False  # back: waited for again from the next cycle
+        else:
+            self.missing -= 1
         return Receipt.ACCEPTED
 
     def team_command(self, side: int, cycle: int, commands: Iterable[Any]) -> Receipt:
@@ -224,7 +249,10 @@ class Lockstep:
             cmd.power[i] = power
             cmd.direction[i] = direction
         self.held_right = True
-        self.missing -= 1
+        if self.absent_right:
+            self.absent_right = False
+        else:
+            self.missing -= 1
         return Receipt.ACCEPTED
 
     def malformed(self) -> Receipt:
@@ -276,6 +304,42 @@ class Lockstep:
         if not self.held_right:
             names.append("opponent")
         return names
+
+    def silent(self, now: float, after: float) -> dict[str, float]:
+        """The nodes the open cycle has waited for ``after`` seconds or more (and not
+        given up on): name -> seconds waited. Nothing before the kick-off (a node
+        that is still starting is not silent) or outside lockstep."""
+        if not (self.lockstep and self.waiting) or self.starting:
+            return {}
+        waited = now - self.open_since
+        if waited < after:
+            return {}
+        names = [f"player_{i + 1}" for i in np.flatnonzero(~self.held & ~self.absent)]
+        if not self.held_right and not self.absent_right:
+            names.append("opponent")
+        return dict.fromkeys(names, round(waited, 1))
+
+    def absent_names(self) -> list[str]:
+        """The nodes not waited for (they let a cycle's timeout pass, or missed the
+        kick-off) until they answer again."""
+        names = [f"player_{i + 1}" for i in np.flatnonzero(self.absent & self.controlled)]
+        if self.absent_right and self.expect_opponent:
+            names.append("opponent")
+        return names
+
+    def saved_counters(self) -> dict[str, Any]:
+        """The counters a checkpoint keeps (``restore_counters`` puts them back)."""
+        return {"misses_left": self.misses_left.copy(), "right_gaps": [list(g) for g in
+                                                                        self.right_gaps],
+                "missed_cycles": self.missed_cycles, "dropped": dict(self.dropped),
+                "repeats": self.repeats}
+
+    def restore_counters(self, saved: dict[str, Any]) -> None:
+        self.misses_left = np.array(saved["misses_left"], dtype=np.int64)
+        self.right_gaps = [list(g) for g in saved["right_gaps"]]
+        self.missed_cycles = int(saved["missed_cycles"])
+        self.dropped = {**dict.fromkeys(DROP_REASONS, 0), **saved["dropped"]}
+        self.repeats = int(saved["repeats"])
 
     def answered_unums(self) -> list[int]:
         """The controlled players whose command for the open cycle is in."""

@@ -155,6 +155,13 @@ def _team_names() -> list[str]:
 
 _SIM_CONFIG = info("simulator YAML file; empty for config/sim.yaml")
 _EXIT_ON_TIME_OVER = info("end the node when the referee reports TIME_OVER")
+_CHECKPOINT_DIR = info(
+    "folder of this node's checkpoints (psp_ros.ros.checkpoints): saved every "
+    "checkpoint_every cycles, and how the node comes back from a crash; empty: none")
+_CHECKPOINT_EVERY = info(
+    "cycles between checkpoints; the same for every node of a match (they save at the "
+    "same cycles)", range=(1, MAX_CYCLES))
+CHECKPOINT_EVERY = 500
 
 
 @dataclass(frozen=True, slots=True)
@@ -168,9 +175,10 @@ class RefereeParams(NodeParams):
         "lockstep (step when all commands are in) or realtime", choices=(LOCKSTEP, REALTIME)))
     max_cycles: int = field(default=0, metadata=info(
         "end the match (TIME_OVER) after this many cycles; 0: never", range=(0, MAX_CYCLES)))
-    lockstep_timeout: float = field(default=1.0, metadata=info(
-        "seconds to wait for a cycle's commands before no-ops are used and misses counted",
-        range=(0.001, 600.0)))
+    lockstep_timeout: float = field(default=30.0, metadata=info(
+        "seconds to wait for a node's command of a cycle before it gets a no-op (a miss, "
+        "counted) and is not waited for again until it answers; long enough for a "
+        "crashed node to be restarted and catch up", range=(0.001, 600.0)))
     startup_timeout: float = field(default=60.0, metadata=info(
         "seconds to wait before kick-off for every controlled node to answer once",
         range=(0.0, 3600.0)))
@@ -195,6 +203,15 @@ class RefereeParams(NodeParams):
     linger: float = field(default=0.5, metadata=info(
         "seconds to stay up after TIME_OVER so the last state is delivered",
         range=(0.0, 60.0)))
+    checkpoint_dir: str = field(default="", metadata=_CHECKPOINT_DIR)
+    checkpoint_every: int = field(default=CHECKPOINT_EVERY, metadata=_CHECKPOINT_EVERY)
+    resume: bool = field(default=False, metadata=info(
+        "start from the latest checkpoint in checkpoint_dir (a restarted referee): the "
+        "match goes on from that cycle, every node going back to its own checkpoint"))
+    silent_after: float = field(default=5.0, metadata=info(
+        "seconds a node may leave the open cycle unanswered before /diagnostics names it "
+        "silent (the launcher restarts a silent node after restart_silent)",
+        range=(0.1, 3600.0)))
 
 
 @dataclass(frozen=True, slots=True)
@@ -218,6 +235,8 @@ class PlayerParams(NodeParams):
     reset_trace: bool = field(default=False, metadata=info(
         "with policy_in: keep theta, restart the trace, the gradient estimate and the "
         "reward baseline"))
+    checkpoint_dir: str = field(default="", metadata=_CHECKPOINT_DIR)
+    checkpoint_every: int = field(default=CHECKPOINT_EVERY, metadata=_CHECKPOINT_EVERY)
     final_status_dir: str = field(default="", metadata=info(
         "folder for final_status_player_N.json and, for a learning team, "
         "policy_player_N.yaml at TIME_OVER; empty: none"))
@@ -233,4 +252,6 @@ class OpponentParams(NodeParams):
     seed: int = field(default=1, metadata=info(
         "match seed (the away team's stream is derived from it)", range=(0, SEED_MAX)))
     sim_config: str = field(default="", metadata=_SIM_CONFIG)
+    checkpoint_dir: str = field(default="", metadata=_CHECKPOINT_DIR)
+    checkpoint_every: int = field(default=CHECKPOINT_EVERY, metadata=_CHECKPOINT_EVERY)
     exit_on_time_over: bool = field(default=True, metadata=_EXIT_ON_TIME_OVER)

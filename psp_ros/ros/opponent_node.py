@@ -46,6 +46,16 @@ class OpponentNode(LockstepResponder):
                                               qos.COMMAND_PUB_QOS), p.exit_on_time_over)
         self.get_logger().info(f"opponent {p.team} ready")
         self.first_cycle: int | None = None
+        if p.checkpoint_dir:
+            self.keep_checkpoints(p.checkpoint_dir, p.checkpoint_every,
+                                  f"opponent team {p.team} seed {p.seed} sim {p.sim_config!r}")
+
+    def save_state(self) -> bytes:
+        return b"" if self.team is None else self.team.save_state()
+
+    def load_state(self, data: bytes) -> None:
+        if self.team is not None:
+            self.team.load_state(data)
 
     def answer(self, state: WorldState) -> bytes:
         """The right team's TeamCommand for ``state``, as ready CDR bytes (tested equal to

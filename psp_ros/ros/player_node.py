@@ -99,14 +99,30 @@ class PlayerNode(LockstepResponder):
                                                  qos.STATUS_QOS)
         self._final_written = False
         self.respond_on(self._pub, p.exit_on_time_over, subscribe=subscribe)
+        if p.checkpoint_dir:
+            self.keep_checkpoints(p.checkpoint_dir, p.checkpoint_every, self.fingerprint())
         self.get_logger().info(f"player {self.unum} ready ({p.team})")
+
+    def fingerprint(self) -> str:
+        """What this player's checkpoints must have been saved with."""
+        p = self.p
+        return (f"player {self.unum} team {p.team} seed {p.seed} pool {p.pool!r} learning "
+                f"{p.learning!r} policy {p.policy_in!r} reset_trace {p.reset_trace} sim "
+                f"{p.sim_config!r}")
+
+    def save_state(self) -> bytes:
+        return self.brain.save_state()
+
+    def load_state(self, data: bytes) -> None:
+        self.brain.load_state(data)
+        self._last_decision = None  # the next answer publishes the status again
 
     def answer(self, state: WorldState) -> bytes:
         """This player's PlayerCommand for ``state``, as ready CDR bytes (the same message
         as ``player_command_to_msg`` would give, tested; ``publish`` takes bytes)."""
         kind, power, direction = self.brain.act(state)
         index = self.brain.decision_index()  # None: the brain has no status to publish
-        if index is not None and index != self._last_decision:
+        if index is not None and index != self._last_decision and not self.replaying:
             self._last_decision = index
             self._pub_status.publish(self._status_msg(state.cycle, self.brain.status()))
         return player_command_to_serialized(state.cycle, Side.LEFT, self.unum, kind, power,

@@ -16,6 +16,12 @@ closed) are expected and counted apart, as ``repeats``; ``dropped`` counts only 
 should not have been sent.
 Real-time mode: one step every ``cycle_period`` seconds on a wall-clock timer.
 
+History and checkpoints (psp_ros.ros.checkpoints): the referee keeps the world states
+it published since the checkpoint before last and serves them on
+``/psp/referee/history`` (psp_ros_msgs/History), so a restarted node catches up by
+itself. With ``checkpoint_dir`` it saves the match every ``checkpoint_every`` cycles;
+``resume`` starts from the latest of them.
+
 Commands are checked here only for where they come from (side, uniform number,
 topic, cycle, duplicates): anything else is dropped and counted. Values (NaN, inf,
 power out of range, unknown kinds) go through the Referee's own sanitise, which
@@ -31,8 +37,12 @@ if __name__ == "__main__":  # before the imports below: a stop while they run is
 
 import dataclasses
 import json
+import os
+import pickle
+import signal
 import sys
 import time
+from collections import deque
 from functools import partial
 from pathlib import Path
 from typing import Any
@@ -40,11 +50,13 @@ from typing import Any
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from psp_ros_msgs.msg import PlayerCommand, TeamCommand
 from psp_ros_msgs.msg import WorldState as WorldStateMsg
+from psp_ros_msgs.srv import History
 from rosgraph_msgs.msg import Clock
 from std_msgs.msg import String
 from visualization_msgs.msg import MarkerArray
 
 from psp_ros.ros import qos, topics
+from psp_ros.ros.checkpoints import CheckpointError, CheckpointStore, crash_due, due
 from psp_ros.ros.codec import (
     WorldStateEncoder,
     clock_to_serialized,
@@ -79,6 +91,7 @@ _TICK_S = 0.25  # before kick-off: republish cycle 0 this often
 _REPUBLISH_S = 0.5  # in the match: an open lockstep cycle older than this is published again
 _MALFORMED_LOG_S = 5.0  # a stream of undecodable commands is logged once per this period
 _BAD_COMMAND_LOG_S = 5.0  # so are dropped, rejected and clamped commands
+_HISTORY_MARGIN = 100  # cycles of history kept beyond two checkpoint periods
 _PLAYER_TOPICS = ("", *(topics.player_command(u) for u in UNUMS))
 
 PARAMS = RefereeParams.specs()  # names, defaults, ranges: psp_ros.ros.node_params
@@ -113,6 +126,11 @@ def foreign_text(foreign: list[dict[str, Any]]) -> str:
     return "; ".join(f"{f['node']} on {f['topic']}" for f in foreign)
 
 
+def silent_text(silent: dict[str, float]) -> str:
+    """``player_3 12.5 s; opponent 12.5 s``: the nodes the open cycle waits for."""
+    return "; ".join(f"{name} {seconds:g} s" for name, seconds in silent.items())
+
+
 class RefereeNode(PspNode):
     """Translate commands in, step the Referee, publish the world state, the clock, stats."""
 
@@ -126,6 +144,10 @@ class RefereeNode(PspNode):
         config = match_config(p.sim_config, p.max_cycles)
         load_kernels(config)  # before kick-off, not in the first (timed) cycle
         self.referee = Referee(config, match_streams(p.seed)[PHYSICS_STREAM])
+        self.checkpoints = CheckpointStore(p.checkpoint_dir, self.get_name(),
+                                           self.fingerprint()) if p.checkpoint_dir else None
+        if p.resume and self.checkpoints is None:
+            raise NodeConfigError("parameter resume: needs a checkpoint_dir to resume from")
         self.lockstep = p.mode == LOCKSTEP
         self._expect_right = bool(p.expect_opponent)
         # The protocol: when to step, what to republish, what is a miss, a drop, a repeat.
@@ -133,12 +155,23 @@ class RefereeNode(PspNode):
                                  timeout=p.lockstep_timeout, republish_after=_REPUBLISH_S,
                                  startup_timeout=p.startup_timeout, now=time.monotonic(),
                                  lockstep=self.lockstep)
+        self.history_served = 0
+        self._silent_said: dict[str, int] = {}
+        self._last_published = b""
         self._bad_seen = (0, 0)  # physics stats (rejected, clamped) last looked at
         self._said_at: dict[str, float] = {}  # kind of bad command: when last logged
         self._started_at: float | None = None
         self._started_cycle = 0
         self._ended_at: float | None = None
         self._summary_done = False
+        self.resumed_from: int | None = None
+        if p.resume:
+            self._resume()
+        # Every world state published since the checkpoint before last (CDR bytes, by
+        # cycle): a restarted node's catch-up needs those from its own last checkpoint.
+        self._history: deque[tuple[int, bytes]] = deque(
+            maxlen=2 * p.checkpoint_every + _HISTORY_MARGIN)
+        self.create_service(History, topics.HISTORY_SERVICE, self._on_history)
 
         self._state = self.referee.state()
         self._encoder = WorldStateEncoder()  # the world state goes out as ready CDR bytes
@@ -185,8 +218,18 @@ class RefereeNode(PspNode):
     # --- the cycle --------------------------------------------------------------------
     def _open_cycle(self) -> None:
         """Publish the current state and start waiting for its commands."""
-        self.protocol.open(self._state.cycle, time.monotonic())
+        cycle = self._state.cycle
+        if self.checkpoints is not None and due(cycle, self.p.checkpoint_every) \
+                and cycle != self.resumed_from:
+            self._save_checkpoint()
+        if self.checkpoints is not None and crash_due(self.get_name(), cycle,
+                                                      self.checkpoints.folder):
+            os.kill(os.getpid(), signal.SIGKILL)  # a test's crash (checkpoints.CRASH_ENV)
+        self.protocol.open(cycle, time.monotonic())
         self._publish_state(self._state)
+        history = self._history
+        if not history or history[-1][0] < cycle:
+            history.append((cycle, self._last_published))
         if self.lockstep and not self.protocol.starting:
             self._step_timer.reset()
             if self.protocol.due:
@@ -373,11 +416,63 @@ class RefereeNode(PspNode):
     def _publish_state(self, state: WorldState) -> None:
         # Ready CDR bytes: the same message as world_state_to_msg would give (tested),
         # without building 24 Python message objects and converting them to C.
-        self._pub_state.publish(self._encoder.encode(state))
+        self._last_published = self._encoder.encode(state)
+        self._pub_state.publish(self._last_published)
         self._pub_clock.publish(clock_to_serialized(state.cycle))
 
     def counters(self) -> dict[str, Any]:
         return {**self.protocol.counters(), "foreign_publishers": self.foreign_publishers()}
+
+    # --- history and checkpoints ------------------------------------------------------------
+    def fingerprint(self) -> str:
+        """What this referee's checkpoints must have been saved with."""
+        p = self.p
+        return (f"referee seed {p.seed} sim {p.sim_config!r} mode {p.mode} max_cycles "
+                f"{p.max_cycles} players {sorted(p.left_unums)} opponent {p.expect_opponent}")
+
+    def _save_checkpoint(self) -> None:
+        data = pickle.dumps({"referee": self.referee, "counters": self.protocol.saved_counters()},
+                            protocol=pickle.HIGHEST_PROTOCOL)
+        self.checkpoints.save(self._state.cycle, data)
+
+    def _resume(self) -> None:
+        try:
+            checkpoint = self.checkpoints.latest()
+        except CheckpointError as exc:
+            raise NodeConfigError(f"parameter resume: {exc}") from None
+        if checkpoint is None:
+            self.get_logger().warning(f"resume: no checkpoint in {self.p.checkpoint_dir}; the "
+                                      f"match starts from cycle 0")
+            return
+        saved = pickle.loads(checkpoint.payload)  # this referee's own file
+        self.referee = saved["referee"]
+        self.protocol.restore_counters(saved["counters"])
+        self._state = self.referee.state()
+        self.resumed_from = checkpoint.cycle
+        self.get_logger().warning(f"resumed from the checkpoint of cycle {checkpoint.cycle} "
+                                  f"({checkpoint.path}): every node goes back there")
+
+    def _on_history(self, request: Any, response: Any) -> Any:
+        """The world states of cycles first..last as published (the History service)."""
+        from rclpy.serialization import deserialize_message
+
+        history = self._history
+        oldest = history[0][0] if history else self._state.cycle
+        newest = history[-1][0] if history else -1
+        first, last = int(request.first_cycle), int(request.last_cycle)
+        response.oldest_cycle = oldest
+        if first > last or first < oldest or last > newest:
+            response.ok = False
+            response.message = (f"holds cycles {oldest}..{newest}, not {first}..{last}"
+                                if history else "holds no cycle yet")
+            return response
+        start = first - oldest
+        response.states = [deserialize_message(history[i][1], WorldStateMsg)
+                           for i in range(start, start + last - first + 1)]
+        response.ok = True
+        self.history_served += 1
+        self.get_logger().info(f"history: cycles {first}..{last} for a node catching up")
+        return response
 
     def _rate(self) -> tuple[float, float]:
         if self._started_at is None:
@@ -389,10 +484,13 @@ class RefereeNode(PspNode):
 
     def summary(self) -> dict[str, Any]:
         wall, _ = self._rate()
+        extra: dict[str, Any] = {"history_served": self.history_served}
+        if self.resumed_from is not None:
+            extra["resumed_from"] = self.resumed_from
         return summary_record(self.referee, mode=self.p.mode, seed=self.p.seed,
                               wall_seconds=wall,
                               cycles_played=self.referee.cycle - self._started_cycle,
-                              **self.counters())
+                              **self.counters(), **extra)
 
     def _world_state_publishers(self) -> int:
         """Publishers of the world state on the graph: 1 (this referee) unless another
@@ -413,14 +511,20 @@ class RefereeNode(PspNode):
         score = self.referee.score
         publishers = self._world_state_publishers()
         foreign = c["foreign_publishers"]
+        silent = self.protocol.silent(time.monotonic(), self.p.silent_after)
+        absent = self.protocol.absent_names()
+        self._say_silent(silent)
         level = DiagnosticStatus.ERROR if publishers > 1 or foreign else \
-            DiagnosticStatus.WARN if c["misses"]["total"] else DiagnosticStatus.OK
+            DiagnosticStatus.WARN if c["misses"]["total"] or silent or absent \
+            else DiagnosticStatus.OK
         status = DiagnosticStatus(
             level=level, name="psp_ros: referee", hardware_id="psp_ros",
             message=f"cycle {self.referee.cycle}, score {score[0]}-{score[1]}, "
                     f"misses {c['misses']['total']}"
                     + (f", {publishers} world-state publishers" if publishers > 1 else "")
-                    + (f", ignored commands of {foreign_text(foreign)}" if foreign else ""),
+                    + (f", ignored commands of {foreign_text(foreign)}" if foreign else "")
+                    + (f", waiting for {silent_text(silent)}" if silent else "")
+                    + (f", not waited for: {', '.join(absent)}" if absent else ""),
         )
         values = {
             "cycle": self.referee.cycle, "score_left": score[0], "score_right": score[1],
@@ -433,6 +537,9 @@ class RefereeNode(PspNode):
         values["repeats"] = c["repeats"]
         values["world_state_publishers"] = publishers
         values["foreign_publishers"] = foreign_text(foreign)
+        values["silent"] = silent_text(silent)  # "player_3 12.5 s; opponent 12.5 s"
+        values["absent"] = ", ".join(absent)
+        values["history_served"] = self.history_served
         values.update({f"commands_{k}": v
                        for k, v in self.referee.stats.commands.as_dict().items()})
         status.values = [KeyValue(key=k, value=str(v)) for k, v in values.items()]
@@ -440,6 +547,18 @@ class RefereeNode(PspNode):
         # Simulated time, as the world state and /clock: one time line in a bag.
         arr.header.stamp.sec, arr.header.stamp.nanosec = sim_time(self.referee.cycle)
         self._pub_diag.publish(arr)
+
+    def _say_silent(self, silent: dict[str, float]) -> None:
+        """Log each node that turns silent (once per cycle it holds up)."""
+        said = self._silent_said
+        cycle = self.protocol.cycle
+        for name, seconds in silent.items():
+            if said.get(name) != cycle:
+                said[name] = cycle
+                self.get_logger().warning(
+                    f"{name} has not answered cycle {cycle} for {seconds:g} s (alive but "
+                    f"silent, or restarting): the match waits for it up to lockstep_timeout "
+                    f"({self.p.lockstep_timeout:g} s)")
 
     def _end_match(self) -> None:
         self._step_timer.cancel()

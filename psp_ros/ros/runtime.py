@@ -36,6 +36,7 @@ from rclpy.utilities import remove_ros_args
 
 from psp_ros.config import ConfigError
 from psp_ros.ros import qos, topics
+from psp_ros.ros.checkpoints import crash_due, due
 from psp_ros.ros.codec import world_state_from_serialized
 from psp_ros.ros.params import NodeConfigError
 from psp_ros.ros.scheduling import apply_scheduling
@@ -96,6 +97,16 @@ class LockstepResponder(PspNode):
     match); older cycles are ignored; TIME_OVER calls ``on_time_over`` and, if
     ``exit_on_time_over``, ends the node. An undecodable message is counted and dropped.
 
+    With checkpoints (``keep_checkpoints``; psp_ros.ros.checkpoints) the node also saves
+    its state (``save_state``) every ``checkpoint_every`` cycles, and comes back from a
+    crash by itself: started again, it sees the open cycle t of a match it played
+    before, loads its latest checkpoint c, asks the referee's history service for the
+    world states c..t-1, replays them through its brain (``answer``, nothing sent) and
+    answers t. The referee waits for it meanwhile. A referee restarted from its own
+    checkpoint c publishes cycle c again: a node already past c goes back to its
+    checkpoint at c. A node that joins a match it never played (no checkpoint of its
+    own, e.g. a swapped-in opponent) plays from the cycle it joins.
+
     The node subscribes to the world state through a ``StateFanOut`` of its own, or
     (``subscribe=False``) is fed by one shared with the other responders of its process.
     """
@@ -107,6 +118,11 @@ class LockstepResponder(PspNode):
         self._answer_pub = None
         self._answer_msg = None
         self._exit_on_time_over = True
+        self.checkpoints = None  # a CheckpointStore, with keep_checkpoints
+        self.checkpoint_every = 0
+        self.replaying = False  # answer() is replaying the referee's history
+        self.rejoins: list[dict] = []  # how each catch-up went (the node's log says it too)
+        self._catch_up: CatchUp | None = None
 
     def respond_on(self, publisher, exit_on_time_over: bool, subscribe: bool = True) -> None:
         """Answer on ``publisher``; subscribe to the world state unless a fan-out feeds us."""
@@ -115,8 +131,26 @@ class LockstepResponder(PspNode):
         if subscribe:
             self.fan_out = StateFanOut(self, [self])
 
+    def keep_checkpoints(self, folder: str, every: int, fingerprint: str) -> None:
+        """Save this node's state in ``folder`` every ``every`` cycles, and come back from
+        them after a crash (see the class)."""
+        from psp_ros.ros.checkpoints import CheckpointStore
+
+        self.checkpoints = CheckpointStore(folder, self.get_name(), fingerprint)
+        self.checkpoint_every = every
+        self._catch_up = CatchUp(self)
+
     def answer(self, state: WorldState) -> object:
         """The message answering ``state`` (a new cycle); subclasses define it."""
+        raise NotImplementedError
+
+    def save_state(self) -> bytes:
+        """Everything this node carries between cycles (its brain's state), for a
+        checkpoint; nodes with checkpoints define it, with ``load_state``."""
+        raise NotImplementedError
+
+    def load_state(self, data: bytes) -> None:
+        """Continue from ``save_state``'s bytes."""
         raise NotImplementedError
 
     def on_time_over(self, cycle: int) -> None:
@@ -134,16 +168,31 @@ class LockstepResponder(PspNode):
         """Apply the lockstep rule above to one decoded world state; the answer to send.
 
         Returns the message (or serialized bytes) to publish on this node's answer
-        topic, or None when the state asks for no answer (an older cycle, TIME_OVER).
+        topic, or None when the state asks for no answer (an older cycle, TIME_OVER,
+        a catch-up under way).
         ``state`` may be shared with the other nodes of a ``StateFanOut``: it is read,
         never changed (team brains treat their observation as read-only, as the
         headless ``Match`` relies on too).
         """
         cycle = state.cycle
+        catch_up = self._catch_up
+        if catch_up is not None and catch_up.needed(state):
+            return None  # catching up; the referee republishes the open cycle meanwhile
         if cycle <= self.last_cycle:
             if cycle == self.last_cycle and self._answer_msg is not None:
                 return self._answer_msg  # a republished cycle
             return None
+        return self.play(state)
+
+    def play(self, state: WorldState) -> object | None:
+        """Act on a new cycle (after a checkpoint, if one is due): the answer, or None at
+        TIME_OVER."""
+        cycle = state.cycle
+        if self.checkpoints is not None and not self.replaying:
+            if due(cycle, self.checkpoint_every):
+                self.checkpoints.save(cycle, self.save_state())
+            if crash_due(self.get_name(), cycle, self.checkpoints.folder):
+                os.kill(os.getpid(), signal.SIGKILL)  # a test's crash (CRASH_ENV)
         self.last_cycle = cycle
         if state.play_mode is PlayMode.TIME_OVER:
             self.on_time_over(cycle)
@@ -162,6 +211,146 @@ class LockstepResponder(PspNode):
         answer = self.respond(state)
         if answer is not None:
             self.send(answer)
+
+
+CATCH_UP_RETRY_S = 2.0  # a history request unanswered this long is sent again
+
+
+class CatchUp:
+    """How a responder with checkpoints gets back into step (see LockstepResponder).
+
+    ``needed(state)`` is asked with every world state before the lockstep rule: False
+    when the node is in step (the state is the next cycle, a republished one, or the
+    start); True while it catches up, the state then being left unanswered. Going
+    back to a checkpoint (a restarted referee) needs no history; going forward from
+    one asks the referee's history service, once the service is there, again after
+    ``CATCH_UP_RETRY_S``.
+    """
+
+    def __init__(self, node: LockstepResponder) -> None:
+        from psp_ros_msgs.srv import History
+
+        self.node = node
+        self._History = History
+        self.client = node.create_client(History, topics.HISTORY_SERVICE)
+        self.pending: WorldState | None = None  # the open cycle to answer once caught up
+        self.asked_at: float | None = None
+        self.first = 0  # the first cycle asked for
+        self.started_at = 0.0
+
+    def needed(self, state: WorldState) -> bool:
+        node = self.node
+        cycle = state.cycle
+        if self.pending is not None:
+            self.pending = state if cycle >= self.pending.cycle else self.pending
+            self._ask()
+            return True
+        if state.play_mode is PlayMode.TIME_OVER:
+            return False
+        if cycle < node.last_cycle:  # the referee went back to its checkpoint at cycle
+            return self._back_to(cycle)
+        if cycle <= node.last_cycle + 1:
+            return False  # in step
+        if node.last_cycle < 0:  # started again: from this node's own checkpoint
+            checkpoint = self._latest(cycle)
+            if checkpoint is None:
+                if cycle > 0:
+                    node.get_logger().info(f"joins at cycle {cycle}, with no checkpoint of "
+                                           f"its own: plays from here")
+                return False
+            self._load(checkpoint)
+            if checkpoint.cycle == cycle:
+                return False
+        self.first = node.last_cycle + 1
+        self.pending = state
+        self.started_at = time.monotonic()
+        self.asked_at = None
+        self._ask()
+        return True
+
+    def _latest(self, cycle: int):
+        from psp_ros.ros.checkpoints import CheckpointError
+
+        try:
+            return self.node.checkpoints.latest(at_most=cycle)
+        except CheckpointError as exc:
+            self.node.get_logger().error(f"{exc}; plays on from cycle {cycle} without it")
+            return None
+
+    def _load(self, checkpoint) -> None:
+        node = self.node
+        node.load_state(checkpoint.payload)
+        node.last_cycle = checkpoint.cycle - 1
+        node._answer_msg = None
+
+    def _back_to(self, cycle: int) -> bool:
+        """The referee publishes an earlier cycle: it was restarted from its checkpoint
+        there. Load this node's checkpoint of that cycle (then ``False``: play it)."""
+        from psp_ros.ros.checkpoints import CheckpointError
+
+        node = self.node
+        try:
+            checkpoint = node.checkpoints.load(cycle)
+        except CheckpointError as exc:
+            node.get_logger().error(f"the referee went back to cycle {cycle}, and {exc}: "
+                                    f"ignoring its world states until it is past cycle "
+                                    f"{node.last_cycle}")
+            return True
+        self._load(checkpoint)
+        node.get_logger().warning(f"the referee went back to cycle {cycle} (restarted from "
+                                  f"its checkpoint): so does this node, from its own")
+        node.rejoins.append({"from": cycle, "to": cycle, "replayed": 0, "seconds": 0.0})
+        return False
+
+    def _ask(self) -> None:
+        now = time.monotonic()
+        if self.asked_at is not None and now - self.asked_at < CATCH_UP_RETRY_S:
+            return
+        if not self.client.service_is_ready():
+            return  # asked again with the next republished world state
+        self.asked_at = now
+        last = self.pending.cycle - 1
+        request = self._History.Request(first_cycle=self.first, last_cycle=last)
+        self.client.call_async(request).add_done_callback(self._on_history)
+        self.node.get_logger().info(f"catching up: asking the referee for cycles "
+                                    f"{self.first}..{last}")
+
+    def _on_history(self, future: Future) -> None:
+        from rclpy.serialization import serialize_message
+
+        node = self.node
+        if self.pending is None:
+            return  # a late answer to a request sent again
+        response = future.result()
+        if response is None or not response.ok:
+            why = "no answer" if response is None else response.message
+            node.get_logger().error(f"cannot catch up from cycle {self.first}: the referee "
+                                    f"{why}; plays on from cycle {self.pending.cycle} as it is")
+            self._finish(0)
+            return
+        states = [world_state_from_serialized(serialize_message(m)) for m in response.states]
+        if [s.cycle for s in states] != list(range(self.first, self.pending.cycle)):
+            return  # not the cycles asked for now (an older request): wait for the next
+        node.replaying = True
+        try:
+            for past in states:
+                node.play(past)
+        finally:
+            node.replaying = False
+        self._finish(len(states))
+
+    def _finish(self, replayed: int) -> None:
+        node = self.node
+        pending, self.pending = self.pending, None
+        seconds = time.monotonic() - self.started_at
+        node.rejoins.append({"from": self.first, "to": pending.cycle, "replayed": replayed,
+                             "seconds": round(seconds, 3)})
+        if replayed:
+            node.get_logger().warning(f"caught up: replayed cycles {self.first}.."
+                                      f"{pending.cycle - 1} in {seconds:.2f} s; answers "
+                                      f"cycle {pending.cycle}")
+        node.last_cycle = max(node.last_cycle, pending.cycle - 1)
+        node.on_world_state(pending)
 
 
 class _WithSender:

@@ -12,6 +12,10 @@
 | ``/psp/launcher/swap`` | std_msgs/String (a team name) | ``psp-ros swap-opponent`` | on demand |
 | ``/psp/launcher/swap_result`` | std_msgs/String (``ok NAME``/``error:``) | launcher | on demand |
 | ``/psp/recorder/startup`` | std_msgs/String (its cycle 0) | bag recorder | before kick-off |
+
+| service | type | server | used by |
+|---|---|---|---|
+| ``/psp/referee/history`` | psp_ros_msgs/History (past world states) | referee | restarted nodes |
 """
 
 from __future__ import annotations
@@ -28,6 +32,7 @@ DIAGNOSTICS = "/diagnostics"
 MARKERS = "/psp/markers"
 SWAP_REQUEST = "/psp/launcher/swap"
 SWAP_RESULT = "/psp/launcher/swap_result"
+HISTORY_SERVICE = "/psp/referee/history"
 
 REFEREE_NODE = "referee"
 OPPONENT_NODE = "opponent"
