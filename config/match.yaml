@@ -7,7 +7,7 @@ away: opp_a              # the opponent node's team: opp_a, opp_b, non-planning
 mode: lockstep           # lockstep (step when every command is in) or realtime (100 ms cycles)
 max_cycles: 3000         # TIME_OVER after this many cycles (300 s simulated)
 sim_config: null         # simulator YAML; null = config/sim.yaml
-lockstep_timeout: 1.0    # wait at most this long for a cycle's commands (misses are counted)
+lockstep_timeout: 30.0   # wait at most this long for a node (a crashed one is restarted and catches up), then no-ops and misses
 startup_timeout: 60.0    # wait at most this long before kick-off for every node to answer
 players_per_process: 1   # 1: 13 processes; 11: the 11 player nodes share one process
 ros_domain_id: null      # null: the environment's ROS_DOMAIN_ID
@@ -20,3 +20,5 @@ respawn: 2               # restart a crashed player/opponent node up to this man
 node_scheduling: batch   # players and opponent under SCHED_BATCH (they do not preempt the referee); normal: SCHED_OTHER
 record: false            # true (or launch --record): the match's topics to RUN_DIR/bag (rosbag2, MCAP) from cycle 0
 nodes: [referee, players, opponent]  # the parts this launcher starts (launch --nodes); the rest run on another host
+checkpoint_every: 500    # cycles between every node's checkpoint (RUN_DIR/checkpoints): a crashed node, the referee too, resumes bit-identical; 0 = none
+restart_silent: 15.0     # s a live node may hold up a cycle before the launcher restarts it (below lockstep_timeout); 0 = never

@@ -90,12 +90,25 @@ class MatchLaunchConfig:
     # The parts of the match this launcher starts (the others run elsewhere, e.g. on
     # another host with the same match file): referee, players, opponent.
     nodes: tuple[str, ...] = NODE_PARTS
+    # Every node saves its state every this many cycles in RUN_DIR/checkpoints, so that
+    # a crashed one (the referee too) is restarted where it was and the match goes on
+    # exactly as without the crash; 0: no checkpoints (a restarted node starts afresh).
+    checkpoint_every: int = _REFEREE.checkpoint_every
+    # Seconds a node that is alive may leave a cycle unanswered before the launcher
+    # kills and restarts it (it then catches up from its checkpoint); 0: never.
+    # Below lockstep_timeout, which ends the wait for it.
+    restart_silent: float = 15.0
 
     def __post_init__(self) -> None:
         unknown = [n for n in self.nodes if n not in NODE_PARTS]
         require(not unknown and bool(self.nodes),
                 f"nodes must list some of {', '.join(NODE_PARTS)}, got "
                 f"{', '.join(map(str, self.nodes)) or 'none'}")
+        require(self.checkpoint_every == 0 or RefereeParams.spec("checkpoint_every").contains(
+            self.checkpoint_every), f"checkpoint_every must be 0 (none) or in "
+            f"{RefereeParams.spec('checkpoint_every').limits_text()} cycles")
+        require(self.restart_silent >= 0, f"restart_silent must be >= 0 s (0: never), got "
+                                          f"{self.restart_silent}")
         require(not self.record or "referee" in self.nodes,
                 "record needs the referee among the nodes (the recorder runs beside it)")
         require_in_range(self.seed, RefereeParams.spec("seed"))

@@ -15,7 +15,7 @@ import signal
 import time
 from typing import TYPE_CHECKING, Any
 
-from psp_ros.launch.processes import exit_text, last_words
+from psp_ros.launch.processes import exit_text, last_words, signal_group
 from psp_ros.ros import topics
 from psp_ros.sim.state import CYCLES_PER_SECOND
 
@@ -29,6 +29,17 @@ ANOTHER_MATCH_WINDOW_S = 15.0  # a launcher looks for another match this long af
 # announcements go unanswered it hears them at their next periodic announcement, 3 s
 # apart in Fast DDS (measured here: 0.35-2.98 s over eight probes of a running match).
 DISCOVERY_S = 3.5
+
+
+def parse_silent(text: str) -> dict[str, float]:
+    """The referee's /diagnostics ``silent`` value (``player_3 12.5 s; opponent 12.5 s``)
+    as node name -> seconds; what does not parse is left out."""
+    found: dict[str, float] = {}
+    for part in filter(None, (p.strip() for p in text.split(";"))):
+        name, _, rest = part.partition(" ")
+        with contextlib.suppress(ValueError):
+            found[name] = float(rest.removesuffix(" s"))
+    return found
 
 
 def world_state_publishers(node: Any) -> int:
@@ -119,6 +130,7 @@ class Monitor:
         self._last_status = 0.0
         self._warned_publishers = False
         self._foreign_said: set[str] = set()
+        self._killed_silent: set[tuple[str, int]] = set()
         self.node.create_timer(POLL_S, self._tick)
 
     def _on_status(self, msg: Any) -> None:
@@ -185,12 +197,20 @@ class Monitor:
             self.done.set_result(True)
             return
         if referee is not None and not referee.running():
-            self.code = referee.proc.returncode
-            if self.code != 0:
-                launcher.say(f"referee {exit_text(self.code, referee.log_path)}; see "
+            code = referee.proc.returncode
+            if code != 0:
+                launcher.say(f"referee {exit_text(code, referee.log_path)}; see "
                              f"{referee.log_path}")
+                if launcher.respawn(referee):
+                    launcher.say(f"referee started again from its latest checkpoint "
+                                 f"({referee.respawns} of {launcher.cfg.respawn}): every "
+                                 f"node goes back there, and the match goes on")
+                    self._diag = {}
+                    return
+            self.code = code
             self.done.set_result(True)
             return
+        self._restart_silent()
         now = time.monotonic()
         if now - self._started < ANOTHER_MATCH_WINDOW_S \
                 and now - self._last_graph_check >= 1.0:
@@ -206,6 +226,27 @@ class Monitor:
             line = self.status_line()
             if line:
                 launcher.show_status(line)
+
+    def _restart_silent(self) -> None:
+        """Kill a node process the referee reports silent (alive, yet holding up the
+        match) for ``restart_silent`` seconds or more; the crash path above then starts
+        it again, and it catches up from its checkpoint. Once per process and wait."""
+        launcher = self.launcher
+        limit = launcher.cfg.restart_silent
+        if not limit:
+            return
+        for name, seconds in parse_silent(self._diag.get("silent", "")).items():
+            child = launcher.child_of_node(name)
+            if seconds < limit or child is None or not child.running():
+                continue
+            key = (child.name, child.pid)
+            if key in self._killed_silent:
+                continue
+            self._killed_silent.add(key)
+            launcher.say(f"{name} has held up cycle {self._diag.get('cycle', '?')} for "
+                         f"{seconds:g} s without answering (restart_silent "
+                         f"{limit:g} s): restarting {child.name}")
+            signal_group(child, signal.SIGKILL)
 
     def _recorder_gone_before_kick_off(self) -> bool:
         """Whether the recorder has ended while the referee still waits for it to kick
@@ -298,6 +339,8 @@ class Monitor:
                 parts.append(f"theta@{latest.decision_index} "
                              f"{theta_text(latest.theta, 3)}")
             parts.append(self.board.agreement().brief())
+        if d.get("silent"):
+            parts.append(f"waiting for {d['silent']}")
         parts.append(f"misses {d.get('misses_total', '?')}")
         parts.append(f"{d.get('cycles_per_second', '?')} cycles/s")
         return "  ".join(parts)

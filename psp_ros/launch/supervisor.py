@@ -98,7 +98,21 @@ class Launcher:
             max_cycles=c.max_cycles, lockstep_timeout=c.lockstep_timeout,
             startup_timeout=c.startup_timeout, cycle_period=c.cycle_period,
             left_unums=list(c.players), expect_opponent=c.opponent,
-            summary_path=str(self.summary_path), wait_for_recorder=recorder)
+            summary_path=str(self.summary_path), wait_for_recorder=recorder,
+            **self._checkpoints("referee"))
+
+    @property
+    def checkpoint_dir(self) -> Path:
+        return self.run_dir / "checkpoints"
+
+    def _checkpoints(self, folder: str) -> dict[str, Any]:
+        """The checkpoint parameters of a node whose checkpoints go in ``folder`` (under
+        RUN_DIR/checkpoints), or none without ``checkpoint_every``."""
+        every = self.cfg.checkpoint_every
+        if not every:
+            return {}
+        return {"checkpoint_dir": str((self.checkpoint_dir / folder).resolve()),
+                "checkpoint_every": every}
 
     def player_params(self) -> PlayerParams:
         """The players' parameters, but the default unum (writes RUN_DIR/learning.yaml
@@ -109,10 +123,14 @@ class Launcher:
             pool=str(Path(c.pool).resolve()) if c.pool else "",
             learning=self._learning_file(),
             policy_in=str(Path(c.policy_in).resolve()) if c.policy_in else "",
-            reset_trace=c.reset_trace, final_status_dir=str(self.run_dir.resolve()))
+            reset_trace=c.reset_trace, final_status_dir=str(self.run_dir.resolve()),
+            **self._checkpoints("players"))
 
-    def opponent_params(self, team: str) -> OpponentParams:
-        return OpponentParams(team=team, seed=self.cfg.seed, sim_config=self._sim_config())
+    def opponent_params(self, team: str, name: str = "opponent") -> OpponentParams:
+        """The parameters of opponent child ``name``: each started opponent (a swap starts
+        a new one) keeps checkpoints of its own, so only a restart of that one resumes."""
+        return OpponentParams(team=team, seed=self.cfg.seed, sim_config=self._sim_config(),
+                              **self._checkpoints(name))
 
     # --- processes ------------------------------------------------------------------
     def _params_file(self, name: str, params: NodeParams, omit: Sequence[str]) -> Path:
@@ -163,6 +181,11 @@ class Launcher:
         if child.respawns >= self.cfg.respawn or child.proc.returncode == EXIT_CONFIG \
                 or child.name == "recorder":  # a new one would lose the bag so far
             return False
+        if child.name == "referee":
+            if not self.cfg.checkpoint_every:
+                return False  # a new referee would start the match again from cycle 0
+            if "resume:=true" not in child.command:  # from its latest checkpoint
+                child.command = [*child.command, "-p", "resume:=true"]
         self._retired.append(Child(child.name, child.proc, child.log_path, child.command,
                                    reported=True))
         with child.log_path.open("ab") as log:
@@ -172,6 +195,16 @@ class Launcher:
         child.reported = False
         self._write_children()
         return True
+
+    def child_of_node(self, node: str) -> Child | None:
+        """The running child process that hosts node ``node`` (``player_3``, ``opponent``),
+        or None."""
+        if node.startswith("player_"):
+            return self.children.get(node) or self.children.get("players")
+        if node == "opponent":
+            opponents = [c for n, c in self.children.items() if n.startswith("opponent")]
+            return opponents[-1] if opponents else None
+        return self.children.get(node)
 
     def _write_children(self) -> None:
         data = {c.name: c.pid for c in [*self._retired, *self.children.values()]}
@@ -232,7 +265,7 @@ class Launcher:
         self.opponents_started += 1
         name = "opponent" if self.opponents_started == 1 else \
             f"opponent_{self.opponents_started}"
-        return self.spawn(name, "psp_ros.ros.opponent_node", self.opponent_params(team))
+        return self.spawn(name, "psp_ros.ros.opponent_node", self.opponent_params(team, name))
 
     def swap_opponent(self, team: str, at_cycle: int | None = None) -> str:
         """Stop the running opponent, start ``team`` in its place; a one-line result.
