@@ -1,5 +1,6 @@
-"""Which Fast DDS transport the psp_ros processes use (UDP on loopback, by default), and
-a check of the ROS_DOMAIN_ID they will read.
+"""Which Fast DDS transport the psp_ros processes use (UDP on loopback, by default), the
+Fast DDS profiles they load (fast loss recovery on the lockstep topics), and a check of
+the ROS_DOMAIN_ID they will read.
 
 Fast DDS's shared-memory transport does not recover well from a peer that dies without
 cleaning up (a crashed or SIGKILLed node): a restarted reader may never be matched
@@ -9,24 +10,68 @@ then stall the lockstep match. UDP on loopback costs nothing measurable here
 psp_ros process uses it unless the user has chosen: an existing
 ``FASTDDS_BUILTIN_TRANSPORTS`` is left alone. Peers on a full ROS 2 install (e.g.
 ``ros2 topic echo``) still talk to ours over UDP.
+
+**Loss recovery.** Every lockstep topic is reliable (psp_ros/ros/qos.py), and a
+Fast DDS reliable reader asks for a lost sample only when its writer's heartbeat
+tells it what it has missed; until then it holds back every later sample of that
+writer. The default heartbeat period is 3 s, so one lost datagram stalled the
+lockstep for up to 3 s, and with the referee's 1 s wait a miss: across two network
+namespaces with 1 % of UDP datagrams dropped, 600 cycles had 99 misses at 40 cycles/s.
+``config/dds/fastdds_profiles.xml`` gives the writers of the 13 lockstep topics a
+20 ms heartbeat and no NACK response delay, and their readers no heartbeat response
+delay, so a lost sample is repaired within some 20-40 ms and the match loses nothing
+(docs/ros.md, "Lossy links", has the figures). ``use_default_transport`` points
+``FASTDDS_DEFAULT_PROFILES_FILE`` at it unless the user has set that variable (their own
+file then applies instead, and ours not at all). Every node process and the launcher
+call it before rclpy starts, and the launcher passes its environment to its children.
+
+How rmw_fastrtps (Kilted, 9.3) applies the file: when it creates a publisher or a
+subscription it takes Fast DDS's default DataWriter/DataReader QoS, then the XML
+profile named after the ROS topic (``/psp/world_state``) if there is one, then sets
+the ROS QoS of the code over it (history, depth, reliability, durability, deadline,
+lifespan, liveliness). The profiles set only the ``<times>`` that ROS QoS has no word
+for, so the code's QoS still decides everything else. With
+``RMW_FASTRTPS_USE_QOS_FROM_XML=1`` rmw_fastrtps would also leave the publish mode and
+memory policy to the XML; psp_ros never sets it.
 """
 
 from __future__ import annotations
 
 import os
 from collections.abc import Mapping, MutableMapping
+from pathlib import Path
 
 TRANSPORTS_ENV = "FASTDDS_BUILTIN_TRANSPORTS"
 DEFAULT_TRANSPORTS = "UDPv4"
+PROFILES_ENV = "FASTDDS_DEFAULT_PROFILES_FILE"
+PROFILES_NAME = "fastdds_profiles.xml"  # in config/dds/
 DOMAIN_ID_MAX = 232  # Fast DDS's port formula overflows above it (on the default ports)
 
 
-def use_default_transport(env: MutableMapping[str, str] | None = None) -> str:
-    """Set the transport in ``env`` (default: this process) unless set; the value used.
+def profiles_file() -> Path | None:
+    """psp_ros's Fast DDS profiles (``config/dds/fastdds_profiles.xml``, of the source
+    tree or of the installed share/psp_ros/), or None if it cannot be found."""
+    from psp_ros.config import ConfigError, config_dir
 
-    Call it before the process's first rclpy context is initialised.
+    try:
+        path = config_dir() / "dds" / PROFILES_NAME
+    except ConfigError:
+        return None
+    return path if path.is_file() else None
+
+
+def use_default_transport(env: MutableMapping[str, str] | None = None) -> str:
+    """Set the transport and the Fast DDS profiles file in ``env`` (default: this
+    process) unless they are set; the transport used.
+
+    Call it before the process's first rclpy context is initialised: Fast DDS reads
+    the profiles file once, when rmw_fastrtps creates its first participant.
     """
     target = os.environ if env is None else env
+    if PROFILES_ENV not in target:
+        path = profiles_file()
+        if path is not None:
+            target[PROFILES_ENV] = str(path)
     return target.setdefault(TRANSPORTS_ENV, DEFAULT_TRANSPORTS)
 
 
