@@ -17,6 +17,9 @@ MSG_SRC    := $(wildcard msg_schemas/msg/*.msg msg_schemas/srv/*.srv) msg_schema
 .PHONY: setup demo test lint bench experiments clean
 
 setup: $(DEPS_STAMP) $(MSGS_STAMP) $(PKG_STAMP)
+	@# ip and nft for the multi-host tests (network namespaces, packet loss): as root on
+	@# Debian, installed once when missing; elsewhere those tests skip.
+	@bash scripts/system_tools.sh
 
 $(DEPS_STAMP): requirements.lock
 	test -x $(PY) || $(PYTHON) -m venv $(VENV)
