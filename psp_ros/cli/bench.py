@@ -29,6 +29,11 @@ def register(sub: argparse._SubParsersAction) -> None:
     d = which.add_parser("distributed", help="lockstep cycles/s of the distributed match: "
                          "transport ceiling, 13 processes, players in one process")
     bench_distributed.add_arguments(d)
+    from psp_ros.cli import bench_network
+
+    n = which.add_parser("network", help="lockstep cycles/s across two network namespaces "
+                         "(root) at 0, 1 and 5 percent UDP loss, with misses")
+    bench_network.add_arguments(n)
     from psp_ros.cli import bench_soak
 
     s = which.add_parser("soak", help="RSS and open fds of every node process of a long "
