@@ -23,6 +23,7 @@ if TYPE_CHECKING:
     from psp_ros.launch.supervisor import Launcher
 
 POLL_S = 0.25
+STARTING_GRACE_S = 20.0  # a node process this young is not restarted for being silent
 ANOTHER_MATCH_WINDOW_S = 15.0  # a launcher looks for another match this long after start
 # Before starting anything, how long a launcher looks for a running match. A new
 # participant usually hears the others within half a second, but if its first
@@ -229,8 +230,11 @@ class Monitor:
 
     def _restart_silent(self) -> None:
         """Kill a node process the referee reports silent (alive, yet holding up the
-        match) for ``restart_silent`` seconds or more; the crash path above then starts
-        it again, and it catches up from its checkpoint. Once per process and wait."""
+        match) for ``restart_silent`` seconds or more; a process started during the match
+        (restarted, or swapped in) only once it is older than that and
+        ``STARTING_GRACE_S`` (on a loaded 2-core machine a PSP player takes up to ~10 s
+        to start). The crash path above then starts it again, and it catches up from
+        its checkpoint."""
         launcher = self.launcher
         limit = launcher.cfg.restart_silent
         if not limit:
@@ -238,6 +242,11 @@ class Monitor:
         for name, seconds in parse_silent(self._diag.get("silent", "")).items():
             child = launcher.child_of_node(name)
             if seconds < limit or child is None or not child.running():
+                continue
+            # One started during the match (again, or swapped in) may still be starting:
+            # loading its brain, catching up. (The first ones started before kick-off.)
+            late = child.started_at > launcher.started_at + STARTING_GRACE_S
+            if child.age() < limit + (STARTING_GRACE_S if late else 0.0):
                 continue
             key = (child.name, child.pid)
             if key in self._killed_silent:

@@ -12,7 +12,7 @@ import os
 import signal
 import subprocess
 import time
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 
 
@@ -26,6 +26,11 @@ class Child:
     command: list[str]  # how it was started (to start it again)
     reported: bool = False  # its unexpected exit has been reported
     respawns: int = 0
+    started_at: float = field(default_factory=time.monotonic)  # of its current process
+
+    def age(self) -> float:
+        """Seconds since its current process was started."""
+        return time.monotonic() - self.started_at
 
     @property
     def pid(self) -> int:

@@ -30,6 +30,7 @@ import shutil
 import signal
 import subprocess
 import sys
+import time
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -72,6 +73,7 @@ class Launcher:
         self.summary_path = self.run_dir / "summary.json"
         self.plot_path = self.run_dir / "goal_rate.png"
         self._retired: list[Child] = []
+        self.started_at = time.monotonic()  # when start() started the nodes
         self._stop_signal: int | None = None
         # (the referee's last reported cycle when asked, new team) of every swap
         self.swaps: list[tuple[int | None, str]] = []
@@ -191,6 +193,7 @@ class Launcher:
         with child.log_path.open("ab") as log:
             log.write(f"\n--- respawned after exit code {child.proc.returncode} ---\n".encode())
         child.proc = self._popen(child.name, child.command, child.log_path, "ab")
+        child.started_at = time.monotonic()
         child.respawns += 1
         child.reported = False
         self._write_children()
@@ -216,6 +219,7 @@ class Launcher:
         """Start every node this launcher runs (``nodes``): referee first (it waits for
         the others before kick-off); with ``record``, the recorder before it."""
         c = self.cfg
+        self.started_at = time.monotonic()
         self.summary_path.unlink(missing_ok=True)
         if c.runs("referee"):
             # The referee waits for this recorder (its node is named after its pid), not

@@ -364,3 +364,24 @@ def test_a_recording_needs_the_referee_here(tmp_path, capsys):
     cfg.write_text(yaml.safe_dump({"record": True, "nodes": ["players"]}))
     assert main(["launch", str(cfg), "--quiet"]) == 2
     assert "record needs the referee among the nodes" in capsys.readouterr().err
+
+
+def test_the_silent_nodes_of_the_referees_diagnostics_are_read_back():
+    from psp_ros.launch.monitor import parse_silent
+    from psp_ros.ros.referee_node import silent_text
+
+    silent = {"player_3": 12.5, "opponent": 6.0}
+    assert parse_silent(silent_text(silent)) == silent
+    assert parse_silent("") == {} and parse_silent("player_3 soon") == {}
+
+
+def test_a_node_is_found_by_the_process_that_hosts_it(tmp_path):
+    from psp_ros.launch.config import load_match_config
+    from psp_ros.launch.supervisor import Launcher
+
+    launcher = Launcher(load_match_config(None, players_per_process=11), tmp_path,
+                        status_stream=None)
+    launcher.children = {"players": "P", "opponent": "O1", "opponent_2": "O2"}
+    assert launcher.child_of_node("player_7") == "P"
+    assert launcher.child_of_node("opponent") == "O2"  # the one swapped in last
+    assert launcher.child_of_node("referee") is None

@@ -104,3 +104,28 @@ def test_a_killed_referee_and_opponent_resume_from_their_checkpoints(
     assert players.count("the referee went back to cycle 800") == 11  # each learner
     opponent = (run_dir / "opponent.log").read_text()
     assert "caught up: replayed cycles 1000..1110" in opponent
+
+
+@pytest.mark.ros
+def test_a_silent_player_is_named_restarted_and_rejoins(launch: Callable,
+                                                         ros_env: dict[str, str]) -> None:
+    import os
+    import signal
+
+    from nodes_harness import children_of, wait_for
+
+    match, _ = headless()
+    launcher, run_dir = launch("launcher", home="psp", away="opp_a", seed=SEED,
+                               max_cycles=CYCLES, players_per_process=1, learning=LEARNING,
+                               checkpoint_every=EVERY, restart_silent=4.0)
+    referee_log = run_dir / "referee.log"
+    wait_for(lambda: referee_log.exists() and "kick-off" in referee_log.read_text(), 90,
+             what="kick-off")
+    victim = children_of(run_dir)["player_5"]
+    os.kill(victim, signal.SIGSTOP)  # alive, but answers nothing
+    assert launcher.wait(timeout=400) == 0, launcher.output()[-3000:]
+    out = launcher.output()
+    assert "player_5 has held up cycle" in out and "restarting player_5" in out, out[-3000:]
+    assert "player_5 started again (1 of 2)" in out
+    assert "player_5 has not answered cycle" in referee_log.read_text()  # and /diagnostics
+    check_equal(run_dir, match)

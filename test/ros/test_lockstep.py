@@ -183,3 +183,76 @@ def test_bad_settings_are_refused_with_their_name(kw, message):
     unums = kw.pop("unums", (1,))
     with pytest.raises(ValueError, match=message.replace("[", r"\[").replace("]", r"\]")):
         protocol(unums, **kw)
+
+
+def test_a_node_that_let_the_timeout_pass_is_not_waited_for_until_it_answers_again():
+    p = started()
+    p.player_command(1, LEFT, 1, 1, DASH, 50.0, 0.0)
+    p.team_command(RIGHT, 1, team_rows())
+    assert p.deadline(1.0)
+    p.close()  # player 2 missed cycle 1: absent
+    assert p.absent_names() == ["player_2"]
+    p.open(2, 1.0)
+    assert p.missing == 2  # player 1 and the opponent; not player 2
+    p.player_command(1, LEFT, 1, 2, DASH, 50.0, 0.0)
+    p.team_command(RIGHT, 2, team_rows())
+    assert p.due  # at once, without player 2's command ...
+    p.close()
+    assert p.counters()["misses"]["left"]["2"] == 2  # ... but its miss is counted
+    p.open(3, 1.1)
+    assert p.player_command(2, LEFT, 2, 3, DASH, 50.0, 0.0) is Receipt.ACCEPTED
+    assert p.missing == 2 and p.absent_names() == []  # back: waited for again
+    p.player_command(1, LEFT, 1, 3, DASH, 50.0, 0.0)
+    p.team_command(RIGHT, 3, team_rows())
+    assert p.due
+    p.close()
+    assert p.counters()["misses"]["left"]["2"] == 2 and p.missed_cycles == 2
+
+
+def test_an_absent_opponent_gets_one_gap_and_no_wait():
+    p = started(unums=(1,))
+    p.player_command(1, LEFT, 1, 1, DASH, 50.0, 0.0)
+    p.deadline(1.0)
+    p.close()
+    for cycle in (2, 3):
+        p.open(cycle, 1.0)
+        p.player_command(1, LEFT, 1, cycle, DASH, 50.0, 0.0)
+        assert p.due
+        p.close()
+    assert p.counters()["misses"]["right_gaps"] == [[1, 3]]
+    assert p.absent_names() == ["opponent"]
+
+
+def test_nodes_missing_at_kick_off_are_absent_and_the_match_starts_at_once():
+    p = protocol(startup_timeout=2.0)
+    p.open(0, 0.0)
+    p.player_command(1, LEFT, 1, 0, DASH, 1.0, 0.0)
+    assert p.tick(2.0) is Tick.KICK_OFF
+    p.kick_off()
+    assert p.absent_names() == ["player_2", "opponent"] and p.missing == 0
+    p.close()
+    p.open(1, 2.0)
+    assert p.missing == 1  # player 1 only
+
+
+def test_silent_names_the_nodes_a_cycle_has_waited_for_long_enough():
+    p = started(timeout=30.0)
+    assert p.silent(4.9, after=5.0) == {}
+    p.player_command(1, LEFT, 1, 1, DASH, 50.0, 0.0)
+    assert p.tick(0.6) is Tick.REPUBLISH  # a republish does not restart the count
+    assert p.silent(6.0, after=5.0) == {"player_2": 6.0, "opponent": 6.0}
+    p.close()
+    assert p.silent(7.0, after=5.0) == {}  # no cycle open: nobody holds it up
+    before = protocol()
+    before.open(0, 0.0)
+    assert before.silent(100.0, after=5.0) == {}  # still starting: not silent
+
+
+def test_the_counters_a_checkpoint_keeps_come_back():
+    p = started()
+    p.deadline(1.0)
+    p.close()
+    p.dropped["duplicate"] = 4
+    q = protocol()
+    q.restore_counters(p.saved_counters())
+    assert q.counters() == p.counters()
