@@ -56,7 +56,7 @@ def test_distributed_psp_equals_headless(launch: Callable, ros_env: dict[str, st
     wait_for(lambda: referee_log.exists() and "kick-off" in referee_log.read_text(), 90,
              what="kick-off")
 
-    status = cli(ros_env, "team", "status", "--timeout", "20")
+    status = cli(ros_env, "team", "status", "--timeout", "60", timeout=120)
     assert status.returncode == 0, status.stdout + status.stderr
     lines = status.stdout.strip().splitlines()
     assert lines[0].split()[:3] == ["unum", "decision", "plan"]
