@@ -152,7 +152,8 @@ class NetnsPair:
         _run([*in_b, "delete", "table", "inet", LOSS_TABLE], check=False)
         if permille == 0:
             return
-        rule = f"meta l4proto udp numgen random mod 1000 < {permille} counter drop"
+        chance = "" if permille == 1000 else f"numgen random mod 1000 < {permille} "
+        rule = f"meta l4proto udp {chance}counter drop"
         script = (f"table inet {LOSS_TABLE} {{\n"
                   f"  chain input {{ type filter hook input priority 0; policy accept;\n"
                   f"    iifname \"{self.veth_b}\" {rule}\n  }}\n"
