@@ -11,8 +11,11 @@
   history is full, and every reader answers each heartbeat with an ACKNACK datagram.
   With depth 5 (acked samples leave a volatile writer's history) that was a heartbeat
   every ~5 samples; with 50, one every ~50. Readers keep depth 5; depth is not part of
-  QoS compatibility. Loss recovery does not depend on it: an open lockstep cycle is
-  republished after 0.5 s, and every node answers a republished cycle again.
+  QoS compatibility. Loss recovery does not depend on it: a reliable reader holds back
+  every sample after a lost one until the writer's next heartbeat lets it ask for the
+  lost one again, and the lockstep topics' Fast DDS profiles make that heartbeat 20 ms
+  instead of 3 s (config/dds/fastdds_profiles.xml, psp_ros/ros/transport.py). The
+  profiles set only that timing; the QoS here is applied over them.
 - ``/clock``: BEST_EFFORT, depth 1, like ``rclcpp::ClockQoS``; rclpy's TimeSource
   subscribes to it best effort (``use_sim_time``).
 - ``/diagnostics``: the ROS default (RELIABLE, depth 10), as diagnostic aggregators expect.
