@@ -12,4 +12,6 @@
     policy_in: ""            # psp: legacy policy YAML to start from; "" = theta 0
     reset_trace: false       # psp, with policy_in: keep theta, restart the trace and Delta
     final_status_dir: ""     # existing folder for final_status_player_N.json (and the policy)
+    checkpoint_dir: ""       # this node's checkpoints (how it comes back from a crash); "" = none
+    checkpoint_every: 500    # cycles between checkpoints (the same for every node of the match)
     exit_on_time_over: true  # end the node when the referee reports TIME_OVER

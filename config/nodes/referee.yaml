@@ -17,3 +17,7 @@
     markers_period: 0.1      # s (0..3600) between /psp/markers, sent while subscribed; 0 = none
     summary_path: ""         # also write the end-of-match summary JSON here
     linger: 0.5              # s to stay up after TIME_OVER
+    checkpoint_dir: ""       # save the match here every checkpoint_every cycles; "" = no checkpoints
+    checkpoint_every: 500    # cycles between checkpoints (the same for every node of the match)
+    resume: false            # start from the latest checkpoint in checkpoint_dir (a restarted referee)
+    silent_after: 5.0        # s (0.1..3600) a node may hold up a cycle before /diagnostics names it silent

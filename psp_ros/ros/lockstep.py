@@ -1,4 +1,6 @@
-"""The referee's side of the lockstep protocol, without ROS (sans-I/O).
+"""The lockstep protocol, without ROS (sans-I/O): the referee's side (``Lockstep``) and
+the responders' (``responder_step``: how a player or the opponent meets each world
+state, and how a restarted one gets back into step).
 
 The referee node publishes cycle t and feeds this class what arrives: each command
 (already decoded), the clock's ticks and the lockstep deadline. The class answers what
@@ -45,7 +47,8 @@ from __future__ import annotations
 
 import enum
 from collections import deque
-from collections.abc import Iterable
+from collections.abc import Iterable, Sequence
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
@@ -370,3 +373,63 @@ class Lockstep:
             "dropped": dict(self.dropped),
             "repeats": self.repeats,
         }
+
+
+# --- the responders' side -------------------------------------------------------------
+class Reply(enum.Enum):
+    """What a player or opponent node does with one world state (``responder_step``)."""
+
+    PLAY = "play"  # a new cycle, in step: act on it and answer
+    REPEAT = "repeat"  # the cycle last answered, published again: the same answer
+    IGNORE = "ignore"  # an older cycle, or one of a catch-up under way: no answer
+    LOAD = "load"  # load the checkpoint ``checkpoint``, then play this cycle
+    CATCH_UP = "catch_up"  # (load ``checkpoint`` if given, then) replay the history from
+    #                       cycle ``first`` to this one, then answer it
+
+
+@dataclass(frozen=True, slots=True)
+class Step:
+    """``responder_step``'s answer."""
+
+    reply: Reply
+    checkpoint: int | None = None  # the node's own checkpoint to load first
+    first: int | None = None  # CATCH_UP: the first cycle to ask the referee's history for
+
+
+def responder_step(cycle: int, last_cycle: int, *, catching_up: bool = False,
+                   checkpoints: Sequence[int] | None = None) -> Step:
+    """How a responder (psp_ros.ros.runtime.LockstepResponder) meets the world state of
+    ``cycle``, having played up to ``last_cycle`` (-1: none yet).
+
+    Without ``checkpoints`` (None: the node keeps none) a node answers each new cycle
+    once, repeats its answer to a republished one and ignores older ones; it plays on
+    from whatever cycle comes next. With them (the cycles of its checkpoints on disk):
+    - a node that has played nothing yet, in a match past cycle 0, loads its latest
+      checkpoint at or before ``cycle`` and catches up from there (a restarted node); with
+      no checkpoint of its own (it never played this match) it plays from ``cycle``;
+    - a node that sees a gap after ``last_cycle`` catches up from the cycle after it;
+    - an older cycle than its last means the referee resumed from its checkpoint there:
+      the node loads its own of that cycle and plays it again (without one it ignores
+      the referee until it is past ``last_cycle``);
+    - while a catch-up is under way (``catching_up``) every state is ignored: the
+      referee republishes the open cycle, which is answered once caught up.
+    """
+    if catching_up:
+        return Step(Reply.IGNORE)
+    if cycle == last_cycle:
+        return Step(Reply.REPEAT)
+    if cycle == last_cycle + 1 or (checkpoints is None and cycle > last_cycle):
+        return Step(Reply.PLAY)
+    if cycle < last_cycle:
+        if checkpoints is not None and cycle in checkpoints:
+            return Step(Reply.LOAD, checkpoint=cycle)
+        return Step(Reply.IGNORE)
+    if last_cycle >= 0:
+        return Step(Reply.CATCH_UP, first=last_cycle + 1)
+    own = [c for c in checkpoints or () if c <= cycle]
+    if not own:
+        return Step(Reply.PLAY)  # joins a match it never played: from here
+    latest = max(own)
+    if latest == cycle:
+        return Step(Reply.LOAD, checkpoint=latest)
+    return Step(Reply.CATCH_UP, checkpoint=latest, first=latest)

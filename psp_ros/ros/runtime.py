@@ -38,6 +38,7 @@ from psp_ros.config import ConfigError
 from psp_ros.ros import qos, topics
 from psp_ros.ros.checkpoints import crash_due, due
 from psp_ros.ros.codec import world_state_from_serialized
+from psp_ros.ros.lockstep import Reply, Step, responder_step
 from psp_ros.ros.params import NodeConfigError
 from psp_ros.ros.scheduling import apply_scheduling
 from psp_ros.ros.senders import GidNames, Sender, SenderBinding, gid_key, node_fqn
@@ -174,15 +175,16 @@ class LockstepResponder(PspNode):
         never changed (team brains treat their observation as read-only, as the
         headless ``Match`` relies on too).
         """
-        cycle = state.cycle
         catch_up = self._catch_up
-        if catch_up is not None and catch_up.needed(state):
-            return None  # catching up; the referee republishes the open cycle meanwhile
-        if cycle <= self.last_cycle:
-            if cycle == self.last_cycle and self._answer_msg is not None:
-                return self._answer_msg  # a republished cycle
-            return None
-        return self.play(state)
+        if catch_up is None:
+            step = responder_step(state.cycle, self.last_cycle)
+        else:
+            step = catch_up.step(state)
+        if step.reply is Reply.REPEAT:
+            return self._answer_msg  # a republished cycle (None before any answer)
+        if step.reply is Reply.PLAY:
+            return self.play(state)
+        return None
 
     def play(self, state: WorldState) -> object | None:
         """Act on a new cycle (after a checkpoint, if one is due): the answer, or None at
@@ -217,14 +219,15 @@ CATCH_UP_RETRY_S = 2.0  # a history request unanswered this long is sent again
 
 
 class CatchUp:
-    """How a responder with checkpoints gets back into step (see LockstepResponder).
+    """How a responder with checkpoints gets back into step: the I/O of the rule that
+    psp_ros.ros.lockstep.responder_step decides (loading the node's checkpoints, asking
+    the referee's history service, replaying its answer).
 
-    ``needed(state)`` is asked with every world state before the lockstep rule: False
-    when the node is in step (the state is the next cycle, a republished one, or the
-    start); True while it catches up, the state then being left unanswered. Going
-    back to a checkpoint (a restarted referee) needs no history; going forward from
-    one asks the referee's history service, once the service is there, again after
-    ``CATCH_UP_RETRY_S``.
+    ``step(state)`` is asked with every world state: a PLAY or REPEAT when the node is
+    in step or has just loaded the checkpoint of this cycle; IGNORE while a catch-up is
+    under way (the referee republishes the open cycle meanwhile, and the last one heard
+    is answered once caught up). The history is asked for once the service is there,
+    and again after ``CATCH_UP_RETRY_S``.
     """
 
     def __init__(self, node: LockstepResponder) -> None:
@@ -238,69 +241,57 @@ class CatchUp:
         self.first = 0  # the first cycle asked for
         self.started_at = 0.0
 
-    def needed(self, state: WorldState) -> bool:
+    def step(self, state: WorldState) -> Step:
+        from psp_ros.ros.checkpoints import CheckpointError
+
         node = self.node
-        cycle = state.cycle
         if self.pending is not None:
-            self.pending = state if cycle >= self.pending.cycle else self.pending
+            if state.cycle >= self.pending.cycle:
+                self.pending = state
             self._ask()
-            return True
-        if state.play_mode is PlayMode.TIME_OVER:
-            return False
-        if cycle < node.last_cycle:  # the referee went back to its checkpoint at cycle
-            return self._back_to(cycle)
-        if cycle <= node.last_cycle + 1:
-            return False  # in step
-        if node.last_cycle < 0:  # started again: from this node's own checkpoint
-            checkpoint = self._latest(cycle)
-            if checkpoint is None:
-                if cycle > 0:
-                    node.get_logger().info(f"joins at cycle {cycle}, with no checkpoint of "
-                                           f"its own: plays from here")
-                return False
-            self._load(checkpoint)
-            if checkpoint.cycle == cycle:
-                return False
-        self.first = node.last_cycle + 1
+            return Step(Reply.IGNORE)
+        cycle = state.cycle
+        if cycle in (node.last_cycle, node.last_cycle + 1) \
+                or state.play_mode is PlayMode.TIME_OVER:  # in step (or the end, anyway)
+            return responder_step(cycle, node.last_cycle)
+        try:  # out of step: the node's checkpoints decide (listed only now)
+            step = responder_step(cycle, node.last_cycle,
+                                  checkpoints=node.checkpoints.cycles())
+            if step.checkpoint is not None:
+                self._load(node.checkpoints.load(step.checkpoint))
+        except CheckpointError as exc:
+            node.get_logger().error(f"{exc}; plays on from cycle {cycle} without it")
+            return Step(Reply.PLAY)
+        if step.reply is Reply.LOAD:  # at this very cycle: play it
+            node.rejoins.append({"from": cycle, "to": cycle, "replayed": 0, "seconds": 0.0})
+            return Step(Reply.PLAY)
+        if step.reply is Reply.IGNORE and cycle < node.last_cycle:
+            node.get_logger().error(
+                f"the referee went back to cycle {cycle}, and this node has no "
+                f"checkpoint of it: ignoring the referee until it is past cycle "
+                f"{node.last_cycle}", throttle_duration_sec=5.0)
+        if step.reply is Reply.PLAY and node.last_cycle < 0 < cycle:
+            node.get_logger().info(f"joins at cycle {cycle}, with no checkpoint of its "
+                                   f"own: plays from here")
+        if step.reply is not Reply.CATCH_UP:
+            return step
+        self.first = step.first
         self.pending = state
         self.started_at = time.monotonic()
         self.asked_at = None
         self._ask()
-        return True
-
-    def _latest(self, cycle: int):
-        from psp_ros.ros.checkpoints import CheckpointError
-
-        try:
-            return self.node.checkpoints.latest(at_most=cycle)
-        except CheckpointError as exc:
-            self.node.get_logger().error(f"{exc}; plays on from cycle {cycle} without it")
-            return None
+        return Step(Reply.IGNORE)
 
     def _load(self, checkpoint) -> None:
         node = self.node
+        went_back = checkpoint.cycle <= node.last_cycle
         node.load_state(checkpoint.payload)
         node.last_cycle = checkpoint.cycle - 1
         node._answer_msg = None
-
-    def _back_to(self, cycle: int) -> bool:
-        """The referee publishes an earlier cycle: it was restarted from its checkpoint
-        there. Load this node's checkpoint of that cycle (then ``False``: play it)."""
-        from psp_ros.ros.checkpoints import CheckpointError
-
-        node = self.node
-        try:
-            checkpoint = node.checkpoints.load(cycle)
-        except CheckpointError as exc:
-            node.get_logger().error(f"the referee went back to cycle {cycle}, and {exc}: "
-                                    f"ignoring its world states until it is past cycle "
-                                    f"{node.last_cycle}")
-            return True
-        self._load(checkpoint)
-        node.get_logger().warning(f"the referee went back to cycle {cycle} (restarted from "
-                                  f"its checkpoint): so does this node, from its own")
-        node.rejoins.append({"from": cycle, "to": cycle, "replayed": 0, "seconds": 0.0})
-        return False
+        if went_back:
+            node.get_logger().warning(f"the referee went back to cycle {checkpoint.cycle} "
+                                      f"(restarted from its checkpoint): so does this node, "
+                                      f"from its own")
 
     def _ask(self) -> None:
         now = time.monotonic()

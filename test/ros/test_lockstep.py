@@ -256,3 +256,30 @@ def test_the_counters_a_checkpoint_keeps_come_back():
     q = protocol()
     q.restore_counters(p.saved_counters())
     assert q.counters() == p.counters()
+
+
+# --- the responders' side ---------------------------------------------------------------
+from psp_ros.ros.lockstep import Reply, Step, responder_step  # noqa: E402
+
+
+@pytest.mark.parametrize(("cycle", "last", "checkpoints", "expected"), [
+    (0, -1, None, Step(Reply.PLAY)),  # the start
+    (8, 7, None, Step(Reply.PLAY)),  # in step
+    (7, 7, None, Step(Reply.REPEAT)),  # republished
+    (5, 7, None, Step(Reply.IGNORE)),  # older
+    (640, -1, None, Step(Reply.PLAY)),  # no checkpoints kept: plays on from here
+    (640, -1, [], Step(Reply.PLAY)),  # never played this match (a swapped-in opponent)
+    (640, -1, [0, 500], Step(Reply.CATCH_UP, checkpoint=500, first=500)),  # restarted
+    (500, -1, [0, 500], Step(Reply.LOAD, checkpoint=500)),  # restarted at a checkpoint
+    (640, -1, [0, 500, 1000], Step(Reply.CATCH_UP, checkpoint=500, first=500)),
+    (650, 640, [0, 500], Step(Reply.CATCH_UP, first=641)),  # a gap in a running node
+    (500, 930, [0, 500], Step(Reply.LOAD, checkpoint=500)),  # the referee resumed at 500
+    (400, 930, [0, 500], Step(Reply.IGNORE)),  # ... at a cycle it has no checkpoint of
+    (8, 7, [0], Step(Reply.PLAY)),
+])
+def test_how_a_responder_meets_a_world_state(cycle, last, checkpoints, expected):
+    assert responder_step(cycle, last, checkpoints=checkpoints) == expected
+
+
+def test_a_responder_catching_up_ignores_every_state():
+    assert responder_step(641, 640, catching_up=True) == Step(Reply.IGNORE)
