@@ -3,7 +3,7 @@
 # (MatchLaunchConfig). Times are wall-clock seconds unless they count cycles.
 seed: 1                  # spawns the physics, home and away streams (as the headless Match)
 home: non-planning       # the brain each of our 11 player nodes runs its copy of
-away: opp_a              # the opponent node's team: opp_a, opp_b, non-planning
+away: opp_a              # the opponent node's team: opp_a, opp_b, non-planning; external: your own node (examples/opponent_node.py)
 mode: lockstep           # lockstep (step when every command is in) or realtime (100 ms cycles)
 max_cycles: 3000         # TIME_OVER after this many cycles (300 s simulated)
 sim_config: null         # simulator YAML; null = config/sim.yaml

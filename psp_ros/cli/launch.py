@@ -60,7 +60,8 @@ def register(sub: argparse._SubParsersAction) -> None:
     s = sub.add_parser("swap-opponent", help="replace the running opponent node",
                        description="Ask the running launcher to stop the opponent node and "
                                    "start NAME in its place; the match goes on.")
-    s.add_argument("name", help="team of the new opponent (e.g. opp_b)")
+    s.add_argument("name", help="team of the new opponent (e.g. opp_b), or external: your "
+                                "own opponent node (examples/opponent_node.py)")
     s.add_argument("--timeout", type=float, default=20.0,
                    help="seconds to wait for the launcher (default 20)")
     s.set_defaults(func=run_swap)
@@ -115,10 +116,10 @@ def run_swap(args: argparse.Namespace) -> int:
 
     if not math.isfinite(args.timeout) or args.timeout <= 0:
         raise ValueError("--timeout must be > 0")
-    from psp_ros.teams import team_names
+    from psp_ros.launch.config import away_teams
 
-    if args.name not in team_names():  # the launcher checks too; say it without waiting
-        raise ValueError(unknown_team_text(args.name))
+    if args.name not in away_teams():  # the launcher checks too; say it without waiting
+        raise ValueError(unknown_team_text(args.name, away=True))
     use_default_transport()
     context = rclpy.Context()
     rclpy.init(context=context)

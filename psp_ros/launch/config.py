@@ -22,6 +22,7 @@ from psp_ros.ros.node_params import (
     PlayerParams,
     RefereeParams,
 )
+from psp_ros.ros.topics import EXTERNAL
 from psp_ros.ros.transport import DOMAIN_ID_MAX
 
 _REFEREE, _PLAYER, _OPPONENT = RefereeParams(), PlayerParams(), OpponentParams()  # defaults
@@ -112,10 +113,9 @@ class MatchLaunchConfig:
         require(not self.record or "referee" in self.nodes,
                 "record needs the referee among the nodes (the recorder runs beside it)")
         require_in_range(self.seed, RefereeParams.spec("seed"))
-        for key, spec in (("home", PlayerParams.spec("team")),
-                          ("away", OpponentParams.spec("team"))):
-            require(getattr(self, key) in spec.choice_list(),
-                    f"{key}: {unknown_team_text(getattr(self, key))}")
+        require(self.home in PlayerParams.spec("team").choice_list(),
+                f"home: {unknown_team_text(self.home)}")
+        require(self.away in away_teams(), f"away: {unknown_team_text(self.away, away=True)}")
         modes = RefereeParams.spec("mode").choice_list()
         require(self.mode in modes, f"mode must be {' or '.join(modes)}, got {self.mode!r}")
         require_in_range(self.max_cycles, RefereeParams.spec("max_cycles"),
@@ -191,12 +191,19 @@ def load_match_config(path: str | Path | None, **overrides: Any) -> MatchLaunchC
     return cfg
 
 
-def unknown_team_text(name: str) -> str:
-    """``unknown team 'x' (did you mean ...?); valid: ...``"""
+def away_teams() -> list[str]:
+    """What ``away`` and ``swap-opponent`` take: a registered team, or ``external`` (an
+    opponent node of one's own, which the launcher does not start)."""
+    return [*OpponentParams.spec("team").choice_list(), EXTERNAL]
+
+
+def unknown_team_text(name: str, away: bool = False) -> str:
+    """``unknown team 'x' (did you mean ...?); valid: ...`` (with ``external`` where an
+    opponent is meant)."""
     from psp_ros.config import did_you_mean
     from psp_ros.teams import team_names
 
-    names = team_names()
+    names = away_teams() if away else team_names()
     return f"unknown team {name!r}{did_you_mean(name, names)}; valid: {', '.join(names)}"
 
 

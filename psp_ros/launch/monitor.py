@@ -124,6 +124,8 @@ class Monitor:
                                       qos.CONTROL_QOS)
         self._swap_result = self.node.create_publisher(String, topics.SWAP_RESULT,
                                                        qos.CONTROL_QOS)
+        self._expected = self.node.create_publisher(String, topics.OPPONENT_EXPECTED,
+                                                    qos.OPPONENT_EXPECTED_QOS)
         self._started = time.monotonic()
         self._last_graph_check = 0.0
         self._status_every = 0.5 if (launcher.status_stream is not None
@@ -150,6 +152,9 @@ class Monitor:
         except (KeyError, ValueError):
             cycle = None  # before the referee's first /diagnostics
         result = self.launcher.swap_opponent(msg.data.strip(), at_cycle=cycle)
+        if result.startswith("ok"):  # whose commands the referee takes from now on
+            self._expected.publish(self._String(
+                data="" if self.launcher.external else topics.OPPONENT_NODE))
         if result.startswith("ok") and cycle is not None:
             with contextlib.suppress(KeyError, ValueError):
                 self._since_swap = (cycle, int(self._diag["score_left"]),
@@ -324,8 +329,11 @@ class Monitor:
             return None
         from psp_ros.experiments.match import goals_per_100s
 
-        swaps = self.launcher.swaps
-        opponent = swaps[-1][1] if swaps else self.launcher.cfg.away
+        opponent = self.launcher.opponent_now
+        if self.launcher.external:  # is the user's node there, and how has it done?
+            there = self.node.count_publishers(topics.RIGHT_COMMAND) > 0
+            opponent += (f" ({'connected' if there else 'not connected'}, "
+                         f"{d.get('misses_right', '?')} cycles missed)")
         parts = [
             f"cycle {cycle} ({cycle / CYCLES_PER_SECOND:.0f} s)",
             d.get("play_mode", "?"),

@@ -38,13 +38,14 @@ from typing import Any, TextIO
 
 import yaml
 
-from psp_ros.launch.config import MatchLaunchConfig, unknown_team_text
+from psp_ros.launch.config import MatchLaunchConfig, away_teams, unknown_team_text
 from psp_ros.launch.monitor import Monitor, another_match_before_start
 from psp_ros.launch.processes import Child, signal_group, stop_children
 from psp_ros.launch.report import report_match, report_part
 from psp_ros.ros import topics
 from psp_ros.ros.node_params import NodeParams, OpponentParams, PlayerParams, RefereeParams
 from psp_ros.ros.scheduling import SCHED_ENV
+from psp_ros.ros.topics import EXTERNAL
 from psp_ros.ros.transport import use_default_transport
 
 
@@ -100,6 +101,7 @@ class Launcher:
             max_cycles=c.max_cycles, lockstep_timeout=c.lockstep_timeout,
             startup_timeout=c.startup_timeout, cycle_period=c.cycle_period,
             left_unums=list(c.players), expect_opponent=c.opponent,
+            opponent_node="" if self.external else topics.OPPONENT_NODE,
             summary_path=str(self.summary_path), wait_for_recorder=recorder,
             **self._checkpoints("referee"))
 
@@ -228,7 +230,7 @@ class Launcher:
             self.spawn("referee", "psp_ros.ros.referee_node", self.referee_params(recorder))
         if c.runs("players"):
             self.start_players()
-        if c.opponent and c.runs("opponent"):
+        if c.opponent and c.runs("opponent") and not self.external:
             self.start_opponent(c.away)
 
     def start_players(self) -> None:
@@ -271,23 +273,41 @@ class Launcher:
             f"opponent_{self.opponents_started}"
         return self.spawn(name, "psp_ros.ros.opponent_node", self.opponent_params(team, name))
 
+    @property
+    def external(self) -> bool:
+        """Whether the opponent now is an external node (``away``/a swap: external)."""
+        return self.opponent_now == EXTERNAL
+
+    @property
+    def opponent_now(self) -> str:
+        """The opponent team playing now: ``away``, or the last swap's."""
+        return self.swaps[-1][1] if self.swaps else self.cfg.away
+
     def swap_opponent(self, team: str, at_cycle: int | None = None) -> str:
-        """Stop the running opponent, start ``team`` in its place; a one-line result.
+        """Stop the running opponent, start ``team`` in its place (for ``external``,
+        none: the user's node plays); a one-line result. The referee is told whose
+        commands count now (``topics.OPPONENT_EXPECTED``) by the caller.
 
         ``at_cycle``: the match's cycle as last reported when the swap was asked for
         (the goal-rate plot marks the swap at the opponent's gap that follows it)."""
-        if team not in OpponentParams.spec("team").choice_list():
-            return f"error: {unknown_team_text(team)}"
+        if team not in away_teams():
+            return f"error: {unknown_team_text(team, away=True)}"
         old = [n for n in self.children if n.startswith("opponent")]
         for name in old:
             child = self.children.pop(name)
             self._retired.append(child)
             stop_children([child], sigint_timeout=3.0, sigterm_timeout=2.0)
-        new = self.start_opponent(team)
         self.swaps.append((at_cycle, team))
         when = "" if at_cycle is None else \
             f" (asked at cycle {at_cycle}; it plays from the first cycle it answers)"
-        self.say(f"opponent swapped{when}: {team} (pid {new.pid}, log {new.log_path.name})")
+        if team == EXTERNAL:
+            self.say(f"opponent swapped{when}: external (the referee takes "
+                     f"{topics.RIGHT_COMMAND} from the first node that publishes it: start "
+                     f"yours, e.g. python examples/opponent_node.py)")
+        else:
+            new = self.start_opponent(team)
+            self.say(f"opponent swapped{when}: {team} (pid {new.pid}, log "
+                     f"{new.log_path.name})")
         return f"ok {team}"
 
     def stop(self) -> None:

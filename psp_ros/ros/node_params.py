@@ -189,6 +189,10 @@ class RefereeParams(NodeParams):
         check=unums_check))
     expect_opponent: bool = field(default=True, metadata=info(
         "whether an opponent node drives the right team"))
+    opponent_node: str = field(default="opponent", metadata=info(
+        "the node (its name in the match's namespace) whose commands drive the right team; "
+        "empty: the first node that publishes them (an opponent of your own: away: "
+        "external)"))
     diagnostics_period: float = field(default=1.0, metadata=info(
         "seconds between /diagnostics messages", range=(0.05, 3600.0)))
     wait_for_recorder: str = field(default="", metadata=info(

@@ -84,6 +84,7 @@ STATUS_SUB_QOS = QoSProfile(
     reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL,
 )
 CONTROL_QOS = DIAGNOSTICS_QOS
+OPPONENT_EXPECTED_QOS = STATUS_QOS  # latched: a restarted referee hears the last swap
 def matching_qos(publishers: list[Any], depth: int = 10) -> QoSProfile:
     """A reader's QoS that matches every one of these publishers (their endpoint
     infos): reliable unless one of them is best effort, transient local only if all of

@@ -186,8 +186,10 @@ class RefereeNode(PspNode):
         ns = self.get_namespace()
         self._bindings = {u: SenderBinding(_PLAYER_TOPICS[u], node_fqn(ns, topics.player_node(u)))
                           for u in UNUMS}
-        self._bindings[OPPONENT] = SenderBinding(topics.RIGHT_COMMAND,
-                                                 node_fqn(ns, topics.OPPONENT_NODE))
+        self._bindings[OPPONENT] = SenderBinding(
+            topics.RIGHT_COMMAND, node_fqn(ns, p.opponent_node) if p.opponent_node else None)
+        self.create_subscription(String, topics.OPPONENT_EXPECTED, self._on_opponent_expected,
+                                 qos.OPPONENT_EXPECTED_QOS)
         self._names = publisher_names(self)
         for unum in UNUMS:
             subscribe_with_sender(self, PlayerCommand, topics.player_command(unum),
@@ -356,6 +358,16 @@ class RefereeNode(PspNode):
                     f"{binding.expected}: its commands are ignored")
             self._say_drop("foreign", binding.topic)
         return False
+
+    def _on_opponent_expected(self, msg: Any) -> None:
+        """The launcher swapped the opponent: from now on whose commands count."""
+        name = msg.data.strip()
+        binding = self._bindings[OPPONENT]
+        expected = node_fqn(self.get_namespace(), name) if name else None
+        if expected != binding.expected:
+            binding.expect(expected)
+            self.get_logger().info(f"{topics.RIGHT_COMMAND}: now from "
+                                   f"{expected or 'the first node that publishes it'}")
 
     def foreign_publishers(self) -> list[dict[str, Any]]:
         """Every foreign publisher heard, by topic and node, with its samples ignored."""

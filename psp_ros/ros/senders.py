@@ -81,6 +81,14 @@ class SenderBinding:
         self.foreign[name] += 1
         return Sender.FOREIGN
 
+    def expect(self, expected: str | None) -> None:
+        """From now on the topic belongs to node ``expected`` (None: to the first
+        publisher of any name). A bound publisher of another name is let go: its
+        samples are then foreign; the next publisher of the expected name is bound."""
+        self.expected = expected
+        if expected is not None and self.bound is not None and self.bound_name != expected:
+            self.bound, self.bound_name = None, ""
+
     def new_foreign(self) -> list[str]:
         """The foreign nodes seen since the last call (each once, ever)."""
         names, self._new_foreign = self._new_foreign, []

@@ -12,6 +12,7 @@
 | ``/psp/launcher/swap`` | std_msgs/String (a team name) | ``psp-ros swap-opponent`` | on demand |
 | ``/psp/launcher/swap_result`` | std_msgs/String (``ok NAME``/``error:``) | launcher | on demand |
 | ``/psp/recorder/startup`` | std_msgs/String (its cycle 0) | bag recorder | before kick-off |
+| ``/psp/launcher/opponent`` | std_msgs/String (node name, or empty) | launcher | per swap |
 
 | service | type | server | used by |
 |---|---|---|---|
@@ -33,6 +34,10 @@ MARKERS = "/psp/markers"
 SWAP_REQUEST = "/psp/launcher/swap"
 SWAP_RESULT = "/psp/launcher/swap_result"
 HISTORY_SERVICE = "/psp/referee/history"
+# Which node's commands drive the right team, since the last swap: its node name, or
+# empty for an external opponent (the first node that publishes them). Latched.
+OPPONENT_EXPECTED = "/psp/launcher/opponent"
+EXTERNAL = "external"  # away: external: an opponent node the launcher does not start
 
 REFEREE_NODE = "referee"
 OPPONENT_NODE = "opponent"

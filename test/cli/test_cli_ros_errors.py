@@ -10,7 +10,7 @@ def test_swap_to_an_unknown_team_is_refused_without_looking_for_a_launcher(capsy
     err = capsys.readouterr().err
     assert err.strip() == ("psp-ros swap-opponent: error: unknown team 'opp_zz' (did you "
                            "mean 'opp_b'?); valid: idle, non-planning, opp_a, opp_b, psp, "
-                           "random-plans")
+                           "random-plans, external")
 
 
 @pytest.mark.parametrize("command", [["topic", "list"], ["node", "list"],

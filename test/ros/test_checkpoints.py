@@ -27,14 +27,14 @@ def test_save_load_latest_and_keep(tmp_path):
 def test_a_checkpoint_of_another_configuration_is_refused(tmp_path):
     CheckpointStore(tmp_path, "opponent", "team opp_a").save(500, b"x")
     other = CheckpointStore(tmp_path, "opponent", "team opp_b")
-    with pytest.raises(CheckpointError, match="is of another configuration .*team opp_a.*"
-                                              "start with a new checkpoint folder"):
+    with pytest.raises(CheckpointError, match=r"is of another configuration .*team opp_a.*"
+                                              r"start with a new checkpoint folder"):
         other.latest()
 
 
 def test_a_damaged_or_missing_checkpoint_is_one_clear_error(tmp_path):
     store = CheckpointStore(tmp_path, "referee", "referee seed 1")
-    with pytest.raises(CheckpointError, match="referee.700.ckpt"):
+    with pytest.raises(CheckpointError, match=r"referee\.700\.ckpt"):
         store.load(700)
     store.path(700).write_bytes(b"garbage")
     with pytest.raises(CheckpointError, match="not a psp_ros checkpoint"):

@@ -96,3 +96,15 @@ def test_the_sender_callback_takes_both_executors_calling_forms():
     cb(b"abc", info)  # SingleThreadedExecutor: (message, info)
     cb((b"def", info))  # rclpy 9.1's EventsExecutor: one (message, info) tuple
     assert got == [(b"abc", bytes(range(16))), (b"def", bytes(range(16)))]
+
+
+def test_expect_moves_the_topic_to_another_node_and_lets_the_old_one_go():
+    b = SenderBinding("/psp/right/command", None)  # away: external
+    assert b.judge(b"ext", "/psp/my_opponent") is Sender.BOUND
+    b.expect("/psp/opponent")  # swapped to a registered brain
+    assert b.judge(b"ext", "/psp/my_opponent") is Sender.FOREIGN  # let go, counted
+    assert b.judge(b"opp", "/psp/opponent") is Sender.BOUND
+    assert b.foreign == {"/psp/my_opponent": 1}
+    b.expect(None)  # back to external: the brain is stopped, and stalls
+    assert b.judge(b"opp", "/psp/opponent") is Sender.BOUND  # still bound until it does
+    assert b.judge(b"ext2", "/psp/theirs", stalled=True) is Sender.BOUND
