@@ -63,7 +63,7 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
 
 
 # --- samples and their maths (no ROS) ---------------------------------------------------
-@dataclass(frozen=True)
+@dataclass(frozen=True, slots=True)
 class ProcSample:
     """One process at one sample: RSS and its anonymous part in kB, open fds."""
 
@@ -73,13 +73,24 @@ class ProcSample:
     fds: int
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, slots=True)
 class Sample:
     """Every process at one moment: ``t`` seconds since the start, the referee's cycle."""
 
     t: float
     cycle: int | None
     procs: dict[str, ProcSample] = field(default_factory=dict)
+
+
+def load_samples(path: Path) -> list[Sample]:
+    """The samples a Sampler wrote to ``path`` (one JSON object a line)."""
+    samples = []
+    with path.open() as f:
+        for line in f:
+            d = json.loads(line)
+            samples.append(Sample(d["t"], d["cycle"], {n: ProcSample(**p) for n, p in
+                                                       d["procs"].items()}))
+    return samples
 
 
 def read_proc(pid: int, proc_root: Path = Path("/proc")) -> ProcSample | None:
@@ -193,17 +204,22 @@ def _process_order(name: str) -> tuple[int, int, str]:
 
 # --- sampling a running launcher --------------------------------------------------------
 class Sampler:
-    """Takes a sample of the launcher's processes at each of its status ticks."""
+    """Takes a sample of the launcher's processes at each of its status ticks.
+
+    Every sample goes to ``samples_path`` (``load_samples`` reads them back); in memory
+    it keeps only the mark's and the latest, so that the launcher's own RSS, which is
+    sampled too, does not grow with the length of the run."""
 
     def __init__(self, cycles: int, samples_path: Path, progress: TextIO,
                  progress_every: float, sample_every: float = 5.0,
                  clock: Callable[[], float] = time.monotonic) -> None:
         self.cycles = cycles
         self.sample_every = sample_every
-        self.samples: list[Sample] = []
+        self.count = 0
+        self.mark: Sample | None = None
         self.misses: int | None = None
         self.rate: float | None = None
-        self._path = samples_path
+        self.path = samples_path
         self._progress = progress
         self._every = progress_every
         self._clock = clock
@@ -227,8 +243,10 @@ class Sampler:
         self.rate = rate if rate is not None else self.rate
         procs = {n: s for n, pid in pids.items() if (s := read_proc(pid)) is not None}
         sample = Sample(self._clock() - self._start, cycle, procs)
-        self.samples.append(sample)
-        with self._path.open("a") as f:
+        self.count += 1
+        if self.mark is None and cycle is not None and cycle >= MARK_FRACTION * self.cycles:
+            self.mark = sample
+        with self.path.open("a") as f:
             f.write(json.dumps({"t": round(sample.t, 2), "cycle": cycle,
                                 "procs": {n: asdict(p) for n, p in procs.items()}}) + "\n")
         for name, pid in pids.items():
@@ -251,8 +269,9 @@ class Sampler:
                  f"misses {self.misses if self.misses is not None else '?'}",
                  f"RSS {rss_mb:,.0f} MB in {len(nodes)} processes",
                  f"fds {sum(p.fds for p in nodes.values())}"]
-        try:
-            fig = soak_figures(self.samples, self.cycles, end=-1)  # the match runs on
+        try:  # the match runs on: the latest sample is its end so far
+            fig = soak_figures([s for s in (self.mark, sample) if s is not None],
+                               self.cycles, end=-1)
         except ValueError:
             pass  # before the mark
         else:
@@ -344,7 +363,7 @@ def run(args: argparse.Namespace) -> int:
               f"samples are in {run_dir}", file=sys.stderr)
         return 1
     try:
-        figures = soak_figures(sampler.samples, args.cycles)
+        figures = soak_figures(load_samples(sampler.path), args.cycles)
     except ValueError as exc:
         print(f"psp-ros bench soak: error: {exc}; samples in {run_dir}", file=sys.stderr)
         return 1
@@ -353,7 +372,7 @@ def run(args: argparse.Namespace) -> int:
         "bench": "soak", "cycles": int(summary["cycles"]), "seed": args.seed,
         "home": "psp", "away": "opp_a", "players_per_process": args.players_per_process,
         "lockstep_timeout_s": LOCKSTEP_TIMEOUT_S, "sample_every_s": args.sample_every,
-        "samples": len(sampler.samples), **figures,
+        "samples": sampler.count, **figures,
         "misses": misses, "misses_goal": 0,
         "ok": figures["all_under_goal"] and misses == 0,
         "cycles_per_second": summary["cycles_per_second"],

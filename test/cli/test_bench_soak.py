@@ -16,6 +16,7 @@ from psp_ros.cli.bench_soak import (
     Sampler,
     end_index,
     growth_pct,
+    load_samples,
     mark_index,
     parse_status,
     read_proc,
@@ -140,7 +141,11 @@ def test_sampler_follows_a_restarted_node_by_name_and_prints_progress(tmp_path: 
     assert lines[1].startswith("soak: cycle 7,000/10,000 (70 %)  200.0 cycles/s  misses 0  RSS ")
     assert "since the 20 % mark: max RSS referee" in lines[1]
     assert lines[1].endswith("0:35 so far  about 0:15 left")
-    assert len((tmp_path / "samples.jsonl").read_text().splitlines()) == 3
+    # Every sample is in the file, in memory only the mark's (cycle 2,000, 20 %).
+    assert sampler.count == 3 and sampler.mark is s
+    back = load_samples(tmp_path / "samples.jsonl")
+    assert [x.cycle for x in back] == [0, 2_000, 7_000]
+    assert back[1] == Sample(round(s.t, 2), 2_000, s.procs)
 
 
 def args(**kw: object) -> argparse.Namespace:
