@@ -83,9 +83,12 @@ def replay(from_cycle: int, gaps: list[list[int]]) -> tuple[Match, list[float]]:
 def test_swap_opponent_mid_match(launch: Callable, ros_env: dict[str, str]) -> None:
     watcher = WorldWatcher(int(ros_env["ROS_DOMAIN_ID"]))
     try:
+        # The default lockstep wait (30 s) covers the new opponent's start: the match
+        # waits for it. (A short one would leave the right team absent, playing no-ops
+        # at full speed, until the new node answers; counted, and replayed below too.)
         launcher, run_dir = launch(home="psp", away="opp_a", seed=SEED,
                                    max_cycles=MAX_CYCLES, players_per_process=11,
-                                   lockstep_timeout=1.0, learning=LEARNING)
+                                   learning=LEARNING)
         wait_for(lambda: watcher.cycles and watcher.cycles[-1] >= SWAP_AT, 90,
                  what=f"cycle {SWAP_AT}")
         # The launcher knows the match's cycle from the referee's /diagnostics, once a
@@ -109,8 +112,8 @@ def test_swap_opponent_mid_match(launch: Callable, ros_env: dict[str, str]) -> N
     # The players ran on through the swap: same process, never a missed cycle.
     assert children_of(run_dir)["players"] == players_pid
     assert summary["misses"]["left"] == {str(u): 0 for u in range(1, 12)}
-    # The gap between the two opponents was covered by the lockstep wait (counted).
-    assert summary["misses"]["right"] < 60, summary["misses"]
+    # The gap between the two opponents was covered by the lockstep wait.
+    assert summary["misses"]["right"] == 0, summary["misses"]
     # What the goal-rate plot marks the swap by: the runs of cycles the opponent missed,
     # all after the swap was asked (none when the lockstep wait covered the new
     # opponent's start).
