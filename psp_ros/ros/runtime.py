@@ -238,7 +238,10 @@ class CatchUp:
         self.client = node.create_client(History, topics.HISTORY_SERVICE)
         self.pending: WorldState | None = None  # the open cycle to answer once caught up
         self.asked_at: float | None = None
-        self.first = 0  # the first cycle asked for
+        self.first = 0  # the first cycle still to replay
+        self.started_from = 0  # the first cycle of this catch-up
+        self.asked_last = -1  # the last cycle asked for
+        self.replayed = 0
         self.started_at = 0.0
 
     def step(self, state: WorldState) -> Step:
@@ -275,7 +278,8 @@ class CatchUp:
                                    f"own: plays from here")
         if step.reply is not Reply.CATCH_UP:
             return step
-        self.first = step.first
+        self.first = self.started_from = step.first
+        self.replayed = 0
         self.pending = state
         self.started_at = time.monotonic()
         self.asked_at = None
@@ -301,6 +305,7 @@ class CatchUp:
             return  # asked again with the next republished world state
         self.asked_at = now
         last = self.pending.cycle - 1
+        self.asked_last = last
         request = self._History.Request(first_cycle=self.first, last_cycle=last)
         self.client.call_async(request).add_done_callback(self._on_history)
         self.node.get_logger().info(f"catching up: asking the referee for cycles "
@@ -320,7 +325,7 @@ class CatchUp:
             self._finish(0)
             return
         states = [world_state_from_serialized(serialize_message(m)) for m in response.states]
-        if [s.cycle for s in states] != list(range(self.first, self.pending.cycle)):
+        if [s.cycle for s in states] != list(range(self.first, self.asked_last + 1)):
             return  # not the cycles asked for now (an older request): wait for the next
         node.replaying = True
         try:
@@ -328,16 +333,22 @@ class CatchUp:
                 node.play(past)
         finally:
             node.replaying = False
-        self._finish(len(states))
+        self.replayed += len(states)
+        self.first = self.asked_last + 1
+        if self.first < self.pending.cycle:  # the match went on meanwhile (realtime)
+            self.asked_at = None
+            self._ask()
+            return
+        self._finish(self.replayed)
 
     def _finish(self, replayed: int) -> None:
         node = self.node
         pending, self.pending = self.pending, None
         seconds = time.monotonic() - self.started_at
-        node.rejoins.append({"from": self.first, "to": pending.cycle, "replayed": replayed,
-                             "seconds": round(seconds, 3)})
+        node.rejoins.append({"from": self.started_from, "to": pending.cycle,
+                             "replayed": replayed, "seconds": round(seconds, 3)})
         if replayed:
-            node.get_logger().warning(f"caught up: replayed cycles {self.first}.."
+            node.get_logger().warning(f"caught up: replayed cycles {self.started_from}.."
                                       f"{pending.cycle - 1} in {seconds:.2f} s; answers "
                                       f"cycle {pending.cycle}")
         node.last_cycle = max(node.last_cycle, pending.cycle - 1)
