@@ -10,6 +10,10 @@ namespace), in one run: ``--repeat N`` plays the levels N times interleaved (0, 
 are then medians, and each ratio is the median of the rounds' own ratios to their
 loss-free match.
 
+The referee's lockstep wait is 1 s (``--lockstep-timeout``), not the launch default of
+30 s, so that a lost sample not repaired within a second shows as a miss and a changed
+match, not only as speed.
+
 The last line is one JSON object: cycles/s per loss level (the referee's own rate,
 kick-off to TIME_OVER), the ratios to loss-free, the misses, the datagrams the loss
 rules dropped, whether every match ended in the same state (the headless match's, when
@@ -63,6 +67,10 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--away", default="opp_a", help="the opponent's team (default opp_a)")
     p.add_argument("--players-per-process", type=int, choices=(1, 11), default=1,
                    help="1: 11 player processes (default); 11: one")
+    p.add_argument("--lockstep-timeout", type=float, default=1.0,
+                   help="the referee's lockstep wait, s (default 1: a lost sample not "
+                        "repaired within 1 s shows as a miss, where the launch default, "
+                        "30 s, would only show it as speed)")
     p.add_argument("--timeout", type=float, default=None,
                    help="seconds one match may take before it is stopped as failed "
                         "(default 120 + cycles/2)")
@@ -85,13 +93,14 @@ def run(args: argparse.Namespace) -> int:
     if args.repeat < 1:
         raise ValueError("--repeat must be >= 1")
     match = {"seed": args.seed, "home": args.home, "away": args.away,
-             "max_cycles": args.cycles, "players_per_process": args.players_per_process}
+             "max_cycles": args.cycles, "players_per_process": args.players_per_process,
+             "lockstep_timeout": args.lockstep_timeout}
     check_config(load_match_config(None, **match))  # a bad team: one error, now
     reason = netns.unavailable_reason(loss=any(v > 0 for v in args.loss))
     if reason is not None:
         print(f"psp-ros bench network: error: {reason}")
         return 2
-    env = dict(os.environ)
+    env = netns.multihost_env(os.environ)  # what the launchers in the namespaces get
     use_default_transport(env)
     timeout = args.timeout if args.timeout is not None else 120.0 + args.cycles / 2
     levels = [_label(v) for v in args.loss]
@@ -148,6 +157,7 @@ def run(args: argparse.Namespace) -> int:
         "profiles": env.get(PROFILES_ENV, ""),
         "home": args.home, "away": args.away,
         "players_per_process": args.players_per_process,
+        "lockstep_timeout": args.lockstep_timeout,
     }
     if args.repeat > 1:
         result_line["runs"] = rates

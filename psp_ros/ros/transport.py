@@ -14,16 +14,25 @@ psp_ros process uses it unless the user has chosen: an existing
 **Loss recovery.** Every lockstep topic is reliable (psp_ros/ros/qos.py), and a
 Fast DDS reliable reader asks for a lost sample only when its writer's heartbeat
 tells it what it has missed; until then it holds back every later sample of that
-writer. The default heartbeat period is 3 s, so one lost datagram stalled the
-lockstep for up to 3 s, and with the referee's 1 s wait a miss: across two network
-namespaces with 1 % of UDP datagrams dropped, 600 cycles had 99 misses at 40 cycles/s.
+writer. The default heartbeat period is 3 s, so one lost datagram stalls the
+lockstep for up to 3 s, and with a lockstep wait below that it is a miss: across two
+network namespaces with 1 % of UDP datagrams dropped and a 1 s wait, 600 cycles had
+99 misses at 40 cycles/s.
 ``config/dds/fastdds_profiles.xml`` gives the writers of the 13 lockstep topics a
 20 ms heartbeat and no NACK response delay, and their readers no heartbeat response
 delay, so a lost sample is repaired within some 20-40 ms and the match loses nothing
-(docs/ros.md, "Lossy links", has the figures). ``use_default_transport`` points
+(docs/ros.md, "Several hosts", has the figures). ``use_default_transport`` points
 ``FASTDDS_DEFAULT_PROFILES_FILE`` at it unless the user has set that variable (their own
-file then applies instead, and ours not at all). Every node process and the launcher
-call it before rclpy starts, and the launcher passes its environment to its children.
+file then applies instead, and ours not at all), or ``ROS_AUTOMATIC_DISCOVERY_RANGE``
+is ``LOCALHOST``. Every node process and the launcher call it before rclpy starts, and
+the launcher passes its environment to its children.
+
+Why not on localhost: with that range every node is on this host, where a lockstep
+sample is not lost (at most one is in flight per topic, so no buffer overflows), and
+the heartbeats are not free: with them the 13 idle nodes of ``psp-ros bench
+distributed``'s transport ceiling took 9-19 % more CPU time for the same 2,000 cycles
+(2 rounds, interleaved). The heartbeat timer runs while a reader has not acknowledged
+a sample, which in lockstep is all the time.
 
 How rmw_fastrtps (Kilted, 9.3) applies the file: when it creates a publisher or a
 subscription it takes Fast DDS's default DataWriter/DataReader QoS, then the XML
@@ -60,15 +69,22 @@ def profiles_file() -> Path | None:
     return path if path.is_file() else None
 
 
+def wants_profiles(env: Mapping[str, str]) -> bool:
+    """Whether processes with ``env`` load psp_ros's Fast DDS profiles: unless discovery
+    stays on this host (``ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST``), where nothing is
+    lost and the heartbeats would only cost CPU (the module's docstring)."""
+    return env.get("ROS_AUTOMATIC_DISCOVERY_RANGE", "").strip().upper() != "LOCALHOST"
+
+
 def use_default_transport(env: MutableMapping[str, str] | None = None) -> str:
-    """Set the transport and the Fast DDS profiles file in ``env`` (default: this
-    process) unless they are set; the transport used.
+    """Set the transport and (``wants_profiles``) the Fast DDS profiles file in ``env``
+    (default: this process) unless they are set; the transport used.
 
     Call it before the process's first rclpy context is initialised: Fast DDS reads
     the profiles file once, when rmw_fastrtps creates its first participant.
     """
     target = os.environ if env is None else env
-    if PROFILES_ENV not in target:
+    if PROFILES_ENV not in target and wants_profiles(target):
         path = profiles_file()
         if path is not None:
             target[PROFILES_ENV] = str(path)

@@ -1,7 +1,8 @@
 """config/dds/fastdds_profiles.xml: fast loss recovery on exactly the lockstep topics.
 
 Every psp_ros process loads the file through FASTDDS_DEFAULT_PROFILES_FILE
-(``psp_ros.ros.transport.use_default_transport``, unless the user set the variable),
+(``psp_ros.ros.transport.use_default_transport``, unless the user set the variable or
+discovery stays on localhost),
 and rmw_fastrtps applies a profile named after the ROS topic before the code's QoS. A
 topic renamed in psp_ros/ros/topics.py and not here would silently lose its profile, and
 a file Fast DDS cannot parse would lose them all: these tests catch both.
@@ -38,6 +39,13 @@ def test_the_file_is_found_and_set_unless_the_user_set_one(tmp_path: Path) -> No
     own = {PROFILES_ENV: str(tmp_path / "mine.xml")}
     use_default_transport(own)
     assert own[PROFILES_ENV] == str(tmp_path / "mine.xml")
+    subnet = {"ROS_AUTOMATIC_DISCOVERY_RANGE": "SUBNET"}
+    use_default_transport(subnet)
+    assert subnet[PROFILES_ENV] == str(path)
+    # on this host only nothing is lost, and the heartbeats would cost CPU
+    local = {"ROS_AUTOMATIC_DISCOVERY_RANGE": "LOCALHOST"}
+    use_default_transport(local)
+    assert PROFILES_ENV not in local
 
 
 def test_writers_and_readers_of_exactly_the_lockstep_topics() -> None:
