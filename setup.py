@@ -27,6 +27,7 @@ setup(
         ("share/ament_index/resource_index/packages", [f"resource/{PACKAGE}"]),
         (f"share/{PACKAGE}", ["package.xml"]),
         *share_tree("config"),
+        *share_tree("launch"),
         *share_tree("msg_schemas"),
     ],
     install_requires=["numpy", "numba", "pymunk", "pyyaml", "matplotlib", "tqdm", "rosbags"],
