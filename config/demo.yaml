@@ -13,7 +13,7 @@ away: opp_a
 mode: lockstep
 max_cycles: 3600         # TIME_OVER after 6 simulated minutes
 players_per_process: 1   # 13 processes: referee, player_1..player_11, opponent
-lockstep_timeout: 30.0   # a crashed node is restarted and catches up within it; a miss would change the match
+lockstep_timeout: 60.0   # a crashed node is restarted and catches up within it; a miss would change the match
 startup_timeout: 60.0
 # config/learning.yaml updates theta every 3000 cycles (5 simulated minutes) with
 # step size 10000: in a 6-minute match theta would move once. Here it updates every

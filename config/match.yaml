@@ -7,7 +7,7 @@ away: opp_a              # the opponent node's team: opp_a, opp_b, non-planning;
 mode: lockstep           # lockstep (step when every command is in) or realtime (100 ms cycles)
 max_cycles: 3000         # TIME_OVER after this many cycles (300 s simulated)
 sim_config: null         # simulator YAML; null = config/sim.yaml
-lockstep_timeout: 30.0   # wait at most this long for a node (a crashed one is restarted and catches up), then no-ops and misses
+lockstep_timeout: 60.0   # wait at most this long for a node (a crashed one is restarted and catches up), then no-ops and misses
 startup_timeout: 60.0    # wait at most this long before kick-off for every node to answer
 players_per_process: 1   # 1: 13 processes; 11: the 11 player nodes share one process
 ros_domain_id: null      # null: the environment's ROS_DOMAIN_ID

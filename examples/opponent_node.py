@@ -19,7 +19,7 @@ The contract it relies on (docs/ros.md, "Writing your own opponent node"):
   commands, ``commands[i]`` for uniform number i + 1. QoS: reliable, volatile, keep last
   5, both ways.
 - **Lockstep.** The referee steps only when every node has answered the cycle (or after
-  its ``lockstep_timeout``, 30 s: then this team plays a no-op, counted as a miss). It
+  its ``lockstep_timeout``, 60 s: then this team plays a no-op, counted as a miss). It
   publishes a cycle again while it waits for someone: answer a repeated cycle with the
   same command again, never a cycle twice with different commands; ignore older cycles.
   Before the kick-off it repeats cycle 0 until every node has answered once.

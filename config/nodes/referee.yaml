@@ -7,7 +7,7 @@
     sim_config: ""           # simulator YAML; "" = config/sim.yaml
     mode: lockstep           # lockstep | realtime
     max_cycles: 3000         # TIME_OVER after this many cycles; 0 = never
-    lockstep_timeout: 30.0   # s (0.001..600): wait for a node this long, then no-ops + misses
+    lockstep_timeout: 60.0   # s (0.001..600): wait for a node this long, then no-ops + misses
     startup_timeout: 60.0    # s (0..3600): wait before kick-off for every node to answer once
     cycle_period: 0.1        # s (0.001..10): realtime mode only
     left_unums: [1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11]  # left players that have a node

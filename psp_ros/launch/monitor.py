@@ -23,7 +23,7 @@ if TYPE_CHECKING:
     from psp_ros.launch.supervisor import Launcher
 
 POLL_S = 0.25
-STARTING_GRACE_S = 20.0  # a node process this young is not restarted for being silent
+STARTING_GRACE_S = 60.0  # a node process this young is not restarted for being silent
 ANOTHER_MATCH_WINDOW_S = 15.0  # a launcher looks for another match this long after start
 # Before starting anything, how long a launcher looks for a running match. A new
 # participant usually hears the others within half a second, but if its first
@@ -237,7 +237,7 @@ class Monitor:
         """Kill a node process the referee reports silent (alive, yet holding up the
         match) for ``restart_silent`` seconds or more; a process started during the match
         (restarted, or swapped in) only once it is older than that and
-        ``STARTING_GRACE_S`` (on a loaded 2-core machine a PSP player takes up to ~10 s
+        ``STARTING_GRACE_S`` (on a loaded 2-core machine 11 PSP players take up to ~20 s
         to start). The crash path above then starts it again, and it catches up from
         its checkpoint."""
         launcher = self.launcher

@@ -25,6 +25,7 @@ from __future__ import annotations
 import json
 import os
 import re
+import signal
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -125,23 +126,28 @@ CRASH_ENV = "PSP_ROS_CRASH_AT"
 
 
 def crash_due(node: str, cycle: int, folder: str | Path, env: dict[str, str] | None = None
-              ) -> bool:
-    """Fault injection for tests of the above: whether node ``node`` is to die now.
+              ) -> int | None:
+    """Fault injection for tests of the above: the signal node ``node`` is to send itself
+    now, or None.
 
-    ``PSP_ROS_CRASH_AT=player_3@640,referee@1200`` makes each named node SIGKILL itself
-    when it is about to play that cycle (a player or the opponent before it answers the
-    cycle, the referee before it publishes it), once: a marker file in the node's
-    checkpoint ``folder`` keeps the restarted node from dying again there.
+    ``PSP_ROS_CRASH_AT=player_3@640,referee@1200,player_1@1300:stop`` makes each named
+    node SIGKILL itself (``:stop``: SIGSTOP, alive but silent, as a hung node) when it
+    is about to play that cycle (a player or the opponent before it answers the cycle,
+    the referee before it publishes it), once: a marker file in the node's checkpoint
+    ``folder`` keeps the restarted node from doing it again there.
     """
     text = (os.environ if env is None else env).get(CRASH_ENV, "")
     if not text:
-        return False
+        return None
     wanted = f"{node}@{cycle}"
-    if wanted not in (part.strip() for part in text.split(",")):
-        return False
-    marker = Path(folder) / f"{node}.crashed-at-{cycle}"
-    if marker.exists():
-        return False
-    marker.parent.mkdir(parents=True, exist_ok=True)
-    marker.touch()
-    return True
+    for part in (p.strip() for p in text.split(",")):
+        point, _, action = part.partition(":")
+        if point != wanted:
+            continue
+        marker = Path(folder) / f"{node}.crashed-at-{cycle}"
+        if marker.exists():
+            return None
+        marker.parent.mkdir(parents=True, exist_ok=True)
+        marker.touch()
+        return signal.SIGSTOP if action == "stop" else signal.SIGKILL
+    return None

@@ -27,7 +27,7 @@ The rules:
   ``timeout`` seconds have passed since the cycle opened: each node still missing
   gets a no-op for the cycle and a miss (``close``). Misses are never silent: per
   player, per opponent gap ([first, last] cycles), and the count of cycles missed.
-- **Never step without a node that may still answer.** ``timeout`` is long (30 s by
+- **Never step without a node that may still answer.** ``timeout`` is long (60 s by
   default): long enough for a crashed node to be restarted and catch up from its
   checkpoint (psp_ros.ros.checkpoints), so that the match goes on exactly as if it had
   not crashed, and for lost messages to be sent again. A node that lets the timeout

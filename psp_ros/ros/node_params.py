@@ -175,7 +175,7 @@ class RefereeParams(NodeParams):
         "lockstep (step when all commands are in) or realtime", choices=(LOCKSTEP, REALTIME)))
     max_cycles: int = field(default=0, metadata=info(
         "end the match (TIME_OVER) after this many cycles; 0: never", range=(0, MAX_CYCLES)))
-    lockstep_timeout: float = field(default=30.0, metadata=info(
+    lockstep_timeout: float = field(default=60.0, metadata=info(
         "seconds to wait for a node's command of a cycle before it gets a no-op (a miss, "
         "counted) and is not waited for again until it answers; long enough for a "
         "crashed node to be restarted and catch up", range=(0.001, 600.0)))

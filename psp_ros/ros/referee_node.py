@@ -39,7 +39,6 @@ import dataclasses
 import json
 import os
 import pickle
-import signal
 import sys
 import time
 from collections import deque
@@ -224,9 +223,10 @@ class RefereeNode(PspNode):
         if self.checkpoints is not None and due(cycle, self.p.checkpoint_every) \
                 and cycle != self.resumed_from:
             self._save_checkpoint()
-        if self.checkpoints is not None and crash_due(self.get_name(), cycle,
-                                                      self.checkpoints.folder):
-            os.kill(os.getpid(), signal.SIGKILL)  # a test's crash (checkpoints.CRASH_ENV)
+        crash = None if self.checkpoints is None else \
+            crash_due(self.get_name(), cycle, self.checkpoints.folder)
+        if crash is not None:
+            os.kill(os.getpid(), crash)  # a test's crash or hang (checkpoints.CRASH_ENV)
         self.protocol.open(cycle, time.monotonic())
         self._publish_state(self._state)
         history = self._history

@@ -193,8 +193,9 @@ class LockstepResponder(PspNode):
         if self.checkpoints is not None and not self.replaying:
             if due(cycle, self.checkpoint_every):
                 self.checkpoints.save(cycle, self.save_state())
-            if crash_due(self.get_name(), cycle, self.checkpoints.folder):
-                os.kill(os.getpid(), signal.SIGKILL)  # a test's crash (CRASH_ENV)
+            crash = crash_due(self.get_name(), cycle, self.checkpoints.folder)
+            if crash is not None:
+                os.kill(os.getpid(), crash)  # a test's crash or hang (CRASH_ENV)
         self.last_cycle = cycle
         if state.play_mode is PlayMode.TIME_OVER:
             self.on_time_over(cycle)

@@ -87,13 +87,15 @@ def test_a_player_killed_three_times_rejoins_bit_identical(launch: Callable,
 
 
 @pytest.mark.ros
-def test_a_killed_referee_and_opponent_resume_from_their_checkpoints(
+def test_a_killed_referee_and_opponent_and_hung_players_resume(
         launch: Callable, ros_env: dict[str, str]) -> None:
+    # The referee dies at 930, the opponent at 1111, and at 1300 the process of the 11
+    # players hangs (SIGSTOP: alive, answering nothing) until the launcher restarts it.
     match, _ = headless()
-    ros_env[CRASH_ENV] = "referee@930,opponent@1111"
+    ros_env[CRASH_ENV] = "referee@930,opponent@1111,player_1@1300:stop"
     launcher, run_dir = launch("launcher", home="psp", away="opp_a", seed=SEED,
                                max_cycles=CYCLES, players_per_process=11, learning=LEARNING,
-                               checkpoint_every=EVERY)
+                               checkpoint_every=EVERY, restart_silent=4.0)
     assert launcher.wait(timeout=400) == 0, launcher.output()[-3000:]
     out = launcher.output()
     assert "referee was killed by SIGKILL" in out and "opponent was killed by SIGKILL" in out
@@ -104,28 +106,8 @@ def test_a_killed_referee_and_opponent_resume_from_their_checkpoints(
     assert players.count("the referee went back to cycle 800") == 11  # each learner
     opponent = (run_dir / "opponent.log").read_text()
     assert "caught up: replayed cycles 1000..1110" in opponent
-
-
-@pytest.mark.ros
-def test_a_silent_player_is_named_restarted_and_rejoins(launch: Callable,
-                                                         ros_env: dict[str, str]) -> None:
-    import os
-    import signal
-
-    from nodes_harness import children_of, wait_for
-
-    match, _ = headless()
-    launcher, run_dir = launch("launcher", home="psp", away="opp_a", seed=SEED,
-                               max_cycles=CYCLES, players_per_process=1, learning=LEARNING,
-                               checkpoint_every=EVERY, restart_silent=4.0)
-    referee_log = run_dir / "referee.log"
-    wait_for(lambda: referee_log.exists() and "kick-off" in referee_log.read_text(), 90,
-             what="kick-off")
-    victim = children_of(run_dir)["player_5"]
-    os.kill(victim, signal.SIGSTOP)  # alive, but answers nothing
-    assert launcher.wait(timeout=400) == 0, launcher.output()[-3000:]
-    out = launcher.output()
-    assert "player_5 has held up cycle" in out and "restarting player_5" in out, out[-3000:]
-    assert "player_5 started again (1 of 2)" in out
-    assert "player_5 has not answered cycle" in referee_log.read_text()  # and /diagnostics
-    check_equal(run_dir, match)
+    # The hang: named by the referee, restarted by the launcher, caught up.
+    assert "player_1 has held up cycle 1300" in out and "restarting players" in out, out
+    assert "players started again (1 of 2)" in out
+    assert "player_1 has not answered cycle 1300" in (run_dir / "referee.log").read_text()
+    assert players.count("caught up: replayed cycles 1200..1299") == 11

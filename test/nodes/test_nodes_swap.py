@@ -83,7 +83,7 @@ def replay(from_cycle: int, gaps: list[list[int]]) -> tuple[Match, list[float]]:
 def test_swap_opponent_mid_match(launch: Callable, ros_env: dict[str, str]) -> None:
     watcher = WorldWatcher(int(ros_env["ROS_DOMAIN_ID"]))
     try:
-        # The default lockstep wait (30 s) covers the new opponent's start: the match
+        # The default lockstep wait (60 s) covers the new opponent's start: the match
         # waits for it. (A short one would leave the right team absent, playing no-ops
         # at full speed, until the new node answers; counted, and replayed below too.)
         launcher, run_dir = launch(home="psp", away="opp_a", seed=SEED,

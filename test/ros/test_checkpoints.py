@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import signal
+
 import pytest
 
 from psp_ros.ros.checkpoints import CRASH_ENV, CheckpointError, CheckpointStore, crash_due, due
@@ -42,10 +44,11 @@ def test_a_damaged_or_missing_checkpoint_is_one_clear_error(tmp_path):
 
 
 def test_crash_due_fires_once_for_the_named_node_and_cycle(tmp_path):
-    env = {CRASH_ENV: "player_3@640, referee@900"}
-    assert not crash_due("player_3", 639, tmp_path, env)
-    assert not crash_due("player_4", 640, tmp_path, env)
-    assert crash_due("player_3", 640, tmp_path, env)
-    assert not crash_due("player_3", 640, tmp_path, env)  # the restarted node lives on
-    assert crash_due("referee", 900, tmp_path, env)
-    assert not crash_due("referee", 900, tmp_path, {})
+    env = {CRASH_ENV: "player_3@640, referee@900, player_1@1300:stop"}
+    assert crash_due("player_3", 639, tmp_path, env) is None
+    assert crash_due("player_4", 640, tmp_path, env) is None
+    assert crash_due("player_3", 640, tmp_path, env) == signal.SIGKILL
+    assert crash_due("player_3", 640, tmp_path, env) is None  # the restarted node lives on
+    assert crash_due("referee", 900, tmp_path, env) == signal.SIGKILL
+    assert crash_due("player_1", 1300, tmp_path, env) == signal.SIGSTOP  # a hang
+    assert crash_due("referee", 900, tmp_path, {}) is None
