@@ -244,3 +244,15 @@ def test_the_same_nodes_and_parameters_as_psp_ros_launch(
         assert given(node) == expected(dataclasses.replace(player, unum=u))
     if opponent:
         assert given(nodes["opponent"]) == expected(launcher.opponent_params(cfg.away))
+
+
+def test_install_notes_list_every_argument_with_its_default() -> None:
+    """docs/install.md's table of arguments: each one, with the launch file's default."""
+    rows = dict(re.findall(r"^\| `(\w+)` \| (`[^`]*`|empty) \|", (ROOT / "docs" / "install.md")
+                           .read_text(), re.M))
+    root = ET.parse(LAUNCH_FILE).getroot()
+    args = {a.get("name"): a.get("default") for a in root.iter("arg")}
+    assert set(rows) >= set(args), f"docs/install.md lacks {sorted(set(args) - set(rows))}"
+    for name, default in args.items():
+        assert rows[name] == (f"`{default}`" if default else "empty"), \
+            f"docs/install.md: {name} defaults to {default!r}, not {rows[name]}"
