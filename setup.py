@@ -30,7 +30,12 @@ setup(
         *share_tree("launch"),
         *share_tree("msg_schemas"),
     ],
-    install_requires=["numpy", "numba", "pymunk", "pyyaml", "matplotlib", "tqdm", "rosbags"],
+    # The Python libraries psp_ros imports (test/test_manifests.py keeps this list and
+    # package.xml's in step with the imports). The ROS 2 packages (rclpy, the message
+    # packages, psp_ros_msgs) are not here: they come from the ROS 2 install (rosdep,
+    # package.xml) or, on the make path, from the ros-* wheels of requirements.lock.
+    install_requires=["numpy", "numba", "pymunk>=7", "pyyaml", "matplotlib", "tqdm",
+                      "rosbags", "gymnasium", "pettingzoo"],
     zip_safe=True,
     maintainer="psp_ros developers",
     description="Policy Search Planning for multi-agent cooperation on ROS 2",
