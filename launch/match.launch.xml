@@ -31,7 +31,7 @@
   <arg name="mode" default="lockstep" description="lockstep (step when every command is in) or realtime"/>
   <arg name="max_cycles" default="3000" description="TIME_OVER after this many cycles (0: never)"/>
   <arg name="sim_config" default="" description="simulator YAML; empty: config/sim.yaml"/>
-  <arg name="lockstep_timeout" default="30.0" description="s to wait for a node's command of a cycle, then a no-op (a miss)"/>
+  <arg name="lockstep_timeout" default="60.0" description="s to wait for a node's command of a cycle, then a no-op (a miss)"/>
   <arg name="startup_timeout" default="60.0" description="s to wait before kick-off for every node to answer once"/>
   <arg name="cycle_period" default="0.1" description="realtime mode: wall-clock s per cycle"/>
   <arg name="pool" default="" description="planning home teams: plan pool (folder or .plan); empty: config/planning.yaml's"/>
