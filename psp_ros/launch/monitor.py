@@ -23,6 +23,7 @@ if TYPE_CHECKING:
     from psp_ros.launch.supervisor import Launcher
 
 POLL_S = 0.25
+REFEREE_HEARD_S = 30.0  # a part without the referee stops when it has not heard it so long
 STARTING_GRACE_S = 60.0  # a node process this young is not restarted for being silent
 ANOTHER_MATCH_WINDOW_S = 15.0  # a launcher looks for another match this long after start
 # Before starting anything, how long a launcher looks for a running match. A new
@@ -134,6 +135,7 @@ class Monitor:
         self._warned_publishers = False
         self._foreign_said: set[str] = set()
         self._killed_silent: set[tuple[str, int]] = set()
+        self._diag_at: float | None = None  # when the referee's /diagnostics last came
         self.node.create_timer(POLL_S, self._tick)
 
     def _on_status(self, msg: Any) -> None:
@@ -145,6 +147,7 @@ class Monitor:
         for status in msg.status:
             if status.name == "psp_ros: referee":
                 self._diag = {kv.key: kv.value for kv in status.values}
+                self._diag_at = time.monotonic()
 
     def _on_swap(self, msg: Any) -> None:
         try:
@@ -217,6 +220,10 @@ class Monitor:
             self.done.set_result(True)
             return
         self._restart_silent()
+        if self._other_host_missing(time.monotonic()):
+            self.code = 1
+            self.done.set_result(True)
+            return
         now = time.monotonic()
         if now - self._started < ANOTHER_MATCH_WINDOW_S \
                 and now - self._last_graph_check >= 1.0:
@@ -232,6 +239,38 @@ class Monitor:
             line = self.status_line()
             if line:
                 launcher.show_status(line)
+
+    def _other_host_missing(self, now: float) -> bool:
+        """A match split over hosts (``nodes``) whose other part is not there: say so and
+        stop, rather than play a match of no-ops or wait forever.
+
+        Without the referee here: no /diagnostics from it within ``startup_timeout`` +
+        ``REFEREE_HEARD_S`` of the start, or none for ``REFEREE_HEARD_S`` once heard.
+        Without the players here: the referee kicked off with every player absent."""
+        launcher = self.launcher
+        cfg = launcher.cfg
+        from psp_ros.ros.transport import domain_shown
+
+        where = (f"ROS_DOMAIN_ID {domain_shown(launcher.env)}, ROS_AUTOMATIC_DISCOVERY_RANGE "
+                 f"{launcher.env.get('ROS_AUTOMATIC_DISCOVERY_RANGE', 'SUBNET (unset)')}")
+        if not cfg.runs("referee"):
+            heard = self._diag_at
+            limit = REFEREE_HEARD_S if heard else cfg.startup_timeout + REFEREE_HEARD_S
+            if now - (heard or self._started) < limit:
+                return False
+            what = "has been silent" if heard else "was never heard"
+            launcher.say(f"error: the referee {what} for {now - (heard or self._started):.0f} "
+                         f"s: is the host with --nodes referee running, in the same "
+                         f"{where}? (docs/ros.md, Several hosts); stopping")
+            return True
+        if not cfg.runs("players") and self._diag.get("cycle", "0") != "0":
+            absent = set(filter(None, self._diag.get("absent", "").split(", ")))
+            if {f"player_{u}" for u in cfg.players} <= absent:
+                launcher.say(f"error: no player answered by the kick-off: is the host with "
+                             f"--nodes players running, in the same {where}? (docs/ros.md, "
+                             f"Several hosts); stopping")
+                return True
+        return False
 
     def _restart_silent(self) -> None:
         """Kill a node process the referee reports silent (alive, yet holding up the

@@ -323,8 +323,9 @@ class RefereeNode(PspNode):
         self._recorder_has = has
 
     def _kick_off(self) -> None:
+        everyone = not self.protocol.missing
         self.protocol.kick_off()
-        if not self.protocol.missing:
+        if everyone:
             self.get_logger().info("all nodes answered: kick-off")
         if self.lockstep:
             self._advance()

@@ -385,3 +385,38 @@ def test_a_node_is_found_by_the_process_that_hosts_it(tmp_path):
     assert launcher.child_of_node("player_7") == "P"
     assert launcher.child_of_node("opponent") == "O2"  # the one swapped in last
     assert launcher.child_of_node("referee") is None
+
+
+def test_a_split_match_whose_other_host_is_missing_stops_with_a_clear_error(tmp_path):
+    import io
+
+    from psp_ros.launch.config import load_match_config
+    from psp_ros.launch.monitor import REFEREE_HEARD_S, Monitor
+    from psp_ros.launch.supervisor import Launcher
+
+    def monitor(nodes: tuple[str, ...]) -> Monitor:
+        m = object.__new__(Monitor)  # its checks only, without a ROS node
+        m.launcher = Launcher(load_match_config(None, nodes=nodes), tmp_path / "_".join(nodes),
+                              out=io.StringIO(), status_stream=None)
+        m._diag, m._diag_at, m._started = {}, None, 1000.0
+        return m
+
+    players = monitor(("players",))  # the referee's host never heard
+    startup = players.launcher.cfg.startup_timeout
+    assert not players._other_host_missing(1000.0 + startup + REFEREE_HEARD_S - 1)
+    assert players._other_host_missing(1000.0 + startup + REFEREE_HEARD_S)
+    assert "error: the referee was never heard for " in players.launcher.out.getvalue()
+    players._diag_at = 2000.0  # heard, then gone
+    assert not players._other_host_missing(2000.0 + REFEREE_HEARD_S - 1)
+    assert players._other_host_missing(2000.0 + REFEREE_HEARD_S)
+    assert "the referee has been silent for 30 s" in players.launcher.out.getvalue()
+
+    referee = monitor(("referee", "opponent"))
+    referee._diag = {"cycle": "0", "absent": ""}
+    assert not referee._other_host_missing(5000.0)
+    referee._diag = {"cycle": "12", "absent": ", ".join(f"player_{u}" for u in range(1, 12))}
+    assert referee._other_host_missing(5000.0)
+    out = referee.launcher.out.getvalue()
+    assert "error: no player answered by the kick-off: is the host with --nodes players" in out
+    referee._diag = {"cycle": "12", "absent": "player_3"}  # one crashed: not this error
+    assert not referee._other_host_missing(5000.0)
