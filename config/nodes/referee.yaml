@@ -12,6 +12,7 @@
     cycle_period: 0.1        # s (0.001..10): realtime mode only
     left_unums: [1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11]  # left players that have a node
     expect_opponent: true    # an opponent node drives the right team
+    opponent_node: opponent  # the node whose commands drive the right team; "" = the first to publish them (your own: away external)
     diagnostics_period: 1.0  # s between /diagnostics messages
     wait_for_recorder: ""    # a psp-ros bag record node name, or any: before kick-off, wait until it has cycle 0
     markers_period: 0.1      # s (0..3600) between /psp/markers, sent while subscribed; 0 = none
