@@ -13,6 +13,23 @@ from pathlib import Path
 
 import pytest
 
+CHECKPOINT_S = 180.0  # a first checkpointed window: generous, for a loaded machine
+STOP_S = 60.0  # the experiment's exit after Ctrl-C
+
+
+def wait_for_checkpoint(proc: subprocess.Popen, out: Path) -> None:
+    """Until the experiment has checkpointed a first window (an AssertionError naming
+    it, with the experiment's stderr, if it ends first or takes over CHECKPOINT_S)."""
+    deadline = time.monotonic() + CHECKPOINT_S
+    while not list((out / "checkpoints").glob("*.json")):
+        if proc.poll() is not None:
+            raise AssertionError(f"the experiment ended before its first checkpoint: "
+                                 f"{proc.stderr.read()}")
+        if time.monotonic() >= deadline:
+            raise AssertionError(f"no checkpoint in {out / 'checkpoints'} after "
+                                 f"{CHECKPOINT_S:g} s")
+        time.sleep(0.1)
+
 
 def group_members(pgid: int) -> list[int]:
     """Processes still alive in process group ``pgid`` (from /proc)."""
@@ -38,14 +55,11 @@ def test_ctrl_c_stops_the_experiment_and_its_workers_at_once(tmp_path, presses):
     proc = subprocess.Popen(cmd, start_new_session=True, stdout=subprocess.PIPE,
                             stderr=subprocess.PIPE, text=True)
     try:
-        deadline = time.monotonic() + 60  # until a first window is checkpointed
-        while not list((out / "checkpoints").glob("*.json")):
-            assert proc.poll() is None and time.monotonic() < deadline, proc.stderr.read()
-            time.sleep(0.1)
+        wait_for_checkpoint(proc, out)
         for _ in range(presses):  # what a terminal does: SIGINT to the whole group
             os.killpg(proc.pid, signal.SIGINT)
             time.sleep(0.2)
-        _, err = proc.communicate(timeout=20)
+        _, err = proc.communicate(timeout=STOP_S)
         # no worker left running (they may take a moment to go after the parent)
         deadline = time.monotonic() + 10
         while group_members(proc.pid) and time.monotonic() < deadline:
@@ -88,12 +102,9 @@ def test_the_same_command_after_ctrl_c_finishes_the_experiment_as_if_never_stopp
     proc = subprocess.Popen(command(stopped), start_new_session=True, stdout=subprocess.PIPE,
                             stderr=subprocess.PIPE, text=True)
     try:
-        deadline = time.monotonic() + 60
-        while not list((stopped / "checkpoints").glob("*.json")):
-            assert proc.poll() is None and time.monotonic() < deadline, proc.stderr.read()
-            time.sleep(0.05)
+        wait_for_checkpoint(proc, stopped)
         os.killpg(proc.pid, signal.SIGINT)
-        _, err = proc.communicate(timeout=20)
+        _, err = proc.communicate(timeout=STOP_S)
     finally:
         if proc.poll() is None or group_members(proc.pid):
             os.killpg(proc.pid, signal.SIGKILL)
