@@ -4,6 +4,7 @@
 # When all of that is in place, `make setup` is a no-op of a second or two.
 
 PYTHON ?= python3.11
+PYTEST_ARGS ?=  # e.g. -m 'not system': without the network-namespace and colcon tests
 VENV   ?= .venv
 PY     := $(VENV)/bin/python
 BIN    := $(VENV)/bin
@@ -44,7 +45,7 @@ demo: setup
 test: setup
 	$(BIN)/ruff check .
 	$(BIN)/lint-imports
-	$(PY) -m pytest -q
+	$(PY) -m pytest -q $(PYTEST_ARGS)
 
 lint: setup
 	$(BIN)/ruff check .
