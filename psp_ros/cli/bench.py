@@ -18,7 +18,8 @@ from psp_ros.sim.state import CYCLES_PER_SECOND, N_PLAYERS, Commands
 
 def register(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser("bench", help="measure speed (cycles per second)")
-    which = p.add_subparsers(dest="which", required=True, metavar="{headless,distributed}")
+    which = p.add_subparsers(dest="which", required=True,
+                             metavar="{headless,distributed,network,soak}")
     h = which.add_parser("headless", help="a full 11-v-11 non-planning vs OppA match, one "
                          "core, against the referee and physics alone")
     h.add_argument("--seconds", type=positive_float, default=600.0,
