@@ -23,6 +23,7 @@ if TYPE_CHECKING:
     from psp_ros.launch.supervisor import Launcher
 
 POLL_S = 0.25
+DEAD_PEER_LEASE_S = 30.0  # a SIGKILLed node is on the graph this long (a 20-s lease)
 REFEREE_HEARD_S = 30.0  # a part without the referee stops when it has not heard it so long
 STARTING_GRACE_S = 60.0  # a node process this young is not restarted for being silent
 ANOTHER_MATCH_WINDOW_S = 15.0  # a launcher looks for another match this long after start
@@ -225,7 +226,7 @@ class Monitor:
             self.done.set_result(True)
             return
         now = time.monotonic()
-        if now - self._started < ANOTHER_MATCH_WINDOW_S \
+        if now - self._started < ANOTHER_MATCH_WINDOW_S and not self._referee_restarted() \
                 and now - self._last_graph_check >= 1.0:
             self._last_graph_check = now
             if self._another_match():
@@ -289,7 +290,7 @@ class Monitor:
                 continue
             # One started during the match (again, or swapped in) may still be starting:
             # loading its brain, catching up. (The first ones started before kick-off.)
-            late = child.started_at > launcher.started_at + STARTING_GRACE_S
+            late = child.respawns > 0 or child.started_at > launcher.started_at + 5.0
             if child.age() < limit + (STARTING_GRACE_S if late else 0.0):
                 continue
             key = (child.name, child.pid)
@@ -324,6 +325,15 @@ class Monitor:
                                   f"ignores its commands (stop it, or run it in another "
                                   f"ROS_DOMAIN_ID)")
 
+    def _referee_restarted(self) -> bool:
+        """Whether this launcher's referee was started again less than a DDS lease ago:
+        the dead one's publisher of the world state then stays on the graph (Fast DDS
+        forgets a participant that died without a goodbye after its 20-s lease), and a
+        second publisher is no other match."""
+        referee = self.launcher.children.get("referee")
+        return referee is not None and referee.respawns > 0 and \
+            referee.age() < DEAD_PEER_LEASE_S
+
     def _warn_other_publishers(self) -> None:
         """Once, when the referee reports that another node publishes the world state
         (after our first seconds a match goes on: its players follow its own referee
@@ -332,7 +342,7 @@ class Monitor:
             publishers = int(self._diag.get("world_state_publishers", "1"))
         except ValueError:
             return
-        if publishers > 1 and not self._warned_publishers:
+        if publishers > 1 and not self._warned_publishers and not self._referee_restarted():
             self._warned_publishers = True
             from psp_ros.ros.transport import domain_shown
 
