@@ -4,6 +4,7 @@ initialised context there; after each test, what its killed nodes left in /dev/s
 goes."""
 
 import os
+import signal
 import sys
 from collections.abc import Iterator
 from pathlib import Path
@@ -15,6 +16,12 @@ sys.path.insert(0, str(Path(__file__).parent))
 from ros_domains import reserve_domain_id
 
 from psp_ros.ros.shm import remove_leftovers
+
+# A shell without job control starts a background job (``make test &``) with SIGINT
+# ignored, and every child inherits that: the tests of what Ctrl-C does would see their
+# node and experiment processes ignore it. Children of this process get it back.
+if signal.getsignal(signal.SIGINT) is signal.SIG_IGN:
+    signal.signal(signal.SIGINT, signal.default_int_handler)
 
 
 @pytest.fixture(autouse=True)

@@ -33,6 +33,7 @@
             <topic>/psp/left/player_11/command</topic>
             <topic>/psp/right/command</topic>
             <topic>/psp/recorder/startup</topic>
+            <topic>/psp/launcher/opponent</topic>
           </topics>
         </profile>
       </profiles>
@@ -197,6 +198,7 @@
         <profile ns="/psp" node="launcher">
           <topics publish="ALLOW">
             <topic>/psp/launcher/swap_result</topic>
+            <topic>/psp/launcher/opponent</topic>
           </topics>
           <topics subscribe="ALLOW">
             <topic>/diagnostics</topic>

@@ -44,7 +44,7 @@ def created(node) -> dict[str, set[str]]:
 def graph_topics() -> set[str]:
     names = {topics.WORLD_STATE, topics.CLOCK, topics.RIGHT_COMMAND, topics.DIAGNOSTICS,
              topics.MARKERS, topics.SWAP_REQUEST, topics.SWAP_RESULT,
-             topics.RECORDER_STARTUP}
+             topics.RECORDER_STARTUP, topics.OPPONENT_EXPECTED}
     for unum in range(1, 12):
         names |= {topics.player_command(unum), topics.player_status(unum)}
     return names
