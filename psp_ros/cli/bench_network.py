@@ -11,7 +11,7 @@ are then medians, and each ratio is the median of the rounds' own ratios to thei
 loss-free match.
 
 The referee's lockstep wait is 1 s (``--lockstep-timeout``), not the launch default of
-30 s, so that a lost sample not repaired within a second shows as a miss and a changed
+60 s, so that a lost sample not repaired within a second shows as a miss and a changed
 match, not only as speed.
 
 The last line is one JSON object: cycles/s per loss level (the referee's own rate,
@@ -70,7 +70,7 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--lockstep-timeout", type=float, default=1.0,
                    help="the referee's lockstep wait, s (default 1: a lost sample not "
                         "repaired within 1 s shows as a miss, where the launch default, "
-                        "30 s, would only show it as speed)")
+                        "60 s, would only show it as speed)")
     p.add_argument("--timeout", type=float, default=None,
                    help="seconds one match may take before it is stopped as failed "
                         "(default 120 + cycles/2)")

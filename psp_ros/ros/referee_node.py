@@ -224,7 +224,7 @@ class RefereeNode(PspNode):
                 and cycle != self.resumed_from:
             self._save_checkpoint()
         crash = None if self.checkpoints is None else \
-            crash_due(self.get_name(), cycle, self.checkpoints.folder)
+            crash_due(self.checkpoints.name, cycle, self.checkpoints.folder)
         if crash is not None:
             os.kill(os.getpid(), crash)  # a test's crash or hang (checkpoints.CRASH_ENV)
         self.protocol.open(cycle, time.monotonic())

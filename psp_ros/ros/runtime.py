@@ -193,7 +193,7 @@ class LockstepResponder(PspNode):
         if self.checkpoints is not None and not self.replaying:
             if due(cycle, self.checkpoint_every):
                 self.checkpoints.save(cycle, self.save_state())
-            crash = crash_due(self.get_name(), cycle, self.checkpoints.folder)
+            crash = crash_due(self.checkpoints.name, cycle, self.checkpoints.folder)
             if crash is not None:
                 os.kill(os.getpid(), crash)  # a test's crash or hang (CRASH_ENV)
         self.last_cycle = cycle
