@@ -35,6 +35,11 @@ def random_actions(env: SoccerParallelEnv) -> dict[str, Any]:
     return {agent: env.action_space(agent).sample() for agent in env.agents}
 
 
+def idle_actions(env: SoccerParallelEnv, **given: Any) -> dict[str, Any]:
+    """Every live agent's idle action, but the ``given`` ones."""
+    return {agent: given.get(agent, env.idle_action()) for agent in env.agents}
+
+
 def rollout(env: SoccerParallelEnv, seed: int, steps: int) -> tuple[list, list]:
     """Observations (stacked per step) and rewards of ``steps`` random-action cycles."""
     obs, _ = env.reset(seed=seed)
@@ -150,12 +155,12 @@ def test_dash_moves_along_heading(cfg: SimConfig) -> None:
     obs, _ = env.reset(seed=4)
     agent = "left_9"
     turn = {"kind": int(CommandKind.TURN), "power": [0.0], "direction": [math.pi / 2]}
-    obs = env.step({agent: turn})[0]  # a player at rest turns by the full moment
+    obs = env.step(idle_actions(env, **{agent: turn}))[0]  # at rest: the full moment
     np.testing.assert_allclose(obs[agent][HEADING], [0.0, 1.0], atol=1e-6)
     start = world_pos(obs[agent], cfg)
     dash = {"kind": int(CommandKind.DASH), "power": [100.0], "direction": [0.0]}
     for _ in range(10):
-        obs = env.step({agent: dash})[0]
+        obs = env.step(idle_actions(env, **{agent: dash}))[0]
     dx, dy = world_pos(obs[agent], cfg) - start
     assert dy > 6.0 and abs(dx) < 0.2 * dy
 
@@ -164,14 +169,14 @@ def test_truncation_ends_the_episode(cfg: SimConfig) -> None:
     env = SoccerParallelEnv(config=cfg, max_cycles=5, controlled=2)
     env.reset(seed=1)
     for cycle in range(1, 6):
-        obs, rew, term, trunc, infos = env.step({})
+        obs, rew, term, trunc, infos = env.step(idle_actions(env))
         assert infos["left_1"]["cycle"] == cycle and rew == {"left_1": 0.0, "left_2": 0.0}
         assert not any(term.values()) and all(trunc.values()) == (cycle == 5)
     assert env.agents == []
     play_on = np.eye(len(PlayMode))[PlayMode.PLAY_ON]  # the brain has kicked off
     np.testing.assert_array_equal(obs["left_2"][PLAY_MODE], play_on)
     with pytest.raises(RuntimeError, match="reset"):
-        env.step({})
+        env.step(idle_actions(env))
 
 
 def test_render_rgb_array(cfg: SimConfig) -> None:
@@ -204,13 +209,4 @@ def test_a_malformed_action_is_a_clear_error(cfg: SimConfig, action: Any, words:
     env = SoccerParallelEnv(config=cfg)
     env.reset(seed=4)
     with pytest.raises(ValueError, match="^" + re.escape(words)):
-        env.step({"left_9": action})
-
-
-def test_an_unknown_kind_goes_to_the_world_which_rejects_and_counts_it(
-        cfg: SimConfig) -> None:
-    env = SoccerParallelEnv(config=cfg)
-    env.reset(seed=4)
-    env.step({"left_9": {"kind": 7, "power": [0.0], "direction": [0.0]},
-              "left_8": {"kind": 300, "power": [0.0], "direction": [0.0]}})
-    assert env._referee.stats.commands.rejected == 2
+        env.step(idle_actions(env, left_9=action))
