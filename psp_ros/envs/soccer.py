@@ -121,9 +121,8 @@ def box_commands(box: np.ndarray, physics: PhysicsConfig
 class UniformBox(spaces.Box):
     """A bounded float ``Box`` whose ``sample`` skips gymnasium's per-call case analysis.
 
-    It draws the same numbers as ``Box.sample`` from the same generator state (one
-    ``uniform(low, high)`` call), about eight times faster: sampling eleven agents'
-    actions was most of a sampled step's time.
+    It draws the same numbers as ``Box.sample`` from the same generator state, several
+    times faster: sampling eleven agents' actions was most of a sampled step's time.
     """
 
     def __init__(self, low: float | np.ndarray, high: float | np.ndarray,
@@ -131,15 +130,17 @@ class UniformBox(spaces.Box):
         super().__init__(low, high, shape, dtype=dtype)
         if not (self.is_bounded("both") and self.dtype.kind == "f"):
             raise ValueError("UniformBox is for bounded float boxes")
-        # Box.sample draws with the float64 bounds of the float32 ones
+        # Box.sample calls Generator.uniform(low, high) with the float64 values of the
+        # bounds, which computes low + (high - low) * random(): the same doubles, without
+        # uniform's argument checks (numpy array reductions, most of its time).
         self._sample_low = self.low.astype(np.float64)
-        self._sample_high = self.high.astype(np.float64)
+        self._sample_range = self.high.astype(np.float64) - self._sample_low
 
     def sample(self, mask: None = None, probability: None = None) -> np.ndarray:
         if mask is not None or probability is not None:
             return super().sample(mask, probability)  # gymnasium's error
-        return self.np_random.uniform(self._sample_low, self._sample_high,
-                                      self.shape).astype(self.dtype)
+        u = self.np_random.random(self.shape)
+        return (self._sample_low + self._sample_range * u).astype(self.dtype)
 
 
 class SoccerParallelEnv(ParallelEnv[str, np.ndarray, Any]):
