@@ -14,10 +14,12 @@ PettingZoo's ``performance_benchmark`` and a random policy do), measured in this
   summed over its ``--copies``, when supersuit (the ``rl`` extra) is installed and the
   form is not dict (a vector env cannot batch Dict actions).
 
-Each env figure is also given as a ratio to the match's. On a shared machine one
-measurement says little: ``--repeat N`` interleaves N rounds (match, envs, match, envs,
-...) and gives each figure's median, and each ratio as the median of the rounds' own
-ratios. The last line printed is one JSON object.
+Each env figure is also given as a ratio to the match's. The rates are per second of
+this process's CPU time (``time.process_time``; all of it is one thread): on an idle
+machine that is wall time, on a shared one it leaves out the time other processes took
+the core. ``--repeat N`` interleaves N rounds (match, envs, match, envs, ...) and gives
+each figure's median, and each ratio as the median of the rounds' own ratios. The last
+line printed is one JSON object.
 """
 
 from __future__ import annotations
@@ -142,9 +144,9 @@ def supersuit_runner(cfg: SimConfig, form: str, seed_: int, copies: int) -> Runn
 
 
 def _rate(play: Runner, cycles: int) -> float:
-    start = time.perf_counter()
+    start = time.process_time()
     done = play(cycles)
-    return done / (time.perf_counter() - start)
+    return done / (time.process_time() - start)
 
 
 def run(args: argparse.Namespace) -> int:
