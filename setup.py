@@ -36,6 +36,9 @@ setup(
     # package.xml) or, on the make path, from the ros-* wheels of requirements.lock.
     install_requires=["numpy", "numba", "pymunk>=7", "pyyaml", "matplotlib", "tqdm",
                       "rosbags", "gymnasium", "pettingzoo"],
+    # pip install '.[rl]': what examples/ppo_selfplay.py and `psp-ros bench env`'s vector
+    # env figure need besides the env (CleanRL's PettingZoo recipe)
+    extras_require={"rl": ["supersuit>=3.9"]},
     zip_safe=True,
     maintainer="psp_ros developers",
     description="Policy Search Planning for multi-agent cooperation on ROS 2",
