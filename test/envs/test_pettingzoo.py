@@ -9,7 +9,8 @@ from typing import Any
 
 import numpy as np
 import pytest
-from pettingzoo.test import parallel_api_test
+from pettingzoo.test import api_test, parallel_api_test, seed_test
+from pettingzoo.utils.conversions import parallel_to_aec
 
 from psp_ros.envs import SoccerParallelEnv
 from psp_ros.envs.soccer import HEADING, OBS_SIZE, OWN_POS, PLAY_MODE, TEAMMATES
@@ -56,11 +57,24 @@ def world_pos(obs: np.ndarray, cfg: SimConfig) -> np.ndarray:
     return obs[OWN_POS] * np.array([cfg.pitch.half_length, cfg.pitch.half_width])
 
 
-def test_parallel_api(cfg: SimConfig) -> None:
-    env = SoccerParallelEnv(config=cfg)
+@pytest.mark.parametrize("form", ["dict", "discrete", "box"])
+def test_parallel_api(cfg: SimConfig, form: str) -> None:
+    env = SoccerParallelEnv(config=cfg, action_type=form)
     with warnings.catch_warnings():
         warnings.simplefilter("error")  # the API test reports problems as warnings
         parallel_api_test(env, num_cycles=200)
+
+
+@pytest.mark.parametrize("form", ["discrete", "box"])
+def test_aec_api_and_seed_test_of_the_flat_forms(cfg: SimConfig, form: str) -> None:
+    def env_fn() -> object:
+        return parallel_to_aec(SoccerParallelEnv(config=cfg, controlled=3, max_cycles=100,
+                                                 action_type=form))
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        api_test(env_fn(), num_cycles=50)
+    seed_test(env_fn, num_cycles=50)
 
 
 def test_spaces_and_metadata(cfg: SimConfig) -> None:
