@@ -11,6 +11,7 @@ lockstep_timeout: 60.0   # wait at most this long for a node (a crashed one is r
 startup_timeout: 60.0    # wait at most this long before kick-off for every node to answer
 players_per_process: 1   # 1: 13 processes; 11: the 11 player nodes share one process
 ros_domain_id: null      # null: the environment's ROS_DOMAIN_ID
+namespace: /psp          # every node and topic of the match under it (/psp/world_state); another one (launch --namespace /m2) shares the domain with this match
 pool: null               # planning home teams (psp, random-plans): plan pool; null = config/planning.yaml's
 learning: null           # planning home teams: a learner YAML, or a mapping overriding config/learning.yaml
 policy_in: null          # psp: a legacy policy YAML the players start from; null = theta 0

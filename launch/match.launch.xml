@@ -8,7 +8,9 @@
     ros2 launch psp_ros match.launch.xml -s      # every argument with its default
 
   The referee, 11 player processes (player_1 .. player_11) and the opponent, in the
-  namespace /psp (the topic names of psp_ros/ros/topics.py). Each argument's default is
+  namespace /psp (the topic names of psp_ros/ros/topics.py), or namespace:=/m2 for a
+  second match in the same ROS domain (its referee's clock then goes out on /m2/clock,
+  not on the /clock every match shares). Each argument's default is
   config/match.yaml's (or, where that file is silent, the node's own default,
   psp_ros/ros/node_params.py); test/test_launch_file.py keeps them in step.
 
@@ -39,11 +41,12 @@
   <arg name="policy_in" default="" description="psp: a legacy policy YAML every player starts from; empty: theta 0"/>
   <arg name="reset_trace" default="false" description="psp with policy_in: keep theta, restart the trace and the estimate"/>
   <arg name="node_scheduling" default="batch" description="players and opponent under SCHED_BATCH (batch) or the normal policy (normal)"/>
+  <arg name="namespace" default="/psp" description="ROS namespace of every node and topic of the match; matches under different namespaces share a ROS domain"/>
 
   <set_env name="PYTHONUNBUFFERED" value="1"/>
   <set_env name="PYTHONFAULTHANDLER" value="1"/>
 
-  <node pkg="psp_ros" exec="psp-ros-referee" name="referee" namespace="psp" output="screen">
+  <node pkg="psp_ros" exec="psp-ros-referee" name="referee" namespace="$(var namespace)" output="screen">
     <param name="seed" value="$(var seed)"/>
     <param name="sim_config" value="'$(var sim_config)'"/>
     <param name="mode" value="$(var mode)"/>
@@ -54,6 +57,7 @@
     <param name="left_unums" value="[1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11]"/>
     <param name="expect_opponent" value="$(var opponent)"/>
     <param name="opponent_node" value="$(eval &quot;'opponent' if '$(var away)' != 'external' else chr(39) * 2&quot;)"/>
+    <remap from="/clock" to="$(eval &quot;'/clock' if '$(var namespace)'.strip('/') == 'psp' else '/' + '$(var namespace)'.strip('/') + '/clock'&quot;)"/>
   </node>
 
   <group scoped="true">
@@ -65,47 +69,47 @@
     <set_parameter name="learning" value="'$(var learning)'"/>
     <set_parameter name="policy_in" value="'$(var policy_in)'"/>
     <set_parameter name="reset_trace" value="$(var reset_trace)"/>
-    <node pkg="psp_ros" exec="psp-ros-player" name="player_1" namespace="psp"
+    <node pkg="psp_ros" exec="psp-ros-player" name="player_1" namespace="$(var namespace)"
           args="--unum 1" output="log">
       <param name="unum" value="1"/>
     </node>
-    <node pkg="psp_ros" exec="psp-ros-player" name="player_2" namespace="psp"
+    <node pkg="psp_ros" exec="psp-ros-player" name="player_2" namespace="$(var namespace)"
           args="--unum 2" output="log">
       <param name="unum" value="2"/>
     </node>
-    <node pkg="psp_ros" exec="psp-ros-player" name="player_3" namespace="psp"
+    <node pkg="psp_ros" exec="psp-ros-player" name="player_3" namespace="$(var namespace)"
           args="--unum 3" output="log">
       <param name="unum" value="3"/>
     </node>
-    <node pkg="psp_ros" exec="psp-ros-player" name="player_4" namespace="psp"
+    <node pkg="psp_ros" exec="psp-ros-player" name="player_4" namespace="$(var namespace)"
           args="--unum 4" output="log">
       <param name="unum" value="4"/>
     </node>
-    <node pkg="psp_ros" exec="psp-ros-player" name="player_5" namespace="psp"
+    <node pkg="psp_ros" exec="psp-ros-player" name="player_5" namespace="$(var namespace)"
           args="--unum 5" output="log">
       <param name="unum" value="5"/>
     </node>
-    <node pkg="psp_ros" exec="psp-ros-player" name="player_6" namespace="psp"
+    <node pkg="psp_ros" exec="psp-ros-player" name="player_6" namespace="$(var namespace)"
           args="--unum 6" output="log">
       <param name="unum" value="6"/>
     </node>
-    <node pkg="psp_ros" exec="psp-ros-player" name="player_7" namespace="psp"
+    <node pkg="psp_ros" exec="psp-ros-player" name="player_7" namespace="$(var namespace)"
           args="--unum 7" output="log">
       <param name="unum" value="7"/>
     </node>
-    <node pkg="psp_ros" exec="psp-ros-player" name="player_8" namespace="psp"
+    <node pkg="psp_ros" exec="psp-ros-player" name="player_8" namespace="$(var namespace)"
           args="--unum 8" output="log">
       <param name="unum" value="8"/>
     </node>
-    <node pkg="psp_ros" exec="psp-ros-player" name="player_9" namespace="psp"
+    <node pkg="psp_ros" exec="psp-ros-player" name="player_9" namespace="$(var namespace)"
           args="--unum 9" output="log">
       <param name="unum" value="9"/>
     </node>
-    <node pkg="psp_ros" exec="psp-ros-player" name="player_10" namespace="psp"
+    <node pkg="psp_ros" exec="psp-ros-player" name="player_10" namespace="$(var namespace)"
           args="--unum 10" output="log">
       <param name="unum" value="10"/>
     </node>
-    <node pkg="psp_ros" exec="psp-ros-player" name="player_11" namespace="psp"
+    <node pkg="psp_ros" exec="psp-ros-player" name="player_11" namespace="$(var namespace)"
           args="--unum 11" output="log">
       <param name="unum" value="11"/>
     </node>
@@ -113,7 +117,7 @@
 
   <group scoped="true" if="$(eval &quot;'$(var opponent)'.lower() == 'true' and '$(var away)' != 'external'&quot;)">
     <set_env name="PSP_ROS_SCHED" value="$(var node_scheduling)"/>
-    <node pkg="psp_ros" exec="psp-ros-opponent" name="opponent" namespace="psp" output="log">
+    <node pkg="psp_ros" exec="psp-ros-opponent" name="opponent" namespace="$(var namespace)" output="log">
       <param name="team" value="$(var away)"/>
       <param name="seed" value="$(var seed)"/>
       <param name="sim_config" value="'$(var sim_config)'"/>

@@ -92,6 +92,7 @@ class LaunchedNode:
     namespace: str
     args: list[str]
     params: dict[str, Any] = field(default_factory=dict)
+    remaps: dict[str, str] = field(default_factory=dict)
 
 
 def resolved(params: dict[str, Any]) -> dict[str, Any]:
@@ -132,10 +133,13 @@ def launched(overrides: dict[str, str] | None = None) -> list[LaunchedNode]:
                 elif child.tag == "node":
                     own = {p.get("name"): yaml.safe_load(substitute(p.get("value"), args))
                            for p in child.iter("param")}
+                    remaps = {substitute(r.get("from"), args): substitute(r.get("to"), args)
+                              for r in child.iter("remap")}
                     nodes.append(LaunchedNode(
                         child.get("exec"), substitute(child.get("name"), args),
                         substitute(child.get("namespace", ""), args),
-                        substitute(child.get("args", ""), args).split(), {**params, **own}))
+                        substitute(child.get("args", ""), args).split(), {**params, **own},
+                        remaps))
 
     walk(root, {})
     return nodes
@@ -202,7 +206,32 @@ def test_defaults_agree_with_match_yaml() -> None:
 def test_namespace_is_the_matchs() -> None:
     from psp_ros.ros.topics import NAMESPACE
 
-    assert {n.namespace for n in launched()} == {NAMESPACE.strip("/")}
+    assert {n.namespace for n in launched()} == {NAMESPACE}
+    assert {n.namespace for n in launched({"namespace": "/m2"})} == {"/m2"}
+
+
+def ros_remaps(argv: list[str]) -> dict[str, str]:
+    """The ``-r FROM:=TO`` rules of a command line, as a mapping."""
+    return dict(argv[i + 1].split(":=", 1) for i, a in enumerate(argv) if a == "-r")
+
+
+@pytest.mark.parametrize("namespace", ["/psp", "/m2", "/lab/m3"])
+def test_the_same_namespace_and_remaps_as_psp_ros_launch(namespace: str,
+                                                          tmp_path: Path) -> None:
+    """The launcher puts each node in the namespace with ``-r __ns:=``, as ros2 launch
+    does with ``namespace=``; the referee's clock outside /psp goes to NS/clock."""
+    from psp_ros.launch.supervisor import Launcher
+
+    cfg = load_match_config(MATCH_YAML, namespace=namespace)
+    launcher = Launcher(cfg, tmp_path / "run", status_stream=None)
+    for node in launched({"namespace": namespace}):
+        mine = ros_remaps(launcher.remaps(node.name))
+        assert mine.pop("__ns") == node.namespace == namespace
+        # ros2 launch applies a remap to itself as a no-op: the same as none
+        assert {k: v for k, v in node.remaps.items() if k != v} == mine, node.name
+    referee = next(n for n in launched({"namespace": namespace}) if n.name == "referee")
+    assert referee.remaps["/clock"] == ("/clock" if namespace == "/psp"
+                                        else f"{namespace}/clock")
 
 
 @pytest.mark.parametrize("overrides", [

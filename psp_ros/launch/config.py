@@ -22,7 +22,7 @@ from psp_ros.ros.node_params import (
     PlayerParams,
     RefereeParams,
 )
-from psp_ros.ros.topics import EXTERNAL
+from psp_ros.ros.topics import EXTERNAL, NAMESPACE, check_namespace
 from psp_ros.ros.transport import DOMAIN_ID_MAX
 
 _REFEREE, _PLAYER, _OPPONENT = RefereeParams(), PlayerParams(), OpponentParams()  # defaults
@@ -72,6 +72,10 @@ class MatchLaunchConfig:
     plot_window: float = 30.0
     # ROS_DOMAIN_ID for every node (null: inherit the environment's).
     ros_domain_id: int | None = None
+    # The ROS namespace of every node and topic of the match (/psp: /psp/world_state,
+    # /psp/referee). Matches under different namespaces share a ROS domain without
+    # hearing each other; one namespace holds one match.
+    namespace: str = NAMESPACE
     # Stop sequence: seconds to wait after SIGINT, then after SIGTERM, before SIGKILL.
     sigint_timeout: float = 5.0
     sigterm_timeout: float = 3.0
@@ -101,6 +105,10 @@ class MatchLaunchConfig:
     restart_silent: float = 15.0
 
     def __post_init__(self) -> None:
+        try:  # /m2 as given, or m2: stored as /m2
+            object.__setattr__(self, "namespace", check_namespace(str(self.namespace)))
+        except ValueError as exc:
+            raise ConfigError(f"namespace: {exc}") from None
         unknown = [n for n in self.nodes if n not in NODE_PARTS]
         require(not unknown and bool(self.nodes),
                 f"nodes must list some of {', '.join(NODE_PARTS)}, got "

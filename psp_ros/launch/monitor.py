@@ -46,20 +46,21 @@ def parse_silent(text: str) -> dict[str, float]:
 
 
 def world_state_publishers(node: Any) -> int:
-    """How many publishers of /psp/world_state ``node`` sees (one per match): another
-    match's referee, whatever its node name, or a bag replayed into this domain."""
+    """How many publishers of the world state of ``node``'s namespace it sees (one per
+    match): another match's referee, whatever its node name, or a bag replayed into
+    this domain and namespace."""
     return node.count_publishers(topics.WORLD_STATE)
 
 
-def another_match_text(env: dict[str, str], found: str) -> str:
-    """The launcher's one line when another match holds its ROS domain."""
+def another_match_text(env: dict[str, str], namespace: str, found: str) -> str:
+    """The launcher's one line when another match holds its ROS domain and namespace."""
     from psp_ros.ros.transport import domain_shown
 
     return (f"error: another psp_ros match, or another publisher of the world state such "
-            f"as a bag replay, is running in ROS_DOMAIN_ID {domain_shown(env)} ({found}): "
-            f"stop it, or "
-            f"give this match its own domain (ros_domain_id in the launch config, or "
-            f"ROS_DOMAIN_ID)")
+            f"as a bag replay, is running in ROS_DOMAIN_ID {domain_shown(env)} under "
+            f"namespace {namespace} ({found}): stop it, or give this match a namespace of "
+            f"its own (launch --namespace /m2, or namespace in the launch config) or a "
+            f"domain of its own (ros_domain_id, or ROS_DOMAIN_ID)")
 
 
 def another_match_before_start(launcher: Launcher, context: Any) -> bool:
@@ -73,15 +74,17 @@ def another_match_before_start(launcher: Launcher, context: Any) -> bool:
     """
     import rclpy
 
-    node = rclpy.create_node(f"psp_launch_probe_{os.getpid()}", context=context,
-                             start_parameter_services=False, enable_rosout=False)
+    ns = launcher.cfg.namespace
+    node = rclpy.create_node(f"_psp_launch_probe_{os.getpid()}", namespace=ns,
+                             context=context, start_parameter_services=False,
+                             enable_rosout=False)
     try:
         deadline = time.monotonic() + DISCOVERY_S
         while time.monotonic() < deadline:
             if world_state_publishers(node):
                 launcher.say(another_match_text(
-                    launcher.env, f"a node publishes {topics.WORLD_STATE}; nothing was "
-                                  f"started"))
+                    launcher.env, ns, f"a node publishes "
+                    f"{topics.qualified(topics.WORLD_STATE, ns)}; nothing was started"))
                 return True
             time.sleep(0.05)
         return False
@@ -104,7 +107,11 @@ class Monitor:
         from psp_ros.ros.status import StatusBoard
 
         self.launcher = launcher
-        self.node = Node(topics.LAUNCHER_NODE, namespace=topics.NAMESPACE, context=context)
+        self.node = Node(topics.LAUNCHER_NODE, namespace=launcher.cfg.namespace,
+                         context=context)
+        # This match's referee's report: every match's referee shares /diagnostics.
+        self._diag_name = topics.diagnostic_name(
+            topics.qualified(topics.REFEREE_NODE, launcher.cfg.namespace))
         self.executor = make_executor(context=context)
         self.executor.add_node(self.node)
         self.done = Future()
@@ -117,7 +124,7 @@ class Monitor:
         for unum in launcher.cfg.players:
             self.node.create_subscription(PlanStatus, topics.player_status(unum),
                                           self._on_status, qos.STATUS_SUB_QOS)
-        # The status line comes from /diagnostics (1 Hz), not from /psp/world_state: a
+        # The status line comes from /diagnostics (1 Hz), not from the world state: a
         # reader of the per-cycle stream costs the referee one more send every cycle
         # and this process a wake-up per cycle, on a machine whose cores the match needs.
         self.node.create_subscription(DiagnosticArray, topics.DIAGNOSTICS, self._on_diag,
@@ -146,7 +153,7 @@ class Monitor:
 
     def _on_diag(self, msg: Any) -> None:
         for status in msg.status:
-            if status.name == "psp_ros: referee":
+            if status.name == self._diag_name:
                 self._diag = {kv.key: kv.value for kv in status.values}
                 self._diag_at = time.monotonic()
 
@@ -346,10 +353,12 @@ class Monitor:
             self._warned_publishers = True
             from psp_ros.ros.transport import domain_shown
 
+            ns = self.launcher.cfg.namespace
             self.launcher.say(
-                f"warning: {publishers} publishers of {topics.WORLD_STATE}: another "
-                f"referee or a bag replay is in ROS_DOMAIN_ID "
-                f"{domain_shown(self.launcher.env)}; {topics.RIVAL_WORLD_STATE}")
+                f"warning: {publishers} publishers of "
+                f"{topics.qualified(topics.WORLD_STATE, ns)}: another referee or a bag "
+                f"replay is in ROS_DOMAIN_ID {domain_shown(self.launcher.env)} under "
+                f"namespace {ns}; {topics.RIVAL_WORLD_STATE}")
 
     def _another_match(self) -> bool:
         """In our first seconds: does a second node publish the world state (another
@@ -365,8 +374,10 @@ class Monitor:
         publishers = world_state_publishers(self.node)
         if publishers < 2:
             return False
+        ns = self.launcher.cfg.namespace
         self.launcher.say(another_match_text(
-            self.launcher.env, f"{publishers} publishers of {topics.WORLD_STATE}"))
+            self.launcher.env, ns,
+            f"{publishers} publishers of {topics.qualified(topics.WORLD_STATE, ns)}"))
         return True
 
     def status_line(self) -> str | None:

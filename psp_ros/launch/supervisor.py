@@ -68,7 +68,7 @@ class Launcher:
         self.env["PSP_ROS_PARENT_PID"] = str(os.getpid())
         self.env["PYTHONUNBUFFERED"] = "1"
         self.env["PYTHONFAULTHANDLER"] = "1"  # a crash leaves its Python stack in the log
-        use_default_transport(self.env)
+        use_default_transport(self.env, self.cfg.namespace)
         if self.cfg.ros_domain_id is not None:
             self.env["ROS_DOMAIN_ID"] = str(self.cfg.ros_domain_id)
         self.summary_path = self.run_dir / "summary.json"
@@ -150,11 +150,21 @@ class Launcher:
         params_file = self._params_file(name, params, omit)
         log_path = self.run_dir / f"{name}.log"
         cmd = [sys.executable, "-m", module, *(extra or []), "--ros-args", "--params-file",
-               str(params_file)]
+               str(params_file), *self.remaps(name)]
         child = Child(name, self._popen(name, cmd, log_path, "wb"), log_path, cmd)
         self.children[name] = child
         self._write_children()
         return child
+
+    def remaps(self, name: str) -> list[str]:
+        """The ROS remaps of node process ``name``: into the match's namespace, and for
+        the referee of a match outside the default one its clock, which would otherwise
+        go out on the ``/clock`` every match shares (topics.clock_topic)."""
+        ns = self.cfg.namespace
+        out = ["-r", f"__ns:={ns}"]
+        if name == "referee" and topics.clock_topic(ns) != topics.CLOCK:
+            out += ["-r", f"{topics.CLOCK}:={topics.clock_topic(ns)}"]
+        return out
 
     def env_for(self, name: str) -> dict[str, str]:
         """The environment of node process ``name``: the players and opponents get the
@@ -261,7 +271,7 @@ class Launcher:
         log_path = self.run_dir / "recorder.log"
         # --drain: it is stopped after the nodes, and writes all they sent.
         cmd = [sys.executable, "-m", "psp_ros.cli.main", "bag", "record", "--drain", "-o",
-               str(self.bag_path)]
+               str(self.bag_path), "--namespace", self.cfg.namespace]
         child = Child("recorder", self._popen("recorder", cmd, log_path, "wb"), log_path, cmd)
         self.children["recorder"] = child
         self._write_children()
@@ -283,6 +293,12 @@ class Launcher:
         """The opponent team playing now: ``away``, or the last swap's."""
         return self.swaps[-1][1] if self.swaps else self.cfg.away
 
+    def external_example(self) -> str:
+        """How to start the example opponent into this match (its namespace given)."""
+        ns = self.cfg.namespace
+        return "python examples/opponent_node.py" + (
+            "" if ns == topics.NAMESPACE else f" --ros-args -r __ns:={ns}")
+
     def swap_opponent(self, team: str, at_cycle: int | None = None) -> str:
         """Stop the running opponent, start ``team`` in its place (for ``external``,
         none: the user's node plays); a one-line result. The referee is told whose
@@ -302,8 +318,9 @@ class Launcher:
             f" (asked at cycle {at_cycle}; it plays from the first cycle it answers)"
         if team == EXTERNAL:
             self.say(f"opponent swapped{when}: external (the referee takes "
-                     f"{topics.RIGHT_COMMAND} from the first node that publishes it: start "
-                     f"yours, e.g. python examples/opponent_node.py)")
+                     f"{topics.qualified(topics.RIGHT_COMMAND, self.cfg.namespace)} from the "
+                     f"first node that publishes it: start yours, e.g. "
+                     f"{self.external_example()})")
         else:
             new = self.start_opponent(team)
             self.say(f"opponent swapped{when}: {team} (pid {new.pid}, log "
@@ -347,7 +364,7 @@ class Launcher:
         for s in previous:
             signal.signal(s, on_signal)
         atexit.register(self._kill_all)
-        use_default_transport()  # the launcher's own node, as its children
+        use_default_transport(namespace=self.cfg.namespace)  # as its children
         context = rclpy.Context()
         rclpy.init(context=context, domain_id=self.cfg.ros_domain_id,
                    signal_handler_options=SignalHandlerOptions.NO)

@@ -180,7 +180,7 @@ def unum_from_parameters() -> int | None:
     """
     import rclpy
 
-    probe = rclpy.create_node("_player_probe", namespace="/psp", enable_rosout=False,
+    probe = rclpy.create_node("_player_probe", namespace=topics.NAMESPACE, enable_rosout=False,
                               start_parameter_services=False)
     try:
         given = probe._parameter_overrides.get("unum")

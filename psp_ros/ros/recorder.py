@@ -37,8 +37,6 @@ from psp_ros.ros.codec import (
 )
 from psp_ros.sim.state import UNUMS
 
-# The command topics of the left team's players, and their unums.
-_COMMAND_UNUMS = {topics.player_command(u): u for u in UNUMS}
 STARTUP_WORLD_STATE, STARTUP_OPPONENT = "world_state", "opponent"  # startup_report's words
 # A recorder's own queue: it must not drop what it has been sent while it writes.
 READER_DEPTH = 1000
@@ -50,12 +48,12 @@ def recording_qos(profile: QoSProfile) -> QoSProfile:
                       reliability=profile.reliability, durability=profile.durability)
 
 
-def match_topics() -> list[tuple[str, str, QoSProfile]]:
-    """(topic, type, its writers' QoS) of every topic a match publishes
-    (``psp_ros.ros.topics``): known in advance, so they are subscribed before the
-    match starts and the recording has its first cycle."""
+def match_topics(namespace: str = topics.NAMESPACE) -> list[tuple[str, str, QoSProfile]]:
+    """(topic, type, its writers' QoS) of every topic the match in ``namespace``
+    publishes (``psp_ros.ros.topics``), by full name: known in advance, so they are
+    subscribed before the match starts and the recording has its first cycle."""
     out = [(topics.WORLD_STATE, "psp_ros_msgs/msg/WorldState", qos.WORLD_STATE_PUB_QOS),
-           (topics.CLOCK, "rosgraph_msgs/msg/Clock", qos.CLOCK_QOS),
+           (topics.clock_topic(namespace), "rosgraph_msgs/msg/Clock", qos.CLOCK_QOS),
            (topics.RIGHT_COMMAND, "psp_ros_msgs/msg/TeamCommand", qos.COMMAND_PUB_QOS),
            (topics.DIAGNOSTICS, "diagnostic_msgs/msg/DiagnosticArray", qos.DIAGNOSTICS_QOS),
            (topics.MARKERS, "visualization_msgs/msg/MarkerArray", qos.MARKERS_QOS),
@@ -66,7 +64,7 @@ def match_topics() -> list[tuple[str, str, QoSProfile]]:
                     qos.COMMAND_PUB_QOS))
         out.append((topics.player_status(unum), "psp_ros_msgs/msg/PlanStatus",
                     qos.STATUS_QOS))
-    return out
+    return [(topics.qualified(name, namespace), kind, profile) for name, kind, profile in out]
 
 
 def offered_qos(profile: QoSProfile) -> Any:
@@ -169,6 +167,8 @@ class Recorder:
     #: Called once, when the first message has been written (``bag record --duration``
     #: counts from then).
     on_first_message: Callable[[], None] | None = None
+    #: The namespace of the match recorded (its topics are known by their full names).
+    namespace: str = topics.NAMESPACE
 
     def __post_init__(self) -> None:
         from rosbags.rosbag2 import StoragePlugin, Writer
@@ -176,7 +176,13 @@ class Recorder:
         plugin = {"mcap": StoragePlugin.MCAP, "sqlite3": StoragePlugin.SQLITE3}[self.storage]
         self._writer = Writer(self.path, version=9, storage_plugin=plugin)
         self._writer.open()
-        self._store = typestore_for(t for _, t, _ in match_topics())
+        self._store = typestore_for(t for _, t, _ in match_topics(self.namespace))
+        ns = self.namespace
+        self._world_state = topics.qualified(topics.WORLD_STATE, ns)
+        self._right_command = topics.qualified(topics.RIGHT_COMMAND, ns)
+        # The command topics of the left team's players, and their unums.
+        self._command_unums = {topics.qualified(topics.player_command(u), ns): u
+                               for u in UNUMS}
         self._stamp_ns = 0
         self.last_message_at = time.monotonic()  # (of the last message written)
         self.cycles: set[int] = set()
@@ -211,7 +217,7 @@ class Recorder:
 
     def _on_message(self, conn: Any, topic: str, data: bytes) -> None:
         cycle = self._cycle_of(topic, data)
-        if topic == topics.WORLD_STATE and cycle is not None:
+        if topic == self._world_state and cycle is not None:
             self.cycles.add(cycle)
             self._stamp_ns = cycle * 100_000_000
             if self._startup is not None:
@@ -224,7 +230,7 @@ class Recorder:
                 for c, t, d in held:
                     self._write(c, t, self._stamp_ns, d)
         elif cycle is not None and self._startup is not None and cycle == 0:
-            unum = _COMMAND_UNUMS.get(topic)
+            unum = self._command_unums.get(topic)
             self._startup.add(STARTUP_OPPONENT if unum is None else str(unum))
         if not self.sim_time:
             self._write(conn, topic, time.time_ns(), data)
@@ -248,16 +254,16 @@ class Recorder:
         do not decode, which are recorded all the same: they were on the wire). The
         cycles of the commands are kept, to say at the end which are missing."""
         try:
-            if topic == topics.WORLD_STATE:
+            if topic == self._world_state:
                 return world_state_from_serialized(data).cycle
-            if topic == topics.RIGHT_COMMAND:
+            if topic == self._right_command:
                 cycle = team_command_from_serialized(data)[0]
-            elif topic in _COMMAND_UNUMS:
+            elif topic in self._command_unums:
                 cycle = player_command_from_serialized(data)[0]
             else:
                 return None
         except ValueError:
-            if topic == topics.WORLD_STATE:
+            if topic == self._world_state:
                 self.bad_world_states += 1
             return None
         self.command_cycles.setdefault(topic, set()).add(cycle)

@@ -91,7 +91,6 @@ _REPUBLISH_S = 0.5  # in the match: an open lockstep cycle older than this is pu
 _MALFORMED_LOG_S = 5.0  # a stream of undecodable commands is logged once per this period
 _BAD_COMMAND_LOG_S = 5.0  # so are dropped, rejected and clamped commands
 _HISTORY_MARGIN = 100  # cycles of history kept beyond two checkpoint periods
-_PLAYER_TOPICS = ("", *(topics.player_command(u) for u in UNUMS))
 
 PARAMS = RefereeParams.specs()  # names, defaults, ranges: psp_ros.ros.node_params
 
@@ -182,11 +181,17 @@ class RefereeNode(PspNode):
         # Commands arrive raw (CDR bytes) and are decoded with struct: rclpy would build
         # a message object (12 nested ones for a TeamCommand) per command.
         # Each command topic listens to one publisher: the node the match expects there.
+        # (Bindings and log lines name topics in full: /m2/right/command in a match
+        # under /m2.)
         ns = self.get_namespace()
-        self._bindings = {u: SenderBinding(_PLAYER_TOPICS[u], node_fqn(ns, topics.player_node(u)))
+        self._command_topics = ("", *(self.resolve_topic_name(topics.player_command(u))
+                                      for u in UNUMS))
+        self._right_topic = self.resolve_topic_name(topics.RIGHT_COMMAND)
+        self._bindings = {u: SenderBinding(self._command_topics[u],
+                                           node_fqn(ns, topics.player_node(u)))
                           for u in UNUMS}
         self._bindings[OPPONENT] = SenderBinding(
-            topics.RIGHT_COMMAND, node_fqn(ns, p.opponent_node) if p.opponent_node else None)
+            self._right_topic, node_fqn(ns, p.opponent_node) if p.opponent_node else None)
         self.create_subscription(String, topics.OPPONENT_EXPECTED, self._on_opponent_expected,
                                  qos.OPPONENT_EXPECTED_QOS)
         self._names = publisher_names(self)
@@ -367,7 +372,7 @@ class RefereeNode(PspNode):
         expected = node_fqn(self.get_namespace(), name) if name else None
         if expected != binding.expected:
             binding.expect(expected)
-            self.get_logger().info(f"{topics.RIGHT_COMMAND}: now from "
+            self.get_logger().info(f"{self._right_topic}: now from "
                                    f"{expected or 'the first node that publishes it'}")
 
     def foreign_publishers(self) -> list[dict[str, Any]]:
@@ -381,10 +386,10 @@ class RefereeNode(PspNode):
         try:
             cycle, side, msg_unum, kind, power, direction = player_command_from_serialized(data)
         except ValueError as exc:
-            self._malformed(_PLAYER_TOPICS[unum], exc)
+            self._malformed(self._command_topics[unum], exc)
             return
         self._received(self.protocol.player_command(unum, side, msg_unum, cycle, kind, power,
-                                                    direction), _PLAYER_TOPICS[unum])
+                                                    direction), self._command_topics[unum])
 
     def _on_team_command(self, data: bytes, gid: bytes) -> None:
         if gid != self._bindings[OPPONENT].bound and not self._from_the_match(OPPONENT, gid):
@@ -392,10 +397,10 @@ class RefereeNode(PspNode):
         try:
             cycle, side, commands = team_command_from_serialized(data)
         except ValueError as exc:
-            self._malformed(topics.RIGHT_COMMAND, exc)
+            self._malformed(self._right_topic, exc)
             return
         self._received(self.protocol.team_command(side, cycle, commands),
-                       topics.RIGHT_COMMAND)
+                       self._right_topic)
 
     def _received(self, receipt: Receipt, topic: str) -> None:
         if receipt is Receipt.ACCEPTED:
@@ -514,8 +519,9 @@ class RefereeNode(PspNode):
         if publishers > 1 and now >= self._next_publishers_warning:
             self._next_publishers_warning = now + 10.0
             self.get_logger().error(
-                f"{publishers - 1} other publisher(s) of {topics.WORLD_STATE}: another "
-                f"referee or a bag replay in this ROS domain; {topics.RIVAL_WORLD_STATE}")
+                f"{publishers - 1} other publisher(s) of "
+                f"{self.resolve_topic_name(topics.WORLD_STATE)}: another referee or a bag "
+                f"replay in this ROS domain and namespace; {topics.RIVAL_WORLD_STATE}")
         return publishers
 
     def _publish_diagnostics(self) -> None:
@@ -531,7 +537,8 @@ class RefereeNode(PspNode):
             DiagnosticStatus.WARN if c["misses"]["total"] or silent or absent \
             else DiagnosticStatus.OK
         status = DiagnosticStatus(
-            level=level, name="psp_ros: referee", hardware_id="psp_ros",
+            level=level, name=topics.diagnostic_name(self.get_fully_qualified_name()),
+            hardware_id="psp_ros",
             message=f"cycle {self.referee.cycle}, score {score[0]}-{score[1]}, "
                     f"misses {c['misses']['total']}"
                     + (f", {publishers} world-state publishers" if publishers > 1 else "")

@@ -433,7 +433,8 @@ class StateFanOut:
         self.host = host
         # Only the match's referee drives the responders: a second publisher of the world
         # state (another match, a bag replayed into this domain) is ignored and named.
-        self.referee = SenderBinding(topics.WORLD_STATE,
+        self.topic = host.resolve_topic_name(topics.WORLD_STATE)  # /psp/world_state
+        self.referee = SenderBinding(self.topic,
                                      node_fqn(host.get_namespace(), topics.REFEREE_NODE))
         self._names = publisher_names(host)
         self._heard_at = 0.0
@@ -446,19 +447,19 @@ class StateFanOut:
         binding = self.referee
         now = time.monotonic()
         silent = now - self._heard_at >= REFEREE_SILENT_S
-        verdict = binding.judge(gid, self._names.name(topics.WORLD_STATE, gid),
+        verdict = binding.judge(gid, self._names.name(self.topic, gid),
                                 stalled=silent, answered=not silent)
         if verdict is Sender.BOUND:
             self._heard_at = now
             if binding.binds > 1:
                 self.host.get_logger().warning(
-                    f"following a new referee on {topics.WORLD_STATE}: {binding.bound_name}")
+                    f"following a new referee on {self.topic}: {binding.bound_name}")
             return True
         for name in binding.new_foreign():
             self.host.get_logger().error(
-                f"{name} publishes on {topics.WORLD_STATE} and is not this match's referee "
+                f"{name} publishes on {self.topic} and is not this match's referee "
                 f"({binding.expected}): its world states are ignored (another match or a "
-                f"replay in this ROS domain?)")
+                f"replay in this ROS domain and namespace?)")
         return False
 
     def _on_state(self, data: bytes, gid: bytes) -> None:

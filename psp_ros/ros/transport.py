@@ -47,8 +47,11 @@ memory policy to the XML; psp_ros never sets it.
 from __future__ import annotations
 
 import os
+import tempfile
 from collections.abc import Mapping, MutableMapping
 from pathlib import Path
+
+from psp_ros.ros.topics import NAMESPACE
 
 TRANSPORTS_ENV = "FASTDDS_BUILTIN_TRANSPORTS"
 DEFAULT_TRANSPORTS = "UDPv4"
@@ -57,16 +60,35 @@ PROFILES_NAME = "fastdds_profiles.xml"  # in config/dds/
 DOMAIN_ID_MAX = 232  # Fast DDS's port formula overflows above it (on the default ports)
 
 
-def profiles_file() -> Path | None:
+def profiles_file(namespace: str = NAMESPACE) -> Path | None:
     """psp_ros's Fast DDS profiles (``config/dds/fastdds_profiles.xml``, of the source
-    tree or of the installed share/psp_ros/), or None if it cannot be found."""
+    tree or of the installed share/psp_ros/), or None if it cannot be found.
+
+    The profiles are named after the topics of the default namespace (``/psp/...``);
+    for a match in another ``namespace`` this is a copy with the topics of that one,
+    written once under the temporary folder.
+    """
     from psp_ros.config import ConfigError, config_dir
 
     try:
         path = config_dir() / "dds" / PROFILES_NAME
     except ConfigError:
         return None
-    return path if path.is_file() else None
+    if not path.is_file() or namespace == NAMESPACE:
+        return path if path.is_file() else None
+    text = path.read_text(encoding="utf-8").replace(
+        f'profile_name="{NAMESPACE}/', f'profile_name="{namespace.rstrip("/")}/')
+    folder = Path(tempfile.gettempdir()) / f"psp_ros-{os.getuid()}"
+    copy = folder / f"fastdds_profiles{namespace.replace('/', '_')}.xml"
+    try:
+        if not copy.is_file() or copy.read_text(encoding="utf-8") != text:
+            folder.mkdir(mode=0o700, exist_ok=True)
+            partial = copy.with_suffix(f".{os.getpid()}.tmp")
+            partial.write_text(text, encoding="utf-8")
+            partial.replace(copy)  # whole or not at all, whoever reads it
+    except OSError:
+        return None  # a temporary folder we cannot write: Fast DDS's default timings
+    return copy
 
 
 def wants_profiles(env: Mapping[str, str]) -> bool:
@@ -76,16 +98,18 @@ def wants_profiles(env: Mapping[str, str]) -> bool:
     return env.get("ROS_AUTOMATIC_DISCOVERY_RANGE", "").strip().upper() != "LOCALHOST"
 
 
-def use_default_transport(env: MutableMapping[str, str] | None = None) -> str:
+def use_default_transport(env: MutableMapping[str, str] | None = None,
+                          namespace: str = NAMESPACE) -> str:
     """Set the transport and (``wants_profiles``) the Fast DDS profiles file in ``env``
-    (default: this process) unless they are set; the transport used.
+    (default: this process) unless they are set; the transport used. ``namespace``:
+    the match's, whose topics the profiles name.
 
     Call it before the process's first rclpy context is initialised: Fast DDS reads
     the profiles file once, when rmw_fastrtps creates its first participant.
     """
     target = os.environ if env is None else env
     if PROFILES_ENV not in target and wants_profiles(target):
-        path = profiles_file()
+        path = profiles_file(namespace)
         if path is not None:
             target[PROFILES_ENV] = str(path)
     return target.setdefault(TRANSPORTS_ENV, DEFAULT_TRANSPORTS)

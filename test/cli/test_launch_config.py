@@ -28,6 +28,8 @@ from psp_ros.cli.main import main
     ({"home": "psp", "learning": {"step_size": -1}}, "step_size"),
     ({"speed": 3}, "speed"),
     ({"node_scheduling": "fifo"}, "node_scheduling must be batch or normal, got 'fifo'"),
+    ({"namespace": "/2nd"}, "namespace: '/2nd' is not a ROS namespace: use /NAME"),
+    ({"namespace": "/a b"}, "namespace: '/a b' is not a ROS namespace"),
 ])
 def test_bad_launch_config_is_one_clear_line(tmp_path, capsys, values, needle):
     cfg = tmp_path / "match.yaml"
@@ -420,3 +422,21 @@ def test_a_split_match_whose_other_host_is_missing_stops_with_a_clear_error(tmp_
     assert "error: no player answered by the kick-off: is the host with --nodes players" in out
     referee._diag = {"cycle": "12", "absent": "player_3"}  # one crashed: not this error
     assert not referee._other_host_missing(5000.0)
+
+
+def test_a_namespace_is_written_as_ros_writes_it_and_an_option_overrides_it(tmp_path):
+    from psp_ros.launch.config import load_match_config
+
+    cfg = tmp_path / "match.yaml"
+    cfg.write_text("namespace: m2/\n")
+    assert load_match_config(cfg).namespace == "/m2"
+    assert load_match_config(cfg, namespace="/lab/m3").namespace == "/lab/m3"
+    assert load_match_config(None).namespace == "/psp"
+
+
+def test_launch_namespace_option_refuses_a_bad_name_in_one_line(tmp_path, capsys):
+    with pytest.raises(SystemExit) as exit_:
+        main(["launch", "--namespace", "/9", "--run-dir", str(tmp_path / "run")])
+    assert exit_.value.code == 2
+    err = capsys.readouterr().err
+    assert "'/9' is not a ROS namespace" in err and "Traceback" not in err

@@ -22,6 +22,7 @@ from rosbags.rosbag2 import Reader
 from psp_ros.experiments.match import Match
 from psp_ros.ros import topics
 from psp_ros.ros.recorder import typestore_for
+from psp_ros.ros.topics import qualified as Q
 from psp_ros.sim.config import load_sim_config
 
 CYCLES = 600
@@ -88,10 +89,10 @@ def test_a_recorded_match_is_the_match_played(launch: Callable, spawn: Callable,
     command_cycles: dict[str, set[int]] = {}
     with Reader(bag) as reader:
         wanted = [c for c in reader.connections
-                  if c.topic == topics.WORLD_STATE or c.topic.endswith("/command")]
+                  if c.topic == Q(topics.WORLD_STATE) or c.topic.endswith("/command")]
         for conn, _, raw in reader.messages(connections=wanted):
             msg = store.deserialize_cdr(raw, conn.msgtype)
-            if conn.topic == topics.WORLD_STATE:
+            if conn.topic == Q(topics.WORLD_STATE):
                 s = states[msg.cycle]
                 assert (msg.ball.x, msg.ball.y) == tuple(s.ball_pos.tolist()), msg.cycle
                 assert np.array_equal([(p.x, p.y) for p in msg.players], s.pos), msg.cycle
@@ -99,7 +100,7 @@ def test_a_recorded_match_is_the_match_played(launch: Callable, spawn: Callable,
                 seen.add(msg.cycle)
                 continue
             command_cycles.setdefault(conn.topic, set()).add(msg.cycle)
-            if conn.topic == topics.player_command(UNUM):
+            if conn.topic == Q(topics.player_command(UNUM)):
                 recorded_commands[msg.cycle] = (msg.kind, msg.power, msg.direction)
                 commands_read += 1
     assert len(seen) == CYCLES + 1 - lost and min(seen) == 0 and lost < CYCLES // 10
@@ -121,7 +122,7 @@ def test_a_recorded_match_is_the_match_played(launch: Callable, spawn: Callable,
     # which nothing waits for: in a loaded CI run, 500 cycles into the match.
     with Reader(every) as reader:
         counts = {c.topic: c.msgcount for c in reader.connections}
-        wanted = [c for c in reader.connections if c.topic == topics.WORLD_STATE]
+        wanted = [c for c in reader.connections if c.topic == Q(topics.WORLD_STATE)]
         for conn, _, raw in reader.messages(connections=wanted):
             msg = store.deserialize_cdr(raw, conn.msgtype)
             assert (msg.ball.x, msg.ball.y) == tuple(states[msg.cycle].ball_pos.tolist())
@@ -133,7 +134,7 @@ def test_a_recorded_match_is_the_match_played(launch: Callable, spawn: Callable,
     assert "Storage id: mcap" in text
     # Every message, cycle 0 more than once: the referee republishes it until kick-off,
     # and every node answers each time (all of it was on the wire).
-    line = f"  {topics.player_command(UNUM)} [psp_ros_msgs/msg/PlayerCommand]: "
+    line = f"  {Q(topics.player_command(UNUM))} [psp_ros_msgs/msg/PlayerCommand]: "
     assert int(text.split(line)[1].split()[0]) == commands_read, text
 
 

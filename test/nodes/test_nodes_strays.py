@@ -20,6 +20,7 @@ from stray_peer import STRAY_NODE, STRAY_UNUM
 
 from psp_ros.experiments.match import Match
 from psp_ros.ros import topics
+from psp_ros.ros.topics import qualified as Q
 from psp_ros.sim.config import load_sim_config
 from psp_ros.sim.summary import compared, headless_summary
 
@@ -63,16 +64,16 @@ def test_stray_commands_are_ignored_counted_and_named(launch: Callable, spawn: C
 
     # Counted, by topic and node, in the summary ...
     foreign = foreign_of(summary)
-    player_topic = topics.player_command(STRAY_UNUM)
-    assert set(foreign) == {player_topic, topics.RIGHT_COMMAND}, foreign
-    assert set(foreign[player_topic]) == {STRAY} == set(foreign[topics.RIGHT_COMMAND])
+    player_topic = Q(topics.player_command(STRAY_UNUM))
+    assert set(foreign) == {player_topic, Q(topics.RIGHT_COMMAND)}, foreign
+    assert set(foreign[player_topic]) == {STRAY} == set(foreign[Q(topics.RIGHT_COMMAND)])
     sent = int(stray.output().split("stray sent ")[1].split()[0])
     assert sent > CYCLES // 2, stray.output()
-    ignored = foreign[player_topic][STRAY] + foreign[topics.RIGHT_COMMAND][STRAY]
+    ignored = foreign[player_topic][STRAY] + foreign[Q(topics.RIGHT_COMMAND)][STRAY]
     assert ignored == summary["dropped"]["foreign"] and ignored >= sent  # every one of them
     # ... once on the launcher's output, and in its end-of-match summary ...
     out = launcher.output()
-    for topic in (player_topic, topics.RIGHT_COMMAND):
+    for topic in (player_topic, Q(topics.RIGHT_COMMAND)):
         line = f"error: {STRAY} on {topic} is not a node of this match"
         assert out.count(line) == 1, out[-3000:]
     assert f"ignored, not of this match: {STRAY} on {player_topic} (" in out
@@ -107,6 +108,6 @@ def test_players_follow_only_their_referee(spawn: Callable, tmp_path: Path) -> N
     for node in (players, opponent):
         assert node.wait(timeout=30) == 0  # they end on the real referee's TIME_OVER
         log = node.output()
-        assert log.count(f"{STRAY} publishes on {topics.WORLD_STATE} and is not this "
+        assert log.count(f"{STRAY} publishes on {Q(topics.WORLD_STATE)} and is not this "
                          f"match's referee") == 1, log[-2000:]  # one subscription each
         assert "Traceback" not in log

@@ -17,11 +17,13 @@ import xml.etree.ElementTree as ET
 from pathlib import Path
 
 from psp_ros.ros import topics
+from psp_ros.ros.topics import qualified as Q
 from psp_ros.ros.transport import PROFILES_ENV, profiles_file, use_default_transport
 
 NS = {"f": "http://www.eprosima.com"}
-LOCKSTEP_TOPICS = {topics.WORLD_STATE, topics.RIGHT_COMMAND,
-                   *(topics.player_command(u) for u in range(1, 12))}
+LOCKSTEP_TOPICS_RELATIVE = {topics.WORLD_STATE, topics.RIGHT_COMMAND,
+                            *(topics.player_command(u) for u in range(1, 12))}
+LOCKSTEP_TOPICS = {Q(t) for t in LOCKSTEP_TOPICS_RELATIVE}  # in the default namespace
 
 
 def _ns(duration: ET.Element | None) -> int:
@@ -78,3 +80,20 @@ def test_fast_dds_parses_the_file() -> None:
                           text=True, timeout=60)
     assert proc.returncode == 0 and "created" in proc.stdout, proc.stderr
     assert "XMLPARSER" not in proc.stderr and "Error" not in proc.stderr, proc.stderr
+
+
+def test_a_match_in_another_namespace_gets_the_profiles_of_its_own_topics() -> None:
+    """The shipped file names /psp's topics; a match under /lab/m2 gets a copy naming
+    /lab/m2's, with the same timings, and a launcher's children are pointed at it."""
+    copy = profiles_file("/lab/m2")
+    assert copy is not None and copy != profiles_file()
+    root = ET.parse(copy).getroot()
+    for kind in ("data_writer", "data_reader"):
+        names = {e.get("profile_name") for e in root.findall(f"f:profiles/f:{kind}", NS)}
+        assert names == {Q(t, "/lab/m2") for t in LOCKSTEP_TOPICS_RELATIVE}
+    shipped = profiles_file().read_text()
+    assert copy.read_text() == shipped.replace('profile_name="/psp/', 'profile_name="/lab/m2/')
+    assert profiles_file("/lab/m2") == copy  # written once, found again
+    env = {"ROS_AUTOMATIC_DISCOVERY_RANGE": "SUBNET"}
+    use_default_transport(env, "/lab/m2")
+    assert env[PROFILES_ENV] == str(copy)

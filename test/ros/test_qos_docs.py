@@ -13,19 +13,20 @@ import pytest
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 
 from psp_ros.ros import qos, topics
+from psp_ros.ros.topics import qualified as Q
 
 DOC = Path(__file__).resolve().parents[2] / "docs" / "ros.md"
 
 # What each topic's subscribers use (the writers of the lockstep topics keep more,
 # which the sentence under the table says).
 PROFILES = {
-    topics.WORLD_STATE: qos.WORLD_STATE_QOS,
-    topics.player_command(1).replace("_1", "_N"): qos.COMMAND_QOS,
-    topics.RIGHT_COMMAND: qos.COMMAND_QOS,
-    topics.player_status(1).replace("_1", "_N"): qos.STATUS_QOS,
+    Q(topics.WORLD_STATE): qos.WORLD_STATE_QOS,
+    Q(topics.player_command(1)).replace("_1", "_N"): qos.COMMAND_QOS,
+    Q(topics.RIGHT_COMMAND): qos.COMMAND_QOS,
+    Q(topics.player_status(1)).replace("_1", "_N"): qos.STATUS_QOS,
     topics.CLOCK: qos.CLOCK_QOS,
     topics.DIAGNOSTICS: qos.DIAGNOSTICS_QOS,
-    topics.MARKERS: qos.MARKERS_QOS,
+    Q(topics.MARKERS): qos.MARKERS_QOS,
 }
 
 

@@ -26,6 +26,7 @@ from psp_ros.ros.recorder import (
     match_topics,
     typestore_for,
 )
+from psp_ros.ros.topics import qualified as Q
 from psp_ros.sim.config import load_sim_config
 
 
@@ -47,22 +48,22 @@ class FakeNode:
 
 def test_the_match_topics_are_every_topic_a_match_publishes(tmp_path: Path) -> None:
     listed = {name: (kind, profile) for name, kind, profile in match_topics()}
-    want = {topics.WORLD_STATE, topics.CLOCK, topics.RIGHT_COMMAND, topics.DIAGNOSTICS,
-            topics.MARKERS, topics.SWAP_REQUEST, topics.SWAP_RESULT,
-            *(topics.player_command(u) for u in range(1, 12)),
-            *(topics.player_status(u) for u in range(1, 12))}
+    want = {Q(topics.WORLD_STATE), topics.CLOCK, Q(topics.RIGHT_COMMAND), topics.DIAGNOSTICS,
+            Q(topics.MARKERS), Q(topics.SWAP_REQUEST), Q(topics.SWAP_RESULT),
+            *(Q(topics.player_command(u)) for u in range(1, 12)),
+            *(Q(topics.player_status(u)) for u in range(1, 12))}
     assert set(listed) == want
     for kind, _ in listed.values():
         import_message_type(kind)  # installed
     # The writers' QoS: a latched status is read latched, the best-effort clock best
     # effort (a reliable reader would match no clock writer); the reader's queue is deep.
-    assert listed[topics.player_status(3)][1] == qos.STATUS_QOS
+    assert listed[Q(topics.player_status(3))][1] == qos.STATUS_QOS
     assert listed[topics.CLOCK][1] == qos.CLOCK_QOS
-    assert listed[topics.WORLD_STATE][1] == qos.WORLD_STATE_PUB_QOS
-    assert listed[topics.player_command(2)][1] == qos.COMMAND_PUB_QOS
+    assert listed[Q(topics.WORLD_STATE)][1] == qos.WORLD_STATE_PUB_QOS
+    assert listed[Q(topics.player_command(2))][1] == qos.COMMAND_PUB_QOS
     node = FakeNode()
     recorder = Recorder(node, tmp_path / "bag")
-    recorder.add(topics.player_status(3), *listed[topics.player_status(3)])
+    recorder.add(Q(topics.player_status(3)), *listed[Q(topics.player_status(3))])
     (_, reading), = node.subs.values()
     assert (reading.durability, reading.depth) == (DurabilityPolicy.TRANSIENT_LOCAL,
                                                    READER_DEPTH)
@@ -111,8 +112,8 @@ def test_what_arrives_is_written_as_it_came(tmp_path: Path, storage: str) -> Non
     recorder = Recorder(node, tmp_path / "bag", storage, sim_time=True)
     for name, kind, profile in match_topics():
         recorder.add(name, kind, profile)
-    on_state = node.subs[topics.WORLD_STATE][0]
-    on_command = node.subs[topics.player_command(7)][0]
+    on_state = node.subs[Q(topics.WORLD_STATE)][0]
+    on_command = node.subs[Q(topics.player_command(7))][0]
     sent = []
     for s in states:
         if s.cycle == 12:
@@ -134,20 +135,20 @@ def test_what_arrives_is_written_as_it_came(tmp_path: Path, storage: str) -> Non
     with Reader(tmp_path / "bag") as reader:  # (what ros2 bag play would publish with, too)
         counts = {c.topic: c.msgcount for c in reader.connections}
         offered = {c.topic: c.ext.offered_qos_profiles for c in reader.connections}
-        assert counts[topics.WORLD_STATE] == len(sent) + 2
-        assert counts[topics.player_command(7)] == len(sent)
-        assert counts[topics.MARKERS] == 0  # every match topic has its connection
+        assert counts[Q(topics.WORLD_STATE)] == len(sent) + 2
+        assert counts[Q(topics.player_command(7))] == len(sent)
+        assert counts[Q(topics.MARKERS)] == 0  # every match topic has its connection
         got = [(c.topic, t, raw) for c, t, raw in reader.messages()]
     # What ros2 bag play publishes each topic with: the statuses latched, as they were.
-    (status,) = offered[topics.player_status(4)]
-    (world,) = offered[topics.WORLD_STATE]
+    (status,) = offered[Q(topics.player_status(4))]
+    (world,) = offered[Q(topics.WORLD_STATE)]
     (clock,) = offered[topics.CLOCK]
     assert (status.durability.name, status.reliability.name, status.depth) == (
         "TRANSIENT_LOCAL", "RELIABLE", 1)
     assert (world.durability.name, world.reliability.name, world.depth) == (
         "VOLATILE", "RELIABLE", qos.WRITER_DEPTH)
     assert clock.reliability.name == "BEST_EFFORT"
-    states_in = [(t, raw) for topic, t, raw in got if topic == topics.WORLD_STATE]
+    states_in = [(t, raw) for topic, t, raw in got if topic == Q(topics.WORLD_STATE)]
     assert [raw for _, raw in states_in].count(b"\x00\x01\x00\x00garbage") == 1
     by_cycle = {s.cycle: s for s in states}
     cycles = []
@@ -164,7 +165,7 @@ def test_what_arrives_is_written_as_it_came(tmp_path: Path, storage: str) -> Non
         assert np.array_equal(xy, s.pos)
     assert sorted(cycles) == sorted([*sent, 5])
     commands = [store.deserialize_cdr(raw, "psp_ros_msgs/msg/PlayerCommand")
-                for topic, _, raw in got if topic == topics.player_command(7)]
+                for topic, _, raw in got if topic == Q(topics.player_command(7))]
     assert [c.cycle for c in commands] == sent
     assert {(c.unum, c.kind, c.power, c.direction) for c in commands} == {(7, 1, 50.0, 0.25)}
 
@@ -210,14 +211,14 @@ def test_it_says_what_of_cycle_0_it_has_until_the_match_is_on(tmp_path: Path) ->
         recorder.add(name, kind, profile)
     feed = {topic: callback for topic, (callback, _) in node.subs.items()}
     assert recorder.startup_report() == ""
-    feed[topics.player_command(7)](player_command_to_serialized(0, 0, 7, 0, 0.0, 0.0))
-    feed[topics.player_command(3)](player_command_to_serialized(4, 0, 3, 0, 0.0, 0.0))
-    feed[topics.player_command(5)](b"\x00\x01\x00\x00junk")  # not a command: nothing
-    feed[topics.WORLD_STATE](bytes(encoder.encode(match.state)))
+    feed[Q(topics.player_command(7))](player_command_to_serialized(0, 0, 7, 0, 0.0, 0.0))
+    feed[Q(topics.player_command(3))](player_command_to_serialized(4, 0, 3, 0, 0.0, 0.0))
+    feed[Q(topics.player_command(5))](b"\x00\x01\x00\x00junk")  # not a command: nothing
+    feed[Q(topics.WORLD_STATE)](bytes(encoder.encode(match.state)))
     assert recorder.startup_report() == "7 world_state"
-    feed[topics.RIGHT_COMMAND](team_commands_to_serialized(0, 1, Commands.idle()))
+    feed[Q(topics.RIGHT_COMMAND)](team_commands_to_serialized(0, 1, Commands.idle()))
     assert recorder.startup_report() == "7 opponent world_state"
     match.step()
-    feed[topics.WORLD_STATE](bytes(encoder.encode(match.state)))  # cycle 1: the match is on
+    feed[Q(topics.WORLD_STATE)](bytes(encoder.encode(match.state)))  # cycle 1: the match is on
     assert recorder.startup_report() is None
     recorder.close()

@@ -13,6 +13,7 @@ from rclpy.parameter import Parameter
 
 from psp_ros.config import config_dir
 from psp_ros.ros import topics
+from psp_ros.ros.topics import qualified as Q
 
 POLICY = config_dir() / "security" / "psp_policy.xml"
 COMMON = {"/rosout", "/parameter_events"}  # sros2's common node profile allows these
@@ -42,11 +43,11 @@ def created(node) -> dict[str, set[str]]:
 
 
 def graph_topics() -> set[str]:
-    names = {topics.WORLD_STATE, topics.CLOCK, topics.RIGHT_COMMAND, topics.DIAGNOSTICS,
-             topics.MARKERS, topics.SWAP_REQUEST, topics.SWAP_RESULT,
-             topics.RECORDER_STARTUP, topics.OPPONENT_EXPECTED}
+    names = {Q(topics.WORLD_STATE), topics.CLOCK, Q(topics.RIGHT_COMMAND), topics.DIAGNOSTICS,
+             Q(topics.MARKERS), Q(topics.SWAP_REQUEST), Q(topics.SWAP_RESULT),
+             Q(topics.RECORDER_STARTUP), Q(topics.OPPONENT_EXPECTED)}
     for unum in range(1, 12):
-        names |= {topics.player_command(unum), topics.player_status(unum)}
+        names |= {Q(topics.player_command(unum)), Q(topics.player_status(unum))}
     return names
 
 
@@ -85,10 +86,10 @@ def test_the_policy_names_every_player_and_only_topics_of_the_graph() -> None:
         == set(policy)
     for unum in range(1, 12):
         assert policy[f"player_{unum}"] == {
-            "publish": {topics.player_command(unum), topics.player_status(unum)},
-            "subscribe": {topics.WORLD_STATE}}
+            "publish": {Q(topics.player_command(unum)), Q(topics.player_status(unum))},
+            "subscribe": {Q(topics.WORLD_STATE)}}
     named = set().union(*(r["publish"] | r["subscribe"] for r in policy.values()))
     assert named <= graph_topics(), named - graph_topics()
     # Only the referee may publish the world state, only player N its command topic.
-    for topic in (topics.WORLD_STATE, topics.RIGHT_COMMAND, topics.player_command(3)):
+    for topic in (Q(topics.WORLD_STATE), Q(topics.RIGHT_COMMAND), Q(topics.player_command(3))):
         assert len([n for n, r in policy.items() if topic in r["publish"]]) == 1, topic
