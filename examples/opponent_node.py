@@ -8,6 +8,9 @@ players of a psp_ros match:
     psp-ros launch config/match.yaml --away external     # a match that waits for it
     python examples/opponent_node.py                     # this node, in another shell
 
+(for a match launched with ``--namespace /m2``: ``python examples/opponent_node.py
+--ros-args -r __ns:=/m2``),
+
 or, in a running match, ``psp-ros swap-opponent external`` then start it (and
 ``psp-ros swap-opponent opp_a`` to hand back to a registered brain; stop this node then).
 
@@ -17,7 +20,9 @@ The contract it relies on (docs/ros.md, "Writing your own opponent node"):
   per cycle; this node answers each cycle with one ``/psp/right/command``
   (psp_ros_msgs/TeamCommand) carrying that ``cycle``, ``side`` = SIDE_RIGHT and 11
   commands, ``commands[i]`` for uniform number i + 1. QoS: reliable, volatile, keep last
-  5, both ways.
+  5, both ways. The names are relative to the match's namespace (``/psp``, or the one
+  it was launched under): this node uses ``world_state`` and ``right/command`` in the
+  namespace ``/psp``, which ``-r __ns:=/m2`` moves.
 - **Lockstep.** The referee steps only when every node has answered the cycle (or after
   its ``lockstep_timeout``, 60 s: then this team plays a no-op, counted as a miss). It
   publishes a cycle again while it waits for someone: answer a repeated cycle with the
@@ -102,12 +107,14 @@ class ExampleOpponent(Node):
     """World state in, the right team's TeamCommand out, once per cycle."""
 
     def __init__(self) -> None:
-        super().__init__("my_opponent", namespace="/psp")
+        super().__init__("my_opponent", namespace="/psp")  # -r __ns:=/m2 moves it
         self.last_cycle = -1
         self.last_answer: TeamCommand | None = None
-        self.pub = self.create_publisher(TeamCommand, "/psp/right/command", LOCKSTEP_QOS)
-        self.create_subscription(WorldState, "/psp/world_state", self.on_state, LOCKSTEP_QOS)
-        self.get_logger().info("example opponent ready: waiting for /psp/world_state")
+        # Relative names: in the node's namespace (/psp/right/command by default).
+        self.pub = self.create_publisher(TeamCommand, "right/command", LOCKSTEP_QOS)
+        self.create_subscription(WorldState, "world_state", self.on_state, LOCKSTEP_QOS)
+        self.get_logger().info("example opponent ready: waiting for "
+                               f"{self.resolve_topic_name('world_state')}")
 
     def on_state(self, state: WorldState) -> None:
         if state.cycle == self.last_cycle and self.last_answer is not None:

@@ -2,7 +2,8 @@
 
 ``record`` with no topic records the match's topics (``psp_ros.ros.recorder``), which it
 subscribes to at once, before the match has started; ``-a`` records every topic of the
-graph as it appears, and named topics are recorded once they appear. The bag is a new
+graph as it appears, and named topics are recorded once they appear. ``--namespace NS``
+records the match under NS (its topics, and relative topic names resolve in NS). The bag is a new
 rosbag2 folder (MCAP by default) that ``ros2 bag``, Foxglove and ``rosbags`` read. It
 stops on Ctrl-C, SIGTERM or ``--duration`` seconds after its first message (``--wait``
 bounds the wait for that), and always closes the bag.
@@ -21,6 +22,7 @@ from typing import Any
 import yaml
 
 from psp_ros.args import positive_float
+from psp_ros.cli.topic import add_namespace_option
 
 STORAGES = ("mcap", "sqlite3")  # (here, not from the recorder: no rclpy for --help)
 _DISCOVERY_S = 0.5  # -a and named topics: look for new topics this often
@@ -62,6 +64,7 @@ def register(sub: argparse._SubParsersAction) -> None:
                         "nothing has come for 0.3 s (3 s at most): for a recorder stopped "
                         "after the nodes it records, as launch --record does (beside a "
                         "running match it would record up to 3 s more)")
+    add_namespace_option(p)
     p.set_defaults(func=bag_record)
     p = verbs.add_parser("info", help="topics, types, message counts and time span of a bag")
     p.add_argument("bag", help="a rosbag2 folder")
@@ -131,7 +134,7 @@ def bag_record(args: argparse.Namespace) -> int:
     from rclpy.task import Future
     from std_msgs.msg import String
 
-    from psp_ros.cli.topic import graph, graph_advice, resolve_topic
+    from psp_ros.cli.topic import graph, graph_advice, match_namespace, resolve_topic
     from psp_ros.ros import qos, topics
     from psp_ros.ros.recorder import Recorder, match_topics, startup_text
     from psp_ros.ros.runtime import die_with_parent
@@ -143,8 +146,9 @@ def bag_record(args: argparse.Namespace) -> int:
     if isinstance(path, str):
         print(f"psp-ros bag record: error: {path}", file=sys.stderr)
         return 2
-    wanted = {resolve_topic(t) for t in args.topics}
-    known = {name: (kind, profile) for name, kind, profile in match_topics()}
+    ns = match_namespace(args)
+    wanted = {resolve_topic(t, args.namespace) for t in args.topics}
+    known = {name: (kind, profile) for name, kind, profile in match_topics(ns)}
     stop: Future = Future()
     hurry: Future = Future()  # a second signal: close now, backlog or not
     begun: Future = Future()  # the first message came, or a signal: --duration counts
@@ -166,9 +170,9 @@ def bag_record(args: argparse.Namespace) -> int:
     previous = {s: signal.signal(s, on_signal) for s in (signal.SIGINT, signal.SIGTERM)}
     die_with_parent()  # a launcher's recorder: SIGTERM when the launcher dies
     try:
-        with graph(0.0, node_name=topics.recorder_node(os.getpid())) as g:
+        with graph(0.0, node_name=topics.recorder_node(os.getpid()), namespace=ns) as g:
             recorder = Recorder(g.node, path, args.storage, args.sim_time,
-                                on_first_message=on_first_message)
+                                on_first_message=on_first_message, namespace=ns)
             try:
                 # The match's own topics at once (their types and QoS are known):
                 # discovery would match them seconds into a match.

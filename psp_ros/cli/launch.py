@@ -15,6 +15,7 @@ import sys
 import time
 
 from psp_ros.args import given_path
+from psp_ros.cli.topic import add_namespace_option, namespace_type
 from psp_ros.config import ConfigError
 from psp_ros.launch.config import (
     check_config,
@@ -47,6 +48,10 @@ def register(sub: argparse._SubParsersAction) -> None:
                    help="start only these parts of the match, comma-separated: referee, "
                         "players, opponent (default: all); run the others elsewhere with "
                         "the same match file (docs/ros.md, Several hosts)")
+    p.add_argument("--namespace", type=namespace_type, default=None, metavar="NS",
+                   help="run the match under ROS namespace NS (default: the match YAML's "
+                        "namespace, /psp): a second match under another namespace shares "
+                        "the ROS domain without hearing this one")
     p.add_argument("--quiet", action="store_true", help="no live status line")
     p.add_argument("--json", action="store_true",
                    help="end with the summary as one JSON line (the record psp-ros match "
@@ -64,6 +69,7 @@ def register(sub: argparse._SubParsersAction) -> None:
                                 "own opponent node (examples/opponent_node.py)")
     s.add_argument("--timeout", type=float, default=20.0,
                    help="seconds to wait for the launcher (default 20)")
+    add_namespace_option(s)
     s.set_defaults(func=run_swap)
 
 
@@ -88,7 +94,7 @@ def run_launch(args: argparse.Namespace) -> int:
     cfg = load_match_config(path, players_per_process=args.players_per_process,
                             seed=args.seed, max_cycles=args.max_cycles, home=args.home,
                             away=args.away, record=args.record,
-                            nodes=args.nodes)
+                            nodes=args.nodes, namespace=args.namespace)
     try:
         check_config(cfg)
     except ConfigError as exc:  # the pool, policy or learner settings the file names
@@ -110,7 +116,7 @@ def run_swap(args: argparse.Namespace) -> int:
     from rclpy.task import Future
     from std_msgs.msg import String
 
-    from psp_ros.cli.topic import node_names
+    from psp_ros.cli.topic import match_namespace, matches_text, node_names
     from psp_ros.ros import qos, topics
     from psp_ros.ros.runtime import make_executor, spin_until
 
@@ -120,12 +126,13 @@ def run_swap(args: argparse.Namespace) -> int:
 
     if args.name not in away_teams():  # the launcher checks too; say it without waiting
         raise ValueError(unknown_team_text(args.name, away=True))
-    use_default_transport()
+    ns = match_namespace(args)
+    use_default_transport(namespace=ns)
     context = rclpy.Context()
     rclpy.init(context=context)
     executor = make_executor(context=context)
     try:
-        node = rclpy.create_node(f"psp_swap_{os.getpid()}", context=context)
+        node = rclpy.create_node(f"_psp_swap_{os.getpid()}", namespace=ns, context=context)
         executor.add_node(node)
         answer: Future = Future()
         ready: Future = Future()
@@ -146,7 +153,7 @@ def run_swap(args: argparse.Namespace) -> int:
         # say so then rather than at the end of --timeout.
         waited = min(args.timeout, _SWAP_FIND_LAUNCHER_S)
         found = spin_until(executor, ready, waited)
-        launcher = f"{topics.NAMESPACE}/{topics.LAUNCHER_NODE}"
+        launcher = topics.qualified(topics.LAUNCHER_NODE, ns)
         if not found and waited < args.timeout and launcher in node_names(node):
             waited = args.timeout  # a launcher is there: wait for its topics to match
             found = spin_until(executor, ready, max(0.0, deadline - time.monotonic()))
@@ -154,7 +161,8 @@ def run_swap(args: argparse.Namespace) -> int:
             from psp_ros.cli.topic import graph_advice
 
             print("psp-ros swap-opponent: error: no launcher found on "
-                  f"{topics.SWAP_REQUEST} within {waited} s. {graph_advice()}",
+                  f"{topics.qualified(topics.SWAP_REQUEST, ns)} within {waited} s."
+                  f"{matches_text(node_names(node), ns)} {graph_advice()}",
                   file=sys.stderr)
             return 2
         pub.publish(String(data=args.name))

@@ -9,7 +9,8 @@ reads it back). The match's nodes read their parameters once, at start-up, and d
 every one read-only, so ``set`` on them reports the node's refusal (exit 1).
 
 A node name without a leading ``/`` is looked up in the match's namespace (``referee``
-is ``/psp/referee``) when it is not a node of the root namespace.
+is ``/psp/referee``) when it is not a node of the root namespace; with ``--namespace
+NS``, in NS (``NS/referee``), and ``param list`` without a node lists NS's nodes.
 """
 
 from __future__ import annotations
@@ -27,10 +28,12 @@ from psp_ros.cli.topic import (
     DEFAULT_SPIN_TIME,
     Graph,
     GraphError,
+    add_namespace_option,
     find_node,
     graph,
     is_hidden,
     node_names,
+    under,
 )
 
 DEFAULT_TIMEOUT = 10.0
@@ -53,6 +56,7 @@ def register(sub: argparse._SubParsersAction) -> None:
         p.add_argument("--timeout", type=positive_float, default=DEFAULT_TIMEOUT,
                        help="wait at most S seconds for the node's parameter services and "
                             f"for each answer (default {DEFAULT_TIMEOUT:g})")
+        add_namespace_option(p)
 
     p = verbs.add_parser("list", help="the parameter names of a node (of every node, "
                                       "without NODE)")
@@ -146,16 +150,17 @@ def _run(args: argparse.Namespace, body: Callable[[Graph], int]) -> int:
 
 def _run_on_node(args: argparse.Namespace, body: Callable[[_Client], int]) -> int:
     """``_run`` for a verb about one node (``args.node``): ``body`` gets its client."""
-    return _run(args, lambda g: body(_Client(g, find_node(g, args.node, args.timeout),
-                                             args.timeout)))
+    return _run(args, lambda g: body(_Client(
+        g, find_node(g, args.node, args.timeout, args.namespace), args.timeout)))
 
 
 def param_list(args: argparse.Namespace) -> int:
     def body(g: Graph) -> int:
         if args.node is not None:
-            nodes = [find_node(g, args.node, args.timeout)]
+            nodes = [find_node(g, args.node, args.timeout, args.namespace)]
         else:
-            nodes = [n for n in node_names(g.node) if not is_hidden(n)]
+            nodes = [n for n in node_names(g.node)
+                     if not is_hidden(n) and under(n, args.namespace)]
         for fq in nodes:
             try:
                 client = _Client(g, fq, args.timeout)

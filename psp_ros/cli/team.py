@@ -1,7 +1,8 @@
 """``psp-ros team status``: do the 11 player learners of the running match agree?
 
-Subscribes to ``/psp/left/player_N/psp_status`` (PlanStatus, transient local: a late
-subscriber gets each player's last status at once), waits until every player has
+Subscribes to ``/psp/left/player_N/psp_status`` (``NS/left/...`` with ``--namespace
+NS``; PlanStatus, transient local: a late subscriber gets each player's last status at
+once), waits until every player has
 reported and a decision index common to all is known (bounded by ``--timeout``),
 then prints one row per player (decision index, plan, stage, theta, digest) and a
 last line saying whether all agree: the same decision index and the same learner
@@ -17,6 +18,7 @@ import time
 from collections.abc import Mapping
 
 from psp_ros.args import positive_float
+from psp_ros.cli.topic import add_namespace_option
 from psp_ros.ros.status import (
     ALL_UNUMS,
     Agreement,
@@ -25,6 +27,7 @@ from psp_ros.ros.status import (
     short,
     theta_text,
 )
+from psp_ros.ros.topics import NAMESPACE
 
 DEFAULT_TIMEOUT = 10.0
 _SETTLE_S = 1.0  # after all have reported: time to let one decision's 11 messages land
@@ -43,19 +46,22 @@ def register(sub: argparse._SubParsersAction) -> None:
                    help=f"seconds to wait for the statuses once on the graph (default "
                         f"{DEFAULT_TIMEOUT:g}; joining the graph and leaving it add a "
                         f"second or two)")
+    add_namespace_option(p)
     p.set_defaults(func=team_status)
 
 
-def collect(timeout: float, unums: tuple[int, ...] = ALL_UNUMS) -> StatusBoard:
-    """Listen to the players' PlanStatus for at most ``timeout`` s; the board heard."""
+def collect(timeout: float, unums: tuple[int, ...] = ALL_UNUMS,
+            namespace: str = NAMESPACE) -> tuple[StatusBoard, list[str]]:
+    """Listen to the PlanStatus of the players of the match in ``namespace`` for at most
+    ``timeout`` s; the board heard, and the nodes on the graph at the end."""
     from psp_ros_msgs.msg import PlanStatus
     from rclpy.task import Future
 
-    from psp_ros.cli.topic import graph
+    from psp_ros.cli.topic import graph, node_names
     from psp_ros.ros import qos, topics
 
     board = StatusBoard(unums)
-    with graph(0.0) as g:
+    with graph(0.0, namespace=namespace) as g:
         for u in unums:
             g.node.create_subscription(PlanStatus, topics.player_status(u),
                                        lambda m: board.add(PlayerStatus.from_msg(m)),
@@ -79,7 +85,8 @@ def collect(timeout: float, unums: tuple[int, ...] = ALL_UNUMS) -> StatusBoard:
 
         g.node.create_timer(_POLL_S, check)
         g.spin_until(done, timeout + 1.0)
-    return board
+        running = node_names(g.node)
+    return board, running
 
 
 def format_table(statuses: Mapping[int, PlayerStatus], agreement: Agreement) -> str:
@@ -104,16 +111,17 @@ def format_table(statuses: Mapping[int, PlayerStatus], agreement: Agreement) -> 
 
 
 def team_status(args: argparse.Namespace) -> int:
-    from psp_ros.cli.topic import graph_advice
+    from psp_ros.cli.topic import graph_advice, match_namespace, matches_text
     from psp_ros.ros import topics
 
-    board = collect(args.timeout)
+    ns = match_namespace(args)
+    board, running = collect(args.timeout, namespace=ns)
     if board.latest is None:
         advice = graph_advice("a match is running (psp-ros launch) with a planning home "
                               "team (home: psp, or psp-ros launch --home psp)")
-        print(f"psp-ros team status: error: no PlanStatus on "
-              f"{topics.player_status(1).replace('_1/', '_N/')} within {args.timeout:g} s. "
-              f"{advice}", file=sys.stderr)
+        where = topics.qualified(topics.player_status(1), ns).replace("_1/", "_N/")
+        print(f"psp-ros team status: error: no PlanStatus on {where} within "
+              f"{args.timeout:g} s.{matches_text(running, ns)} {advice}", file=sys.stderr)
         return 2
     statuses = board.snapshot()
     agreement = Agreement(board.expected, statuses)

@@ -41,14 +41,15 @@ def register(sub: argparse._SubParsersAction) -> None:
     t = sub.add_parser("topic", help="inspect topics of the live graph (list, info, echo, hz)")
     verbs = t.add_subparsers(dest="verb", required=True, metavar="{list,info,echo,hz}")
 
-    def common(p: argparse.ArgumentParser) -> None:
+    def common(p: argparse.ArgumentParser, listing: bool = False) -> None:
         p.add_argument("--spin-time", type=nonneg_float, default=DEFAULT_SPIN_TIME,
                        help="seconds of discovery before answering (default 1; list, "
                             "info and node list then wait until the graph is stable)")
+        add_namespace_option(p, listing)
 
     p = verbs.add_parser("list", help="topics of the live graph (-t: with their types)")
     p.add_argument("-t", "--show-types", action="store_true", help="show each topic's type")
-    common(p)
+    common(p, listing=True)
     p.set_defaults(func=topic_list)
 
     p = verbs.add_parser("info", help="type, publishers and subscriptions of a topic")
@@ -87,14 +88,62 @@ def register(sub: argparse._SubParsersAction) -> None:
     nverbs = n.add_subparsers(dest="verb", required=True, metavar="{list,info}")
     p = nverbs.add_parser("list", help="fully qualified names of the running nodes")
     p.add_argument("-a", "--all", action="store_true", help="include hidden nodes (_name)")
-    common(p)
+    common(p, listing=True)
     p.set_defaults(func=node_list)
     p = nverbs.add_parser("info", help="a node's subscriptions, publishers and services")
-    p.add_argument("node", help="its name: /psp/referee, or referee (the match's)")
+    p.add_argument("node", help="its name: /psp/referee, or referee (the match's; "
+                                "--namespace NS: NS/referee)")
     p.add_argument("--timeout", type=nonneg_float, default=10.0,
                    help="wait at most S seconds for discovery to find the node (default 10)")
     common(p)
     p.set_defaults(func=node_info)
+
+
+def namespace_type(text: str) -> str:
+    """argparse type of ``--namespace``: ``m2`` is ``/m2``; a name ROS refuses, refused."""
+    from psp_ros.ros.topics import check_namespace
+
+    try:
+        return check_namespace(text)
+    except ValueError as exc:
+        raise argparse.ArgumentTypeError(str(exc)) from None
+
+
+def add_namespace_option(p: argparse.ArgumentParser, listing: bool = False) -> None:
+    """``--namespace NS`` of a graph verb: the match it is about (``listing``: what a
+    list shows)."""
+    from psp_ros.ros.topics import NAMESPACE
+
+    p.add_argument("--namespace", type=namespace_type, default=None, metavar="NS",
+                   help="show only what is under namespace NS (a match's, e.g. /m2)"
+                   if listing else f"the match's namespace (default {NAMESPACE}; "
+                                   f"psp-ros launch --namespace): names without a leading "
+                                   f"/ are looked up in it")
+
+
+def match_namespace(args: argparse.Namespace) -> str:
+    """The namespace of the match a verb is about: ``--namespace``, else ``/psp``."""
+    from psp_ros.ros.topics import NAMESPACE
+
+    return getattr(args, "namespace", None) or NAMESPACE
+
+
+def matches_on_graph(running: list[str]) -> list[str]:
+    """The namespaces in which a match's referee runs, among the nodes ``running``."""
+    from psp_ros.ros.topics import REFEREE_NODE
+
+    return sorted({fq.rpartition("/")[0] or "/" for fq in running
+                   if fq.rpartition("/")[2] == REFEREE_NODE})
+
+
+def matches_text(running: list[str], namespace: str) -> str:
+    """`` Matches on the graph: /m2 (pick one with --namespace).`` when the match
+    ``namespace`` is not among those on the graph but others are; else empty."""
+    found = matches_on_graph(running)
+    if not found or namespace in found:
+        return ""
+    return (f" No match runs under {namespace}; matches on the graph: {', '.join(found)} "
+            f"(pick one with --namespace).")
 
 
 def graph_advice(needs: str = "a match is running (psp-ros launch)") -> str:
@@ -126,29 +175,38 @@ def is_hidden(fq: str) -> bool:
     return fq.rsplit("/", 1)[-1].startswith("_")
 
 
-def resolve_node(name: str, running: list[str]) -> str:
+def resolve_node(name: str, running: list[str], namespace: str | None = None) -> str:
     """The fully qualified name of node ``name`` among ``running``; GraphError if none.
 
-    A name without ``/`` is ``/NAME`` if that runs, else the match's ``/psp/NAME``
-    (``referee``)."""
-    candidates = [name] if name.startswith("/") else [f"/{name}", f"/psp/{name}"]
+    A name without ``/`` is ``NAMESPACE/NAME`` when a ``namespace`` is given; else
+    ``/NAME`` if that runs, else the default match's ``/psp/NAME`` (``referee``)."""
+    from psp_ros.ros.topics import NAMESPACE, qualified
+
+    if name.startswith("/"):
+        candidates = [name]
+    elif namespace is not None:
+        candidates = [qualified(name, namespace)]
+    else:
+        candidates = [f"/{name}", qualified(name, NAMESPACE)]
     for fq in candidates:
         if fq in running:
             return fq
     close = difflib.get_close_matches(candidates[-1], running, n=3, cutoff=0.6)
     hint = f" Did you mean {' or '.join(close)}?" if close else ""
     shown = ", ".join(n for n in running if not is_hidden(n))
+    asked = candidates[-1].rpartition("/")[0] or "/"
     raise GraphError(f"no node {candidates[-1]} on the graph.{hint} Running: "
-                     f"{shown or 'none'}. " + graph_advice())
+                     f"{shown or 'none'}.{matches_text(running, asked)} " + graph_advice())
 
 
-def find_node(g: Graph, name: str, timeout: float) -> str:
+def find_node(g: Graph, name: str, timeout: float, namespace: str | None = None) -> str:
     """Node ``name``'s fully qualified name once discovery has found it (``timeout`` s at
-    most; then GraphError, naming the nodes that were found)."""
+    most; then GraphError, naming the nodes that were found); ``namespace``: as
+    ``resolve_node``'s."""
     deadline = time.monotonic() + timeout
     while True:
         try:
-            return resolve_node(name, node_names(g.node))
+            return resolve_node(name, node_names(g.node), namespace)
         except GraphError:
             if time.monotonic() >= deadline:
                 raise
@@ -243,8 +301,10 @@ class Graph:
 
 
 @contextlib.contextmanager
-def graph(spin_time: float, settle: str = "", node_name: str = "") -> Iterator[Graph]:
-    """A graph participant (a hidden node, ``node_name`` or ``_psp_ros_cli_<pid>``) for
+def graph(spin_time: float, settle: str = "", node_name: str = "",
+          namespace: str = "/") -> Iterator[Graph]:
+    """A graph participant (a hidden node, ``node_name`` or ``_psp_ros_cli_<pid>``, in
+    ``namespace``: a match's, for a verb that names its topics relative to it) for
     ``spin_time`` s of discovery; with ``settle`` (the command's words, for its
     warning) until the graph stops changing."""
     import rclpy
@@ -253,13 +313,13 @@ def graph(spin_time: float, settle: str = "", node_name: str = "") -> Iterator[G
     from psp_ros.ros.runtime import make_executor
     from psp_ros.ros.transport import use_default_transport
 
-    use_default_transport()
+    use_default_transport(namespace=namespace)
     context = rclpy.Context()
     # No rclpy signal handlers: Ctrl-C raises KeyboardInterrupt (psp-ros reports it).
     rclpy.init(context=context, signal_handler_options=SignalHandlerOptions.NO)
     executor = make_executor(context=context)
     node = rclpy.create_node(node_name or f"_psp_ros_cli_{os.getpid()}", context=context,
-                             start_parameter_services=False)
+                             namespace=namespace, start_parameter_services=False)
     executor.add_node(node)
     g = Graph(node, executor)
     try:
@@ -277,13 +337,16 @@ def graph(spin_time: float, settle: str = "", node_name: str = "") -> Iterator[G
         rclpy.try_shutdown(context=context)
 
 
-def resolve_topic(topic: str) -> str:
-    """``topic`` as a full name (``/`` first); ValueError for one ROS would never carry
+def resolve_topic(topic: str, namespace: str | None = None) -> str:
+    """``topic`` as a full name: a relative one under ``namespace`` (``--namespace``;
+    without one, under ``/``, as ros2cli does); ValueError for one ROS would never carry
     (rcl's rule: a wait for it would never end)."""
     from rclpy.exceptions import InvalidTopicNameException
     from rclpy.validate_full_topic_name import validate_full_topic_name
 
-    full = topic if topic.startswith("/") else "/" + topic
+    from psp_ros.ros.topics import qualified
+
+    full = qualified(topic, namespace or "/")
     try:
         validate_full_topic_name(full)
     except InvalidTopicNameException as exc:
@@ -293,9 +356,16 @@ def resolve_topic(topic: str) -> str:
 
 
 # --- verbs ----------------------------------------------------------------------------------
+def under(name: str, namespace: str | None) -> bool:
+    """Whether graph name ``name`` is inside ``namespace`` (None: any)."""
+    return namespace is None or name.startswith(namespace.rstrip("/") + "/")
+
+
 def topic_list(args: argparse.Namespace) -> int:
     with graph(args.spin_time, settle="topic list") as g:
         for name, types in sorted(g.topic_types().items()):
+            if not under(name, args.namespace):
+                continue
             print(f"{name} [{', '.join(types)}]" if args.show_types else name)
     return 0
 
@@ -310,7 +380,7 @@ def _qos_text(qos: Any) -> str:
 
 
 def topic_info(args: argparse.Namespace) -> int:
-    topic = resolve_topic(args.topic)
+    topic = resolve_topic(args.topic, args.namespace)
     with graph(args.spin_time, settle="topic info") as g:
         types = g.topic_types().get(topic)
         if not types:
@@ -348,7 +418,7 @@ def topic_echo(args: argparse.Namespace) -> int:
 
     from psp_ros.ros.introspect import full_type_name, import_message_type, message_to_yaml
 
-    topic = resolve_topic(args.topic)
+    topic = resolve_topic(args.topic, args.namespace)
     limit = 1 if args.once else args.count
     wanted = None if args.type is None else full_type_name(args.type)
     msg_type = None if args.type is None else import_message_type(args.type)
@@ -460,7 +530,7 @@ def topic_hz(args: argparse.Namespace) -> int:
 
     from psp_ros.ros.introspect import import_message_type
 
-    topic = resolve_topic(args.topic)
+    topic = resolve_topic(args.topic, args.namespace)
     with graph(args.spin_time) as g:
         types = g.wait_for_topic(topic, args.timeout, verb="hz")
         if not types:
@@ -493,7 +563,7 @@ def topic_hz(args: argparse.Namespace) -> int:
 def node_list(args: argparse.Namespace) -> int:
     with graph(args.spin_time, settle="node list") as g:
         for fq in node_names(g.node):
-            if args.all or not is_hidden(fq):
+            if (args.all or not is_hidden(fq)) and under(fq, args.namespace):
                 print(fq)
     return 0
 
@@ -502,7 +572,7 @@ def node_info(args: argparse.Namespace) -> int:
     """``ros2 node info``'s sections: each endpoint's name and type, sorted."""
     with graph(args.spin_time) as g:
         try:
-            fq = find_node(g, args.node, args.timeout)
+            fq = find_node(g, args.node, args.timeout, args.namespace)
         except GraphError as exc:
             print(f"psp-ros node info: error: {exc}", file=sys.stderr)
             return 1
