@@ -28,6 +28,7 @@ import argparse
 import array
 import functools
 import sys
+from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
@@ -38,10 +39,16 @@ from psp_ros.ros.brain import PlayerBrain, make_player_brain
 from psp_ros.ros.codec import player_command_to_serialized, sim_time
 from psp_ros.ros.node_params import NodeConfigError, PlayerParams, params_help
 from psp_ros.ros.params import declare_record
-from psp_ros.ros.runtime import LockstepResponder, node_parser, run_node_program
+from psp_ros.ros.runtime import (
+    LockstepResponder,
+    node_parser,
+    params_files,
+    run_node_program,
+    section_matches,
+)
 from psp_ros.ros.status import PlayerStatus, write_final_status
 from psp_ros.sim.config import SimConfig, load_sim_config
-from psp_ros.sim.state import Side, WorldState
+from psp_ros.sim.state import UNUMS, Side, WorldState
 from psp_ros.teams.planning import PlanningStatus
 
 PARAMS = PlayerParams.specs()  # names, defaults, ranges: psp_ros.ros.node_params
@@ -169,14 +176,18 @@ def policy_path(folder: str | Path, unum: int) -> Path:
     return Path(folder) / f"policy_player_{unum}.yaml"
 
 
-def unum_from_parameters() -> int | None:
-    """The ``unum`` the process's ROS arguments give (``-p``, ``--params-file``), if an int,
-    or its default when they give none.
+def unum_from_parameters(argv: Sequence[str]) -> int | None:
+    """The ``unum`` the process's ROS arguments ``argv`` give, if an int: a ``-p``, a
+    params-file section every node reads (``/**:``), else the one player section of its
+    namespace in the params files (``unum_from_sections``), else the parameter's default.
 
     A node's name cannot change once it exists, so a short-lived probe node reads the
     parameter overrides first: the player node is then named ``player_N``, as it is
-    under ``players_node``, not ``player`` in all 11 processes. Anything but an integer
-    is left for the player node's own declaration to refuse with its usual message.
+    under ``players_node``, not ``player`` in all 11 processes. The probe is no player,
+    so a section named for one (``psp-ros param dump player_3`` writes
+    ``/psp/player_3:``) does not reach it; the section's name gives the unum then.
+    Anything but an integer is left for the player node's own declaration to refuse
+    with its usual message.
     """
     import rclpy
 
@@ -184,35 +195,70 @@ def unum_from_parameters() -> int | None:
                               start_parameter_services=False)
     try:
         given = probe._parameter_overrides.get("unum")
+        namespace = probe.get_namespace()  # /psp, or what -r __ns:= makes it
     finally:
         probe.destroy_node()
-    if given is None:  # not given: the parameter's default, which names the node too
-        return PlayerParams.spec("unum").default
+    if given is None:
+        named = unum_from_sections(params_files(argv), namespace)
+        # not given: the parameter's default, which names the node too
+        return named if named is not None else PlayerParams.spec("unum").default
     value = given.value
     return value if isinstance(value, int) and not isinstance(value, bool) else None
 
 
+def unum_from_sections(files: Sequence[tuple[str, Mapping[str, Mapping[str, Any]]]],
+                       namespace: str) -> int | None:
+    """The uniform number N of the one player the params ``files`` (``params_files``)
+    have a section for in ``namespace`` (``NS/player_N``, or a pattern only that player
+    matches); None when they name none. NodeConfigError when they name several (which
+    one is meant?), or when the section's own ``unum`` says another number."""
+    found: dict[int, tuple[str, str, Any]] = {}  # unum: (file, section, its unum)
+    prefix = namespace.rstrip("/")
+    for path, sections in files:
+        for section, values in sections.items():
+            matched = [u for u in UNUMS
+                       if section_matches(section, f"{prefix}/{topics.player_node(u)}")]
+            if len(matched) == 1:
+                found.setdefault(matched[0], (path, section, values.get("unum")))
+    if not found:
+        return None
+    if len(found) > 1:
+        raise NodeConfigError(
+            f"the params files have sections for {len(found)} players in {namespace} "
+            f"({', '.join(found[u][1] for u in sorted(found))}): say which this node is "
+            f"with --unum N")
+    (unum, (path, section, own)), = found.items()
+    if own is not None and own != unum:
+        raise NodeConfigError(f"params file {path}: section {section} gives unum {own!r}: "
+                              f"a player's section is named for its own unum")
+    return unum
+
+
 def main(args: list[str] | None = None) -> int:
     """``--unum N`` before ``--ros-args`` names the node at once (the launcher passes it);
-    without it the ``unum`` parameter is read by a probe node. Eleven processes creating
-    and destroying probe nodes at the same moment hung Fast DDS 3.2.3's discovery twice
-    in about 30 launches (a lock-order deadlock between its receive and event threads,
-    eProsima/Fast-DDS#6502), so the launcher never relies on the probe."""
+    without it the ``unum`` parameter is read by a probe node (``unum_from_parameters``).
+    Eleven processes creating and destroying probe nodes at the same moment hung Fast
+    DDS 3.2.3's discovery twice in about 30 launches (a lock-order deadlock between its
+    receive and event threads, eProsima/Fast-DDS#6502), so the launcher never relies on
+    the probe."""
     parser = node_parser("psp-ros-player", __doc__.splitlines()[0],
                          params_help(PARAMS, "config/nodes/player.yaml"))
     parser.add_argument("--unum", type=int, default=None,
-                        help="uniform number 1..11 (else: the unum parameter)")
+                        help="uniform number 1..11 (else: the unum parameter, else the "
+                             "player its params file has a section for)")
 
     def check(opts: argparse.Namespace, argv: list[str]) -> str | None:
         if opts.unum is not None and not 1 <= opts.unum <= 11:
             return f"--unum must be in 1..11, got {opts.unum}"
         return None
 
+    argv = list(sys.argv if args is None else args)
+
     def build(opts: argparse.Namespace) -> list[PlayerNode]:
-        unum = opts.unum if opts.unum is not None else unum_from_parameters()
+        unum = opts.unum if opts.unum is not None else unum_from_parameters(argv)
         return [PlayerNode(unum=unum)]
 
-    return run_node_program(parser, build, args, check)
+    return run_node_program(parser, build, argv, check)
 
 
 if __name__ == "__main__":

@@ -21,6 +21,7 @@ import threading
 import time
 from collections.abc import Callable, Iterator, Sequence
 from pathlib import Path
+from typing import Any
 
 import rclpy
 import yaml
@@ -723,14 +724,21 @@ def params_file_sections(data: object) -> list[str]:
     """The node names a params file's sections are for, as rcl reads them: nested
     mappings down to ``ros__parameters`` joined by ``/`` (``psp: {referee: ...}`` is
     ``/psp/referee``), a leading ``/`` added where it is missing."""
-    found: list[str] = []
+    return list(section_parameters(data))
+
+
+def section_parameters(data: object) -> dict[str, dict[str, Any]]:
+    """A params file's sections (named as ``params_file_sections`` names them), each
+    with its ``ros__parameters`` mapping (a dotted name still nested)."""
+    found: dict[str, dict[str, Any]] = {}
 
     def walk(node: object, path: list[str]) -> None:
         if not isinstance(node, dict):
             return
         for key, value in node.items():
             if key == "ros__parameters":
-                found.append("/" + "/".join(p.strip("/") for p in path if p.strip("/")))
+                name = "/" + "/".join(p.strip("/") for p in path if p.strip("/"))
+                found.setdefault(name, {}).update(value if isinstance(value, dict) else {})
             else:
                 walk(value, [*path, str(key)])
 
@@ -738,28 +746,78 @@ def params_file_sections(data: object) -> list[str]:
     return found
 
 
-def _section_matches(section: str, node: str) -> bool:
-    """rcl's rule: ``**`` stands for any part of the name, ``*`` for one token."""
+def section_matches(section: str, node: str) -> bool:
+    """Whether rcl applies params-file section ``section`` to the node of fully qualified
+    name ``node``: ``**`` stands for any part of the name, ``*`` for one token."""
     pattern = re.escape(section).replace(r"\*\*", ".*").replace(r"\*", "[^/]*")
     return re.fullmatch(pattern, node) is not None
 
 
-def params_file_problems(argv: Sequence[str], node_names: Sequence[str]) -> list[str]:
-    """One problem per ``--params-file`` of ``argv`` that has no section for any of
-    ``node_names`` (fully qualified): rcl would apply none of it, silently, and the node
-    run on its defaults (as player 1 of the non-planning team, say), so it is refused."""
-    problems = []
+def params_files(argv: Sequence[str]) -> list[tuple[str, dict[str, dict[str, Any]]]]:
+    """The ``--params-file`` files of ``argv``'s ROS arguments that can be read, each
+    with its sections' parameters (``section_parameters``)."""
+    out = []
     for path in ros_arg_values(argv, ("--params-file",)):
         try:
             with open(path, encoding="utf-8") as f:
-                sections = params_file_sections(yaml.safe_load(f))
+                data = yaml.safe_load(f)
         except (OSError, yaml.YAMLError):
-            continue  # rcl read it already; nothing better to say here
-        if not sections or any(_section_matches(s, n) for s in sections for n in node_names):
+            continue  # rcl read it already (or refuses it with its own message)
+        out.append((path, section_parameters(data)))
+    return out
+
+
+_PLAYER_NAME = re.compile(r"player_(\d+)")
+# How each node program is started as another player: its option giving the unum.
+_UNUM_OPTION = {"psp-ros-player": "--unum", "psp-ros-players": "--unums"}
+
+
+def _split_name(name: str) -> tuple[str, str]:
+    """``/psp/player_3`` as (``/psp``, ``player_3``); ``/referee`` as (``/``, ``referee``)."""
+    ns, _, base = name.rpartition("/")
+    return ns or "/", base
+
+
+def _start_hint(sections: Sequence[str], node_names: Sequence[str], prog: str) -> str:
+    """How to start the node a file's section names, when it is a node like these under
+    another namespace or another player: ``start the node it is for, /m2/player_3
+    (--unum 3 --ros-args -r __ns:=/m2), or ``; empty when no section is such a node."""
+    for section in sections:
+        if "*" in section:
+            continue
+        s_ns, s_base = _split_name(section)
+        for node in node_names:
+            n_ns, n_base = _split_name(node)
+            s_player, n_player = _PLAYER_NAME.fullmatch(s_base), _PLAYER_NAME.fullmatch(n_base)
+            how = []
+            if s_base != n_base:
+                if s_player is None or n_player is None:
+                    continue
+                if prog in _UNUM_OPTION:
+                    how.append(f"{_UNUM_OPTION[prog]} {s_player.group(1)}")
+            if s_ns != n_ns:
+                how.append(f"--ros-args -r __ns:={s_ns}")
+            shown = f" ({' '.join(how)})" if how else ""
+            return f"start the node it is for, {section}{shown}, or "
+    return ""
+
+
+def params_file_problems(argv: Sequence[str], node_names: Sequence[str],
+                         prog: str = "") -> list[str]:
+    """One problem per ``--params-file`` of ``argv`` that has no section for any of
+    ``node_names`` (fully qualified): rcl would apply none of it, silently, and the node
+    run on its defaults (as player 1 of the non-planning team, say), so it is refused.
+    A file for the same kind of node elsewhere (``/m2/referee``, ``/psp/player_3``) says
+    how to start that one (``prog``'s option, ``-r __ns:=``)."""
+    problems = []
+    for path, parameters in params_files(argv):
+        sections = list(parameters)
+        if not sections or any(section_matches(s, n) for s in sections for n in node_names):
             continue
         problems.append(
             f"params file {path} has no section for {', '.join(node_names)} (its sections: "
-            f"{', '.join(sections)}), so none of it applies: name the node "
+            f"{', '.join(sections)}), so none of it applies: "
+            f"{_start_hint(sections, node_names, prog)}name the node "
             f"('{node_names[0]}:') or use '/**:' for every node")
     return problems
 
@@ -808,7 +866,7 @@ def run_nodes(prog: str, build: Callable[[], Sequence[PspNode]],
             return EXIT_CONFIG
         if nodes:
             names = [n.get_fully_qualified_name() for n in nodes]
-            problems = params_file_problems(argv, names)
+            problems = params_file_problems(argv, names, prog)
             for problem in problems:
                 print(f"{prog}: error: {problem}", file=sys.stderr)
             if problems:

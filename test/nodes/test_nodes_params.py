@@ -88,6 +88,30 @@ def test_a_params_file_for_another_node_is_refused(ros_env: dict[str, str],
 
 
 @pytest.mark.ros
+@pytest.mark.parametrize(("sections", "argv", "words"), [
+    # a dump of another match's player: the node to start instead
+    (["/m2/player_3"], [], "params file {0} has no section for /psp/player_1 (its sections: "
+     "/m2/player_3), so none of it applies: start the node it is for, /m2/player_3 "
+     "(--unum 3 --ros-args -r __ns:=/m2), or name the node ('/psp/player_1:')"),
+    (["/psp/player_3"], ["--unum", "1"], "start the node it is for, /psp/player_3 "
+     "(--unum 3), or"),
+    (["/psp/player_3", "/psp/player_5"], [], "the params files have sections for 2 players "
+     "in /psp (/psp/player_3, /psp/player_5): say which this node is with --unum N"),
+])
+def test_a_params_file_for_other_players_is_refused(ros_env: dict[str, str], tmp_path: Path,
+                                                    sections: list[str], argv: list[str],
+                                                    words: str) -> None:
+    params = tmp_path / "players.yaml"
+    params.write_text("".join(f"{s}:\n  ros__parameters:\n    seed: 5\n" for s in sections))
+    result = run(ros_env, "psp_ros.ros.player_node", *argv, "--ros-args", "--params-file",
+                 str(params))
+    assert result.returncode == 2, result.stderr
+    assert words.format(params) in result.stderr
+    errors = [line for line in result.stderr.splitlines() if ": error: " in line]
+    assert len(errors) == 1, result.stderr
+
+
+@pytest.mark.ros
 def test_referee_alone_counts_every_miss(ros_env: dict[str, str], tmp_path: Path) -> None:
     """No player answers: each cycle waits lockstep_timeout, then no-ops, all counted."""
     summary_path = tmp_path / "summary.json"

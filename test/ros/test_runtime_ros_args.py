@@ -10,10 +10,13 @@ from pathlib import Path
 import pytest
 from rclpy.utilities import remove_ros_args
 
+from psp_ros.ros.node_params import NodeConfigError
+from psp_ros.ros.player_node import unum_from_sections
 from psp_ros.ros.runtime import (
     misplaced_ros_args,
     node_name_remap,
     params_file_problems,
+    params_files,
     ros_args_error_text,
 )
 
@@ -149,6 +152,14 @@ SECTIONS = [
     ("player_9:\n  ros__parameters: {seed: 1}\n/psp/player_5:\n", True),
 ]
 
+# What the refusal says of the files that do not apply: a section for the same kind of
+# node (a player) elsewhere is the node to start instead.
+HINTS = {
+    "player_9:\n": "start the node it is for, /player_9 (--ros-args -r __ns:=/), or ",
+    "/psp/player_9:\n": "start the node it is for, /psp/player_9, or ",
+    "player_5:\n": "start the node it is for, /player_5 (--ros-args -r __ns:=/), or ",
+}
+
 
 def _params_file(path: Path, head: str) -> Path:
     indent = " " * (len(head.splitlines()[-1]) - len(head.splitlines()[-1].lstrip()) + 2)
@@ -167,11 +178,33 @@ def test_a_params_file_for_other_nodes_is_refused(tmp_path: Path, head: str,
     else:
         assert len(warnings) == 1 and warnings[0].startswith(
             f"params file {path} has no section for /psp/player_5 (its sections: ")
-        assert warnings[0].endswith("so none of it applies: name the node "
+        assert warnings[0].endswith(f"so none of it applies: {HINTS[head]}name the node "
                                     "('/psp/player_5:') or use '/**:' for every node")
     # after the ROS arguments end, --params-file is the program's, not rcl's
     assert params_file_problems(["player", "--ros-args", "--", "--params-file", str(path)],
                                 ["/psp/player_5"]) == []
+
+
+@pytest.mark.parametrize(("prog", "head", "nodes", "hint"), [
+    # the player programs name the option that makes the node that player
+    ("psp-ros-player", "/psp/player_3:\n", ["/psp/player_1"],
+     "start the node it is for, /psp/player_3 (--unum 3), or "),
+    ("psp-ros-players", "/m2/player_3:\n", ["/psp/player_1", "/psp/player_2"],
+     "start the node it is for, /m2/player_3 (--unums 3 --ros-args -r __ns:=/m2), or "),
+    ("psp-ros-referee", "m2:\n  referee:\n", ["/psp/referee"],
+     "start the node it is for, /m2/referee (--ros-args -r __ns:=/m2), or "),
+    # another kind of node, or a pattern: no node to start instead
+    ("psp-ros-referee", "/psp/opponent:\n", ["/psp/referee"], ""),
+    ("psp-ros-player", "/m2/*:\n", ["/psp/player_1"], ""),
+])
+def test_a_refused_file_names_the_node_it_is_for(tmp_path: Path, prog: str, head: str,
+                                                 nodes: list[str], hint: str) -> None:
+    path = _params_file(tmp_path / "p.yaml", head)
+    problems = params_file_problems(["x", "--ros-args", "--params-file", str(path)], nodes,
+                                    prog)
+    assert len(problems) == 1
+    assert problems[0].endswith(f"so none of it applies: {hint}name the node "
+                                f"('{nodes[0]}:') or use '/**:' for every node"), problems
 
 
 @pytest.mark.ros
@@ -205,3 +238,50 @@ def test_a_node_programs_own_option_errors_are_one_line(capsys) -> None:
             parser.parse_args(argv)
         assert exc.value.code == 2
         assert capsys.readouterr().err == f"psp-ros-players: error: {line}\n"
+
+
+def _sections(tmp_path: Path, *texts: str) -> list:
+    """``params_files`` of params files with ``texts``, one file each."""
+    argv = ["player", "--ros-args"]
+    for i, text in enumerate(texts):
+        path = tmp_path / f"p{i}.yaml"
+        path.write_text(text)
+        argv += ["--params-file", str(path)]
+    return params_files(argv)
+
+
+@pytest.mark.parametrize(("texts", "namespace", "unum"), [
+    # a dump of player_3: its section names it, in its namespace only
+    (["/psp/player_3:\n  ros__parameters: {unum: 3, team: psp}\n"], "/psp", 3),
+    (["/m2/player_3:\n  ros__parameters: {unum: 3}\n"], "/m2", 3),
+    (["/m2/player_3:\n  ros__parameters: {unum: 3}\n"], "/psp", None),
+    (["psp:\n  player_8:\n    ros__parameters: {seed: 2}\n"], "/psp", 8),
+    (["/*/player_4:\n  ros__parameters: {seed: 2}\n"], "/m2", 4),
+    # sections every player reads name none of them; a player's beside them does
+    (["/**:\n  ros__parameters: {seed: 2}\n/psp/*:\n  ros__parameters: {seed: 2}\n"],
+     "/psp", None),
+    (["/**:\n  ros__parameters: {seed: 2}\n",
+      "/psp/player_6:\n  ros__parameters: {team: psp}\n"], "/psp", 6),
+    # another node's section, or the same player twice
+    (["/psp/referee:\n  ros__parameters: {seed: 2}\n"], "/psp", None),
+    (["/psp/player_2:\n  ros__parameters: {seed: 2}\n",
+      "/psp/player_2:\n  ros__parameters: {team: psp}\n"], "/psp", 2),
+])
+def test_the_player_a_params_file_names(tmp_path: Path, texts: list[str], namespace: str,
+                                        unum: int | None) -> None:
+    assert unum_from_sections(_sections(tmp_path, *texts), namespace) == unum
+
+
+@pytest.mark.parametrize(("texts", "words"), [
+    (["/psp/player_3:\n  ros__parameters: {unum: 3}\n",
+      "/psp/player_5:\n  ros__parameters: {unum: 5}\n"],
+     "the params files have sections for 2 players in /psp (/psp/player_3, /psp/player_5): "
+     "say which this node is with --unum N"),
+    (["/psp/player_3:\n  ros__parameters: {unum: 5}\n"],
+     "section /psp/player_3 gives unum 5: a player's section is named for its own unum"),
+])
+def test_a_params_file_that_names_no_one_player_is_refused(tmp_path: Path, texts: list[str],
+                                                           words: str) -> None:
+    with pytest.raises(NodeConfigError) as err:
+        unum_from_sections(_sections(tmp_path, *texts), "/psp")
+    assert words in str(err.value)
