@@ -62,6 +62,12 @@ DEPENDENCIES: dict[str, Dependency] = {
         "rosgraph_msgs", "diagnostic_msgs", "visualization_msgs", "geometry_msgs",
         "psp_ros_msgs")},
 }
+# Modules of an optional extra (``pip install '.[EXTRA]'``): imported only where the
+# feature is used, declared in setup.py's extras_require, pinned in requirements.lock
+# (so the tests run them), and not in package.xml. import name -> (extra, distribution)
+OPTIONAL: dict[str, tuple[str, str]] = {
+    "supersuit": ("rl", "supersuit"),  # psp-ros bench env's vector env, examples/
+}
 # package.xml dependencies that nothing in psp_ros/ imports, and why they are there
 RUN_TIME_ONLY = {
     "rmw_fastrtps_cpp": "the RMW the nodes' transport settings and config/dds are for",
@@ -111,6 +117,16 @@ def install_requires() -> set[str]:
     raise AssertionError("setup.py has no install_requires")
 
 
+def extras_require() -> dict[str, set[str]]:
+    """setup.py's extras_require, extra -> distribution names (no versions), lower case."""
+    tree = ast.parse((ROOT / "setup.py").read_text())
+    for node in ast.walk(tree):
+        if isinstance(node, ast.keyword) and node.arg == "extras_require":
+            return {extra: {re.split(r"[<>=!~; \[]", r, maxsplit=1)[0].lower() for r in reqs}
+                    for extra, reqs in ast.literal_eval(node.value).items()}
+    return {}
+
+
 def locked() -> set[str]:
     """The distributions pinned in requirements.lock, lower case."""
     lines = (ROOT / "requirements.lock").read_text().splitlines()
@@ -120,7 +136,7 @@ def locked() -> set[str]:
 
 def test_every_import_is_in_the_mapping() -> None:
     unknown = {name: sorted(files) for name, files in imported_modules().items()
-               if name not in DEPENDENCIES}
+               if name not in DEPENDENCIES and name not in OPTIONAL}
     assert not unknown, (
         f"psp_ros/ imports modules no manifest declares: {unknown}; add each to "
         f"setup.py's install_requires and package.xml (a rosdep key of rosdistro), then "
@@ -131,6 +147,8 @@ def test_every_import_is_declared_in_package_xml() -> None:
     declared = package_xml_dependencies()
     comments = package_xml_comments()
     for name in imported_modules():
+        if name in OPTIONAL:
+            continue  # pip only: setup.py's extras_require
         dep = DEPENDENCIES[name]
         if dep.rosdep is None:
             assert dep.pip in comments, f"package.xml: say that {dep.pip} has no rosdep key"
@@ -142,7 +160,15 @@ def test_every_import_is_declared_in_package_xml() -> None:
 def test_every_import_is_declared_for_pip() -> None:
     requires, lock = install_requires(), locked()
     msg_package = ET.parse(ROOT / "msg_schemas" / "package.xml").getroot().findtext("name")
+    extras = extras_require()
     for name in imported_modules():
+        if name in OPTIONAL:
+            extra, dist = OPTIONAL[name]
+            assert dist in extras.get(extra, set()), \
+                f"setup.py extras_require[{extra!r}]: add {dist!r} ({name})"
+            assert dist not in requires, f"{dist} is optional: not in install_requires"
+            assert dist in lock, f"requirements.lock: pin {dist} (so the tests run it)"
+            continue
         dep = DEPENDENCIES[name]
         if dep.pip is not None:
             assert dep.pip in requires, f"setup.py install_requires: add {dep.pip!r} ({name})"
@@ -165,8 +191,11 @@ def test_every_declared_dependency_is_used_or_explained() -> None:
     for req in install_requires():
         assert by_pip.get(req) in imported, \
             f"install_requires has {req}, which psp_ros/ does not import"
-    stale = set(DEPENDENCIES) - set(imported)
+    stale = (set(DEPENDENCIES) | set(OPTIONAL)) - set(imported)
     assert not stale, f"DEPENDENCIES lists modules nothing imports: {sorted(stale)}"
+    optional = {dist for reqs in extras_require().values() for dist in reqs}
+    assert optional == {dist for _, dist in OPTIONAL.values()}, \
+        "every extras_require entry is an OPTIONAL import here, and the other way round"
     stale = set(RUN_TIME_ONLY) - set(package_xml_dependencies())
     assert not stale, f"RUN_TIME_ONLY lists what package.xml does not declare: {stale}"
 

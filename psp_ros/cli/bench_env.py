@@ -121,10 +121,8 @@ def aec_runner(cfg: SimConfig, form: str, seed_: int) -> Runner:
 
 def supersuit_runner(cfg: SimConfig, form: str, seed_: int, copies: int) -> Runner:
     """CleanRL's SuperSuit vector env; a batch of sampled actions per vector step."""
-    # supersuit is the optional extra `rl` (setup.py extras_require), not an install
-    # requirement: imported by name here, only when installed (test/test_manifests.py
-    # checks the imports of psp_ros/ against install_requires).
-    ss = importlib.import_module("supersuit")
+    import supersuit as ss  # the optional extra rl: only when installed (run() checks)
+
     from psp_ros.envs import SoccerParallelEnv
 
     env = SoccerParallelEnv(config=cfg, action_type=form)
