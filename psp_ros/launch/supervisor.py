@@ -40,11 +40,12 @@ import yaml
 
 from psp_ros.launch.config import MatchLaunchConfig, away_teams, unknown_team_text
 from psp_ros.launch.monitor import Monitor, another_match_before_start
-from psp_ros.launch.processes import Child, signal_group, stop_children
+from psp_ros.launch.processes import Child, exit_text, signal_group, stop_children
 from psp_ros.launch.report import report_match, report_part
 from psp_ros.ros import topics
 from psp_ros.ros.node_params import NodeParams, OpponentParams, PlayerParams, RefereeParams
 from psp_ros.ros.scheduling import SCHED_ENV
+from psp_ros.ros.shm import SHM_DIR
 from psp_ros.ros.topics import EXTERNAL
 from psp_ros.ros.transport import use_default_transport
 
@@ -60,6 +61,7 @@ class Launcher:
     json_line: bool = False  # end with the summary as one JSON line (--json)
     children: dict[str, Child] = field(default_factory=dict)
     opponents_started: int = 0
+    shm_dir: Path = SHM_DIR  # where Fast DDS keeps its shared-memory files
 
     def __post_init__(self) -> None:
         self._made_run_dir = not self.run_dir.exists()
@@ -335,15 +337,52 @@ class Launcher:
         if recorder is not None:
             stop_children([recorder], self.cfg.sigint_timeout, self.cfg.sigterm_timeout)
 
-    def remove_shm_leftovers(self) -> None:
-        """Remove the Fast DDS shared-memory files of processes that died (a crashed or
-        killed node's, this match's or an earlier one's: psp_ros.ros.shm); say how many."""
-        from psp_ros.ros.shm import SHM_DIR, remove_leftovers
+    def remove_shm_leftovers(self, before: bool = False) -> None:
+        """Remove the Fast DDS shared-memory files that no live process holds (psp_ros.ros.shm)
+        and say how many, and whose: ``before`` the nodes start, of processes that ended
+        earlier; at the end, of this match's nodes that did not close their participant
+        (``unclean_exits``), or else of processes outside the match. The files name no
+        process, so that is as much as can be told; a normal exit leaves none."""
+        from psp_ros.ros.shm import remove_leftovers
 
-        removed = remove_leftovers()
-        if removed:
-            self.say(f"shared memory: removed {removed} files that processes which died "
-                     f"had left in {SHM_DIR}")
+        removed = remove_leftovers(self.shm_dir)
+        if not removed:
+            return
+        where = f"shared memory: removed {removed} files in {self.shm_dir}"
+        if before:
+            self.say(f"{where} that processes which ended before this match had left (killed "
+                     f"or crashed, without closing their DDS participant)")
+            return
+        unclean = self.unclean_exits()
+        if unclean:
+            self.say(f"{where} that processes which died during the match had left; of this "
+                     f"match's nodes, {', '.join(unclean)}")
+        else:
+            self.say(f"{where} that processes outside this match left during it (killed or "
+                     f"crashed, without closing their DDS participant: a psp-ros command "
+                     f"stopped with kill -9, say); every node of this match closed its own")
+
+    def unclean_exits(self) -> list[str]:
+        """This match's node processes, restarted ones too, that ended without closing their
+        DDS participant (so may have left shared-memory files): killed by a signal (a crash,
+        the stop's SIGKILL), ended at once on a second signal, or with their middleware's
+        teardown cut short (``teardown_guard``); "player_3 (was killed by SIGKILL)"."""
+        from psp_ros.ros.runtime import TEARDOWN_CUT
+
+        found = []
+        for child in [*self._retired, *self.children.values()]:
+            code = child.proc.poll()
+            if code is None:
+                continue
+            if code < 0 or 128 < code < 160:
+                how = exit_text(code, child.log_path) if code < 0 else \
+                    f"ended at once with code {code}"
+            elif _log_says(child.log_path, TEARDOWN_CUT, "\nTimeout ("):  # (faulthandler's)
+                how = "its middleware's teardown was cut short"
+            else:
+                continue
+            found.append(f"{child.name} ({how})")
+        return found
 
     def _kill_all(self) -> None:
         for c in [*self.children.values(), *self._retired]:
@@ -376,6 +415,7 @@ class Launcher:
                     with contextlib.suppress(OSError):
                         self.run_dir.rmdir()
                 return 1, None
+            self.remove_shm_leftovers(before=True)
             self.start()
             self.say(f"run folder: {self.run_dir}  ({len(self.children)} processes)")
             monitor = Monitor(self, context)
@@ -437,3 +477,12 @@ class Launcher:
             self.status_stream.write("\r\x1b[K")
             self.status_stream.flush()
             self._status_shown = False
+
+
+def _log_says(log_path: Path, *words: str) -> bool:
+    """Whether a node's log holds one of ``words``."""
+    try:
+        text = log_path.read_text(errors="replace")
+    except OSError:
+        return False
+    return any(w in text for w in words)

@@ -59,6 +59,7 @@ _LOGGED_DROPS = 10  # a node logs its first bad world states, then one in a thou
 FLUSH_S = 1.0
 RECORDING_FLUSH_S = 4.0  # the same, when a recorder reads the match (flush_seconds)
 TEARDOWN_S = 8.0  # the middleware's teardown at a normal end: bounded (teardown_guard)
+TEARDOWN_CUT = "the middleware's teardown still runs"  # what a node says when it gives up on it
 STOP_GRACE_S = 10.0  # a stopped node process alive this long after the signal ends
 
 
@@ -912,8 +913,8 @@ def teardown_guard(prog: str, code: Callable[[], int],
     ``seconds`` (saying so on stderr); if even that cannot run (the hang holds the
     GIL), faulthandler prints every thread's stack and exits 1, ``seconds`` later."""
     def give_up() -> None:
-        sys.stderr.write(f"{prog}: the middleware's teardown still runs after {seconds:g} "
-                         f"s: exiting without it\n")
+        sys.stderr.write(f"{prog}: {TEARDOWN_CUT} after {seconds:g} s: exiting without "
+                         f"it\n")
         sys.stderr.flush()
         os._exit(code())
 

@@ -30,8 +30,10 @@ def test_crashed_player_is_respawned_and_the_match_is_unchanged(launch: Callable
     assert launcher.wait(timeout=180) == 0, launcher.output()[-3000:]
     assert "player_4 started again (1 of 2)" in launcher.output()
     assert children_of(run_dir)["player_4"] != victim
-    # The crashed player's Fast DDS files (shared memory: LOCALHOST) are gone with it.
-    assert "shared memory: removed" in launcher.output(), launcher.output()[-3000:]
+    # The crashed player's Fast DDS files (shared memory: LOCALHOST) are gone with it,
+    # said to be its own.
+    assert "that processes which died during the match had left; of this match's nodes, " \
+           "player_4 (was killed by SIGSEGV)" in launcher.output(), launcher.output()[-3000:]
     summary = read_summary(run_dir)
     assert summary["time_over"] is True and summary["cycles"] == CYCLES
     assert summary["misses"]["total"] == 0, summary["misses"]
