@@ -37,9 +37,18 @@ def ros_env(monkeypatch: pytest.MonkeyPatch) -> Iterator[dict[str, str]]:
         monkeypatch.setenv("ROS_DOMAIN_ID", str(domain_id))
         monkeypatch.setenv("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
         monkeypatch.setenv("PYTHONUNBUFFERED", "1")
+        # A graph daemon the test's verbs start ends with the test (below), and by
+        # itself if the run is killed.
+        monkeypatch.setenv("PSP_ROS_DAEMON_IDLE", "300")
+        monkeypatch.delenv("PSP_ROS_NO_DAEMON", raising=False)
         for var in ("ROS_STATIC_PEERS", "ROS_LOCALHOST_ONLY", "PSP_ROS_PARENT_PID"):
             monkeypatch.delenv(var, raising=False)
-        yield dict(os.environ)
+        try:
+            yield dict(os.environ)
+        finally:
+            from psp_ros.cli.daemon import stop
+
+            stop()  # before the domain is free for the next test
     # Over shared memory (LOCALHOST), a node the test killed leaves its Fast DDS files
     # in /dev/shm: remove what no live process holds (psp_ros.ros.shm).
     remove_leftovers()

@@ -50,6 +50,7 @@ def build_parser() -> argparse.ArgumentParser:
     from psp_ros.cli import (
         bag,
         bench,
+        daemon,
         experiment,
         launch,
         match,
@@ -66,12 +67,12 @@ def build_parser() -> argparse.ArgumentParser:
     )
     sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
     for module in (match, bench, plans, experiment, plan_values, launch, topic, param, team,
-                   bag):
+                   bag, daemon):
         module.register(sub)
     return parser
 
 
-_ROS_COMMANDS = ("launch", "swap-opponent", "topic", "node", "param", "team")
+_ROS_COMMANDS = ("launch", "swap-opponent", "topic", "node", "param", "team", "daemon")
 
 
 def uses_ros(args: argparse.Namespace) -> bool:
@@ -93,10 +94,34 @@ def command_words(args: argparse.Namespace) -> str:
 
 def main(argv: list[str] | None = None) -> int:
     try:
+        code = _served(sys.argv[1:] if argv is None else argv)
+        if code is not None:
+            return code
         return _main(argv)
     except KeyboardInterrupt:  # Ctrl-C while the commands' modules were still importing
         print("psp-ros: interrupted", file=sys.stderr)
         return 130
+
+
+def _served(argv: list[str]) -> int | None:
+    """A verb the graph daemon answers, parsed by a parser of the served verbs alone (a
+    usage error is refused here, as by the full parser) and run by the daemon: its exit
+    code; None when the full path is to answer (another command, or no daemon)."""
+    from psp_ros.cli import daemon
+
+    if not daemon.may_serve(argv):
+        return None
+    from psp_ros.cli import param, topic
+    from psp_ros.ros.transport import domain_id_problem
+
+    parser = CommandParser(prog="psp-ros")
+    sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
+    topic.register(sub)
+    param.register(sub)
+    args = parser.parse_args(argv)
+    if not daemon.served(args) or domain_id_problem() is not None:
+        return None  # (the full path says what is wrong with the domain)
+    return daemon.run_served(argv)
 
 
 def _main(argv: list[str] | None) -> int:
@@ -110,6 +135,25 @@ def _main(argv: list[str] | None) -> int:
         if problem:
             print(f"psp-ros {name}: error: {problem}", file=sys.stderr)
             return 2
+        from psp_ros.cli import daemon
+
+        if daemon.served(args):  # the graph daemon answers at once from its warm graph
+            code = daemon.run_served(sys.argv[1:] if argv is None else argv)
+            if code is not None:
+                return code
+    from psp_ros.cli import topic
+
+    topic.defer_teardown()
+    code = 1
+    try:
+        code = _run(args, name)
+        return code
+    finally:
+        topic.close_graphs(code)
+
+
+def _run(args: argparse.Namespace, name: str) -> int:
+    """The command's function, its user errors as one line with exit code 2."""
     try:
         return int(args.func(args) or 0)
     except (ConfigError, ValueError) as exc:

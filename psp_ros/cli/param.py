@@ -18,6 +18,7 @@ from __future__ import annotations
 import argparse
 import difflib
 import sys
+import time
 from collections.abc import Callable
 from typing import Any
 
@@ -29,6 +30,7 @@ from psp_ros.cli.topic import (
     Graph,
     GraphError,
     add_namespace_option,
+    add_no_daemon_option,
     find_node,
     graph,
     is_hidden,
@@ -55,8 +57,9 @@ def register(sub: argparse._SubParsersAction) -> None:
                        help="seconds of discovery before asking (default 1)")
         p.add_argument("--timeout", type=positive_float, default=DEFAULT_TIMEOUT,
                        help="wait at most S seconds for the node's parameter services and "
-                            f"for each answer (default {DEFAULT_TIMEOUT:g})")
+                            f"for its answers, in all (default {DEFAULT_TIMEOUT:g})")
         add_namespace_option(p)
+        add_no_daemon_option(p)
 
     p = verbs.add_parser("list", help="the parameter names of a node (of every node, "
                                       "without NODE)")
@@ -93,21 +96,25 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 
 class _Client:
-    """Parameter requests to one node, each bounded by ``timeout`` s."""
+    """Parameter requests to one node, all of them within ``timeout`` s (from
+    ``deadline`` on, if given: the verb's own, which finding the node counts against)."""
 
-    def __init__(self, g: Graph, node: str, timeout: float) -> None:
-        from rclpy.parameter_client import AsyncParameterClient
-
+    def __init__(self, g: Graph, node: str, timeout: float,
+                 deadline: float | None = None) -> None:
         self.g, self.node, self.timeout = g, node, timeout
-        self.client = AsyncParameterClient(g.node, node)
-        if not self.client.wait_for_services(timeout_sec=timeout):
+        self.deadline = time.monotonic() + timeout if deadline is None else deadline
+        self.client = g.param_client(node)
+        if not self.client.wait_for_services(timeout_sec=self.left()):
             raise GraphError(f"node {node} does not answer parameter requests (its "
                              f"parameter services were not found within {timeout:g} s)")
 
+    def left(self) -> float:
+        return max(0.0, self.deadline - time.monotonic())
+
     def call(self, future: Any, what: str) -> Any:
-        if not self.g.spin_until(future, self.timeout) or future.result() is None:
+        if not self.g.spin_until(future, self.left()) or future.result() is None:
             raise GraphError(f"node {self.node} did not answer the {what} request within "
-                             f"{self.timeout:g} s")
+                             f"--timeout {self.timeout:g} s")
         return future.result()
 
     def names(self) -> list[str]:
@@ -150,8 +157,12 @@ def _run(args: argparse.Namespace, body: Callable[[Graph], int]) -> int:
 
 def _run_on_node(args: argparse.Namespace, body: Callable[[_Client], int]) -> int:
     """``_run`` for a verb about one node (``args.node``): ``body`` gets its client."""
-    return _run(args, lambda g: body(_Client(
-        g, find_node(g, args.node, args.timeout, args.namespace), args.timeout)))
+    def on_graph(g: Graph) -> int:
+        deadline = time.monotonic() + args.timeout  # the node found and answering
+        fq = find_node(g, args.node, args.timeout, args.namespace)
+        return body(_Client(g, fq, args.timeout, deadline))
+
+    return _run(args, on_graph)
 
 
 def param_list(args: argparse.Namespace) -> int:

@@ -35,17 +35,24 @@ _SETTLE_STEP_S = 0.25
 _SETTLE_LIMIT_S = 8.0
 _NODE_INFO_QUIET_S = 1.0
 _ANNOUNCE_WAIT_S = 1.0  # echo/hz: a wait for a topic longer than this is announced
+# In the graph daemon, whose discovery is current: how long a node not (yet) on its
+# graph is waited for, and how long a node's endpoints must stay the same for node info.
+WARM_FIND_S = 0.5
+WARM_QUIET_S = 0.2
 
 
 def register(sub: argparse._SubParsersAction) -> None:
     t = sub.add_parser("topic", help="inspect topics of the live graph (list, info, echo, hz)")
     verbs = t.add_subparsers(dest="verb", required=True, metavar="{list,info,echo,hz}")
 
-    def common(p: argparse.ArgumentParser, listing: bool = False) -> None:
+    def common(p: argparse.ArgumentParser, listing: bool = False, served: bool = True
+               ) -> None:
         p.add_argument("--spin-time", type=nonneg_float, default=DEFAULT_SPIN_TIME,
                        help="seconds of discovery before answering (default 1; list, "
                             "info and node list then wait until the graph is stable)")
         add_namespace_option(p, listing)
+        if served:
+            add_no_daemon_option(p)
 
     p = verbs.add_parser("list", help="topics of the live graph (-t: with their types)")
     p.add_argument("-t", "--show-types", action="store_true", help="show each topic's type")
@@ -69,7 +76,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--timeout", type=nonneg_float, default=None,
                    help="give up (exit 1) when no message arrived within S seconds")
     p.add_argument("--no-arr", action="store_true", help="do not print array contents")
-    common(p)
+    common(p, served=False)
     p.set_defaults(func=topic_echo)
 
     p = verbs.add_parser("hz", help="the rate at which a topic is published")
@@ -81,7 +88,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--timeout", type=nonneg_float, default=None,
                    help="give up (exit 1) when the topic has not appeared, or no message "
                         "arrived, within S seconds")
-    common(p)
+    common(p, served=False)
     p.set_defaults(func=topic_hz)
 
     n = sub.add_parser("node", help="inspect nodes of the live graph")
@@ -119,6 +126,33 @@ def add_namespace_option(p: argparse.ArgumentParser, listing: bool = False) -> N
                    if listing else f"the match's namespace (default {NAMESPACE}; "
                                    f"psp-ros launch --namespace): names without a leading "
                                    f"/ are looked up in it")
+
+
+# The longest a graph verb runs beyond its --spin-time and --timeout (docs/ros.md,
+# Inspector): the graph daemon started (or this process's middleware), discovery
+# settling, and the bounded teardown.
+VERB_MARGIN_S = 20.0 + _SETTLE_LIMIT_S + 5.0
+
+
+def verb_bound(argv: tuple[str, ...] | list[str]) -> float:
+    """The documented bound of ``psp-ros ARGV`` (a graph verb): --spin-time + --timeout
+    (node info and param: 10 s unless given; the others wait for nothing) +
+    VERB_MARGIN_S."""
+    words = list(argv)
+
+    def value(flag: str, default: float) -> float:
+        return float(words[words.index(flag) + 1]) if flag in words else default
+
+    waits = tuple(words[:2]) in {("node", "info")} or words[:1] == ["param"]
+    return (value("--spin-time", DEFAULT_SPIN_TIME) + value("--timeout", 10.0 if waits else 0.0)
+            + VERB_MARGIN_S)
+
+
+def add_no_daemon_option(p: argparse.ArgumentParser) -> None:
+    """``--no-daemon`` of a verb the graph daemon answers (psp_ros.cli.daemon)."""
+    p.add_argument("--no-daemon", action="store_true",
+                   help="join the graph from this process instead of asking the graph "
+                        "daemon (slower: discovery starts from scratch)")
 
 
 def match_namespace(args: argparse.Namespace) -> str:
@@ -203,7 +237,7 @@ def find_node(g: Graph, name: str, timeout: float, namespace: str | None = None)
     """Node ``name``'s fully qualified name once discovery has found it (``timeout`` s at
     most; then GraphError, naming the nodes that were found); ``namespace``: as
     ``resolve_node``'s."""
-    deadline = time.monotonic() + timeout
+    deadline = time.monotonic() + (min(timeout, WARM_FIND_S) if g.warm else timeout)
     while True:
         try:
             return resolve_node(name, node_names(g.node), namespace)
@@ -215,11 +249,29 @@ def find_node(g: Graph, name: str, timeout: float, namespace: str | None = None)
 
 # --- a short-lived graph participant ------------------------------------------------------
 class Graph:
-    """A hidden node and an executor on a context of its own; ``spin(s)`` is bounded."""
+    """A hidden node and an executor on a context of its own; ``spin(s)`` is bounded.
 
-    def __init__(self, node: Any, executor: Any) -> None:
+    ``warm``: the graph daemon's, whose discovery has run all along; a verb then answers
+    from what it knows instead of waiting for discovery to find more.
+    """
+
+    def __init__(self, node: Any, executor: Any, warm: bool = False) -> None:
         self.node = node
         self.executor = executor
+        self.warm = warm
+        self._param_clients: dict[str, Any] = {}
+
+    def param_client(self, node: str) -> Any:
+        """An rclpy AsyncParameterClient of ``node``; the daemon keeps them (their
+        service endpoints stay matched, so the next request is answered at once)."""
+        from rclpy.parameter_client import AsyncParameterClient
+
+        client = self._param_clients.get(node)
+        if client is None:
+            client = AsyncParameterClient(self.node, node)
+            if self.warm:
+                self._param_clients[node] = client
+        return client
 
     def spin(self, seconds: float) -> None:
         from rclpy.task import Future
@@ -300,13 +352,58 @@ class Graph:
         return found.result() if found.done() else None
 
 
+# The graph daemon's own participant, while it runs a verb (psp_ros.cli.daemon_server):
+# ``graph()`` then yields it, warm, instead of joining the graph afresh.
+_shared: Graph | None = None
+# Teardowns of graphs a verb has left, run by ``close_graphs`` once its exit code is
+# known (``defer_teardown``), so that a teardown that hangs ends the process with it.
+_pending: list[Callable[[], None]] | None = None
+GRAPH_TEARDOWN_S = 5.0  # a verb's teardown of its participant takes this long at most
+
+
+def share_graph(g: Graph | None) -> None:
+    """Make ``graph()`` yield ``g`` (the daemon's warm participant); None: stop."""
+    global _shared
+    _shared = g
+
+
+def defer_teardown() -> None:
+    """From now on ``graph()`` leaves its teardown to ``close_graphs`` (psp-ros's main)."""
+    global _pending
+    if _pending is None:
+        _pending = []
+
+
+def close_graphs(code: int) -> None:
+    r"""Tear down the graphs the verb used, each bounded by GRAPH_TEARDOWN_S: a
+    middleware teardown that hangs (seen once in a few hundred ``param get``\ s, after
+    the answer was printed) ends the process with the verb's ``code`` instead of holding
+    it until someone kills it."""
+    global _pending
+    from psp_ros.ros.runtime import teardown_guard
+
+    pending, _pending = _pending or [], None
+    if not pending:
+        return
+    for stream in (sys.stdout, sys.stderr):
+        with contextlib.suppress(Exception):
+            stream.flush()
+    for close in reversed(pending):
+        with teardown_guard("psp-ros", lambda: code, GRAPH_TEARDOWN_S):
+            close()
+
+
 @contextlib.contextmanager
 def graph(spin_time: float, settle: str = "", node_name: str = "",
           namespace: str = "/") -> Iterator[Graph]:
     """A graph participant (a hidden node, ``node_name`` or ``_psp_ros_cli_<pid>``, in
     ``namespace``: a match's, for a verb that names its topics relative to it) for
     ``spin_time`` s of discovery; with ``settle`` (the command's words, for its
-    warning) until the graph stops changing."""
+    warning) until the graph stops changing. In the graph daemon: its own participant,
+    whose discovery is current already."""
+    if _shared is not None and not node_name and namespace == "/":
+        yield _shared
+        return
     import rclpy
     from rclpy.signals import SignalHandlerOptions
 
@@ -330,11 +427,17 @@ def graph(spin_time: float, settle: str = "", node_name: str = "",
                   f"(run the command again)", file=sys.stderr, flush=True)
         yield g
     finally:
-        with contextlib.suppress(Exception):
-            executor.shutdown()
-        with contextlib.suppress(Exception):
-            node.destroy_node()
-        rclpy.try_shutdown(context=context)
+        def close() -> None:
+            with contextlib.suppress(Exception):
+                executor.shutdown()
+            with contextlib.suppress(Exception):
+                node.destroy_node()
+            rclpy.try_shutdown(context=context)
+
+        if _pending is None:
+            close()
+        else:
+            _pending.append(close)
 
 
 def resolve_topic(topic: str, namespace: str | None = None) -> str:
@@ -571,6 +674,7 @@ def node_list(args: argparse.Namespace) -> int:
 def node_info(args: argparse.Namespace) -> int:
     """``ros2 node info``'s sections: each endpoint's name and type, sorted."""
     with graph(args.spin_time) as g:
+        deadline = time.monotonic() + args.timeout
         try:
             fq = find_node(g, args.node, args.timeout, args.namespace)
         except GraphError as exc:
@@ -581,7 +685,8 @@ def node_info(args: argparse.Namespace) -> int:
         # The endpoints come with the node's discovery data, after its name and one by
         # one on a loaded machine: answer once they have not changed for a second
         # (within --timeout).
-        g.settle(_NODE_INFO_QUIET_S, args.timeout,
+        g.settle(WARM_QUIET_S if g.warm else _NODE_INFO_QUIET_S,
+                 max(0.0, deadline - time.monotonic()),
                  signature=lambda: _node_endpoints(g, name, ns))
         print(fq)
         for title, endpoints in _node_endpoints(g, name, ns):
