@@ -213,8 +213,9 @@ def bag_record(args: argparse.Namespace) -> int:
                       f"{', '.join(never)} (psp-ros topic list shows what is there)",
                       file=sys.stderr)
             if not any(c.messages for c in recorder.counts.values()):
-                print(f"psp-ros bag record: warning: no message was recorded. "
-                      f"{graph_advice()}", file=sys.stderr)
+                print(f"psp-ros bag record: error: no message was recorded (the bag is "
+                      f"empty). {graph_advice()}", file=sys.stderr)
+                return 1  # nothing found
     finally:
         for s, handler in previous.items():
             signal.signal(s, handler)

@@ -67,8 +67,9 @@ def register(sub: argparse._SubParsersAction) -> None:
                                    "start NAME in its place; the match goes on.")
     s.add_argument("name", help="team of the new opponent (e.g. opp_b), or external: your "
                                 "own opponent node (examples/opponent_node.py)")
-    s.add_argument("--timeout", type=float, default=20.0,
-                   help="seconds to wait for the launcher (default 20)")
+    s.add_argument("--timeout", type=float, default=10.0,
+                   help="seconds to wait for the launcher to be found and to answer, in "
+                        "all (default 10)")
     add_namespace_option(s)
     s.set_defaults(func=run_swap)
 
@@ -106,9 +107,6 @@ def run_launch(args: argparse.Namespace) -> int:
                         json_line=args.json)
     code, _ = launcher.run()
     return code
-
-
-_SWAP_FIND_LAUNCHER_S = 8.0  # discovery of a running launcher, on a loaded machine
 
 
 def run_swap(args: argparse.Namespace) -> int:
@@ -149,22 +147,14 @@ def run_swap(args: argparse.Namespace) -> int:
 
         node.create_timer(0.05, check)
         deadline = time.monotonic() + args.timeout
-        # No launcher node on the graph after discovery has had its time: no match, so
-        # say so then rather than at the end of --timeout.
-        waited = min(args.timeout, _SWAP_FIND_LAUNCHER_S)
-        found = spin_until(executor, ready, waited)
-        launcher = topics.qualified(topics.LAUNCHER_NODE, ns)
-        if not found and waited < args.timeout and launcher in node_names(node):
-            waited = args.timeout  # a launcher is there: wait for its topics to match
-            found = spin_until(executor, ready, max(0.0, deadline - time.monotonic()))
-        if not found:
+        if not spin_until(executor, ready, args.timeout):
             from psp_ros.cli.topic import graph_advice
 
             print("psp-ros swap-opponent: error: no launcher found on "
-                  f"{topics.qualified(topics.SWAP_REQUEST, ns)} within {waited} s."
+                  f"{topics.qualified(topics.SWAP_REQUEST, ns)} within {args.timeout:g} s."
                   f"{matches_text(node_names(node), ns)} {graph_advice()}",
                   file=sys.stderr)
-            return 2
+            return 1
         pub.publish(String(data=args.name))
         if not spin_until(executor, answer, max(0.1, deadline - time.monotonic())):
             print("psp-ros swap-opponent: error: the launcher did not answer within "

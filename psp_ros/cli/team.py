@@ -6,8 +6,8 @@ once), waits until every player has
 reported and a decision index common to all is known (bounded by ``--timeout``),
 then prints one row per player (decision index, plan, stage, theta, digest) and a
 last line saying whether all agree: the same decision index and the same learner
-digest. Exit 0 if they agree, 1 if they do not (or some never reported), 2 if no
-status arrived at all.
+digest. Exit 0 if they agree, 1 if they do not, if some never reported, or if no
+status arrived at all (the exit codes of every verb: docs/ros.md, Inspector).
 """
 
 from __future__ import annotations
@@ -40,8 +40,8 @@ def register(sub: argparse._SubParsersAction) -> None:
     p = verbs.add_parser(
         "status", help="each player's decision index, plan, theta and digest; do they agree?",
         description="Read every player's PlanStatus and check that the 11 learners agree "
-                    "(same decision index and digest). Exit 0 if they agree, 1 if not, 2 "
-                    "if no status arrived.")
+                    "(same decision index and digest). Exit 0 if they agree, 1 if not "
+                    "or if no status arrived.")
     p.add_argument("--timeout", type=positive_float, default=DEFAULT_TIMEOUT,
                    help=f"seconds to wait for the statuses once on the graph (default "
                         f"{DEFAULT_TIMEOUT:g}; joining the graph and leaving it add a "
@@ -122,7 +122,7 @@ def team_status(args: argparse.Namespace) -> int:
         where = topics.qualified(topics.player_status(1), ns).replace("_1/", "_N/")
         print(f"psp-ros team status: error: no PlanStatus on {where} within "
               f"{args.timeout:g} s.{matches_text(running, ns)} {advice}", file=sys.stderr)
-        return 2
+        return 1
     statuses = board.snapshot()
     agreement = Agreement(board.expected, statuses)
     print(format_table(statuses, agreement))

@@ -135,8 +135,8 @@ def test_inspector_sees_the_live_match(launch: Callable, ros_env: dict[str, str]
     quiet = tmp_path / "silent"
     made = cli(ros_env, "bag", "record", "/psp/launcher/swap_result", "--duration", "1",
                "--wait", "2", "-o", str(quiet), timeout=90)
-    assert made.returncode == 0, made.stderr
-    assert "no message was recorded" in made.stderr, made.stderr
+    assert made.returncode == 1, made.stderr  # nothing found: an empty bag
+    assert "error: no message was recorded (the bag is empty)" in made.stderr, made.stderr
     with Reader(quiet) as reader:
         assert reader.message_count == 0
 

@@ -76,7 +76,7 @@ def test_two_matches_share_a_domain_under_two_namespaces(
            f"--namespace)" in nowhere.stderr, nowhere.stderr
 
     swap = cli(ros_env, "swap-opponent", "opp_b", "--namespace", "/m3", "--timeout", "5")
-    assert swap.returncode == 2
+    assert swap.returncode == 1
     assert "no launcher found on /m3/launcher/swap" in swap.stderr, swap.stderr
 
     for proc in (first, second):

@@ -134,7 +134,7 @@ def test_a_learning_match_stopped_by_hand_leaves_its_policies(
 @pytest.mark.ros
 def test_team_status_without_a_match(ros_env: dict[str, str]) -> None:
     result = cli(ros_env, "team", "status", "--timeout", "1.5")
-    assert result.returncode == 2, result.stdout + result.stderr
+    assert result.returncode == 1, result.stdout + result.stderr  # nothing found
     assert "no PlanStatus on /psp/left/player_N/psp_status within 1.5 s" in result.stderr
     assert "home: psp" in result.stderr and "ROS_DOMAIN_ID" in result.stderr
     assert "Traceback" not in result.stderr

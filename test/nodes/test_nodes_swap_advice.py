@@ -26,10 +26,10 @@ def test_swap_without_a_match_says_where_the_match_should_be(ros_env: dict[str, 
     result = subprocess.run(python_module("psp_ros.cli.main", "swap-opponent", "opp_b",
                                           "--timeout", "1"),
                             env=ros_env, capture_output=True, text=True, timeout=60)
-    assert result.returncode == 2, result.stderr
+    assert result.returncode == 1, result.stderr  # nothing found
     domain = ros_env["ROS_DOMAIN_ID"]
     assert result.stderr.strip() == (
         "psp-ros swap-opponent: error: no launcher found on /psp/launcher/swap within "
-        f"1.0 s. Check that a match is running (psp-ros launch), in this ROS_DOMAIN_ID "
+        f"1 s. Check that a match is running (psp-ros launch), in this ROS_DOMAIN_ID "
         f"({domain}), with the same ROS_AUTOMATIC_DISCOVERY_RANGE; `psp-ros topic list` "
         f"shows what is on the graph.")
