@@ -19,7 +19,7 @@ from psp_ros.sim.state import CYCLES_PER_SECOND, N_PLAYERS, Commands
 def register(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser("bench", help="measure speed (cycles per second)")
     which = p.add_subparsers(dest="which", required=True,
-                             metavar="{headless,distributed,network,soak,env}")
+                             metavar="{headless,distributed,network,soak,env,inspector}")
     h = which.add_parser("headless", help="a full 11-v-11 non-planning vs OppA match, one "
                          "core, against the referee and physics alone")
     h.add_argument("--seconds", type=positive_float, default=600.0,
@@ -40,6 +40,11 @@ def register(sub: argparse._SubParsersAction) -> None:
     s = which.add_parser("soak", help="RSS and open fds of every node process of a long "
                          "distributed PSP match: growth from a fifth of the match to its end")
     bench_soak.add_arguments(s)
+    from psp_ros.cli import bench_inspector
+
+    i = which.add_parser("inspector", help="seconds per topic/node/param verb, through the "
+                         "graph daemon and without it, beside a running match")
+    bench_inspector.add_arguments(i)
     from psp_ros.cli import bench_env
 
     e = which.add_parser("env", help="steps/s of the PettingZoo env (Parallel, AEC, "

@@ -8,10 +8,14 @@ Three figures, each a real launched match (referee + players + opponent):
     its ``transport`` says what carried the data (``transport_in_use``).
 
 On a shared machine one run says little: the rate of the same graph moves by a third
-from one minute to the next. ``--repeat N`` runs the three graphs N times, interleaved
-(a, b, c, a, b, c, ...), so that every round sees the same conditions; the JSON then
-gives each graph's median (and its best and every run), and b/a as the median of the
-rounds' own ratios.
+from one minute to the next. The three graphs run ``--repeat`` times (3 by default),
+interleaved (a, b, c, a, b, c, ...), so that every round sees the same conditions; the
+JSON gives each graph's median (and its best and every run), and b/a as the median of
+the rounds' own ratios.
+
+``--daemon`` adds (d), the full system again with the graph daemon on its graph
+(psp_ros.cli.daemon) and a ``node list`` through it every second, in every round: d/b,
+the median of the rounds' ratios, says whether the daemon slows a match.
 """
 
 from __future__ import annotations
@@ -32,9 +36,12 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     """Options of ``psp-ros bench distributed`` (registered by psp_ros.cli.bench)."""
     p.add_argument("--cycles", type=int, default=2000,
                    help="cycles per measurement (default 2000)")
-    p.add_argument("--repeat", type=int, default=1,
-                   help="rounds of the three graphs, interleaved (default 1); the figures "
-                        "are then the medians")
+    p.add_argument("--repeat", type=int, default=3,
+                   help="rounds of the graphs, interleaved (default 3); the figures are the "
+                        "medians, b/a the median of the rounds' ratios")
+    p.add_argument("--daemon", action="store_true",
+                   help="also (d): the full system with the graph daemon running and asked "
+                        "every second (d/b: does it slow the match?)")
     p.add_argument("--node-scheduling", choices=("batch", "normal"), default="batch",
                    help="policy of the player and opponent processes (default batch; "
                         "docs/performance.md)")
@@ -63,17 +70,47 @@ def transport_in_use(env: dict[str, str] | None = None) -> str:
     return env.get(TRANSPORTS_ENV, DEFAULT_TRANSPORTS)
 
 
-def measure(name: str, run_dir: Path, **cfg: Any) -> dict[str, Any]:
-    """Launch one match quietly and return the referee's summary."""
+def measure(name: str, run_dir: Path, with_daemon: bool = False, **cfg: Any
+            ) -> dict[str, Any]:
+    """Launch one match quietly and return the referee's summary; ``with_daemon``: the
+    graph daemon runs meanwhile and answers a ``node list`` every second."""
     from psp_ros.launch.config import load_match_config
     from psp_ros.launch.supervisor import Launcher
 
     launcher = Launcher(load_match_config(None, **cfg), run_dir / name, out=io.StringIO(),
                         status_stream=None)
-    code, summary = launcher.run()
+    if not with_daemon:
+        code, summary = launcher.run()
+    else:
+        code, summary = _with_daemon(launcher.run)
     if code != 0 or summary is None:
         raise RuntimeError(f"bench run {name!r} failed (exit {code}); see {run_dir / name}")
     return summary
+
+
+def _with_daemon(play: Any) -> Any:
+    """``play()`` with the graph daemon started before and stopped after, asked for the
+    node list every second meanwhile (as a user watching the match would)."""
+    import threading
+
+    from psp_ros.cli import daemon
+
+    if daemon.start() is None:
+        raise RuntimeError(f"the graph daemon did not start; its log: {daemon.log_path()}")
+    done = threading.Event()
+
+    def ask() -> None:
+        while not done.wait(1.0):
+            daemon.request({"op": "run", "argv": ["node", "list"]}, 30.0)
+
+    asker = threading.Thread(target=ask, daemon=True)
+    asker.start()
+    try:
+        return play()
+    finally:
+        done.set()
+        asker.join(timeout=35.0)
+        daemon.stop()
 
 
 def run(args: argparse.Namespace) -> int:
@@ -91,25 +128,29 @@ def run(args: argparse.Namespace) -> int:
         "players_in_one_process": {**common, "home": args.home, "away": args.away,
                                    "players_per_process": 11},
     }
+    if args.daemon:
+        cases["full_with_daemon"] = cases["full_13_processes"]
     from psp_ros.launch.config import check_config, load_match_config
 
     for cfg in cases.values():  # a bad team name is one error now, not after a graph ran
         check_config(load_match_config(None, **cfg))
     runs: dict[str, list[float]] = {k: [] for k in cases}
     misses: dict[str, int] = dict.fromkeys(cases, 0)
+    print(f"bench distributed: {args.repeat} round(s) of {len(cases)} graphs, "
+          f"{args.cycles} cycles each, interleaved", flush=True)
     with tempfile.TemporaryDirectory(prefix="psp_bench_") as tmp:
         root = args.run_dir or Path(tmp)
         for round_ in range(args.repeat):
             for label, cfg in cases.items():
                 name = label if args.repeat == 1 else f"{label}_{round_ + 1}"
-                s = measure(name, root, **cfg)
+                s = measure(name, root, with_daemon=label == "full_with_daemon", **cfg)
                 runs[label].append(float(s["cycles_per_second"]))
                 misses[label] += int(s["misses"]["total"])
                 where = "" if args.repeat == 1 else f"round {round_ + 1}/{args.repeat}  "
                 print(f"{where}{label:24s} {runs[label][-1]:8.1f} cycles/s  ({s['cycles']} "
                       f"cycles, {s['wall_seconds']} s, misses {s['misses']['total']})",
                       flush=True)
-    a, b, c = (statistics.median(runs[k]) for k in cases)
+    a, b, c = (statistics.median(runs[k]) for k in list(cases)[:3])
     ratios = [rb / ra for ra, rb in zip(runs["transport_ceiling"], runs["full_13_processes"],
                                         strict=True) if ra]
     result: dict[str, Any] = {
@@ -123,9 +164,17 @@ def run(args: argparse.Namespace) -> int:
         # (b) and (c): which teams they played (a plays idle against idle)
         "home": args.home, "away": args.away,
     }
+    if args.daemon:
+        d_ratios = [rd / rb for rb, rd in zip(runs["full_13_processes"],
+                                              runs["full_with_daemon"], strict=True) if rb]
+        result["d_full_with_daemon_cycles_per_s"] = round(
+            statistics.median(runs["full_with_daemon"]), 1)
+        result["d_over_b"] = round(statistics.median(d_ratios), 3)
     if args.repeat > 1:
         print(f"medians of {args.repeat} rounds: a {a:.1f}, b {b:.1f}, c {c:.1f} cycles/s; "
-              f"b/a {result['b_over_a']}", flush=True)
+              f"b/a {result['b_over_a']}"
+              + (f"; d {result['d_full_with_daemon_cycles_per_s']:.1f}, d/b "
+                 f"{result['d_over_b']}" if args.daemon else ""), flush=True)
         result["best"] = {k: max(v) for k, v in runs.items()}
         result["runs"] = runs
     print(json.dumps(result))

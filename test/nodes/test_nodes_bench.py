@@ -28,14 +28,15 @@ def test_repeated_rounds_give_medians_and_the_rounds_own_ratio(monkeypatch, caps
     rates = iter([400.0, 200.0, 600.0, 300.0, 225.0, 500.0, 450.0, 270.0, 700.0])
     seen: list[tuple[str, int]] = []
 
-    def fake_measure(name, run_dir, **cfg):
+    def fake_measure(name, run_dir, with_daemon=False, **cfg):
+        assert not with_daemon
         seen.append((name, cfg["players_per_process"]))
         assert cfg["node_scheduling"] == "normal"
         return {"cycles_per_second": next(rates), "cycles": cfg["max_cycles"],
                 "wall_seconds": 1.0, "misses": {"total": 1 if name.startswith("full") else 0}}
 
     monkeypatch.setattr(bench, "measure", fake_measure)
-    args = argparse.Namespace(cycles=500, repeat=3, seed=1, home="psp",
+    args = argparse.Namespace(cycles=500, repeat=3, seed=1, home="psp", daemon=False,
                               away="opp_b", run_dir=None, node_scheduling="normal")
     assert bench.run(args) == 0
     out = json.loads(capsys.readouterr().out.strip().splitlines()[-1])
@@ -58,6 +59,38 @@ def test_repeat_must_be_positive() -> None:
     from psp_ros.cli import bench_distributed as bench
 
     args = argparse.Namespace(cycles=500, repeat=0, seed=1, home="non-planning",
-                              away="opp_a", run_dir=None, node_scheduling="batch")
+                              away="opp_a", run_dir=None, node_scheduling="batch",
+                              daemon=False)
     with pytest.raises(ValueError, match="--repeat must be >= 1"):
         bench.run(args)
+
+
+def test_three_rounds_by_default_and_the_daemon_round_gives_d_over_b(monkeypatch,
+                                                                    capsys) -> None:
+    """--daemon adds the full graph with the graph daemon beside it to every round; d/b
+    is the median of the rounds' own ratios (0.9, 1.0, 0.8)."""
+    from psp_ros.cli import bench_distributed as bench
+    from psp_ros.cli.main import build_parser
+
+    args = build_parser().parse_args(["bench", "distributed", "--daemon"])
+    assert args.repeat == 3 and args.daemon
+    rates = iter([400.0, 200.0, 600.0, 180.0, 300.0, 250.0, 500.0, 250.0,
+                  450.0, 300.0, 700.0, 240.0])
+    daemon_rounds: list[str] = []
+
+    def fake_measure(name, run_dir, with_daemon=False, **cfg):
+        if with_daemon:
+            daemon_rounds.append(name)
+            assert cfg["players_per_process"] == 1 and cfg["home"] == "psp"
+        return {"cycles_per_second": next(rates), "cycles": cfg["max_cycles"],
+                "wall_seconds": 1.0, "misses": {"total": 0}}
+
+    monkeypatch.setattr(bench, "measure", fake_measure)
+    assert bench.run(args) == 0
+    out = capsys.readouterr().out.strip().splitlines()
+    assert out[0] == "bench distributed: 3 round(s) of 4 graphs, 2000 cycles each, interleaved"
+    result = json.loads(out[-1])
+    assert daemon_rounds == ["full_with_daemon_1", "full_with_daemon_2", "full_with_daemon_3"]
+    assert result["d_over_b"] == 0.9
+    assert result["d_full_with_daemon_cycles_per_s"] == 240.0
+    assert result["b_full_13_processes_cycles_per_s"] == 250.0
