@@ -6,7 +6,7 @@ import argparse
 import signal
 import sys
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Iterable
 from pathlib import Path
 from typing import TextIO
 
@@ -19,16 +19,21 @@ from psp_ros.experiments.runner import (
     RunResult,
     plan_runs,
     run_experiment,
+    start_policy,
 )
 from psp_ros.experiments.spec import (
     DEFAULT_PLAYERS_PER_PROCESS,
     SHORT_RUN_WINDOWS,
     ExperimentSpec,
+    Method,
     known_specs,
     load_spec,
     spec_path,
 )
 from psp_ros.experiments.stats import hours_text, write_outputs
+from psp_ros.learning.checkpoint import saved_steps
+from psp_ros.learning.config import theta_stays_note as learning_theta_stays_note
+from psp_ros.learning.config import theta_updates
 from psp_ros.plans.errors import PlanError
 from psp_ros.sim.state import CYCLES_PER_SECOND
 
@@ -78,17 +83,27 @@ def fitted_window(spec_window: float, hours: float | None,
                     f"(--window-minutes to choose)")
 
 
-def theta_stays_note(spec: ExperimentSpec) -> str | None:
-    """A note when the runs are too short for a psp learner to update theta even once."""
-    if not any(m.team == "psp" for m in spec.methods):
-        return None
+def theta_stays_note(spec: ExperimentSpec, runs: Iterable[tuple[Method, int]],
+                     results_root: Path) -> str | None:
+    """A note when the ``runs`` (method, seed) to play include psp runs too short for
+    the learner to update theta even once, counting its steps as the learner does: a
+    method that starts from a legacy policy (``policy_from``, found under
+    ``results_root``) counts on from the policy's steps, so a run that alone would be
+    too short may still update theta (``theta_updates``)."""
     learner = spec.learner_config()
-    every = learner.update_every
-    if learner.time_index != "cycle" or spec.cycles >= every:  # decisions: cannot tell
+    stuck: dict[str, int] = {}  # method: the steps its policy had taken before
+    for method, seed in runs:
+        if method.team != "psp":
+            continue
+        policy = start_policy(method, seed, results_root)
+        before = 0 if policy is None else saved_steps(policy)
+        if theta_updates(learner, spec.cycles, before) == 0:
+            stuck.setdefault(method.name, before)
+    if not stuck:
         return None
-    return (f"runs of {spec.cycles} cycles are shorter than the learner's update_every "
-            f"({every} cycles, config/learning.yaml): psp's theta will not move, and it "
-            f"plays as planning without learning")
+    before = next(iter(stuck.values()))
+    note = learning_theta_stays_note(learner, spec.cycles, before, what="a run")
+    return f"{'methods' if len(stuck) > 1 else 'method'} {', '.join(stuck)}: {note}"
 
 
 def tail_note(spec: ExperimentSpec) -> str | None:
@@ -180,12 +195,12 @@ def run(args: argparse.Namespace) -> int:
     spec = base.scaled(args.hours, args.seeds, window)
     out = args.out or Path("results") / spec.name
     try:  # the opponent, the pools and the start policies, before anything is printed
-        plan_runs(spec, out)
+        _, _, todo = plan_runs(spec, out)
     except (ConfigError, PlanError) as exc:  # a plan pool's errors name their files
         raise ConfigError(f"{spec_file}: {exc}") from None
     if note:
         print(f"note: {note}", file=sys.stderr)
-    for extra in (tail_note(spec), theta_stays_note(spec)):
+    for extra in (tail_note(spec), theta_stays_note(spec, todo, out.parent)):
         if extra:
             print(f"note: {extra}", file=sys.stderr, flush=True)
     runs = len(spec.methods) * len(spec.seeds)

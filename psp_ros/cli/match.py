@@ -23,6 +23,7 @@ from psp_ros.config import config_dir, did_you_mean
 from psp_ros.experiments.match import Match
 from psp_ros.experiments.metrics import WindowedRate
 from psp_ros.learning import LearnerConfig, PSPLearner, load_learner_config
+from psp_ros.learning.config import theta_stays_note, theta_updates
 from psp_ros.sim.config import load_sim_config
 from psp_ros.sim.render import render_gif, render_png
 from psp_ros.sim.state import CYCLES_PER_SECOND, WorldState
@@ -155,6 +156,11 @@ def run(args: argparse.Namespace) -> int:
         else None
     # This match's decisions: a legacy policy's learner counts those of its earlier runs.
     decided_before = team.chooser.decisions if team is not None else 0
+    steps_before = learner.estimator.steps if learner is not None else 0  # the same, steps
+    if learner is not None and args.theta is None:  # (--theta holds it on purpose)
+        note = theta_stays_note(learner.config, cycles, steps_before)
+        if note:
+            print(f"note: {note}", file=sys.stderr, flush=True)
     bar = tqdm(total=cycles, unit="cyc", disable=args.quiet or None, file=sys.stderr,
                desc=f"{args.home} vs {args.away}", leave=False)
     step = max(1, cycles // 200)
@@ -188,7 +194,7 @@ def run(args: argparse.Namespace) -> int:
         learned = summary["learner"]
         print(f"learner: decision {learned['decision_index']}, digest "
               f"{learned['digest'][:12]} (a launched match's players agree on these)")
-        note = no_choice_note(team, cycles)
+        note = no_choice_note(team, cycles, steps_before)
         if note:
             print(f"note: {note}")
         if args.plan_stats:
@@ -218,17 +224,17 @@ def learner_fields(team: PlanningTeam) -> dict[str, Any]:
                           chooser.theta if isinstance(chooser, PSPLearner) else None)
 
 
-def no_choice_note(team: PlanningTeam, cycles: int) -> str | None:
+def no_choice_note(team: PlanningTeam, cycles: int, steps_before: int = 0) -> str | None:
     """Why a learning team's theta stayed where it was, when its pool gave it no choice.
 
     With one active plan at a decision the choice is forced and its score is 0, so
     theta only moves at decisions with two or more active plans. Said only of a match
-    long enough for the learner to have updated theta (not of a fixed ``--theta``)."""
+    in which the learner, having taken ``steps_before`` steps before it, updated theta
+    (``theta_stays_note`` says why it did not otherwise; not of a fixed ``--theta``)."""
     chooser = team.chooser
     if not isinstance(chooser, PSPLearner) or team.stats.choices:
         return None
-    config = chooser.config
-    if config.time_index == "cycle" and cycles < config.update_every:
+    if theta_updates(chooser.config, cycles, steps_before) == 0:
         return None
     started = sum(team.stats.chosen.values())
     what = ("no plan of the pool was ever active" if not started else

@@ -384,6 +384,24 @@ class Launcher:
             found.append(f"{child.name} ({how})")
         return found
 
+    def theta_note(self) -> str | None:
+        """A note when the players' learners cannot update theta in this match: too few
+        cycles for update_every, counting their steps as they do (a legacy policy's
+        ``policy_in`` steps first; psp_ros.learning.config.theta_stays_note)."""
+        from psp_ros.config import config_dir
+        from psp_ros.learning import load_learner_config
+        from psp_ros.learning.checkpoint import saved_steps
+        from psp_ros.learning.config import theta_stays_note
+
+        c = self.cfg
+        if c.home != "psp" or not c.max_cycles or not c.runs("players"):
+            return None
+        settings = c.learner_settings()
+        learner = load_learner_config(config_dir() / "learning.yaml" if settings is None
+                                      else settings)
+        before = saved_steps(c.policy_in) if c.policy_in else 0
+        return theta_stays_note(learner, c.max_cycles, before)
+
     def _kill_all(self) -> None:
         for c in [*self.children.values(), *self._retired]:
             signal_group(c, signal.SIGKILL)
@@ -416,6 +434,9 @@ class Launcher:
                         self.run_dir.rmdir()
                 return 1, None
             self.remove_shm_leftovers(before=True)
+            note = self.theta_note()
+            if note:
+                self.say(f"note: {note}")
             self.start()
             self.say(f"run folder: {self.run_dir}  ({len(self.children)} processes)")
             monitor = Monitor(self, context)

@@ -126,6 +126,16 @@ def load_checkpoint(
     )
 
 
+def saved_steps(path: str | Path) -> int:
+    """The learner steps a saved policy has taken (its estimator's ``steps``): a run from
+    it counts on from them, so they decide when it next updates theta. ConfigError for
+    a file that is not a policy."""
+    data = load_yaml(path)
+    if data.get("format") != FORMAT:
+        raise ConfigError(f"{path}: not a {FORMAT} file (format: {data.get('format')!r})")
+    return from_mapping(CheckpointFile, data, str(path)).state.estimator.steps
+
+
 def check_checkpoint(path: str | Path, *, feature_definition: str,
                      reset_estimator: bool = False, config: LearnerConfig | None = None
                      ) -> None:

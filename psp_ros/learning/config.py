@@ -116,6 +116,36 @@ class LearnerConfig:
         return replace(self, theta_init=tuple(theta), update_every=steps + 1)
 
 
+def theta_updates(config: LearnerConfig, cycles: int, steps_before: int = 0) -> int | None:
+    """How many times a learner with ``config`` updates theta in a match of ``cycles``
+    cycles, having taken ``steps_before`` steps already (a legacy policy's: its
+    estimator counts on from them, ``reset_trace`` or not); None when its steps are
+    decisions (time_index "decision"), which a count of cycles does not tell.
+
+    With time_index "cycle" the learner takes one step a cycle (``PSPLearner.reward``)
+    and updates theta when its step count reaches a multiple of update_every (K): the
+    multiples of K in (steps_before, steps_before + cycles]."""
+    if config.time_index != "cycle":
+        return None
+    k = config.steps_per_update
+    return (steps_before + cycles) // k - steps_before // k
+
+
+def theta_stays_note(config: LearnerConfig, cycles: int, steps_before: int = 0,
+                     what: str = "a match") -> str | None:
+    """One line when a learner with ``config`` cannot update theta in ``what`` of
+    ``cycles`` cycles (``theta_updates`` is 0), counting its steps as it does; None when
+    theta moves or when that cannot be told from cycles."""
+    if theta_updates(config, cycles, steps_before) != 0:
+        return None
+    k = config.steps_per_update
+    first = (steps_before // k + 1) * k
+    before = f" after the legacy policy's {steps_before:,}" if steps_before else ""
+    return (f"{what} of {cycles:,} cycles is {cycles:,} learner steps{before}, and theta is "
+            f"updated every {k:,} (update_every): the first update would come at step "
+            f"{first:,}, so theta will not move and psp plays as planning without learning")
+
+
 def load_learner_config(source: str | Path | Mapping[str, Any],
                         where: str = "learning config") -> LearnerConfig:
     """LearnerConfig from a YAML file path or an already-loaded mapping (whose mistakes

@@ -440,3 +440,32 @@ def test_launch_namespace_option_refuses_a_bad_name_in_one_line(tmp_path, capsys
     assert exit_.value.code == 2
     err = capsys.readouterr().err
     assert "'/9' is not a ROS namespace" in err and "Traceback" not in err
+
+
+def test_the_launcher_notes_when_the_players_cannot_update_theta(tmp_path):
+    """By hand, config/learning.yaml's update_every 3000 and one learner step a cycle:
+    1500 cycles make no update; from a policy of 1800 steps 1200 cycles reach step
+    3000; other learner settings, or a team that does not learn, no note."""
+    from psp_ros.cli.main import main
+    from psp_ros.launch.config import load_match_config
+    from psp_ros.launch.supervisor import Launcher
+
+    def note(**cfg):
+        return Launcher(load_match_config(None, **cfg), tmp_path / "run",
+                        status_stream=None).theta_note()
+
+    assert note(home="psp", max_cycles=1500) == (
+        "a match of 1,500 cycles is 1,500 learner steps, and theta is updated every 3,000 "
+        "(update_every): the first update would come at step 3,000, so theta will not move "
+        "and psp plays as planning without learning")
+    assert note(home="psp", max_cycles=3000) is None
+    assert note(home="psp", max_cycles=1500, learning={"update_every": 300}) is None
+    assert note(home="psp", max_cycles=0) is None  # no end: it updates in time
+    assert note(home="non-planning", max_cycles=1500) is None
+    assert note(home="psp", max_cycles=1500, nodes=["referee", "opponent"]) is None
+    policy = tmp_path / "p.yaml"
+    assert main(["match", "--home", "psp", "--seconds", "180", "--quiet",
+                 "--policy-out", str(policy)]) == 0
+    assert note(home="psp", max_cycles=1200, policy_in=str(policy)) is None
+    assert "after the legacy policy's 1,800" in note(home="psp", max_cycles=1199,
+                                                      policy_in=str(policy))

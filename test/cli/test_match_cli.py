@@ -248,3 +248,32 @@ def test_an_empty_pool_path_and_repeated_seeds_are_refused(capsys):
     assert main(["plan-values", "--seeds", "3", "1", "3"]) == 2
     assert capsys.readouterr().err == ("psp-ros plan-values: error: --seeds: 3 given twice; "
                                        "the seeds must be distinct\n")
+
+
+def test_a_note_says_when_theta_cannot_move_counting_a_legacy_policy_s_steps(capsys,
+                                                                            tmp_path):
+    """config/learning.yaml updates theta every 3000 steps, one step a cycle: 1800
+    cycles make no update; 1200 more from their policy reach step 3000, one update;
+    1200 cycles from a fresh policy make none."""
+    from psp_ros.learning.checkpoint import saved_steps
+
+    policy = tmp_path / "p.yaml"
+    note = "note: a match of {0} cycles is {0} learner steps, and theta is updated every " \
+           "3,000 (update_every): the first update would come at step 3,000, so theta " \
+           "will not move and psp plays as planning without learning\n"
+    argv = ["match", "--home", "psp", "--seed", "1", "--quiet"]
+    assert main([*argv, "--seconds", "180", "--policy-out", str(policy)]) == 0
+    out, err = capsys.readouterr()
+    assert err.count("note: ") == 1 and note.format("1,800") in err, err
+    assert "theta [+0.000, +0.000, +0.000]" in out
+    assert saved_steps(policy) == 1800
+    assert main([*argv, "--seconds", "120", "--policy-in", str(policy)]) == 0
+    out, err = capsys.readouterr()
+    assert "note:" not in err + out
+    assert "theta [+0.000, +0.000, +0.000]" not in out, out  # it moved, once
+    assert main([*argv, "--seconds", "120"]) == 0
+    out, err = capsys.readouterr()
+    assert err.count("note: ") == 1 and note.format("1,200") in err, err
+    # a fixed --theta is held on purpose: no note
+    assert main([*argv, "--seconds", "120", "--theta=1,0,0"]) == 0
+    assert "note:" not in capsys.readouterr().err

@@ -400,16 +400,33 @@ def test_a_run_writes_its_policy_in_its_own_folder_only(tmp_path):
     assert other.read_text() == "an earlier run's policy\n"
 
 
-def test_a_note_says_when_runs_are_too_short_for_theta_to_move():
+def test_a_note_says_when_runs_are_too_short_for_theta_to_move(tmp_path):
+    """config/learning.yaml updates theta every 3000 steps, one step a cycle. By hand:
+    fig5 in 0.05 h is 1800 cycles, no update; fig6 from its policies, 1800 more, reaches
+    step 3000 (issue 31's chained run, whose theta moved); in 0.03 h (1080 cycles) it
+    stops at step 2880."""
     from psp_ros.cli.experiment import theta_stays_note
+    from psp_ros.cli.main import main
 
-    note = theta_stays_note(load_spec("fig5").scaled(hours=0.05, seeds=1, window_minutes=1))
-    assert note.startswith("runs of 1800 cycles are shorter than the learner's "
-                           "update_every (3000 cycles")
-    assert theta_stays_note(load_spec("fig5").scaled(hours=0.1, seeds=1,
-                                                     window_minutes=1)) is None
-    assert theta_stays_note(load_spec("fig4").scaled(hours=0.05, seeds=1,
-                                                     window_minutes=1)) is None  # no psp
+    def note(name, hours):
+        spec = load_spec(name).scaled(hours=hours, seeds=1, window_minutes=1)
+        runs = [(m, s) for m in spec.methods for s in spec.seeds]
+        return theta_stays_note(spec, runs, tmp_path)
+
+    tail = ("and theta is updated every 3,000 (update_every): the first update would come "
+            "at step 3,000, so theta will not move and psp plays as planning without "
+            "learning")
+    assert note("fig5", 0.05) == f"method psp: a run of 1,800 cycles is 1,800 learner steps, {tail}"
+    assert note("fig5", 0.1) is None
+    assert note("fig4", 0.05) is None  # no psp
+    policy = tmp_path / "fig5" / "policies" / "psp_seed1.yaml"
+    policy.parent.mkdir(parents=True)
+    assert main(["match", "--home", "psp", "--seed", "1", "--seconds", "180", "--quiet",
+                 "--policy-out", str(policy)]) == 0  # 1800 steps, as fig5's run
+    assert note("fig6", 0.05) is None
+    assert note("fig6", 0.03) == (
+        f"methods psp-pool30, psp-pool45: a run of 1,080 cycles is 1,080 learner steps after "
+        f"the legacy policy's 1,800, {tail}")
 
 
 def test_a_note_says_when_the_window_leaves_the_end_of_a_run_out():

@@ -9,7 +9,13 @@ import pytest
 
 from psp_ros.config import ConfigError
 from psp_ros.learning import bench
-from psp_ros.learning.config import LearnerConfig, load_learner_config
+from psp_ros.learning.config import (
+    LearnerConfig,
+    load_learner_config,
+    theta_stays_note,
+    theta_updates,
+)
+from psp_ros.learning.gpomdp import GPOMDP, EstimatorState
 
 SHIPPED = Path(__file__).resolve().parents[2] / "config" / "learning.yaml"
 
@@ -65,3 +71,46 @@ def test_bench_prints_json_last(capsys: pytest.CaptureFixture[str]) -> None:
     result = json.loads(capsys.readouterr().out.strip().splitlines()[-1])
     assert result["decisions"] == 2000 and result["plans"] == 5
     assert result["decisions_per_s"] > 0
+
+
+# Theta updates in a match, counted as the learner counts its steps: one a cycle, an
+# update at every multiple of update_every, a legacy policy's steps first. By hand:
+# (cycles, steps before, update_every, updates).
+UPDATES = [
+    (1500, 0, 3000, 0),     # launch config/match.yaml --max-cycles 1500, home psp
+    (3000, 0, 3000, 1),
+    (1800, 0, 3000, 0),     # a short fig5 run ...
+    (1200, 1800, 3000, 1),  # ... and a run from its policy: steps 1801..3000
+    (1199, 1800, 3000, 0),  # steps 1801..2999
+    (1800, 1800, 3000, 1),  # the short chained fig6 run of issue 31
+    (1500, 0, 300, 5),
+    (10, 295, 300, 1),
+    (7, 0, 0, 7),           # 0: online, every step
+]
+
+
+@pytest.mark.parametrize(("cycles", "before", "every", "updates"), UPDATES)
+def test_theta_updates_count_the_learner_s_steps(cycles: int, before: int, every: int,
+                                                 updates: int) -> None:
+    config = LearnerConfig(update_every=every)
+    assert theta_updates(config, cycles, before) == updates
+    # the estimator itself, stepped once a cycle from a state of ``before`` steps
+    zeros = (0.0,) * config.n_features
+    gpomdp = GPOMDP(config, EstimatorState(zeros, zeros, zeros, 0, before))
+    assert sum(gpomdp.step_without_choice(0.0) for _ in range(cycles)) == updates
+
+
+def test_the_note_says_when_theta_cannot_move_and_only_then() -> None:
+    config = LearnerConfig(update_every=3000)
+    assert theta_stays_note(config, 1500) == (
+        "a match of 1,500 cycles is 1,500 learner steps, and theta is updated every 3,000 "
+        "(update_every): the first update would come at step 3,000, so theta will not move "
+        "and psp plays as planning without learning")
+    assert theta_stays_note(config, 1199, 1800, what="a run") == (
+        "a run of 1,199 cycles is 1,199 learner steps after the legacy policy's 1,800, and "
+        "theta is updated every 3,000 (update_every): the first update would come at step "
+        "3,000, so theta will not move and psp plays as planning without learning")
+    assert theta_stays_note(config, 1200, 1800) is None
+    # steps that are decisions: a count of cycles cannot tell
+    assert theta_stays_note(LearnerConfig(update_every=3000, time_index="decision"), 10) \
+        is None

@@ -138,3 +138,21 @@ def test_team_status_without_a_match(ros_env: dict[str, str]) -> None:
     assert "no PlanStatus on /psp/left/player_N/psp_status within 1.5 s" in result.stderr
     assert "home: psp" in result.stderr and "ROS_DOMAIN_ID" in result.stderr
     assert "Traceback" not in result.stderr
+
+
+@pytest.mark.ros
+def test_a_launch_too_short_for_an_update_says_so_and_theta_stays(launch: Callable) -> None:
+    """config/match.yaml's learner settings (config/learning.yaml: update_every 3000,
+    one step a cycle) and 1,500 cycles: no update, said once before the match, and
+    every player ends with theta 0."""
+    launcher, run_dir = launch(home="psp", away="opp_a", seed=SEED, max_cycles=1500,
+                               players_per_process=11)
+    assert launcher.wait(timeout=300) == 0, launcher.output()[-3000:]
+    out = launcher.output()
+    note = ("note: a match of 1,500 cycles is 1,500 learner steps, and theta is updated "
+            "every 3,000 (update_every): the first update would come at step 3,000, so "
+            "theta will not move and psp plays as planning without learning")
+    assert out.count("note: ") == 1 and note in out, out[-3000:]
+    assert "theta at the end (cycle 1500): [+0.000000, +0.000000, +0.000000]" in out, out
+    statuses = read_final_statuses(run_dir)
+    assert len(statuses) == 11 and all(not any(s.theta) for s in statuses.values())
