@@ -78,16 +78,35 @@ def user_path(path: str | Path) -> Path:
     """A path a user gave: from the working directory if it is there, else under
     config/ (the config files name their pools that way, e.g. ``plans/pool30``), else
     from the folder that holds config/ (README's ``config/plans/pool30``, from any
-    working directory), else as given, for the caller's "no such file" error."""
-    from psp_ros.config import config_dir
-
+    working directory), else as given, for the caller's "no such file" error
+    (``not_found_text`` names the places)."""
     given = Path(path)
     if given.exists() or given.is_absolute():
         return given
-    for base in (config_dir(), config_dir().parent):  # plans/pool30, config/plans/pool30
-        if (base / given).exists():
-            return base / given
+    for place, _ in user_path_places(given)[1:]:  # plans/pool30, config/plans/pool30
+        if place.exists():
+            return place
     return given
+
+
+def user_path_places(path: str | Path) -> list[tuple[Path, str]]:
+    """Where ``user_path`` looks for ``path``, in order, each with what the place is (the
+    working directory once, when it is the folder of config/)."""
+    from psp_ros.config import config_dir
+
+    given = Path(path)
+    if given.is_absolute():
+        return [(given, "as given")]
+    places = [(Path.cwd() / given, "the working directory"), (config_dir() / given, "config/"),
+              (config_dir().parent / given, "the folder of config/")]
+    return [p for i, p in enumerate(places) if p[0] not in [q for q, _ in places[:i]]]
+
+
+def not_found_text(what: str, path: str | Path) -> str:
+    """``no such plan pool 'plans/nosuch'; looked in ...``: every place ``user_path``
+    tried."""
+    places = ", ".join(f"{place} ({where})" for place, where in user_path_places(path))
+    return f"no such {what} {str(path)!r}; looked in {places}"
 
 
 def output_problem(path: Path, suffixes: tuple[str, ...] = ()) -> str | None:

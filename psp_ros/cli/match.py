@@ -13,6 +13,7 @@ from tqdm import tqdm
 
 from psp_ros.args import (
     given_path,
+    not_found_text,
     output_problem,
     positive_float,
     seed,
@@ -138,6 +139,8 @@ def run(args: argparse.Namespace) -> int:
     learning = args.learning if args.theta is None else fixed_theta(args, cycles)
 
     pool = user_path(args.pool) if args.pool is not None else None
+    if pool is not None and not pool.exists():
+        raise ValueError(f"--pool: {not_found_text('plan pool', args.pool)}")
 
     def home(rng):
         return build_team(args.home, cfg, rng, pool=pool, policy=args.policy_in,

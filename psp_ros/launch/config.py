@@ -227,8 +227,9 @@ def check_config(cfg: MatchLaunchConfig) -> None:
         except ValueError as exc:  # ConfigError, YAML errors: file, key and what is wrong
             raise ConfigError(f"sim_config: {exc}") from None
     if cfg.pool and not Path(cfg.pool).exists():
-        raise ConfigError(f"pool: no such plan pool {cfg.pool!r} (neither from the working "
-                          "directory nor under config/)")
+        from psp_ros.args import not_found_text
+
+        raise ConfigError(f"pool: {not_found_text('plan pool', cfg.pool)}")
     if isinstance(cfg.learning, str) and not Path(cfg.learning).is_file():
         raise ConfigError(f"learning: no such file {cfg.learning!r}")
     if cfg.policy_in and not Path(cfg.policy_in).is_file():

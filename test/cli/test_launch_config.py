@@ -3,11 +3,13 @@
 the final agreement of the learners is judged."""
 
 import io
+from pathlib import Path
 
 import pytest
 import yaml
 
 from psp_ros.cli.main import main
+from psp_ros.config import config_dir
 
 
 @pytest.mark.parametrize(("values", "needle"), [
@@ -24,7 +26,9 @@ from psp_ros.cli.main import main
                                                      "a psp home team"),
     ({"home": "psp", "reset_trace": True}, "reset_trace needs a policy_in"),
     ({"home": "psp", "policy_in": "no/such/policy.yaml"}, "policy_in: no such file"),
-    ({"home": "psp", "pool": "no/such/pool"}, "pool: no such plan pool"),
+    ({"home": "psp", "pool": "no/such/pool"}, "pool: no such plan pool 'no/such/pool'; "
+     f"looked in {Path.cwd() / 'no/such/pool'} (the working directory), "
+     f"{config_dir() / 'no/such/pool'} (config/)"),
     ({"home": "psp", "learning": {"step_size": -1}}, "step_size"),
     ({"speed": 3}, "speed"),
     ({"node_scheduling": "fifo"}, "node_scheduling must be batch or normal, got 'fifo'"),

@@ -277,3 +277,21 @@ def test_a_note_says_when_theta_cannot_move_counting_a_legacy_policy_s_steps(cap
     # a fixed --theta is held on purpose: no note
     assert main([*argv, "--seconds", "120", "--theta=1,0,0"]) == 0
     assert "note:" not in capsys.readouterr().err
+
+
+def test_a_pool_not_found_names_every_place_looked_in(capsys, tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    assert main(["match", "--home", "psp", "--pool", "plans/nosuch", "--seconds", "1",
+                 "--quiet"]) == 2
+    root = config_dir().parent
+    assert capsys.readouterr().err.strip() == (
+        f"psp-ros match: error: --pool: no such plan pool 'plans/nosuch'; looked in "
+        f"{tmp_path}/plans/nosuch (the working directory), {root}/config/plans/nosuch "
+        f"(config/), {root}/plans/nosuch (the folder of config/)")
+    # from the folder of config/, that place is the working directory, said once
+    monkeypatch.chdir(root)
+    assert main(["match", "--home", "psp", "--pool", "plans/nosuch", "--seconds", "1",
+                 "--quiet"]) == 2
+    assert capsys.readouterr().err.strip().endswith(
+        f"looked in {root}/plans/nosuch (the working directory), {root}/config/plans/nosuch "
+        f"(config/)")
