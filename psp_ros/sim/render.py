@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from pathlib import Path
 
 import matplotlib
@@ -10,6 +10,8 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 from matplotlib import animation, patches
+from matplotlib.legend import Legend
+from matplotlib.lines import Line2D
 
 from psp_ros.sim.geometry import Pitch
 from psp_ros.sim.state import N_PER_TEAM, WorldState
@@ -40,6 +42,16 @@ def draw_pitch(ax: plt.Axes, pitch: Pitch) -> None:
     ax.axis("off")
 
 
+def draw_legend(ax: plt.Axes, home: str, away: str) -> Legend:
+    """Name each team beside its colour, in one row under the pitch: outside the axes, so
+    it hides no part of the pitch (the left team is ``home``, the right ``away``)."""
+    handles = [Line2D([], [], linestyle="none", marker="o", markersize=8, markerfacecolor=colour,
+                      markeredgecolor="black", label=name)
+               for name, colour in ((home, LEFT_COLOUR), (away, RIGHT_COLOUR))]
+    return ax.legend(handles=handles, loc="upper center", bbox_to_anchor=(0.5, 0.0), ncol=2,
+                     frameon=False, fontsize=9, borderaxespad=0.3)
+
+
 def _draw_state(ax: plt.Axes, state: WorldState, title: str) -> list:
     artists = []
     for team, colour in ((slice(0, N_PER_TEAM), LEFT_COLOUR),
@@ -63,9 +75,10 @@ def _title(state: WorldState, home: str, away: str) -> str:
 
 def render_png(state: WorldState, path: str | Path, pitch: Pitch, home: str = "left",
                away: str = "right") -> Path:
-    """Save one picture of ``state`` with both formations."""
+    """Save one picture of ``state`` with both formations and a legend of their colours."""
     fig, ax = plt.subplots(figsize=(10, 6.8))
     draw_pitch(ax, pitch)
+    draw_legend(ax, home, away)
     _draw_state(ax, state, _title(state, home, away))
     fig.tight_layout()
     path = Path(path)
@@ -75,12 +88,16 @@ def render_png(state: WorldState, path: str | Path, pitch: Pitch, home: str = "l
 
 
 def render_gif(states: Sequence[WorldState], path: str | Path, pitch: Pitch, home: str = "left",
-               away: str = "right", fps: int = 10) -> Path:
-    """Save an animation of ``states`` (one frame per state) as a GIF (Pillow writer)."""
+               away: str = "right", fps: int = 10, *,
+               progress: Callable[[int], None] | None = None) -> Path:
+    """Save an animation of ``states`` (one frame per state, a legend of the teams' colours
+    throughout) as a GIF (Pillow writer). ``progress``, if given, is called once per frame,
+    after drawing it, with the number of frames drawn so far (1 to ``len(states)``)."""
     if not states:
         raise ValueError("render_gif needs at least one state")
     fig, ax = plt.subplots(figsize=(8, 5.4))
     draw_pitch(ax, pitch)
+    draw_legend(ax, home, away)
     drawn: list = []
 
     def frame(k: int) -> list:
@@ -93,6 +110,7 @@ def render_gif(states: Sequence[WorldState], path: str | Path, pitch: Pitch, hom
 
     anim = animation.FuncAnimation(fig, frame, frames=len(states), blit=False)
     path = Path(path)
-    anim.save(path, writer=animation.PillowWriter(fps=fps))
+    anim.save(path, writer=animation.PillowWriter(fps=fps),
+              progress_callback=None if progress is None else lambda k, _n: progress(k + 1))
     plt.close(fig)
     return path
