@@ -1,4 +1,4 @@
-"""``psp-ros bag record`` and ``psp-ros bag info``: rosbag2 files, without rosbag2.
+"""``psp-ros bag record|info|play``: rosbag2 files, without rosbag2.
 
 ``record`` with no topic records the match's topics (``psp_ros.ros.recorder``), which it
 subscribes to at once, before the match has started; ``-a`` records every topic of the
@@ -6,7 +6,8 @@ graph as it appears, and named topics are recorded once they appear. ``--namespa
 records the match under NS (its topics, and relative topic names resolve in NS). The bag is a new
 rosbag2 folder (MCAP by default) that ``ros2 bag``, Foxglove and ``rosbags`` read. It
 stops on Ctrl-C, SIGTERM or ``--duration`` seconds after its first message (``--wait``
-bounds the wait for that), and always closes the bag.
+bounds the wait for that), and always closes the bag. ``play`` (psp_ros.cli.bag_play)
+publishes a bag on the graph.
 """
 
 from __future__ import annotations
@@ -22,6 +23,7 @@ from typing import Any
 import yaml
 
 from psp_ros.args import positive_float
+from psp_ros.cli import bag_play
 from psp_ros.cli.topic import add_namespace_option
 
 STORAGES = ("mcap", "sqlite3")  # (here, not from the recorder: no rclpy for --help)
@@ -35,7 +37,8 @@ DRAIN_MAX_S = 3.0
 
 def register(sub: argparse._SubParsersAction) -> None:
     b = sub.add_parser("bag", help="record topics to a rosbag2 file (MCAP), or describe one")
-    verbs = b.add_subparsers(dest="verb", required=True, metavar="{record,info}")
+    verbs = b.add_subparsers(dest="verb", required=True,
+                             metavar="{record,info,play}")
     p = verbs.add_parser("record", help="record topics of the live graph to a new bag")
     p.add_argument("topics", nargs="*", metavar="TOPIC",
                    help="topics to record, once they appear (default: the match's "
@@ -69,6 +72,10 @@ def register(sub: argparse._SubParsersAction) -> None:
     p = verbs.add_parser("info", help="topics, types, message counts and time span of a bag")
     p.add_argument("bag", help="a rosbag2 folder")
     p.set_defaults(func=bag_info)
+    p = verbs.add_parser("play", help="publish a recorded match on the graph, each topic "
+                                      "with its recorded QoS and timing")
+    bag_play.add_arguments(p)
+    p.set_defaults(func=bag_play.main)
 
 
 def _output(args: argparse.Namespace) -> Path | str:
@@ -231,19 +238,21 @@ def _when(ns: int) -> str:
     return text
 
 
-def bag_info(args: argparse.Namespace) -> int:
+class BagError(ValueError):
+    """A folder that is not a readable bag: one line, exit code 2."""
+
+
+def open_bag(path: Path) -> Any:
+    """An opened ``rosbags`` Reader of the rosbag2 folder ``path`` (close it), or
+    BagError saying why it is none: a file of a bag, no such folder, no metadata.yaml,
+    a damaged or unfinished bag."""
     from rosbags.rosbag2 import Reader
 
-    path = Path(args.bag)
     if path.is_file() and (path.parent / "metadata.yaml").is_file():
-        print(f"psp-ros bag info: error: {path} is a file of a bag: give its folder, "
-              f"{path.parent}", file=sys.stderr)
-        return 2
+        raise BagError(f"{path} is a file of a bag: give its folder, {path.parent}")
     if not (path / "metadata.yaml").is_file():
         what = "no such folder" if not path.exists() else "no metadata.yaml in it"
-        print(f"psp-ros bag info: error: {path} is not a rosbag2 folder ({what})",
-              file=sys.stderr)
-        return 2
+        raise BagError(f"{path} is not a rosbag2 folder ({what})")
     try:
         meta = yaml.safe_load((path / "metadata.yaml").read_text())
         info = meta.get("rosbag2_bagfile_information") if isinstance(meta, dict) else None
@@ -253,9 +262,19 @@ def bag_info(args: argparse.Namespace) -> int:
         reader.open()
     except Exception as exc:  # rosbags raises its own errors for damaged bags
         why = " ".join(str(exc).split()) or type(exc).__name__
-        print(f"psp-ros bag info: error: {path} is damaged or unfinished (a recorder that "
-              f"was killed leaves no readable bag): {why[:200]}", file=sys.stderr)
+        raise BagError(f"{path} is damaged or unfinished (a recorder that was killed "
+                       f"leaves no readable bag): {why[:200]}") from None
+    return reader
+
+
+def bag_info(args: argparse.Namespace) -> int:
+    path = Path(args.bag)
+    try:
+        reader = open_bag(path)
+    except BagError as exc:
+        print(f"psp-ros bag info: error: {exc}", file=sys.stderr)
         return 2
+    info = yaml.safe_load((path / "metadata.yaml").read_text())["rosbag2_bagfile_information"]
     try:
         files = sorted(p.name for p in path.iterdir() if p.name != "metadata.yaml")
         size = sum(p.stat().st_size for p in path.iterdir())
