@@ -209,7 +209,10 @@ def run(args: argparse.Namespace) -> int:
         render_png(match.state, args.render, cfg.pitch, args.home, args.away)
         print(f"picture: {args.render}")
     if args.replay:
-        render_gif(frames, args.replay, cfg.pitch, args.home, args.away, fps=5)
+        with tqdm(total=len(frames), unit="frame", disable=args.quiet or None,
+                  file=sys.stderr, desc=f"replay {args.replay.name}", leave=False) as drawn:
+            render_gif(frames, args.replay, cfg.pitch, args.home, args.away, fps=5,
+                       progress=lambda _done: drawn.update())
         print(f"replay: {args.replay} ({len(frames)} frames)")
     if args.summary_out:
         args.summary_out.write_text(json.dumps(summary) + "\n")

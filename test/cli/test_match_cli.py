@@ -25,11 +25,24 @@ def test_match_prints_the_score_and_rates(capsys, tmp_path):
     assert png.stat().st_size > 10_000 and png.read_bytes()[:4] == b"\x89PNG"
 
 
-def test_match_replay_writes_a_gif(capsys, tmp_path):
+def test_match_replay_writes_a_gif(capsys, tmp_path, monkeypatch):
+    from psp_ros.cli import match as match_cli
+
+    calls: list[int] = []  # what the replay's progress bar is given, frame by frame
+    real = match_cli.render_gif
+
+    def spy(*args, progress=None, **kwargs):
+        assert progress is not None, "match --replay renders without a progress callback"
+        return real(*args, progress=lambda done: (calls.append(done), progress(done)),
+                    **kwargs)
+
+    monkeypatch.setattr(match_cli, "render_gif", spy)
     gif = tmp_path / "r.gif"
     assert main(["match", "--seconds", "4", "--quiet", "--replay", str(gif),
                  "--replay-seconds", "2"]) == 0
     assert gif.read_bytes()[:3] == b"GIF"
+    frames = int(re.search(r"replay: .* \((\d+) frames\)", capsys.readouterr().out)[1])
+    assert calls == list(range(1, frames + 1))
 
 
 def test_unknown_team_is_a_clear_error(capsys):
