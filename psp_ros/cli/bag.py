@@ -1,4 +1,4 @@
-"""``psp-ros bag record|info|play``: rosbag2 files, without rosbag2.
+"""``psp-ros bag record|info|play|render``: rosbag2 files, without rosbag2.
 
 ``record`` with no topic records the match's topics (``psp_ros.ros.recorder``), which it
 subscribes to at once, before the match has started; ``-a`` records every topic of the
@@ -7,7 +7,7 @@ records the match under NS (its topics, and relative topic names resolve in NS).
 rosbag2 folder (MCAP by default) that ``ros2 bag``, Foxglove and ``rosbags`` read. It
 stops on Ctrl-C, SIGTERM or ``--duration`` seconds after its first message (``--wait``
 bounds the wait for that), and always closes the bag. ``play`` (psp_ros.cli.bag_play)
-publishes a bag on the graph.
+publishes a bag on the graph; ``render`` (psp_ros.cli.bag_render) draws it as a video.
 """
 
 from __future__ import annotations
@@ -23,7 +23,7 @@ from typing import Any
 import yaml
 
 from psp_ros.args import positive_float
-from psp_ros.cli import bag_play
+from psp_ros.cli import bag_play, bag_render
 from psp_ros.cli.topic import add_namespace_option
 
 STORAGES = ("mcap", "sqlite3")  # (here, not from the recorder: no rclpy for --help)
@@ -38,7 +38,7 @@ DRAIN_MAX_S = 3.0
 def register(sub: argparse._SubParsersAction) -> None:
     b = sub.add_parser("bag", help="record topics to a rosbag2 file (MCAP), or describe one")
     verbs = b.add_subparsers(dest="verb", required=True,
-                             metavar="{record,info,play}")
+                             metavar="{record,info,play,render}")
     p = verbs.add_parser("record", help="record topics of the live graph to a new bag")
     p.add_argument("topics", nargs="*", metavar="TOPIC",
                    help="topics to record, once they appear (default: the match's "
@@ -76,6 +76,10 @@ def register(sub: argparse._SubParsersAction) -> None:
                                       "with its recorded QoS and timing")
     bag_play.add_arguments(p)
     p.set_defaults(func=bag_play.main)
+    p = verbs.add_parser("render", help="draw a recording's world states as a video "
+                                        "(MP4 or GIF), the picture of match --replay")
+    bag_render.add_arguments(p)
+    p.set_defaults(func=bag_render.main)
 
 
 def _output(args: argparse.Namespace) -> Path | str:
