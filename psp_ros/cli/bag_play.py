@@ -226,7 +226,8 @@ def _what(args: argparse.Namespace, played: dict[str, Topic], source: str | None
         where += f", under {source}"
     extras = [f"rate {args.rate:g}"] + (["looping"] if args.loop else []) \
         + ([f"the bag's time on {clock.topic_name}"] if clock is not None else [])
-    return (f"playing {total} messages on {len(played)} topics of {args.bag} into "
+    n = len(played)
+    return (f"playing {total} messages on {n} topic{'' if n == 1 else 's'} of {args.bag} into "
             f"{where} ({', '.join(extras)}; Ctrl-C to stop)")
 
 

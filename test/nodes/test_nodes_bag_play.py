@@ -5,6 +5,7 @@ bag's time."""
 
 from __future__ import annotations
 
+import os
 import threading
 from collections.abc import Callable, Iterator
 from contextlib import contextmanager
@@ -185,3 +186,21 @@ def test_a_world_state_is_not_played_into_a_running_match(
             assert stamps[-1] - stamps[0] >= 2_000_000_000  # it ran through the bag
     finally:
         referee.destroy_node()
+
+
+@pytest.mark.ros
+def test_a_bag_without_world_states_plays_under_its_recorded_names(
+        spawn: Callable, tmp_path: Path) -> None:
+    bag = tmp_path / "bag"
+    written = write_bag(bag, match_states(10), world_state=False)
+    with receiver(int(os.environ["ROS_DOMAIN_ID"]),
+                  {topics.CLOCK: ("rosgraph_msgs/msg/Clock", qos.CLOCK_QOS)}) as r:
+        play = spawn("play", python_module("psp_ros.cli.main", "bag", "play", str(bag),
+                                           "--wait-for-readers", "60"))
+        assert play.wait(timeout=60) == 0, play.output()
+        assert "playing 11 messages on 1 topic of" in play.output()
+        assert "(no world state in this bag: every topic under its recorded name)" in \
+            play.output()
+        assert "played 11 messages" in play.output()
+        wait_for(lambda: r.counts()[topics.CLOCK], timeout=30, what="the clock")
+        assert subsequence(r.got[topics.CLOCK], written[topics.CLOCK])
