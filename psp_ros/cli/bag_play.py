@@ -144,9 +144,10 @@ def _play(reader: Any, args: argparse.Namespace) -> int:
         return plan
     played, source = plan
     total = sum(t.messages for t in played.values())
-    if not total and not args.clock:
+    if not total:  # (rosbags reads every topic when given none)
         return _fail(f"nothing to play: {args.bag} holds no message"
-                     + (" of those topics" if args.topics else ""), 1)
+                     + (" of those topics" if args.topics else "")
+                     + (" besides its clock, which --clock replaces" if args.clock else ""), 1)
     target_ns = args.namespace or source or topics.NAMESPACE
     stop = threading.Event()
     interrupted: list[int] = []

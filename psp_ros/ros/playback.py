@@ -79,13 +79,18 @@ def select_topics(recorded: Iterable[str], wanted: Iterable[str],
                   namespace: str | None) -> tuple[list[str], list[str]]:
     """(the bag's topics that ``wanted`` names, the names it has no topic for). A
     wanted name is a topic of the bag as recorded (``/psp/world_state``) or relative to
-    the bag's match namespace (``world_state``, ``left/player_3/command``)."""
+    the bag's match namespace (``world_state``, ``left/player_3/command``; ``clock`` is
+    the match's clock topic)."""
     recorded = set(recorded)
     chosen: list[str] = []
     unknown: list[str] = []
     for name in wanted:
-        full = name if name.startswith("/") or namespace is None else \
-            topics.qualified(name, namespace)
+        if name.startswith("/") or namespace is None:
+            full = name
+        elif name == "clock":  # the match's clock: /clock for /psp, NS/clock for another
+            full = topics.clock_topic(namespace)
+        else:
+            full = topics.qualified(name, namespace)
         if full in recorded:
             if full not in chosen:
                 chosen.append(full)

@@ -79,6 +79,8 @@ def test_topics_are_named_as_recorded_or_relative_to_the_match() -> None:
         ["/psp/world_state"], [])
     assert select_topics(bag, ["nope", "/psp/nope"], "/psp") == ([], ["nope", "/psp/nope"])
     assert select_topics(bag, ["world_state"], None) == ([], ["world_state"])
+    assert select_topics(bag, ["clock"], "/psp") == (["/clock"], [])
+    assert select_topics(["/m2/clock"], ["clock"], "/m2") == (["/m2/clock"], [])
 
 
 def test_each_message_is_due_at_its_recorded_offset_over_the_rate() -> None:
