@@ -38,6 +38,7 @@
   <exec_depend>python3-matplotlib</exec_depend>
   <exec_depend>python3-tqdm</exec_depend>
   <exec_depend>python3-rosbags-pip</exec_depend>
+  <exec_depend>python3-websockets</exec_depend>
   <exec_depend>python3-gymnasium-pip</exec_depend>
   <!-- No rosdep key exists for pymunk (the physics, psp_ros/sim/physics.py) nor for
        pettingzoo (psp_ros/envs, the PettingZoo environment): rosdistro has neither in

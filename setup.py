@@ -22,6 +22,7 @@ setup(
     name=PACKAGE,
     version="0.1.0",
     packages=find_packages(exclude=["test", "test.*"]),
+    package_data={PACKAGE: ["monitor/page.html"]},  # the monitor's page
     python_requires=">=3.11",
     data_files=[
         ("share/ament_index/resource_index/packages", [f"resource/{PACKAGE}"]),
@@ -35,7 +36,7 @@ setup(
     # packages, psp_ros_msgs) are not here: they come from the ROS 2 install (rosdep,
     # package.xml) or, on the make path, from the ros-* wheels of requirements.lock.
     install_requires=["numpy", "numba", "pymunk>=7", "pyyaml", "matplotlib", "tqdm",
-                      "rosbags", "gymnasium", "pettingzoo"],
+                      "rosbags", "gymnasium", "pettingzoo", "websockets"],
     # pip install '.[rl]': what examples/ppo_selfplay.py and `psp-ros bench env`'s vector
     # env figure need besides the env (CleanRL's PettingZoo recipe)
     extras_require={"rl": ["supersuit>=3.9"]},

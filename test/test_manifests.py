@@ -55,6 +55,7 @@ DEPENDENCIES: dict[str, Dependency] = {
     "tqdm": Dependency("tqdm", "python3-tqdm"),
     "rosbags": Dependency("rosbags", "python3-rosbags-pip"),
     "gymnasium": Dependency("gymnasium", "python3-gymnasium-pip"),
+    "websockets": Dependency("websockets", "python3-websockets"),
     "pymunk": Dependency("pymunk", None),  # no rosdep key: pip
     "pettingzoo": Dependency("pettingzoo", None),  # no rosdep key: pip
     **{name: ros_package(name) for name in (

@@ -54,6 +54,7 @@ def build_parser() -> argparse.ArgumentParser:
         experiment,
         launch,
         match,
+        monitor,
         param,
         plan_values,
         plans,
@@ -67,7 +68,7 @@ def build_parser() -> argparse.ArgumentParser:
     )
     sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
     for module in (match, bench, plans, experiment, plan_values, launch, topic, param, team,
-                   bag, daemon):
+                   bag, daemon, monitor):
         module.register(sub)
     return parser
 
@@ -80,7 +81,8 @@ def uses_ros(args: argparse.Namespace) -> bool:
     return (args.command in _ROS_COMMANDS
             or (args.command == "bag" and args.verb == "record")
             or getattr(args, "which", None) == "distributed"
-            or getattr(args, "mode", None) == "distributed")
+            or getattr(args, "mode", None) == "distributed"
+            or (args.command == "monitor" and getattr(args, "bag", None) is None))
 
 
 _VERB_DESTS = ("verb", "plans_verb", "which")  # the subcommands' own subcommands
