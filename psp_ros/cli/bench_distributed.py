@@ -15,7 +15,10 @@ the rounds' own ratios.
 
 ``--daemon`` adds (d), the full system again with the graph daemon on its graph
 (psp_ros.cli.daemon) and a ``node list`` through it every second, in every round: d/b,
-the median of the rounds' ratios, says whether the daemon slows a match.
+the median of the rounds' ratios, says whether the daemon slows a match. ``--monitor``
+adds (e), the full system with ``psp-ros monitor`` following it and a page reading its
+frames (a WebSocket client, as the browser's page is): e/b says whether an open monitor
+holds the match back.
 """
 
 from __future__ import annotations
@@ -39,6 +42,9 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--repeat", type=int, default=3,
                    help="rounds of the graphs, interleaved (default 3); the figures are the "
                         "medians, b/a the median of the rounds' ratios")
+    p.add_argument("--monitor", action="store_true",
+                   help="also (e): the full system with psp-ros monitor and an open page "
+                        "(e/b: does watching slow the match?)")
     p.add_argument("--daemon", action="store_true",
                    help="also (d): the full system with the graph daemon running and asked "
                         "every second (d/b: does it slow the match?)")
@@ -70,19 +76,22 @@ def transport_in_use(env: dict[str, str] | None = None) -> str:
     return env.get(TRANSPORTS_ENV, DEFAULT_TRANSPORTS)
 
 
-def measure(name: str, run_dir: Path, with_daemon: bool = False, **cfg: Any
-            ) -> dict[str, Any]:
+def measure(name: str, run_dir: Path, with_daemon: bool = False, with_monitor: bool = False,
+            **cfg: Any) -> dict[str, Any]:
     """Launch one match quietly and return the referee's summary; ``with_daemon``: the
-    graph daemon runs meanwhile and answers a ``node list`` every second."""
+    graph daemon runs meanwhile and answers a ``node list`` every second;
+    ``with_monitor``: ``psp-ros monitor`` follows it, with a page open."""
     from psp_ros.launch.config import load_match_config
     from psp_ros.launch.supervisor import Launcher
 
     launcher = Launcher(load_match_config(None, **cfg), run_dir / name, out=io.StringIO(),
                         status_stream=None)
-    if not with_daemon:
-        code, summary = launcher.run()
-    else:
+    if with_daemon:
         code, summary = _with_daemon(launcher.run)
+    elif with_monitor:
+        code, summary = _with_monitor(launcher.run, run_dir / f"{name}_monitor.log")
+    else:
+        code, summary = launcher.run()
     if code != 0 or summary is None:
         raise RuntimeError(f"bench run {name!r} failed (exit {code}); see {run_dir / name}")
     return summary
@@ -113,6 +122,48 @@ def _with_daemon(play: Any) -> Any:
         daemon.stop()
 
 
+def _with_monitor(play: Any, log_path: Path) -> Any:
+    """``play()`` with ``psp-ros monitor`` running and a page reading every frame it
+    sends (a WebSocket client on /ws, as the browser's page is)."""
+    import re
+    import signal
+    import subprocess
+    import sys
+    import threading
+    import time
+
+    with log_path.open("wb") as log:
+        proc = subprocess.Popen([sys.executable, "-m", "psp_ros.cli.main", "monitor",
+                                 "--port", "0"], stdout=log, stderr=subprocess.STDOUT,
+                                stdin=subprocess.DEVNULL, start_new_session=True)
+    done = threading.Event()
+    try:
+        deadline = time.monotonic() + 60.0
+        url = None
+        while url is None and time.monotonic() < deadline and proc.poll() is None:
+            m = re.search(r"monitor: http://([^/\s]+)/", log_path.read_text())
+            url = m.group(1) if m else None
+            time.sleep(0.1)
+        if url is None:
+            raise RuntimeError(f"psp-ros monitor did not start; see {log_path}")
+
+        def page() -> None:
+            from websockets.sync.client import connect
+
+            with connect(f"ws://{url}/ws") as ws:
+                while not done.is_set():
+                    ws.recv(timeout=5.0)
+
+        reader = threading.Thread(target=page, daemon=True)
+        reader.start()
+        return play()
+    finally:
+        done.set()
+        if proc.poll() is None:
+            os.killpg(proc.pid, signal.SIGINT)
+        proc.wait(timeout=30)
+
+
 def run(args: argparse.Namespace) -> int:
     if args.cycles < 100:
         raise ValueError("--cycles must be >= 100")
@@ -130,6 +181,8 @@ def run(args: argparse.Namespace) -> int:
     }
     if args.daemon:
         cases["full_with_daemon"] = cases["full_13_processes"]
+    if getattr(args, "monitor", False):
+        cases["full_with_monitor"] = cases["full_13_processes"]
     from psp_ros.launch.config import check_config, load_match_config
 
     for cfg in cases.values():  # a bad team name is one error now, not after a graph ran
@@ -143,7 +196,8 @@ def run(args: argparse.Namespace) -> int:
         for round_ in range(args.repeat):
             for label, cfg in cases.items():
                 name = label if args.repeat == 1 else f"{label}_{round_ + 1}"
-                s = measure(name, root, with_daemon=label == "full_with_daemon", **cfg)
+                s = measure(name, root, with_daemon=label == "full_with_daemon",
+                            with_monitor=label == "full_with_monitor", **cfg)
                 runs[label].append(float(s["cycles_per_second"]))
                 misses[label] += int(s["misses"]["total"])
                 where = "" if args.repeat == 1 else f"round {round_ + 1}/{args.repeat}  "
@@ -170,6 +224,12 @@ def run(args: argparse.Namespace) -> int:
         result["d_full_with_daemon_cycles_per_s"] = round(
             statistics.median(runs["full_with_daemon"]), 1)
         result["d_over_b"] = round(statistics.median(d_ratios), 3)
+    if getattr(args, "monitor", False):
+        e_ratios = [re_ / rb for rb, re_ in zip(runs["full_13_processes"],
+                                                runs["full_with_monitor"], strict=True) if rb]
+        result["e_full_with_monitor_cycles_per_s"] = round(
+            statistics.median(runs["full_with_monitor"]), 1)
+        result["e_over_b"] = round(statistics.median(e_ratios), 3)
     if args.repeat > 1:
         print(f"medians of {args.repeat} rounds: a {a:.1f}, b {b:.1f}, c {c:.1f} cycles/s; "
               f"b/a {result['b_over_a']}"

@@ -28,7 +28,7 @@ def test_repeated_rounds_give_medians_and_the_rounds_own_ratio(monkeypatch, caps
     rates = iter([400.0, 200.0, 600.0, 300.0, 225.0, 500.0, 450.0, 270.0, 700.0])
     seen: list[tuple[str, int]] = []
 
-    def fake_measure(name, run_dir, with_daemon=False, **cfg):
+    def fake_measure(name, run_dir, with_daemon=False, with_monitor=False, **cfg):
         assert not with_daemon
         seen.append((name, cfg["players_per_process"]))
         assert cfg["node_scheduling"] == "normal"
@@ -78,7 +78,7 @@ def test_three_rounds_by_default_and_the_daemon_round_gives_d_over_b(monkeypatch
                   450.0, 300.0, 700.0, 240.0])
     daemon_rounds: list[str] = []
 
-    def fake_measure(name, run_dir, with_daemon=False, **cfg):
+    def fake_measure(name, run_dir, with_daemon=False, with_monitor=False, **cfg):
         if with_daemon:
             daemon_rounds.append(name)
             assert cfg["players_per_process"] == 1 and cfg["home"] == "psp"
