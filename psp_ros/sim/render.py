@@ -52,7 +52,9 @@ def draw_legend(ax: plt.Axes, home: str, away: str) -> Legend:
                      frameon=False, fontsize=9, borderaxespad=0.3)
 
 
-def _draw_state(ax: plt.Axes, state: WorldState, title: str) -> list:
+def draw_state(ax: plt.Axes, state: WorldState, title: str) -> list:
+    """Draw ``state``'s players, numbers and ball on a pitch ``ax`` (draw_pitch), and
+    ``title``; the artists drawn, for an animation to remove before the next frame."""
     artists = []
     for team, colour in ((slice(0, N_PER_TEAM), LEFT_COLOUR),
                          (slice(N_PER_TEAM, 2 * N_PER_TEAM), RIGHT_COLOUR)):
@@ -68,7 +70,8 @@ def _draw_state(ax: plt.Axes, state: WorldState, title: str) -> list:
     return artists
 
 
-def _title(state: WorldState, home: str, away: str) -> str:
+def frame_title(state: WorldState, home: str, away: str) -> str:
+    """A frame's title: the score with the teams' names, the simulated time, play mode."""
     return (f"{home} {state.score[0]} - {state.score[1]} {away}   "
             f"t={state.sim_time:.1f} s   {state.play_mode.name.lower()}")
 
@@ -79,7 +82,7 @@ def render_png(state: WorldState, path: str | Path, pitch: Pitch, home: str = "l
     fig, ax = plt.subplots(figsize=(10, 6.8))
     draw_pitch(ax, pitch)
     draw_legend(ax, home, away)
-    _draw_state(ax, state, _title(state, home, away))
+    draw_state(ax, state, frame_title(state, home, away))
     fig.tight_layout()
     path = Path(path)
     fig.savefig(path, dpi=110)
@@ -105,7 +108,7 @@ def render_gif(states: Sequence[WorldState], path: str | Path, pitch: Pitch, hom
             if a is not ax.title:
                 a.remove()
         drawn.clear()
-        drawn.extend(_draw_state(ax, states[k], _title(states[k], home, away)))
+        drawn.extend(draw_state(ax, states[k], frame_title(states[k], home, away)))
         return drawn
 
     anim = animation.FuncAnimation(fig, frame, frames=len(states), blit=False)

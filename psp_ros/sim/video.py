@@ -52,7 +52,7 @@ def render_video(frames: Sequence[WorldState], path: str | Path, pitch: Pitch,
     import matplotlib.pyplot as plt
     from matplotlib import animation
 
-    from psp_ros.sim.render import _draw_state, _title, draw_legend, draw_pitch
+    from psp_ros.sim.render import draw_legend, draw_pitch, draw_state, frame_title
 
     path = Path(path)
     if path.suffix.lower() not in VIDEO_SUFFIXES:
@@ -74,7 +74,7 @@ def render_video(frames: Sequence[WorldState], path: str | Path, pitch: Pitch,
                 for a in drawn:
                     if a is not ax.title:
                         a.remove()
-                drawn = _draw_state(ax, state, _title(state, home, away))
+                drawn = draw_state(ax, state, frame_title(state, home, away))
                 writer.grab_frame()
                 if on_frame is not None:
                     on_frame(k)
