@@ -47,13 +47,13 @@ def run(args: argparse.Namespace) -> int:
         raise ValueError(f"--port must be in 0..65535, got {args.port}")
     pitch = load_sim_config(args.sim_config).pitch
     if args.bag is not None:
-        from psp_ros.monitor.recording import NotARecording, RecordingFeed
+        from psp_ros.monitor.recording import NotARecording, NoWorldStates, RecordingFeed
 
         try:
             feed = RecordingFeed(args.bag)
         except NotARecording as exc:
             print(f"psp-ros monitor: error: {exc}", file=sys.stderr)
-            return 1 if "holds no world state" in str(exc) or "has no" in str(exc) else 2
+            return 1 if isinstance(exc, NoWorldStates) else 2  # nothing to show, or no bag
         what = f"the recording {args.bag} ({feed.cycles[0]}..{feed.cycles[-1]}, cycles)"
     else:
         from psp_ros.monitor.live import LiveFeed

@@ -26,6 +26,10 @@ class NotARecording(ValueError):
     """A folder that is no bag, or a bag without world states: the one-line reason."""
 
 
+class NoWorldStates(NotARecording):
+    """A bag, but without a world state to show (nothing found: exit 1, not 2)."""
+
+
 class RecordingFeed:
     """The bag at ``path``, ready to play; ``snapshot()`` is the page's next frame."""
 
@@ -41,7 +45,7 @@ class RecordingFeed:
             except ValueError:
                 continue  # recorded as it came off the wire: not every message decodes
         if not by_cycle:
-            raise NotARecording(f"{path}: the bag holds no world state that decodes "
+            raise NoWorldStates(f"{path}: the bag holds no world state that decodes "
                                 f"({self.topic or 'no psp_ros_msgs/msg/WorldState topic'})")
         self.cycles = sorted(by_cycle)
         self._states = [by_cycle[c] for c in self.cycles]
@@ -118,27 +122,19 @@ def _number(value: Any) -> float | None:
 
 def _read(path: Path) -> tuple[list[bytes], list[Any], str]:
     """(world states as CDR bytes, PlanStatus as PlayerStatus, the world state topic)."""
-    from rosbags.rosbag2 import Reader
-
+    from psp_ros.ros.bagfile import BagError, open_bag
     from psp_ros.ros.status import PlayerStatus
 
-    if path.is_file() and (path.parent / "metadata.yaml").is_file():
-        raise NotARecording(f"{path} is a file of a bag: give its folder, {path.parent}")
-    if not (path / "metadata.yaml").is_file():
-        what = "no such folder" if not path.exists() else "no metadata.yaml in it"
-        raise NotARecording(f"{path} is not a rosbag2 folder ({what})")
     try:
-        reader = Reader(path)
-        reader.open()
-    except Exception as exc:  # rosbags' own errors for a damaged or unfinished bag
-        raise NotARecording(f"{path} is damaged or unfinished: "
-                            f"{' '.join(str(exc).split())[:200]}") from None
+        reader = open_bag(path)
+    except BagError as exc:
+        raise NotARecording(str(exc)) from None
     try:
         worlds = [c for c in reader.connections if c.msgtype == WORLD_STATE_TYPE]
         plans = [c for c in reader.connections if c.msgtype == PLAN_STATUS_TYPE]
         if not worlds:
             found = ", ".join(sorted(c.topic for c in reader.connections)) or "none"
-            raise NotARecording(f"{path}: the bag has no {WORLD_STATE_TYPE} topic (its "
+            raise NoWorldStates(f"{path}: the bag has no {WORLD_STATE_TYPE} topic (its "
                                 f"topics: {found})")
         topic = worlds[0].topic
         states = [bytes(raw) for _, _, raw in reader.messages(connections=worlds[:1])]
