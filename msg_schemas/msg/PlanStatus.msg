@@ -10,4 +10,5 @@ int32 plan_id           # index of the running plan in the plan pool, -1 when no
 string plan_name        # name of the running plan, empty when none runs
 int32 stage             # index of the running stage of the plan, -1 when none runs
 float64[] theta         # the policy weights (one per plan feature), dimensionless
+string[] roles          # who plays which role of the running plan: "ROLE=UNUM" (uniform numbers 1..11), in the plan's role order; empty when none runs
 string digest           # hex digest of the learner state (theta, decision index, running plan)

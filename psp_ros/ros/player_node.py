@@ -167,6 +167,7 @@ class PlayerNode(LockstepResponder):
         m.plan_name = status.plan_name
         m.stage = status.stage
         m.theta = array.array("d", status.theta)
+        m.roles = list(status.roles)
         m.digest = status.digest
         return m
 

@@ -67,6 +67,10 @@ class PlayerStatus:
     # A final status: True if written at TIME_OVER, False if the player was stopped
     # before; None for a live status (a PlanStatus message).
     time_over: bool | None = None
+    # Who plays which role of the running plan ("ROLE=UNUM"); () when none runs. Live
+    # only: a final status file leaves it out (``to_record``; the digest covers the
+    # running plan).
+    roles: tuple[str, ...] = ()
 
     @classmethod
     def from_msg(cls, msg: Any) -> PlayerStatus:
@@ -77,7 +81,8 @@ class PlayerStatus:
                    + int(stamp.nanosec) // _NANOSECONDS_PER_CYCLE,
                    decision_index=int(msg.decision_index), plan_id=int(msg.plan_id),
                    plan_name=str(msg.plan_name), stage=int(msg.stage),
-                   theta=tuple(float(w) for w in msg.theta), digest=str(msg.digest))
+                   theta=tuple(float(w) for w in msg.theta), digest=str(msg.digest),
+                   roles=tuple(str(r) for r in getattr(msg, "roles", ())))
 
     @classmethod
     def from_planning(cls, unum: int, cycle: int, status: PlanningStatus,
@@ -86,7 +91,7 @@ class PlayerStatus:
         return cls(unum=int(unum), cycle=int(cycle), decision_index=status.decision_index,
                    plan_id=status.plan_id, plan_name=status.plan_name, stage=status.stage,
                    theta=tuple(float(w) for w in status.theta), digest=status.digest,
-                   time_over=time_over)
+                   time_over=time_over, roles=tuple(status.roles))
 
     def to_record(self) -> dict[str, Any]:
         """The JSON object of a final status file: theta also as ``float.hex``, exact

@@ -142,6 +142,9 @@ class PlanningStatus:
     stage: int  # index of the running stage of that plan, -1 when none runs
     theta: tuple[float, ...]  # the policy weights, one per plan feature (dimensionless)
     digest: str  # hex digest of the learner state (theta, decision index, running plan)
+    # Who plays which role of the running plan, "ROLE=UNUM" (uniform numbers 1..11),
+    # in the plan's binding order; () when none runs.
+    roles: tuple[str, ...] = ()
 
 
 @dataclass(slots=True)
@@ -342,6 +345,8 @@ class PlanningTeam(SkillTeam):
             stage=-1 if run is None else int(run.stage),
             theta=tuple(float(w) for w in self.chooser.theta),
             digest=self.chooser.state_digest(),
+            roles=() if run is None else tuple(f"{role}={index + 1}"
+                                               for role, index in run.binding.items()),
         )
 
     def reset(self) -> None:

@@ -58,3 +58,8 @@ def test_the_status_a_player_publishes_reads_back_as_it_was():
     msg = PlayerNode._status_msg(SimpleNamespace(unum=7), cycle, status)
     assert PlayerStatus.from_msg(msg) == PlayerStatus.from_planning(7, cycle, status)
     assert PlayerStatus.from_msg(msg).plan_name == status.plan_name != ""
+    # Who plays which role of the running plan, as uniform numbers (binding index + 1).
+    run = brain.team.run
+    assert status.roles == tuple(f"{role}={i + 1}" for role, i in run.binding.items())
+    assert status.roles and list(msg.roles) == list(status.roles)
+    assert all(1 <= int(r.split("=")[1]) <= 11 for r in status.roles)
