@@ -39,13 +39,13 @@ def state_record(state: WorldState) -> dict[str, Any]:
 
 def status_record(board: Any) -> dict[str, Any] | None:
     """The planning team's learners (a psp_ros.ros.status.StatusBoard): the plan running
-    now, its stage, theta, the decision index and whether the 11 agree; None before any
-    status came (a team without plans)."""
+    now, its stage and who plays which role ("ROLE=UNUM"), theta, the decision index and
+    whether the 11 agree; None before any status came (a team without plans)."""
     latest = board.latest
     if latest is None:
         return None
     agreement = board.agreement()
-    return {"plan": latest.plan_name, "stage": latest.stage,
+    return {"plan": latest.plan_name, "stage": latest.stage, "roles": list(latest.roles),
             "decision": latest.decision_index, "theta": [round(w, 4) for w in latest.theta],
             "agree": bool(agreement.agree), "agreement": agreement.text()}
 

@@ -32,7 +32,7 @@ class LiveFeed:
         from rclpy.signals import SignalHandlerOptions
 
         from psp_ros.ros import qos, topics
-        from psp_ros.ros.runtime import make_executor
+        from psp_ros.ros.runtime import make_executor, subscribe_with_sender
         from psp_ros.ros.status import PlayerStatus, StatusBoard
         from psp_ros.ros.transport import use_default_transport
 
@@ -40,6 +40,8 @@ class LiveFeed:
         self._lock = threading.Lock()
         self._latest: bytes | None = None
         self._heard_at = 0.0
+        self._sender = b""  # the referee whose world states these are
+        self._new_match = False
         self._rate = RateMeter()
         self._board = StatusBoard()
         self._last_cycle = -1
@@ -52,8 +54,8 @@ class LiveFeed:
                                       context=self._context, start_parameter_services=False)
         newest = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1,
                             reliability=ReliabilityPolicy.BEST_EFFORT)
-        self.node.create_subscription(WorldState, topics.WORLD_STATE, self._on_state, newest,
-                                      raw=True)
+        subscribe_with_sender(self.node, WorldState, topics.WORLD_STATE, self._on_state,
+                              newest)
         for unum in range(1, 12):
             self.node.create_subscription(PlanStatus, topics.player_status(unum),
                                           self._on_status, qos.STATUS_SUB_QOS)
@@ -73,8 +75,10 @@ class LiveFeed:
             with contextlib.suppress(Exception):
                 spin_until(self._executor, Future(), 0.2)
 
-    def _on_state(self, data: bytes) -> None:
+    def _on_state(self, data: bytes, gid: bytes) -> None:
         with self._lock:
+            if gid != self._sender:  # another referee: a new match (or a restarted one)
+                self._sender, self._new_match = gid, True
             self._latest = data
             self._heard_at = time.monotonic()
 
@@ -97,7 +101,9 @@ class LiveFeed:
         except ValueError:
             return frame(None, "waiting", 0.0, None, source="live", topic=self.topic)
         with self._lock:
-            if state.cycle < self._last_cycle:  # a new match began: forget the old one
+            # A new referee, or the cycle gone back: a new match. Forget the old one.
+            if self._new_match or state.cycle < self._last_cycle:
+                self._new_match = False
                 self._board = StatusBoard()
                 self._over = False
             self._last_cycle = state.cycle

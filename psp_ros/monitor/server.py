@@ -90,10 +90,18 @@ class MonitorServer:
                     stop: asyncio.Event) -> None:
         """Serve until ``stop`` is set; ``ready(url)`` once listening (OSError: the
         port is taken, or the host is not an address of this machine)."""
+        import logging
+
         from websockets.asyncio.server import serve
 
+        # A connection that never sends a request (a browser's speculative one, a port
+        # scan) fails its handshake: websockets logs that with a traceback, and there
+        # is nothing to do about it. Only what would stop the server is said.
+        quiet = logging.getLogger("psp_ros.monitor.websockets")
+        quiet.setLevel(logging.CRITICAL)
         async with serve(self._client, host, port, process_request=self._http,
-                         max_size=2**16, ping_interval=20, ping_timeout=20) as server:
+                         max_size=2**16, ping_interval=20, ping_timeout=20,
+                         logger=quiet) as server:
             bound = server.sockets[0].getsockname()
             ready(f"http://{host if ':' not in host else f'[{host}]'}:{bound[1]}/")
             await stop.wait()

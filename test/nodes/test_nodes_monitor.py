@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import re
 import shutil
+import signal
 from collections.abc import Callable
 from pathlib import Path
 from typing import Any
@@ -87,10 +88,16 @@ def test_the_monitor_follows_a_live_match_and_plays_its_recording(
     with Browser(url) as page:
         wait_for(lambda: page.evaluate(READ_PAGE)["state"] == "over", 60,
                  what="a new page showing the last match's end")
-        second, _ = launch("second", seed=2, max_cycles=600, players_per_process=11)
-        wait_for(lambda: (p := page.evaluate(READ_PAGE))["state"] == "playing"
-                 and p["cycle"] < 600, 120, what="the page following the next match")
-        assert second.wait(timeout=200) == 0, second.output()[-3000:]
+        # No cycle limit: a short match can be over before discovery has matched the
+        # monitor with the new referee. It is stopped once the page follows it.
+        second, _ = launch("second", seed=2, max_cycles=0, players_per_process=11)
+        followed = wait_for(lambda: (p := page.evaluate(READ_PAGE))["state"] == "playing"
+                            and p["cycle"] > 0, 120, raise_on_timeout=False)
+        assert followed, (f"the page did not follow the next match: it shows "
+                          f"{page.evaluate(READ_PAGE)['stateText']!r}; the launcher said: "
+                          f"{second.output()[-2000:]}")
+        second.proc.send_signal(signal.SIGINT)
+        assert second.wait(timeout=60) == 128 + signal.SIGINT, second.output()[-3000:]
     assert "Traceback" not in monitor.output()
 
     states = recorded_states(run_dir / "bag")
