@@ -147,16 +147,30 @@ def _with_monitor(play: Any, log_path: Path) -> Any:
         if url is None:
             raise RuntimeError(f"psp-ros monitor did not start; see {log_path}")
 
+        frames = [0]
+
         def page() -> None:
+            from websockets.exceptions import ConnectionClosed
             from websockets.sync.client import connect
 
+            # Frames come only when the picture changed: none before kick-off or after
+            # TIME_OVER, so a wait for one may time out without anything being wrong.
             with connect(f"ws://{url}/ws") as ws:
                 while not done.is_set():
-                    ws.recv(timeout=5.0)
+                    try:
+                        ws.recv(timeout=1.0)
+                        frames[0] += 1
+                    except TimeoutError:
+                        continue
+                    except ConnectionClosed:  # the monitor stopped (the match is over)
+                        break
 
         reader = threading.Thread(target=page, daemon=True)
         reader.start()
-        return play()
+        code, summary = play()
+        if summary is not None:
+            summary = {**summary, "monitor_frames": frames[0]}
+        return code, summary
     finally:
         done.set()
         if proc.poll() is None:
@@ -188,6 +202,7 @@ def run(args: argparse.Namespace) -> int:
     for cfg in cases.values():  # a bad team name is one error now, not after a graph ran
         check_config(load_match_config(None, **cfg))
     runs: dict[str, list[float]] = {k: [] for k in cases}
+    page_frames: list[int] = []  # (e): the frames its page received, per round
     misses: dict[str, int] = dict.fromkeys(cases, 0)
     print(f"bench distributed: {args.repeat} round(s) of {len(cases)} graphs, "
           f"{args.cycles} cycles each, interleaved", flush=True)
@@ -199,6 +214,8 @@ def run(args: argparse.Namespace) -> int:
                 s = measure(name, root, with_daemon=label == "full_with_daemon",
                             with_monitor=label == "full_with_monitor", **cfg)
                 runs[label].append(float(s["cycles_per_second"]))
+                if "monitor_frames" in s:  # the page read the match as it went
+                    page_frames.append(int(s["monitor_frames"]))
                 misses[label] += int(s["misses"]["total"])
                 where = "" if args.repeat == 1 else f"round {round_ + 1}/{args.repeat}  "
                 print(f"{where}{label:24s} {runs[label][-1]:8.1f} cycles/s  ({s['cycles']} "
@@ -230,11 +247,15 @@ def run(args: argparse.Namespace) -> int:
         result["e_full_with_monitor_cycles_per_s"] = round(
             statistics.median(runs["full_with_monitor"]), 1)
         result["e_over_b"] = round(statistics.median(e_ratios), 3)
+        result["e_page_frames"] = page_frames
     if args.repeat > 1:
         print(f"medians of {args.repeat} rounds: a {a:.1f}, b {b:.1f}, c {c:.1f} cycles/s; "
               f"b/a {result['b_over_a']}"
               + (f"; d {result['d_full_with_daemon_cycles_per_s']:.1f}, d/b "
-                 f"{result['d_over_b']}" if args.daemon else ""), flush=True)
+                 f"{result['d_over_b']}" if args.daemon else "")
+              + (f"; e {result['e_full_with_monitor_cycles_per_s']:.1f}, e/b "
+                 f"{result['e_over_b']} (page frames {page_frames})"
+                 if getattr(args, "monitor", False) else ""), flush=True)
         result["best"] = {k: max(v) for k, v in runs.items()}
         result["runs"] = runs
     print(json.dumps(result))

@@ -59,7 +59,10 @@ class MonitorServer:
         try:
             await ws.send(self._hello)
             last = None
-            while True:
+            # Until the connection closes: the reader ends then, also when no frame is
+            # being sent (the picture has not changed), so a stopping server never
+            # waits for this loop.
+            while not reader.done():
                 text = json.dumps(self.feed.snapshot())
                 if text != last:
                     await ws.send(text)
