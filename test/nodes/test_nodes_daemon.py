@@ -154,8 +154,10 @@ def test_every_graph_verb_ends_within_its_bound_across_a_match(
         wait_for(lambda: kicked_off(run_dir), 90, what="kick-off")
         assert match.wait(timeout=300) == 0, match.output()[-3000:]
         ended = len(runs)
-        wait_for(lambda: len(runs) >= ended + 2 * len(VERBS), 300,
-                 what="the verbs after the match's end")
+        # After the match's end, and each verb at least once on the slow direct path.
+        wait_for(lambda: len(runs) >= ended + 2 * len(VERBS)
+                 and sum("--no-daemon" in r[0] for r in runs) >= len(VERBS), 300,
+                 what="the verbs after the match's end, and every verb without the daemon")
     finally:
         stop.set()
         for t in askers:
