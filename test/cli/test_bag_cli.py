@@ -31,12 +31,24 @@ def one_error(err: str) -> str:
 
 
 def test_a_bag_renders_to_a_gif_of_one_frame_per_cycle(bag: Path, tmp_path: Path,
-                                                      capsys: pytest.CaptureFixture) -> None:
+                                                      capsys: pytest.CaptureFixture,
+                                                      monkeypatch: pytest.MonkeyPatch) -> None:
+    import tqdm
+
+    steps: list[int] = []
+    update = tqdm.tqdm.update
+
+    def counted(self, n=1):  # the bar's steps, whatever tqdm chose to draw of them
+        steps.append(n)
+        return update(self, n)
+
+    monkeypatch.setattr(tqdm.tqdm, "update", counted)
     gif = tmp_path / "m.gif"
     assert main(["bag", "render", str(bag), "-o", str(gif)]) == 0
     out, err = capsys.readouterr()
     assert f"video: {gif} ({CYCLES + 1} frames at 10 fps, cycles 0..{CYCLES}" in out
-    assert f"{CYCLES + 1}/{CYCLES + 1}" in err  # the progress bar ran to its end
+    assert f"0/{CYCLES + 1}" in err  # the bar was shown, with the frame count
+    assert sum(steps) == CYCLES + 1  # and ran to its end, a step a frame
     with Image.open(gif) as im:
         assert (im.n_frames, im.size) == (CYCLES + 1, (800, 540))
         assert im.info["duration"] == 100  # 10 frames a second
