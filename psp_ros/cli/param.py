@@ -29,6 +29,7 @@ from psp_ros.cli.topic import (
     DEFAULT_SPIN_TIME,
     Graph,
     GraphError,
+    TimeoutGiven,
     add_namespace_option,
     add_no_daemon_option,
     find_node,
@@ -56,6 +57,7 @@ def register(sub: argparse._SubParsersAction) -> None:
         p.add_argument("--spin-time", type=nonneg_float, default=DEFAULT_SPIN_TIME,
                        help="seconds of discovery before asking (default 1)")
         p.add_argument("--timeout", type=positive_float, default=DEFAULT_TIMEOUT,
+                       action=TimeoutGiven,
                        help="wait at most S seconds for the node's parameter services and "
                             f"for its answers, in all (default {DEFAULT_TIMEOUT:g})")
         add_namespace_option(p)
@@ -159,7 +161,8 @@ def _run_on_node(args: argparse.Namespace, body: Callable[[_Client], int]) -> in
     """``_run`` for a verb about one node (``args.node``): ``body`` gets its client."""
     def on_graph(g: Graph) -> int:
         deadline = time.monotonic() + args.timeout  # the node found and answering
-        fq = find_node(g, args.node, args.timeout, args.namespace)
+        fq = find_node(g, args.node, args.timeout, args.namespace,
+                       getattr(args, "timeout_given", False))
         return body(_Client(g, fq, args.timeout, deadline))
 
     return _run(args, on_graph)
@@ -168,7 +171,8 @@ def _run_on_node(args: argparse.Namespace, body: Callable[[_Client], int]) -> in
 def param_list(args: argparse.Namespace) -> int:
     def body(g: Graph) -> int:
         if args.node is not None:
-            nodes = [find_node(g, args.node, args.timeout, args.namespace)]
+            nodes = [find_node(g, args.node, args.timeout, args.namespace,
+                               getattr(args, "timeout_given", False))]
         else:
             nodes = [n for n in node_names(g.node)
                      if not is_hidden(n) and under(n, args.namespace)]

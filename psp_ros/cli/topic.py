@@ -100,7 +100,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     p = nverbs.add_parser("info", help="a node's subscriptions, publishers and services")
     p.add_argument("node", help="its name: /psp/referee, or referee (the match's; "
                                 "--namespace NS: NS/referee)")
-    p.add_argument("--timeout", type=nonneg_float, default=10.0,
+    p.add_argument("--timeout", type=nonneg_float, default=10.0, action=TimeoutGiven,
                    help="wait at most S seconds for discovery to find the node (default 10)")
     common(p)
     p.set_defaults(func=node_info)
@@ -146,6 +146,16 @@ def verb_bound(argv: tuple[str, ...] | list[str]) -> float:
     waits = tuple(words[:2]) in {("node", "info")} or words[:1] == ["param"]
     return (value("--spin-time", DEFAULT_SPIN_TIME) + value("--timeout", 10.0 if waits else 0.0)
             + VERB_MARGIN_S)
+
+
+class TimeoutGiven(argparse.Action):
+    """``--timeout S`` that also records that it was given (``timeout_given``): the graph
+    daemon answers "no such node" after WARM_FIND_S unless the user asked to wait."""
+
+    def __call__(self, parser: argparse.ArgumentParser, namespace: argparse.Namespace,
+                 values: Any, option_string: str | None = None) -> None:
+        setattr(namespace, self.dest, values)
+        namespace.timeout_given = True
 
 
 def add_no_daemon_option(p: argparse.ArgumentParser) -> None:
@@ -233,11 +243,15 @@ def resolve_node(name: str, running: list[str], namespace: str | None = None) ->
                      f"{shown or 'none'}.{matches_text(running, asked)} " + graph_advice())
 
 
-def find_node(g: Graph, name: str, timeout: float, namespace: str | None = None) -> str:
+def find_node(g: Graph, name: str, timeout: float, namespace: str | None = None,
+              patient: bool = False) -> str:
     """Node ``name``'s fully qualified name once discovery has found it (``timeout`` s at
     most; then GraphError, naming the nodes that were found); ``namespace``: as
-    ``resolve_node``'s."""
-    deadline = time.monotonic() + (min(timeout, WARM_FIND_S) if g.warm else timeout)
+    ``resolve_node``'s. On the daemon's warm graph a node not there is waited for
+    WARM_FIND_S only, unless ``patient`` (an explicit --timeout: a node just started
+    may take its discovery's seconds to appear)."""
+    quick = g.warm and not patient
+    deadline = time.monotonic() + (min(timeout, WARM_FIND_S) if quick else timeout)
     while True:
         try:
             return resolve_node(name, node_names(g.node), namespace)
@@ -676,7 +690,8 @@ def node_info(args: argparse.Namespace) -> int:
     with graph(args.spin_time) as g:
         deadline = time.monotonic() + args.timeout
         try:
-            fq = find_node(g, args.node, args.timeout, args.namespace)
+            fq = find_node(g, args.node, args.timeout, args.namespace,
+                           getattr(args, "timeout_given", False))
         except GraphError as exc:
             print(f"psp-ros node info: error: {exc}", file=sys.stderr)
             return 1
