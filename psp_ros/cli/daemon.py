@@ -19,7 +19,6 @@ call answered by the daemon costs a Python start-up and a socket round trip.
 from __future__ import annotations
 
 import argparse
-import contextlib
 import hashlib
 import json
 import os
@@ -31,6 +30,8 @@ import time
 from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
+
+from psp_ros.args import positive_float
 
 IDLE_ENV = "PSP_ROS_DAEMON_IDLE"
 NO_DAEMON_ENV = "PSP_ROS_NO_DAEMON"
@@ -142,28 +143,16 @@ def start(idle: float | None = None, env: Mapping[str, str] | None = None,
 def stop(env: Mapping[str, str] | None = None, wait: float = 15.0) -> int | None:
     """Stop this graph's daemon; its pid, or None if none ran. Waits (``wait`` s at
     most) until it has left the graph."""
+    from psp_ros.launch.processes import pid_alive
+
     found = status(env)
     if found is None:
         return None
     request({"op": "stop"}, 5.0, env)
     deadline = time.monotonic() + wait
-    while time.monotonic() < deadline and _alive(found["pid"]):
+    while time.monotonic() < deadline and pid_alive(found["pid"]):
         time.sleep(0.05)
     return int(found["pid"])
-
-
-def _alive(pid: int) -> bool:
-    try:
-        os.kill(pid, 0)
-    except ProcessLookupError:
-        return False
-    except PermissionError:
-        return True
-    # A zombie (its parent has not reaped it yet) has left the graph already.
-    with contextlib.suppress(OSError):
-        if Path(f"/proc/{pid}/stat").read_text().split(") ", 1)[1].startswith("Z"):
-            return False
-    return True
 
 
 def served(args: argparse.Namespace) -> bool:
@@ -214,7 +203,7 @@ def register(sub: argparse._SubParsersAction) -> None:
                                       "verbs at once (start, stop, status)")
     verbs = d.add_subparsers(dest="verb", required=True, metavar="{start,stop,status}")
     p = verbs.add_parser("start", help="start this ROS graph's daemon (if it is not running)")
-    p.add_argument("--idle", type=_positive, default=None, metavar="S",
+    p.add_argument("--idle", type=positive_float, default=None, metavar="S",
                    help=f"end after S seconds without a request (default {IDLE_S:g}, or "
                         f"{IDLE_ENV})")
     p.set_defaults(func=daemon_start)
@@ -223,12 +212,6 @@ def register(sub: argparse._SubParsersAction) -> None:
     p = verbs.add_parser("status", help="whether this ROS graph's daemon runs (exit 0) or "
                                         "not (exit 1)")
     p.set_defaults(func=daemon_status)
-
-
-def _positive(text: str) -> float:
-    from psp_ros.args import positive_float
-
-    return positive_float(text)
 
 
 def _describe(found: dict[str, Any]) -> str:

@@ -43,6 +43,8 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+from psp_ros.launch.processes import pid_alive
+
 PREFIX = "psp_ns_"
 _NAME = re.compile(rf"^{PREFIX}(\d+)_(\d+)_[ab]$")
 _counter = itertools.count()
@@ -84,16 +86,6 @@ def unavailable_reason(loss: bool = False) -> str | None:
     return None
 
 
-def _pid_alive(pid: int) -> bool:
-    try:
-        os.kill(pid, 0)
-    except ProcessLookupError:
-        return False
-    except PermissionError:
-        return True
-    return True
-
-
 def namespaces() -> list[str]:
     """The names of this machine's network namespaces (``ip netns list``)."""
     out = _run(["ip", "netns", "list"], check=False).stdout
@@ -106,7 +98,7 @@ def sweep_leftovers() -> list[str]:
     gone = []
     for name in namespaces():
         m = _NAME.match(name) or re.match(rf"^{PREFIX}(\d+)_probe$", name)
-        if m and not _pid_alive(int(m.group(1))):
+        if m and not pid_alive(int(m.group(1))):
             _run(["ip", "netns", "del", name], check=False)
             gone.append(name)
     return gone

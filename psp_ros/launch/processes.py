@@ -85,3 +85,18 @@ def stop_children(children: list[Child], sigint_timeout: float = 5.0,
                 c.proc.wait(timeout=max(0.0, deadline - time.monotonic()))
     for c in children:  # the group may hold grandchildren: make sure none is left
         signal_group(c, signal.SIGKILL)
+
+
+def pid_alive(pid: int) -> bool:
+    """Whether process ``pid`` still runs (a zombie, which its parent has not reaped yet,
+    does not: it holds no more sockets, files or DDS participants)."""
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except PermissionError:
+        return True
+    try:
+        return not Path(f"/proc/{pid}/stat").read_text().split(") ", 1)[1].startswith("Z")
+    except (OSError, IndexError):
+        return True

@@ -14,6 +14,7 @@ from nodes_harness import python_module, wait_for
 
 from psp_ros.cli import daemon
 from psp_ros.cli.topic import verb_bound
+from psp_ros.launch.processes import pid_alive
 
 
 def cli(env: dict[str, str], *args: str, timeout: float = 90) -> subprocess.CompletedProcess:
@@ -81,7 +82,7 @@ def test_an_idle_daemon_ends_by_itself(ros_env: dict[str, str]) -> None:
     pid = daemon.status(env)["pid"]
     assert " of 2, " in started.stdout, started.stdout  # its idle limit
     wait_for(lambda: daemon.status(env) is None, 60, what="the idle daemon's end")
-    wait_for(lambda: not daemon._alive(pid), 30, what=f"daemon process {pid} to exit")
+    wait_for(lambda: not pid_alive(pid), 30, what=f"daemon process {pid} to exit")
     assert not daemon.socket_path(env).exists()
 
 
